@@ -186,7 +186,6 @@ int DirectionIndex(double bearing_rad) noexcept {
 core::ConfigureResult CoverageExplore::DoConfigure(const core::Params& params) noexcept {
   Config c;
   if (!ReadSensor(params, &c.sensor)) return ConfigureResult::Missing("sensor: sonar or laser");
-  if (!ReadNumber(params, "cell_m", 0.2, 2.0, &c.cell_m)) return ConfigureResult::Bad("cell_m: a number in [0.2, 2] m");
   if (!ReadNumber(params, "look_m", 1.0, 8.0, &c.look_m)) return ConfigureResult::Bad("look_m: a number in [1, 8] m");
   if (!ReadNumber(params, "open_m", 0.3, c.look_m, &c.open_m)) return ConfigureResult::Bad("open_m: a number in [0.3, look_m] m");
   if (!ReadNumber(params, "margin_m", 0.0, 0.5, &c.margin_m)) return ConfigureResult::Bad("margin_m: a number in [0, 0.5] m");
@@ -195,13 +194,10 @@ core::ConfigureResult CoverageExplore::DoConfigure(const core::Params& params) n
   if (!ReadNumber(params, "opening_gain", 0.0, 100.0, &c.opening_gain)) return ConfigureResult::Bad("opening_gain: a number in [0, 100]");
   if (!ReadNumber(params, "vote", 0.0, 100.0, &c.vote)) return ConfigureResult::Bad("vote: a number in [0, 100]");
   double decide_s = 1.0;
-  double dwell_s = 3.0;
   double stuck_s = 5.0;
   if (!ReadNumber(params, "decide_s", 0.1, 30.0, &decide_s)) return ConfigureResult::Bad("decide_s: a number in [0.1, 30] s");
-  if (!ReadNumber(params, "dwell_s", 0.5, 60.0, &dwell_s)) return ConfigureResult::Bad("dwell_s: a number in [0.5, 60] s");
   if (!ReadNumber(params, "stuck_s", 1.0, 60.0, &stuck_s)) return ConfigureResult::Bad("stuck_s: a number in [1, 60] s");
   c.decide_us = static_cast<std::int64_t>(decide_s * 1e6);
-  c.dwell_us = static_cast<std::int64_t>(dwell_s * 1e6);
   c.stuck_us = static_cast<std::int64_t>(stuck_s * 1e6);
   c.limits = SpeedLimits{0.5, 0.8};
   if (const char* why = ReadSpeedLimits(params, &c.limits)) return ConfigureResult::Bad(why);
@@ -211,12 +207,8 @@ core::ConfigureResult CoverageExplore::DoConfigure(const core::Params& params) n
 }
 
 void CoverageExplore::DoReset() noexcept {
-  visits_.fill(0);
+  dead_ends_.fill(0);
   free_m_.fill(0.0);
-  grid_ready_ = false;
-  cell_ix_ = -1;
-  cell_iy_ = -1;
-  cell_since_us_ = 0;
   goal_set_ = false;
   goal_rad_ = 0.0;
   decided_us_ = 0;
@@ -228,52 +220,12 @@ void CoverageExplore::DoReset() noexcept {
   backoff_until_us_ = -1;
 }
 
-bool CoverageExplore::CellOf(double x_m, double y_m, int* ix, int* iy) const noexcept {
-  const double fx = (x_m - origin_x_m_) / config_.cell_m;
-  const double fy = (y_m - origin_y_m_) / config_.cell_m;
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < kCells && fy < kCells)) return false;
-  *ix = static_cast<int>(fx);
-  *iy = static_cast<int>(fy);
-  return true;
-}
-
-int CoverageExplore::Visits(double x_m, double y_m) const noexcept {
+int CoverageExplore::Visits(const core::VisitGrid& grid, double x_m, double y_m) const noexcept {
   int ix = 0;
   int iy = 0;
-  if (!CellOf(x_m, y_m, &ix, &iy)) return 255;
-  return visits_[static_cast<std::size_t>(iy * kCells + ix)];
-}
-
-void CoverageExplore::MarkVisits(const core::Pose2& pose, std::int64_t now_us) noexcept {
-  if (!grid_ready_) {
-    origin_x_m_ = pose.x_m - 0.5 * kCells * config_.cell_m;
-    origin_y_m_ = pose.y_m - 0.5 * kCells * config_.cell_m;
-    grid_ready_ = true;
-  }
-  int ix = 0;
-  int iy = 0;
-  if (!CellOf(pose.x_m, pose.y_m, &ix, &iy)) return;
-  std::uint8_t& v = visits_[static_cast<std::size_t>(iy * kCells + ix)];
-  if (ix != cell_ix_ || iy != cell_iy_) {
-    cell_ix_ = ix;
-    cell_iy_ = iy;
-    cell_since_us_ = now_us;
-    if (v < 255) ++v;
-    // The cells around it were passed close by (the robot is about a cell wide, and its sensors
-    // reach further): seen, if not yet visited, so that a parallel lane is not new ground.
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int jx = ix + dx;
-        const int jy = iy + dy;
-        if ((dx == 0 && dy == 0) || jx < 0 || jy < 0 || jx >= kCells || jy >= kCells) continue;
-        std::uint8_t& u = visits_[static_cast<std::size_t>(jy * kCells + jx)];
-        if (u == 0) u = 1;
-      }
-    }
-  } else if (now_us - cell_since_us_ >= config_.dwell_us) {
-    cell_since_us_ = now_us;
-    if (v < 255) ++v;
-  }
+  if (!grid.CellOf(x_m, y_m, &ix, &iy)) return core::VisitGrid::kOutside;
+  const std::size_t i = core::VisitGrid::Index(ix, iy);
+  return std::min(core::VisitGrid::kOutside, grid.CellVisits(ix, iy) + dead_ends_[i]);
 }
 
 // Unit vectors of the candidate headings, so that the tick needs no trigonometry per heading.
@@ -418,8 +370,9 @@ void CoverageExplore::FindDoorways(const core::State& state) noexcept {
   }
 }
 
-void CoverageExplore::Decide(const core::Pose2& pose) noexcept {
-  const double step = config_.cell_m;
+void CoverageExplore::Decide(const core::State& state, const core::Pose2& pose) noexcept {
+  const core::VisitGrid& grid = state.visits;
+  const double step = core::VisitGrid::kCellM;
   double best = -kInf;
   int best_k = -1;
   double widest = -1.0;
@@ -446,7 +399,7 @@ void CoverageExplore::Decide(const core::Pose2& pose) noexcept {
     // back through visited cells to more of the same far away.
     double weight = 1.0;
     for (double d = step; d <= reach + kFrontReachM + 1e-9; d += step) {
-      gain += weight * Novelty(Visits(pose.x_m + d * ux, pose.y_m + d * uy));
+      gain += weight * Novelty(Visits(grid, pose.x_m + d * ux, pose.y_m + d * uy));
       weight *= config_.discount;
     }
     // An opening (a doorway, a gap between obstacles): the ray is free well beyond what lies
@@ -460,14 +413,14 @@ void CoverageExplore::Decide(const core::Pose2& pose) noexcept {
     const double flank_m = std::max(left_m, right_m);
     if (f >= config_.open_m + 0.5 && flank_m < 2.0 && flank_m + 1.0 < f) {
       const double beyond = reach + kFrontReachM;
-      gain += config_.opening_gain * Novelty(Visits(pose.x_m + beyond * ux, pose.y_m + beyond * uy));
+      gain += config_.opening_gain * Novelty(Visits(grid, pose.x_m + beyond * ux, pose.y_m + beyond * uy));
     }
     // A doorway the laser sees in this direction, leading into unvisited cells.
     for (int i = 0; i < door_count_; ++i) {
       const Doorway& d = doors_[static_cast<std::size_t>(i)];
       if (DirectionIndex(std::atan2(d.y_m, d.x_m)) != k) continue;
       const double range = std::hypot(d.x_m, d.y_m) + 1.0;  // just beyond it
-      gain += config_.opening_gain * Novelty(Visits(pose.x_m + range * ux, pose.y_m + range * uy));
+      gain += config_.opening_gain * Novelty(Visits(grid, pose.x_m + range * ux, pose.y_m + range * uy));
     }
     double score = gain - config_.turn_cost * std::abs(phi);
     // Hysteresis: keep the present choice unless another is clearly better.
@@ -499,7 +452,6 @@ double CoverageExplore::DoTick(const core::State& state, core::Action* action) n
   const SpeedLimits& lim = config_.limits;
   const bool odometry = state.Has(core::DataSource::kOdometry);
   const core::Pose2 pose = odometry ? state.odometry.pose : core::Pose2{};
-  if (odometry) MarkVisits(pose, state.now_us);
   MeasureFree(state);
 
   // Backing off after a stall of progress.
@@ -526,11 +478,11 @@ double CoverageExplore::DoTick(const core::State& state, core::Action* action) n
     } else if (state.now_us - watch_us_ >= config_.stuck_us ||
                (long_watch_us_ >= 0 && state.now_us - long_watch_us_ >= 3 * config_.stuck_us)) {
       // Remember the way ahead as a dead end, back off and choose again.
-      for (double d = config_.cell_m; d <= 1.0 + 1e-9; d += config_.cell_m) {
+      for (double d = core::VisitGrid::kCellM; d <= 1.0 + 1e-9; d += core::VisitGrid::kCellM) {
         int ix = 0;
         int iy = 0;
-        if (CellOf(pose.x_m + d * std::cos(goal_rad_), pose.y_m + d * std::sin(goal_rad_), &ix, &iy)) {
-          std::uint8_t& v = visits_[static_cast<std::size_t>(iy * kCells + ix)];
+        if (state.visits.CellOf(pose.x_m + d * std::cos(goal_rad_), pose.y_m + d * std::sin(goal_rad_), &ix, &iy)) {
+          std::uint8_t& v = dead_ends_[core::VisitGrid::Index(ix, iy)];
           v = static_cast<std::uint8_t>(v > 250 ? 255 : v + 4);
         }
       }
@@ -557,7 +509,7 @@ double CoverageExplore::DoTick(const core::State& state, core::Action* action) n
   const bool turning = turn_sign_ != 0.0 && state.now_us < turn_until_us_;
   if (!goal_set_ || closed || (!turning && state.now_us - decided_us_ >= config_.decide_us)) {
     if (odometry) {
-      Decide(pose);
+      Decide(state, pose);
     } else {
       goal_rad_ = 0.0;  // without odometry: straight on, steering round what is ahead
       goal_set_ = true;

@@ -54,9 +54,9 @@ class WallFollow final : public core::Behavior {
 };
 
 /// Coverage explorer (serves EXPLORE as the library's WallFollow and LaserWallFollow): drives
-/// towards the least-visited open direction. It keeps a fixed visited grid (kCells x kCells
-/// cells of cell_m, centred on the first odometry pose) over odometry: entering a cell, and
-/// every dwell_s spent in it, counts one visit. Every tick it measures, for kDirections
+/// towards the least-visited open direction. Where the robot has been comes from the state's
+/// visit grid (core::VisitGrid), which the controller keeps across hierarchies, so that a second
+/// search does not cover again what the first one did. Every tick it measures, for kDirections
 /// headings (5 deg apart, all round), how far a corridor of the robot's width plus margin_m is
 /// free of range returns (the laser ahead, the sonar ring all round). Every decide_s (sooner
 /// when the chosen heading closes up) it picks the heading whose free ray, out to look_m, crosses
@@ -65,13 +65,13 @@ class WallFollow final : public core::Behavior {
 /// It steers along the free heading nearest to the chosen one, centres itself between close side
 /// returns, turns in place beyond 50 deg (after checking the rear swing with the sonar ring) and
 /// slows with the free distance ahead. Without progress (less than 0.25 m in stuck_s while
-/// commanding motion) it marks the cells ahead as visited, backs off briefly and decides again.
+/// commanding motion) it marks the cells ahead as a dead end (its own overlay on the grid, kept
+/// for this hierarchy), backs off briefly and decides again.
 /// Votes `vote` whenever its range sensor has data. Params: sensor (sonar|laser, required),
-/// cell_m (0.5), look_m (4.0), open_m (0.7), margin_m (0.08), decide_s (1.0), turn_cost (0.6),
-/// discount (0.8 per cell), opening_gain (3), dwell_s (3), stuck_s (5), max_speed_m_s (0.5), max_rot_rad_s (0.8), vote (2).
+/// look_m (4.0), open_m (0.7), margin_m (0.08), decide_s (1.0), turn_cost (0.6),
+/// discount (0.8 per cell), opening_gain (3), stuck_s (5), max_speed_m_s (0.5), max_rot_rad_s (0.8), vote (2).
 class CoverageExplore final : public core::Behavior {
  public:
-  static constexpr int kCells = 60;       ///< grid side (cells)
   static constexpr int kDirections = 72;  ///< candidate headings, 5 deg apart
 
  protected:
@@ -80,19 +80,17 @@ class CoverageExplore final : public core::Behavior {
   double DoTick(const core::State& state, core::Action* action) noexcept override;
 
  private:
-  void MarkVisits(const core::Pose2& pose, std::int64_t now_us) noexcept;
   void MeasureFree(const core::State& state) noexcept;
   void AddReturn(double x_m, double y_m, double bearing_rad) noexcept;
-  /// Visits of the cell holding the world point; 255 outside the grid.
-  int Visits(double x_m, double y_m) const noexcept;
-  bool CellOf(double x_m, double y_m, int* ix, int* iy) const noexcept;
+  /// Visits of the cell holding the world point, dead-end marks included; VisitGrid::kOutside
+  /// outside the grid.
+  int Visits(const core::VisitGrid& grid, double x_m, double y_m) const noexcept;
   void FindDoorways(const core::State& state) noexcept;
-  void Decide(const core::Pose2& pose) noexcept;
+  void Decide(const core::State& state, const core::Pose2& pose) noexcept;
   bool SwingBlocked(const core::State& state, double turn_sign) const noexcept;
 
   struct Config {
     RangeSensor sensor = RangeSensor::kSonar;
-    double cell_m = 0.5;
     double look_m = 4.0;
     double open_m = 0.7;
     double margin_m = 0.08;
@@ -101,12 +99,12 @@ class CoverageExplore final : public core::Behavior {
     double discount = 0.8;
     double vote = 2.0;
     std::int64_t decide_us = 1000000;
-    std::int64_t dwell_us = 3000000;
     std::int64_t stuck_us = 5000000;
     SpeedLimits limits{0.5, 0.8};
   };
   Config config_;
-  std::array<std::uint8_t, kCells * kCells> visits_{};
+  /// Dead ends found by this hierarchy's run, added to the state's visits (same cells).
+  std::array<std::uint8_t, core::VisitGrid::kCells * core::VisitGrid::kCells> dead_ends_{};
   std::array<double, kDirections> free_m_{};  ///< per robot-frame heading k * 5 deg
   /// Nearest returns (squared distances from the centre) per sector, from the last MeasureFree.
   struct Around {
@@ -125,12 +123,6 @@ class CoverageExplore final : public core::Behavior {
   static constexpr int kMaxDoorways = 4;
   std::array<Doorway, kMaxDoorways> doors_{};
   int door_count_ = 0;
-  bool grid_ready_ = false;
-  double origin_x_m_ = 0.0;  ///< world position of cell (0, 0)'s corner
-  double origin_y_m_ = 0.0;
-  int cell_ix_ = -1;
-  int cell_iy_ = -1;
-  std::int64_t cell_since_us_ = 0;
   bool goal_set_ = false;
   double goal_rad_ = 0.0;  ///< chosen heading, odometry frame
   std::int64_t decided_us_ = 0;

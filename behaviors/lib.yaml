@@ -113,7 +113,7 @@ behaviors:
     # The paper's name; the implementation is the coverage explorer (docs/BEHAVIORS.md): it
     # follows the least-visited open direction over a visited grid kept on odometry.
     implementation: coverage_explore
-    params: {sensor: sonar, cell_m: 0.5, look_m: 4.0, open_m: 0.7, max_speed_m_s: 0.6, vote: 2}
+    params: {sensor: sonar, look_m: 4.0, open_m: 0.7, max_speed_m_s: 0.6, vote: 2}
     initial: {active: [], passive: []}
     post:
       add: [moving]
@@ -127,7 +127,7 @@ behaviors:
     implementation: coverage_explore
     # Votes 3, above the sonar explorer's 2: with both in Find/Get the better-sighted one drives
     # (at equal votes the tie went to the earlier child, the sonar one, and the laser never drove).
-    params: {sensor: laser, cell_m: 0.5, look_m: 4.0, open_m: 0.7, max_speed_m_s: 0.6, vote: 3}
+    params: {sensor: laser, look_m: 4.0, open_m: 0.7, max_speed_m_s: 0.6, vote: 3}
     initial: {active: [], passive: []}
     post:
       add: [moving]

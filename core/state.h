@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "core/visit_grid.h"
 #include "core/vocabulary.h"
 
 namespace dbhg::core {
@@ -157,6 +158,9 @@ struct State {
   BlobData blobs;
   GripperData gripper;
   BumperData bumpers;
+  /// Where the robot has been (odometry frame), marked by the controller from each odometry
+  /// message and kept across hierarchies; by tests by hand (Mark()).
+  VisitGrid visits;
 
   /// When the data source was last received, or kNever.
   std::int64_t StampUs(DataSource d) const noexcept {

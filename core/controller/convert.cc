@@ -227,6 +227,7 @@ void Fill(const dbhg::odometry_t& m, std::int64_t stamp_us, core::State* state) 
   o.rotation_velocity_rad_s = m.rotation_velocity_rad_s;
   o.stalled = m.stalled;
   o.motors_enabled = m.motors_enabled;
+  state->visits.Mark(m.x_m, m.y_m, stamp_us);
 }
 
 void Fill(const dbhg::sonar_t& m, std::int64_t stamp_us, core::State* state) noexcept {

@@ -29,7 +29,8 @@ bool ToDescription(const dbhg::ubf_hierarchy_t& msg, core::HierarchyDescription*
 void ToMessage(const core::HierarchyDescription& desc, dbhg::ubf_hierarchy_t* msg) noexcept;
 
 /// Copies sensor messages into the state, stamping them with `stamp_us` (header.utime in
-/// lockstep, the controller's clock at reception in real time).
+/// lockstep, the controller's clock at reception in real time). Odometry also marks the pose in
+/// state->visits, the memory of where the robot has been that outlives every hierarchy.
 void Fill(const dbhg::odometry_t& m, std::int64_t stamp_us, core::State* state) noexcept;
 void Fill(const dbhg::sonar_t& m, std::int64_t stamp_us, core::State* state) noexcept;
 void Fill(const dbhg::laser_t& m, std::int64_t stamp_us, core::State* state) noexcept;

@@ -40,6 +40,9 @@ class Scene {
     return Wall(x0, y_right, x1, y_right);
   }
 
+  /// Forgets where the renders have been.
+  void ClearVisits() { visits_.Clear(); }
+
   /// Distance along the ray from (x, y) at angle a to the first surface, or max_m.
   double Cast(double x, double y, double a, double max_m) const {
     const double dx = std::cos(a);
@@ -67,12 +70,16 @@ class Scene {
     return best;
   }
 
-  /// A state with odometry, sonar and laser rendered at `pose`, stamped now_us.
+  /// A state with odometry, sonar and laser rendered at `pose`, stamped now_us. The scene keeps
+  /// a visit grid across renders and marks the pose in it, as the controller does from each
+  /// odometry message; the state carries a copy.
   core::State Render(const core::Pose2& pose, std::int64_t now_us = 1000000, int laser_beams = 361) const {
     core::State s;
     s.now_us = now_us;
     s.odometry.stamp_us = now_us;
     s.odometry.pose = pose;
+    visits_.Mark(pose.x_m, pose.y_m, now_us);
+    s.visits = visits_;
     RenderSonar(pose, now_us, &s.sonar);
     RenderLaser(pose, now_us, laser_beams, &s.laser);
     return s;
@@ -129,6 +136,7 @@ class Scene {
  private:
   std::vector<Segment> walls_;
   std::vector<Post> posts_;
+  mutable core::VisitGrid visits_;  // marked by Render(), like the controller's
 };
 
 /// A blob of colour rgb at bearing (robot frame) and range, 320 x 240 image, 60 deg FOV.

@@ -84,7 +84,7 @@ TEST_CASE("WallFollow does not swing its rear into a wall when turning in place"
 }
 
 core::Params ExploreParams(const char* sensor) {
-  return P({{"cell_m", 0.5}, {"look_m", 4.0}, {"open_m", 0.7}, {"max_speed_m_s", 0.6}}, {{"sensor", sensor}});
+  return P({{"look_m", 4.0}, {"open_m", 0.7}, {"max_speed_m_s", 0.6}}, {{"sensor", sensor}});
 }
 
 TEST_CASE("CoverageExplore drives down a corridor and keeps to its middle", "[explore]") {
@@ -117,6 +117,7 @@ TEST_CASE("CoverageExplore turns towards the side it has not visited", "[explore
   t.Wall(1.3, -8.0, 1.3, 8.0);
   for (const double came_from : {1.0, -1.0}) {
     INFO("came from y " << came_from);
+    t.ClearVisits();
     CoverageExplore b;
     REQUIRE(b.Configure(ExploreParams("laser")).ok());
     b.Reset();
@@ -128,6 +129,35 @@ TEST_CASE("CoverageExplore turns towards the side it has not visited", "[explore
     // At the wall, facing it: it turns away from where it came from (in place: 90 deg).
     TickResult r;
     for (int i = 0; i < 3; ++i, now += 100000) r = TickOnce(&b, t.Render(kOrigin, now));
+    CHECK(r.action.rotation_velocity_rad_s() * came_from < -0.3);
+  }
+}
+
+TEST_CASE("CoverageExplore in a new hierarchy knows where the robot has been", "[explore]") {
+  // The approach of the test above, driven by one explorer; then a fresh explorer (the next
+  // Find/Get hierarchy) arrives facing the wall. The visits come from the state (the controller's
+  // grid), so it too turns away from the side already covered. The scene is symmetric: an
+  // explorer without that memory turns the same way from both sides, and fails one of the two.
+  Scene t;
+  t.Wall(1.3, -8.0, 1.3, 8.0);
+  for (const double came_from : {1.0, -1.0}) {
+    INFO("came from y " << came_from);
+    t.ClearVisits();
+    {
+      CoverageExplore first;
+      REQUIRE(first.Configure(ExploreParams("laser")).ok());
+      first.Reset();
+      std::int64_t now = 1000000;
+      for (double y = 4.0 * came_from; std::abs(y) > 0.05; y -= 0.1 * came_from, now += 100000) {
+        TickOnce(&first, t.Render({0.0, y, -came_from * kPi / 2.0}, now));
+      }
+    }
+    CoverageExplore next;
+    REQUIRE(next.Configure(ExploreParams("laser")).ok());
+    next.Reset();
+    TickResult r;
+    std::int64_t now = 60000000;
+    for (int i = 0; i < 3; ++i, now += 100000) r = TickOnce(&next, t.Render(kOrigin, now));
     CHECK(r.action.rotation_velocity_rad_s() * came_from < -0.3);
   }
 }
