@@ -3,7 +3,8 @@
 add_library(dbhg_controller STATIC
   controller.cc
   controller_node.cc
-  convert.cc)
+  convert.cc
+  laser_odometry.cc)
 add_library(dbhg::controller ALIAS dbhg_controller)
 target_link_libraries(dbhg_controller PUBLIC dbhg::core dbhg::bus)
 dbhg_target_warnings(dbhg_controller)

@@ -43,18 +43,38 @@ std::int8_t DeviceOf(core::DataSource d) noexcept {
 }
 
 Controller::Controller(const core::Registry* registry, const ControllerConfig& config)
-    : config_(config), runner_(registry) {
+    : config_(config), runner_(registry), laser_odometry_(config.laser_odometry) {
   device_state_.fill(-1);  // unknown until P2AT_POWER says otherwise
 }
 
 void Controller::OnOdometry(const dbhg::odometry_t& m, std::int64_t receive_us) noexcept {
-  Fill(m, Stamp(m.header, receive_us), &state_);
+  // The pose is corrected on entry, so that the behaviors, the visit grid and the status all
+  // see the estimate.
+  dbhg::odometry_t corrected = m;
+  const core::Pose2 pose = laser_odometry_.Correct(core::Pose2{m.x_m, m.y_m, m.theta_rad});
+  corrected.x_m = pose.x_m;
+  corrected.y_m = pose.y_m;
+  corrected.theta_rad = pose.theta_rad;
+  Fill(corrected, Stamp(m.header, receive_us), &state_);
+  if (scan_pending_ && state_.odometry.stamp_us >= state_.laser.stamp_us) MatchPendingScan();
 }
 void Controller::OnSonar(const dbhg::sonar_t& m, std::int64_t receive_us) noexcept {
   Fill(m, Stamp(m.header, receive_us), &state_);
 }
 void Controller::OnLaser(const dbhg::laser_t& m, std::int64_t receive_us) noexcept {
   Fill(m, Stamp(m.header, receive_us), &state_);
+  // A scan is matched at the odometry of its own time: in lockstep both carry the frame's sim
+  // time, and the scan waits if its odometry has not arrived yet (at the latest until the tick).
+  // In real time the two are not synchronised; the latest odometry is the nearest there is.
+  scan_pending_ = true;
+  if (config_.mode != Mode::kLockstep || state_.odometry.stamp_us >= state_.laser.stamp_us) {
+    MatchPendingScan();
+  }
+}
+
+void Controller::MatchPendingScan() noexcept {
+  scan_pending_ = false;
+  laser_odometry_.OnScan(state_.laser, state_.laser.stamp_us);
 }
 void Controller::OnBlobs(const dbhg::blobs_t& m, std::int64_t receive_us) noexcept {
   Fill(m, Stamp(m.header, receive_us), &state_);
@@ -119,6 +139,7 @@ void Controller::Tick(std::int64_t now_us, std::int64_t header_utime, std::int64
                       dbhg::cmd_t* cmd, dbhg::ubf_status_t* status) noexcept {
   const Clock::time_point start = Clock::now();
   runner_.BeginTick();  // the tick boundary: a staged hierarchy becomes active here
+  if (scan_pending_) MatchPendingScan();
   state_.now_us = now_us;
   state_.tick = tick_;
 
@@ -198,6 +219,11 @@ void Controller::FillStatus(std::int64_t header_utime, std::int64_t frame, std::
   s->reject_reason = static_cast<std::int8_t>(reject_reason_);
   Copy(s->reject_detail, reject_detail_.c_str());
   s->hierarchies_accepted = accepted_;
+  s->pose_x_m = state_.odometry.pose.x_m;
+  s->pose_y_m = state_.odometry.pose.y_m;
+  s->pose_theta_rad = state_.odometry.pose.theta_rad;
+  s->scan_matches = laser_odometry_.matches();
+  s->scan_rejects = laser_odometry_.rejects();
   s->hierarchies_rejected = rejected_;
   const int nodes = h == nullptr ? 0 : h->node_count();
   s->node_count = static_cast<std::int16_t>(nodes);

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 
+#include "core/controller/laser_odometry.h"
 #include "core/hierarchy.h"
 #include "core/registry.h"
 #include "core/state.h"
@@ -32,6 +33,9 @@ struct ControllerConfig {
   Mode mode = Mode::kRealtime;
   std::int64_t period_us = 100'000;
   std::int64_t stale_limit_us = 500'000;  ///< needed data older than this stops the robot
+  /// Correcting the odometry with the laser (docs/RUNTIME.md); `enabled = false` passes the
+  /// odometry through as it comes.
+  LaserOdometryConfig laser_odometry;
 };
 
 /// The device that serves a data source (DESIGN.md section 12).
@@ -69,6 +73,7 @@ class Controller {
             dbhg::ubf_status_t* status) noexcept;
 
   const core::State& state() const noexcept { return state_; }
+  const LaserOdometry& laser_odometry() const noexcept { return laser_odometry_; }
   const ControllerConfig& config() const noexcept { return config_; }
   std::int64_t ticks() const noexcept { return tick_; }
   std::uint64_t swaps() const noexcept { return runner_.swaps(); }
@@ -83,11 +88,14 @@ class Controller {
                   core::DataMask needed, core::DataMask stale, core::DataMask off,
                   dbhg::ubf_status_t* status) noexcept;
   void RecordTickTime(float us) noexcept;
+  void MatchPendingScan() noexcept;
 
   ControllerConfig config_;
   core::HierarchyRunner runner_;
   core::HierarchyDescription description_;  // scratch for conversion
   core::State state_;
+  LaserOdometry laser_odometry_;
+  bool scan_pending_ = false;  // lockstep: a scan waiting for its frame's odometry
   std::array<std::int8_t, dbhg::device_t::COUNT> device_state_{};
   bool power_seen_ = false;
 

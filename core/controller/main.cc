@@ -33,6 +33,8 @@ constexpr char kUsage[] =
     "  --lockstep            tick once per P2AT_FRAME (sim time) instead of on the clock\n"
     "  --stale-limit-s X     needed data older than X s stops the robot, 0 < X <= 60 (default "
     "0.5)\n"
+    "  --no-laser-odometry   use the wheel odometry as it comes (default: corrected by matching\n"
+    "                        each laser scan against the last keyframe, docs/RUNTIME.md)\n"
     "  --ticks N             exit after N ticks (default: run until SIGINT/SIGTERM)\n"
     "  --rt-priority N       run SCHED_FIFO at priority 1..99 with memory locked (needs\n"
     "                        CAP_SYS_NICE and CAP_IPC_LOCK; default: ordinary scheduling)\n"
@@ -89,6 +91,8 @@ int main(int argc, char** argv) {
       const double s = ParseNumber(arg, value());
       if (!(s > 0.0) || s > 60.0) Bad("--stale-limit-s: a number with 0 < X <= 60");
       config.stale_limit_us = static_cast<std::int64_t>(std::llround(s * 1e6));
+    } else if (arg == "--no-laser-odometry") {
+      config.laser_odometry.enabled = false;
     } else if (arg == "--ticks") {
       const double n = ParseNumber(arg, value());
       if (n < 1.0 || n != std::floor(n) || n > 1e15) Bad("--ticks: a positive integer");
@@ -143,15 +147,19 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, OnSignal);
   // Configure is over: from here on nothing allocates.
   std::fprintf(stderr,
-               "ubf_controller: ready (%s, %s, stale limit %.3f s, %d behaviors, %d predicates)\n",
+               "ubf_controller: ready (%s, %s, stale limit %.3f s, laser odometry %s, %d behaviors, %d "
+               "predicates)\n",
                url.c_str(),
                config.mode == Mode::kLockstep
                    ? "lockstep"
                    : ("real time " + std::to_string(config.period_us / 1000) + " ms").c_str(),
-               static_cast<double>(config.stale_limit_us) / 1e6, registry->behaviors.types().size(),
+               static_cast<double>(config.stale_limit_us) / 1e6,
+               config.laser_odometry.enabled ? "on" : "off", registry->behaviors.types().size(),
                registry->predicates.types().size());
   const int rc = node->Run(g_stop, max_ticks);
-  std::fprintf(stderr, "ubf_controller: stopped after %lld ticks\n",
-               static_cast<long long>(node->controller().ticks()));
+  const auto& lo = node->controller().laser_odometry();
+  std::fprintf(stderr, "ubf_controller: stopped after %lld ticks (scans matched %lld, rejected %lld)\n",
+               static_cast<long long>(node->controller().ticks()), static_cast<long long>(lo.matches()),
+               static_cast<long long>(lo.rejects()));
   return rc;
 }

@@ -156,7 +156,7 @@ TEST_CASE("zero heap allocations after ready over 10,000 lockstep ticks with LCM
   std::string error;
   auto node = controller::ControllerNode::Create(
       kUrl, registry.get(),
-      controller::ControllerConfig{controller::Mode::kLockstep, 100'000, 500'000}, &error);
+      controller::ControllerConfig{controller::Mode::kLockstep, 100'000, 500'000, {}}, &error);
   REQUIRE(node != nullptr);
   auto sim_bus = bus::Bus::Open(kUrl, &error);
   REQUIRE(sim_bus != nullptr);

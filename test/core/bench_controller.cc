@@ -50,7 +50,7 @@ Run Measure(const dbhg::core::Registry* registry, Make make, int ticks) {
   Run run;
   auto controller = std::make_unique<Controller>(
       registry,
-      dbhg::controller::ControllerConfig{dbhg::controller::Mode::kLockstep, 100'000, 500'000});
+      dbhg::controller::ControllerConfig{dbhg::controller::Mode::kLockstep, 100'000, 500'000, {}});
   auto frame = std::make_unique<dbhg::test::SensorFrame>();
   auto cmd = std::make_unique<dbhg::cmd_t>();
   auto status = std::make_unique<dbhg::ubf_status_t>();

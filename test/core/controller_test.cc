@@ -126,7 +126,7 @@ TEST_CASE("convert: the laser scan carries cos/sin of every bearing, refreshed w
 
 TEST_CASE("controller: AllStop until a hierarchy arrives, then the swap at the next tick",
           "[controller]") {
-  Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000});
+  Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
   Out o;
   c.Tick(0, 0, 0, &o.cmd, &o.status);
   CHECK(o.status.state == S::STATE_ALL_STOP);
@@ -186,7 +186,7 @@ TEST_CASE("controller: AllStop until a hierarchy arrives, then the swap at the n
 
 TEST_CASE("controller: a rejected hierarchy leaves the running one, with its reason",
           "[controller]") {
-  Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000});
+  Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
   Out o;
   c.OnOdometry(Odometry(0, 0.0), 0);
   c.OnHierarchy(Msg(Desc(5)));
@@ -241,7 +241,7 @@ TEST_CASE("controller: a rejected hierarchy leaves the running one, with its rea
 
 TEST_CASE("controller: stale needed data stops the robot within 3 ticks, in sim time",
           "[controller]") {
-  Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000});
+  Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
   Out o;
   core::HierarchyDescription d = Desc(5);
   d.data_mask = core::Bit(core::DataSource::kOdometry) | core::Bit(core::DataSource::kLaser);
@@ -324,7 +324,7 @@ struct MemqRig {
   explicit MemqRig(Mode mode, std::int64_t period_us = 100'000) {
     std::string error;
     node = controller::ControllerNode::Create("memq://", &Reg(),
-                                              ControllerConfig{mode, period_us, 500'000}, &error);
+                                              ControllerConfig{mode, period_us, 500'000, {}}, &error);
     REQUIRE(node != nullptr);
     bus::Bus* b = node->bus();
     frame_pub = std::make_unique<bus::Publisher<dbhg::frame_t>>(b, bus::kChannelFrame);
@@ -416,6 +416,35 @@ TEST_CASE("node: real time ticks on absolute deadlines, ignoring frames", "[cont
   rig.Drain();
   CHECK(rig.cmds.size() == 10);
   CHECK(rig.cmds.back().header.frame == 0);  // the last frame seen
+}
+
+TEST_CASE("controller: where the robot has been outlives the hierarchy, and the status shows the pose",
+          "[controller]") {
+  Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
+  Out o;
+  c.OnHierarchy(Msg(Desc(5)));
+  std::int64_t t = 100'000;
+  double last_x = 0.0;
+  for (int i = 0; i <= 30; ++i, t += 100'000) {
+    last_x = 0.1 * i;
+    c.OnOdometry(Odometry(t, last_x), 0);
+    c.Tick(t, t, t / 100'000, &o.cmd, &o.status);
+  }
+  REQUIRE(c.running_id() == 5);
+  CHECK(c.state().visits.Visits(1.0, 0.0) >= 1);
+  CHECK(c.state().visits.Visits(0.0, 2.0) == 0);
+  const int visited = c.state().visits.VisitedCells();
+  CHECK(visited >= 7 * 3);
+  // The next OP's hierarchy, then the hierarchy cleared: the grid is the controller's, not the
+  // hierarchy's.
+  c.OnHierarchy(Msg(Desc(6)));
+  c.Tick(t, t, t / 100'000, &o.cmd, &o.status);
+  REQUIRE(c.running_id() == 6);
+  CHECK(c.state().visits.VisitedCells() == visited);
+  CHECK(c.state().visits.Visits(1.0, 0.0) >= 1);
+  // No laser here: the pose the behaviors see is the odometry's, and the status carries it.
+  CHECK(o.status.pose_x_m == Approx(last_x));
+  CHECK(o.status.scan_matches == 0);
 }
 
 }  // namespace

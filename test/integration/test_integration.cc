@@ -407,10 +407,16 @@ TEST_CASE("tools/lib/run_trial.sh records a one-target collection through dbhg_r
   // trajectory.csv: 10 rows a simulated second, ending with the delivery.
   const auto trajectory = ReadCsv(out + "/trajectory.csv");
   REQUIRE(trajectory.size() > 1);
-  REQUIRE(trajectory[0].size() == 12);
+  REQUIRE(trajectory[0].size() == 15);
   CHECK(trajectory[0][8] == "delivered");
+  CHECK(trajectory[0][12] == "est_x_m");
   CHECK(static_cast<double>(trajectory.size() - 1) == Approx(sim_time_s * 10).margin(3));
   CHECK(trajectory.back()[8] == "1");
+  // The controller's estimate (odometry corrected by the laser) ends near the truth.
+  const auto& last = trajectory.back();
+  REQUIRE(last.size() == 15);
+  const double est_error = std::hypot(std::stod(last[12]) - std::stod(last[1]), std::stod(last[13]) - std::stod(last[2]));
+  CHECK(est_error < 0.3);
 }
 
 }  // namespace dbhg::integration

@@ -97,7 +97,7 @@ class Recorder {
         dbhg_(bus, dbhg::bus::kChannelDbhgStatus, [this](const dbhg::dbhg_status_t& m) { OnDbhg(m); }) {
     trajectory_.open(o.out + "/trajectory.csv");
     trajectory_ << "t_s,truth_x_m,truth_y_m,truth_theta_rad,odom_x_m,odom_y_m,odom_theta_rad,"
-                   "charge_pct,delivered,stuck,collisions,path_length_m\n";
+                   "charge_pct,delivered,stuck,collisions,path_length_m,est_x_m,est_y_m,est_theta_rad\n";
     power_csv_.open(o.out + "/power.csv");
     power_csv_ << "t_s,charge_pct,draw_w";
     for (const char* d : kDeviceNames) power_csv_ << "," << d;
@@ -120,6 +120,14 @@ class Recorder {
     s << "  \"odometry\": {\"x_m\": " << odom_last_.x_m << ", \"y_m\": " << odom_last_.y_m
       << ", \"theta_rad\": " << odom_last_.theta_rad << "},\n";
     s << "  \"odometry_error_m\": " << truth_last_.odometry_error_m << ",\n";
+    if (have_status_) {
+      s << "  \"estimate\": {\"x_m\": " << status_last_.pose_x_m << ", \"y_m\": " << status_last_.pose_y_m
+        << ", \"theta_rad\": " << status_last_.pose_theta_rad << "},\n";
+      s << "  \"estimate_error_m\": "
+        << std::hypot(status_last_.pose_x_m - truth_last_.x_m, status_last_.pose_y_m - truth_last_.y_m) << ",\n";
+      s << "  \"scan_matches\": " << status_last_.scan_matches << ",\n";
+      s << "  \"scan_rejects\": " << status_last_.scan_rejects << ",\n";
+    }
     s << "  \"path_length_m\": " << truth_last_.path_length_m << ",\n";
     s << "  \"charge_pct\": " << truth_last_.charge_pct << ",\n";
     s << "  \"measured_charge_pct\": " << power_last_.charge_pct << ",\n";
@@ -151,7 +159,13 @@ class Recorder {
       trajectory_ << ",,";
     }
     trajectory_ << "," << m.charge_pct << "," << m.delivered << "," << (m.stuck ? 1 : 0) << ","
-                << m.collisions << "," << m.path_length_m << "\n";
+                << m.collisions << "," << m.path_length_m << ",";
+    // The controller's estimate (odometry corrected by the laser), from its last status.
+    if (have_status_) {
+      trajectory_ << status_last_.pose_x_m << "," << status_last_.pose_y_m << "," << status_last_.pose_theta_rad << "\n";
+    } else {
+      trajectory_ << ",,\n";
+    }
     if (m.stuck) {
       if (stuck_since_s_ < 0) {
         stuck_since_s_ = sim_s_;
@@ -185,6 +199,8 @@ class Recorder {
   }
 
   void OnStatus(const dbhg::ubf_status_t& m) {
+    status_last_ = m;
+    have_status_ = true;
     static const char* kControls[] = {"velocity", "rotation_velocity", "gripper", "camera"};
     const double t = static_cast<double>(m.header.utime) * 1e-6;
     // A behavior switch: the behavior winning the velocity changes within one hierarchy.
@@ -263,6 +279,8 @@ class Recorder {
   dbhg::odometry_t odom_last_{};
   dbhg::power_t power_last_{};
   bool have_odom_ = false;
+  dbhg::ubf_status_t status_last_{};
+  bool have_status_ = false;
   double sim_s_ = 0.0;
   double stuck_since_s_ = -1.0;
   double longest_stuck_s_ = 0.0;

@@ -1,0 +1,252 @@
+#include "core/controller/laser_odometry.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dbhg::controller {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double Wrap(double a) noexcept { return std::remainder(a, 2.0 * kPi); }
+
+// Solves the symmetric positive definite 3x3 system H x = b (Cholesky). False when H is not
+// positive definite.
+bool Solve3(const double (&h)[3][3], const double (&b)[3], double (&x)[3]) noexcept {
+  double l[3][3] = {};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j <= i; ++j) {
+      double s = h[i][j];
+      for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
+      if (i == j) {
+        if (!(s > 1e-12)) return false;
+        l[i][i] = std::sqrt(s);
+      } else {
+        l[i][j] = s / l[j][j];
+      }
+    }
+  }
+  double y[3];
+  for (int i = 0; i < 3; ++i) {
+    double s = b[i];
+    for (int k = 0; k < i; ++k) s -= l[i][k] * y[k];
+    y[i] = s / l[i][i];
+  }
+  for (int i = 2; i >= 0; --i) {
+    double s = y[i];
+    for (int k = i + 1; k < 3; ++k) s -= l[k][i] * x[k];
+    x[i] = s / l[i][i];
+  }
+  return true;
+}
+
+bool ValidRange(const core::LaserData& l, int i) noexcept {
+  const float r = l.range_m[static_cast<std::size_t>(i)];
+  return r > 0.02F && r < l.range_max_m - 1e-3F && std::isfinite(r);
+}
+
+}  // namespace
+
+core::Pose2 Compose(const core::Pose2& a, const core::Pose2& b) noexcept {
+  const double c = std::cos(a.theta_rad);
+  const double s = std::sin(a.theta_rad);
+  return core::Pose2{a.x_m + c * b.x_m - s * b.y_m, a.y_m + s * b.x_m + c * b.y_m,
+                     Wrap(a.theta_rad + b.theta_rad)};
+}
+
+core::Pose2 Invert(const core::Pose2& a) noexcept {
+  const double c = std::cos(a.theta_rad);
+  const double s = std::sin(a.theta_rad);
+  return core::Pose2{-c * a.x_m - s * a.y_m, s * a.x_m - c * a.y_m, Wrap(-a.theta_rad)};
+}
+
+void LaserOdometry::Reset() noexcept {
+  correction_ = core::Pose2{};
+  have_odometry_ = false;
+  have_keyframe_ = false;
+  last_scan_us_ = -1;
+}
+
+core::Pose2 LaserOdometry::Correct(const core::Pose2& odometry) noexcept {
+  odometry_ = odometry;
+  have_odometry_ = true;
+  return Compose(correction_, odometry);
+}
+
+void LaserOdometry::ToPoints(const core::LaserData& l, int stride, Scan* out) noexcept {
+  out->count = 0;
+  const int n = std::clamp(l.count, 0, core::LaserData::kCapacity);
+  const bool tables = l.BearingsCurrent();
+  for (int i = 0; i < n; i += stride) {
+    if (!ValidRange(l, i)) continue;
+    const double r = static_cast<double>(l.range_m[static_cast<std::size_t>(i)]);
+    double c = 0.0;
+    double s = 0.0;
+    if (tables) {
+      c = static_cast<double>(l.cos_bearing[static_cast<std::size_t>(i)]);
+      s = static_cast<double>(l.sin_bearing[static_cast<std::size_t>(i)]);
+    } else {
+      const double b = static_cast<double>(l.BearingRad(i));
+      c = std::cos(b);
+      s = std::sin(b);
+    }
+    out->x[static_cast<std::size_t>(out->count)] = static_cast<double>(l.mount_x_m) + r * c;
+    out->y[static_cast<std::size_t>(out->count)] = static_cast<double>(l.mount_y_m) + r * s;
+    ++out->count;
+  }
+}
+
+void LaserOdometry::SetKeyframe(const core::LaserData& l, std::int64_t stamp_us) noexcept {
+  const int n = std::clamp(l.count, 0, core::LaserData::kCapacity);
+  key_count_ = n;
+  key_angle_min_rad_ = l.angle_min_rad;
+  key_increment_rad_ = l.angle_increment_rad;
+  key_mount_x_m_ = static_cast<double>(l.mount_x_m);
+  key_mount_y_m_ = static_cast<double>(l.mount_y_m);
+  key_mount_yaw_rad_ = static_cast<double>(l.mount_yaw_rad);
+  const bool tables = l.BearingsCurrent();
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    key_valid_[k] = false;
+    if (!ValidRange(l, i)) continue;
+    const double r = static_cast<double>(l.range_m[k]);
+    const double b = static_cast<double>(l.BearingRad(i));
+    const double c = tables ? static_cast<double>(l.cos_bearing[k]) : std::cos(b);
+    const double s = tables ? static_cast<double>(l.sin_bearing[k]) : std::sin(b);
+    key_x_[k] = key_mount_x_m_ + r * c;
+    key_y_[k] = key_mount_y_m_ + r * s;
+    key_valid_[k] = true;
+  }
+  // A normal where both neighbours lie on the same surface (close to the point); else the point
+  // is not used as a pair.
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (!key_valid_[k]) continue;
+    const int a = i - 1;
+    const int b = i + 1;
+    bool ok = a >= 0 && b < n && key_valid_[static_cast<std::size_t>(a)] && key_valid_[static_cast<std::size_t>(b)];
+    if (ok) {
+      const double dx = key_x_[static_cast<std::size_t>(b)] - key_x_[static_cast<std::size_t>(a)];
+      const double dy = key_y_[static_cast<std::size_t>(b)] - key_y_[static_cast<std::size_t>(a)];
+      const double len = std::sqrt(dx * dx + dy * dy);
+      const double r = std::hypot(key_x_[k] - key_mount_x_m_, key_y_[k] - key_mount_y_m_);
+      // Neighbours further apart than a steep grazing surface would put them: an edge.
+      ok = len > 1e-4 && len < 0.05 + 8.0 * r * std::abs(static_cast<double>(key_increment_rad_));
+      if (ok) {
+        key_nx_[k] = -dy / len;
+        key_ny_[k] = dx / len;
+      }
+    }
+    if (!ok) {
+      key_nx_[k] = 0.0;
+      key_ny_[k] = 0.0;
+    }
+  }
+  keyframe_odometry_ = odometry_;
+  keyframe_estimate_ = Compose(correction_, odometry_);
+  keyframe_us_ = stamp_us;
+  have_keyframe_ = true;
+}
+
+bool LaserOdometry::Match(const core::Pose2& guess, core::Pose2* result) noexcept {
+  double x = guess.x_m;
+  double y = guess.y_m;
+  double th = guess.theta_rad;
+  const double w = config_.prior_weight;
+  const double max_pair2 = config_.max_pair_m * config_.max_pair_m;
+  const double inc = static_cast<double>(key_increment_rad_);
+  if (!(std::abs(inc) > 0.0) || scan_.count == 0) return false;
+  int pairs = 0;
+  double sum_e2 = 0.0;
+  constexpr int kIterations = 15;
+  constexpr int kWindow = 3;  // keyframe beams either side of the projection
+  for (int it = 0; it < kIterations; ++it) {
+    const double c = std::cos(th);
+    const double s = std::sin(th);
+    double h[3][3] = {{w, 0.0, 0.0}, {0.0, w, 0.0}, {0.0, 0.0, w}};
+    double g[3] = {w * (x - guess.x_m), w * (y - guess.y_m), w * Wrap(th - guess.theta_rad)};
+    pairs = 0;
+    sum_e2 = 0.0;
+    for (int i = 0; i < scan_.count; ++i) {
+      const double qx = scan_.x[static_cast<std::size_t>(i)];
+      const double qy = scan_.y[static_cast<std::size_t>(i)];
+      const double px = x + c * qx - s * qy;  // in the keyframe's frame
+      const double py = y + s * qx + c * qy;
+      const double bearing = std::atan2(py - key_mount_y_m_, px - key_mount_x_m_) - key_mount_yaw_rad_;
+      const int centre = static_cast<int>(std::lround(Wrap(bearing - static_cast<double>(key_angle_min_rad_)) / inc));
+      int best = -1;
+      double best2 = max_pair2;
+      for (int j = std::max(0, centre - kWindow); j <= std::min(key_count_ - 1, centre + kWindow); ++j) {
+        const auto k = static_cast<std::size_t>(j);
+        if (!key_valid_[k] || (key_nx_[k] == 0.0 && key_ny_[k] == 0.0)) continue;
+        const double dx = px - key_x_[k];
+        const double dy = py - key_y_[k];
+        const double d2 = dx * dx + dy * dy;
+        if (d2 < best2) {
+          best2 = d2;
+          best = j;
+        }
+      }
+      if (best < 0) continue;
+      const auto k = static_cast<std::size_t>(best);
+      const double nx = key_nx_[k];
+      const double ny = key_ny_[k];
+      const double e = nx * (px - key_x_[k]) + ny * (py - key_y_[k]);
+      // d(p)/d(theta) = (-(py - y), px - x).
+      const double jt = nx * -(py - y) + ny * (px - x);
+      const double jac[3] = {nx, ny, jt};
+      for (int a = 0; a < 3; ++a) {
+        g[a] += jac[a] * e;
+        for (int b = 0; b < 3; ++b) h[a][b] += jac[a] * jac[b];
+      }
+      ++pairs;
+      sum_e2 += e * e;
+    }
+    double rhs[3] = {-g[0], -g[1], -g[2]};
+    double step[3] = {0.0, 0.0, 0.0};
+    if (!Solve3(h, rhs, step)) return false;
+    x += step[0];
+    y += step[1];
+    th = Wrap(th + step[2]);
+    if (std::abs(step[0]) + std::abs(step[1]) < 1e-5 && std::abs(step[2]) < 1e-5) break;
+  }
+  if (pairs < config_.min_pairs) return false;
+  if (static_cast<double>(pairs) < config_.min_pair_fraction * scan_.count) return false;
+  if (std::sqrt(sum_e2 / pairs) > config_.max_residual_m) return false;
+  if (std::hypot(x - guess.x_m, y - guess.y_m) > config_.max_step_m) return false;
+  if (std::abs(Wrap(th - guess.theta_rad)) > config_.max_step_rad) return false;
+  *result = core::Pose2{x, y, th};
+  return true;
+}
+
+bool LaserOdometry::OnScan(const core::LaserData& laser, std::int64_t stamp_us) noexcept {
+  if (!config_.enabled || !have_odometry_) return false;
+  const bool same_geometry = have_keyframe_ && laser.count == key_count_ &&
+                             laser.angle_min_rad == key_angle_min_rad_ &&
+                             laser.angle_increment_rad == key_increment_rad_;
+  const bool fresh = last_scan_us_ >= 0 && stamp_us - last_scan_us_ <= config_.max_gap_us;
+  last_scan_us_ = stamp_us;
+  if (!same_geometry || !fresh) {
+    SetKeyframe(laser, stamp_us);
+    return false;
+  }
+  const core::Pose2 guess = Compose(Invert(keyframe_odometry_), odometry_);
+  ToPoints(laser, std::max(1, config_.stride), &scan_);
+  core::Pose2 relative;
+  const bool ok = Match(guess, &relative);
+  if (ok) {
+    ++matches_;
+    const core::Pose2 estimate = Compose(keyframe_estimate_, relative);
+    correction_ = Compose(estimate, Invert(odometry_));
+  } else {
+    ++rejects_;
+    relative = guess;
+  }
+  if (!ok || std::hypot(relative.x_m, relative.y_m) >= config_.keyframe_distance_m ||
+      std::abs(relative.theta_rad) >= config_.keyframe_angle_rad) {
+    SetKeyframe(laser, stamp_us);
+  }
+  return ok;
+}
+
+}  // namespace dbhg::controller

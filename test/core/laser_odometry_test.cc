@@ -1,0 +1,206 @@
+// LaserOdometry: scan matching takes the heading drift out of a biased odometry, keeps to the
+// odometry along a featureless corridor, passes the odometry through without scans; and the
+// controller's visit grid, marked at the corrected pose, outlives a hierarchy.
+
+#include "core/controller/laser_odometry.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include "core/visit_grid.h"
+
+namespace dbhg::test {
+namespace {
+
+using controller::Compose;
+using controller::Invert;
+using controller::LaserOdometry;
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Segment {
+  double x0, y0, x1, y1;
+};
+
+// A SICK LMS200 at the P2AT's mount (0.16 m ahead of the centre), 361 beams over 180 deg,
+// ray cast into segments from the true pose.
+core::LaserData Scan(const std::vector<Segment>& world, const core::Pose2& truth) {
+  core::LaserData l;
+  l.count = 361;
+  l.angle_min_rad = static_cast<float>(-kPi / 2);
+  l.angle_increment_rad = static_cast<float>(kPi / 360);
+  l.range_max_m = 8.19F;
+  l.mount_x_m = 0.16F;
+  l.UpdateBearings();
+  const double c = std::cos(truth.theta_rad);
+  const double s = std::sin(truth.theta_rad);
+  const double ox = truth.x_m + c * 0.16;
+  const double oy = truth.y_m + s * 0.16;
+  for (int i = 0; i < l.count; ++i) {
+    const double a = truth.theta_rad + static_cast<double>(l.BearingRad(i));
+    const double dx = std::cos(a);
+    const double dy = std::sin(a);
+    double best = 8.19;
+    for (const Segment& w : world) {
+      const double ex = w.x1 - w.x0;
+      const double ey = w.y1 - w.y0;
+      const double den = dx * ey - dy * ex;
+      if (std::abs(den) < 1e-12) continue;
+      const double t = ((w.x0 - ox) * ey - (w.y0 - oy) * ex) / den;
+      const double u = ((w.x0 - ox) * dy - (w.y0 - oy) * dx) / den;
+      if (t > 0.0 && u >= 0.0 && u <= 1.0 && t < best) best = t;
+    }
+    // A centimetre of deterministic "noise", as a real scanner has.
+    l.range_m[static_cast<std::size_t>(i)] = static_cast<float>(best + 0.01 * std::sin(17.0 * i + a));
+  }
+  return l;
+}
+
+struct Run {
+  double odometry_position_error_m = 0.0;
+  double odometry_heading_error_rad = 0.0;
+  double estimate_position_error_m = 0.0;
+  double estimate_heading_error_rad = 0.0;
+  std::int64_t matches = 0;
+};
+
+// Drives `path` (true poses 0.1 s apart). The odometry turns `bias_rad_per_m` too far per metre
+// driven (a tyre smaller than its partner) and reads 1 % long.
+Run Drive(const std::vector<Segment>& world, const std::vector<core::Pose2>& path, double bias_rad_per_m,
+          bool scans) {
+  LaserOdometry lo;
+  core::Pose2 odometry = path.front();
+  core::Pose2 estimate = lo.Correct(odometry);
+  std::int64_t now = 0;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    if (k > 0) {
+      core::Pose2 step = Compose(Invert(path[k - 1]), path[k]);
+      const double d = std::hypot(step.x_m, step.y_m);
+      step.x_m *= 1.01;
+      step.y_m *= 1.01;
+      step.theta_rad += bias_rad_per_m * d;
+      odometry = Compose(odometry, step);
+    }
+    estimate = lo.Correct(odometry);
+    if (scans) lo.OnScan(Scan(world, path[k]), now);
+    now += 100000;
+  }
+  estimate = lo.Correct(odometry);
+  const core::Pose2& truth = path.back();
+  Run r;
+  r.odometry_position_error_m = std::hypot(odometry.x_m - truth.x_m, odometry.y_m - truth.y_m);
+  r.odometry_heading_error_rad = std::abs(std::remainder(odometry.theta_rad - truth.theta_rad, 2 * kPi));
+  r.estimate_position_error_m = std::hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m);
+  r.estimate_heading_error_rad = std::abs(std::remainder(estimate.theta_rad - truth.theta_rad, 2 * kPi));
+  r.matches = lo.matches();
+  return r;
+}
+
+// A 10 m x 8 m room with two boxes; the path: two laps of a 5 m x 3 m loop at 0.4 m/s with
+// turns, about 33 m.
+std::vector<Segment> Room() {
+  std::vector<Segment> w = {{-5, -4, 5, -4}, {5, -4, 5, 4}, {5, 4, -5, 4}, {-5, 4, -5, -4}};
+  for (const auto& b : {std::array<double, 4>{1.0, 0.0, 0.8, 0.6}, std::array<double, 4>{-2.5, 2.5, 1.0, 0.5}}) {
+    const double x0 = b[0] - b[2] / 2, x1 = b[0] + b[2] / 2, y0 = b[1] - b[3] / 2, y1 = b[1] + b[3] / 2;
+    w.push_back({x0, y0, x1, y0});
+    w.push_back({x1, y0, x1, y1});
+    w.push_back({x1, y1, x0, y1});
+    w.push_back({x0, y1, x0, y0});
+  }
+  return w;
+}
+
+std::vector<core::Pose2> Loop(int laps) {
+  std::vector<core::Pose2> path;
+  core::Pose2 p{-2.5, -2.0, 0.0};
+  const double legs[4] = {5.0, 3.0, 5.0, 3.0};
+  for (int lap = 0; lap < laps; ++lap) {
+    for (const double leg : legs) {
+      for (double d = 0.0; d < leg; d += 0.04) {
+        path.push_back(p);
+        p = Compose(p, core::Pose2{0.04, 0.0, 0.0});
+      }
+      for (int i = 0; i < 20; ++i) {  // 90 deg in place, 2 s
+        path.push_back(p);
+        p = Compose(p, core::Pose2{0.0, 0.0, kPi / 40});
+      }
+    }
+  }
+  path.push_back(p);
+  return path;
+}
+
+TEST_CASE("LaserOdometry takes the heading drift out of a biased odometry", "[laser_odometry]") {
+  // 0.5 deg per metre: a P2AT whose tyres differ by 0.5 %; about 16 deg over the two laps.
+  const Run r = Drive(Room(), Loop(2), 0.5 * kPi / 180, true);
+  INFO("odometry " << r.odometry_position_error_m << " m, " << r.odometry_heading_error_rad * 180 / kPi
+                   << " deg; estimate " << r.estimate_position_error_m << " m, "
+                   << r.estimate_heading_error_rad * 180 / kPi << " deg; matches " << r.matches);
+  CHECK(r.odometry_heading_error_rad > 10.0 * kPi / 180);
+  CHECK(r.odometry_position_error_m > 0.5);
+  CHECK(r.matches > 500);
+  CHECK(r.estimate_heading_error_rad < 1.0 * kPi / 180);
+  CHECK(r.estimate_position_error_m < 0.15);
+}
+
+TEST_CASE("LaserOdometry keeps to the odometry along a featureless corridor", "[laser_odometry]") {
+  // Two parallel walls, 2 m apart, far longer than the laser's reach: the motion along them is
+  // not observable, so it comes from the odometry (1 % long); the heading is, and is held.
+  const std::vector<Segment> corridor = {{-100, 1, 100, 1}, {-100, -1, 100, -1}};
+  std::vector<core::Pose2> path;
+  for (double x = 0.0; x <= 10.0; x += 0.04) path.push_back(core::Pose2{x, 0.0, 0.0});
+  const Run r = Drive(corridor, path, 1.0 * kPi / 180, true);
+  INFO("odometry " << r.odometry_position_error_m << " m; estimate " << r.estimate_position_error_m << " m, "
+                   << r.estimate_heading_error_rad * 180 / kPi << " deg");
+  CHECK(r.odometry_heading_error_rad > 8.0 * kPi / 180);
+  CHECK(r.estimate_heading_error_rad < 1.0 * kPi / 180);
+  // Along the corridor it is as good as the odometry's 1 % (0.1 m), not worse.
+  CHECK(r.estimate_position_error_m < 0.2);
+}
+
+TEST_CASE("LaserOdometry without scans passes the odometry through", "[laser_odometry]") {
+  const Run r = Drive(Room(), Loop(1), 0.5 * kPi / 180, false);
+  CHECK(r.matches == 0);
+  CHECK(r.estimate_position_error_m == Approx(r.odometry_position_error_m).margin(1e-9));
+  CHECK(r.estimate_heading_error_rad == Approx(r.odometry_heading_error_rad).margin(1e-9));
+}
+
+TEST_CASE("LaserOdometry rejects a scan that does not fit and carries on with the odometry", "[laser_odometry]") {
+  LaserOdometry lo;
+  const std::vector<Segment> room = Room();
+  const core::Pose2 at{0.0, -2.0, 0.0};
+  lo.Correct(at);
+  REQUIRE_FALSE(lo.OnScan(Scan(room, at), 0));  // the first scan is the keyframe
+  lo.Correct(at);
+  CHECK(lo.OnScan(Scan(room, at), 100000));  // the same view matches
+  // A view from 1.5 m and 40 deg away, with the odometry claiming no motion: beyond the bound
+  // of a correction per scan, so it is refused and the correction is left as it was.
+  const core::Pose2 before = lo.correction();
+  lo.Correct(at);
+  CHECK_FALSE(lo.OnScan(Scan(room, core::Pose2{1.5, -1.0, 0.7}), 200000));
+  CHECK(lo.rejects() == 1);
+  CHECK(lo.correction().x_m == before.x_m);
+  CHECK(lo.correction().theta_rad == before.theta_rad);
+}
+
+TEST_CASE("VisitGrid counts entries and dwell, marks the cells around, and knows its bounds", "[visit_grid]") {
+  core::VisitGrid g;
+  CHECK(g.Visits(0.0, 0.0) == core::VisitGrid::kOutside);  // not anchored yet
+  g.Mark(0.1, 0.1, 0);
+  CHECK(g.Visits(0.1, 0.1) == 1);
+  CHECK(g.Visits(0.6, 0.1) == 1);  // the cell beside: seen
+  CHECK(g.Visits(1.6, 0.1) == 0);
+  g.Mark(0.2, 0.1, core::VisitGrid::kDwellUs);  // the same cell, a dwell later
+  CHECK(g.Visits(0.1, 0.1) == 2);
+  g.Mark(0.7, 0.1, core::VisitGrid::kDwellUs + 1);  // next cell: entered
+  CHECK(g.Visits(0.7, 0.1) == 2);
+  CHECK(g.Visits(20.0, 0.0) == core::VisitGrid::kOutside);  // 30 m grid centred on the start
+  CHECK(g.VisitedCells() == 12);
+  g.Clear();
+  CHECK_FALSE(g.anchored());
+}
+
+}  // namespace
+}  // namespace dbhg::test
