@@ -42,6 +42,12 @@ core::ConfigureResult AroundObstacle::DoConfigure(const core::Params& params) no
   if (!ReadNumber(params, "vote_close", 0.0, 100.0, &c.vote_close)) {
     return ConfigureResult::Bad("vote_close: a number in [0, 100]");
   }
+  double episode_s = 10.0;
+  double yield_s = 3.0;
+  if (!ReadNumber(params, "episode_s", 1.0, 600.0, &episode_s)) return ConfigureResult::Bad("episode_s: a number in [1, 600] s");
+  if (!ReadNumber(params, "yield_s", 0.0, 60.0, &yield_s)) return ConfigureResult::Bad("yield_s: a number in [0, 60] s");
+  c.episode_us = static_cast<std::int64_t>(episode_s * 1e6);
+  c.yield_us = static_cast<std::int64_t>(yield_s * 1e6);
   if (const char* why = ReadSpeedLimits(params, &c.limits)) return ConfigureResult::Bad(why);
   config_ = c;
   DoReset();
@@ -50,6 +56,8 @@ core::ConfigureResult AroundObstacle::DoConfigure(const core::Params& params) no
 
 void AroundObstacle::DoReset() noexcept {
   active_ = false;
+  episode_since_us_ = 0;
+  yield_until_us_ = -1;
   turn_sign_ = 1.0;
   clear_since_valid_ = false;
 }
@@ -74,9 +82,20 @@ double AroundObstacle::DoTick(const core::State& state, core::Action* action) no
     }
   });
   const core::Pose2& pose = state.odometry.pose;
+  // Yielding after an episode that found no open space: the other behaviors have the floor,
+  // unless something is about to be hit.
+  if (!active_ && state.now_us < yield_until_us_ && !(gap < config_.stop_m)) return 0.0;
+  if (active_ && state.now_us - episode_since_us_ >= config_.episode_us) {
+    // Confined (a chamber, a dead end): turning away and moving on has found nowhere open for
+    // episode_s. Give the goal's behaviors yield_s to turn the robot the way they want.
+    active_ = false;
+    yield_until_us_ = state.now_us + config_.yield_us;
+    return 0.0;
+  }
   if (!active_) {
     if (!(gap < config_.threshold_m)) return 0.0;
     active_ = true;
+    episode_since_us_ = state.now_us;
     clear_since_valid_ = false;
     // Turn towards the side whose closest return is farther away; left on a tie.
     const double left = SectorMinRangeM(state, config_.sensor, 0.0, kSideLimitRad);

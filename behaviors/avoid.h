@@ -37,10 +37,14 @@ class AroundObstacle final : public core::Behavior {
     double side_margin_m = 0.1;
     double stop_m = 0.2;
     double vote_close = 4.0;
+    std::int64_t episode_us = 10'000'000;
+    std::int64_t yield_us = 3'000'000;
     SpeedLimits limits{0.3, 0.8};
   };
   Config config_;
   bool active_ = false;
+  std::int64_t episode_since_us_ = 0;
+  std::int64_t yield_until_us_ = -1;
   double turn_sign_ = 1.0;
   bool clear_since_valid_ = false;
   core::Pose2 clear_since_;  ///< where the path became clear in this episode
