@@ -63,6 +63,31 @@ TEST_CASE("AroundObstacle keeps its vote until the path is clear for clear_m (hy
   CHECK(TickOnce(&fresh, mid.Render(kOrigin)).vote == 0.0);
 }
 
+TEST_CASE("AroundObstacle in a place with no open side yields to the goal's behaviors after episode_s", "[avoid]") {
+  AroundObstacle b;
+  REQUIRE(b.Configure(P({{"episode_s", 4.0}, {"yield_s", 2.0}}, {{"sensor", "laser"}})).ok());
+  // A post 0.4 m ahead of the paddles, which the robot (held in place: the odometry never moves)
+  // can neither turn from nor leave: the episode never ends by itself.
+  Scene confined;
+  confined.AddPost(kReach + 0.4 + 0.1, 0.0, 0.1);
+  std::int64_t now = 1000000;
+  int voting = 0;
+  for (; now < 1000000 + 4000000; now += 100000) voting += TickOnce(&b, confined.Render(kOrigin, now)).vote > 0.0 ? 1 : 0;
+  CHECK(voting == 40);  // the whole episode
+  CHECK(TickOnce(&b, confined.Render(kOrigin, now)).vote == 0.0);  // episode_s over
+  for (now += 100000; now < 1000000 + 5900000; now += 100000) {
+    CHECK(TickOnce(&b, confined.Render(kOrigin, now)).vote == 0.0);  // yielding
+  }
+  now = 1000000 + 6100000;
+  CHECK(TickOnce(&b, confined.Render(kOrigin, now)).vote == 7.0);  // yield_s over: a new episode
+  // While yielding, something about to be hit (inside stop_m, 0.2 m) starts a new episode.
+  for (now += 100000; now < 1000000 + 10200000; now += 100000) TickOnce(&b, confined.Render(kOrigin, now));
+  REQUIRE(TickOnce(&b, confined.Render(kOrigin, now)).vote == 0.0);
+  Scene touching;
+  touching.AddPost(kReach + 0.1 + 0.1, 0.0, 0.1);
+  CHECK(TickOnce(&b, touching.Render(kOrigin, now + 100000)).vote == 7.0);
+}
+
 TEST_CASE("SonarAroundObstacle votes 0 or 4 from the sonar ring and turns to the open side", "[avoid]") {
   AroundObstacle b;
   REQUIRE(b.Configure(P({{"vote_close", 4}}, {{"sensor", "sonar"}})).ok());
