@@ -291,7 +291,6 @@ void CoverageExplore::MeasureFree(const core::State& state) noexcept {
   around_ = Around{};
   if (laser) {
     const core::LaserData& l = state.laser;
-    const bool tables = l.BearingsCurrent();
     const double max_m = static_cast<double>(l.range_max_m) - 1e-3;
     // About 1 deg between the beams used (the 361-beam scan every other beam): free space at
     // 5 deg headings needs no finer sampling, and a thin post comes into view as it nears.
@@ -302,14 +301,7 @@ void CoverageExplore::MeasureFree(const core::State& state) noexcept {
       if (!(r > 0.0) || r >= max_m || r > far) continue;
       double c = 0.0;
       double s = 0.0;
-      if (tables) {
-        c = static_cast<double>(l.cos_bearing[static_cast<std::size_t>(i)]);
-        s = static_cast<double>(l.sin_bearing[static_cast<std::size_t>(i)]);
-      } else {
-        const double bearing = static_cast<double>(l.BearingRad(i));
-        c = std::cos(bearing);
-        s = std::sin(bearing);
-      }
+      l.Direction(i, &c, &s);
       AddReturn(static_cast<double>(l.mount_x_m) + r * c, static_cast<double>(l.mount_y_m) + r * s,
                 static_cast<double>(l.BearingRad(i)));
     }

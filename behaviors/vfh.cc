@@ -136,18 +136,10 @@ void Vfh::UpdateGrid(const core::State& state) noexcept {
   touched_.reset();
   // World-frame direction of beam b: the scan's cos/sin tables (kept by the controller) rotated
   // by the robot's heading, so no trigonometry per beam; computed when the tables are stale.
-  const bool tables = l.BearingsCurrent();
   auto direction = [&](int b, double* ca, double* sa) {
     double cb = 0.0;
     double sb = 0.0;
-    if (tables) {
-      cb = static_cast<double>(l.cos_bearing[b]);
-      sb = static_cast<double>(l.sin_bearing[b]);
-    } else {
-      const double bearing = static_cast<double>(l.BearingRad(b));
-      cb = std::cos(bearing);
-      sb = std::sin(bearing);
-    }
+    l.Direction(b, &cb, &sb);
     *ca = c * cb - s * sb;
     *sa = s * cb + c * sb;
   };

@@ -64,6 +64,19 @@ struct LaserData {
     return mount_yaw_rad + angle_min_rad + angle_increment_rad * static_cast<float>(i);
   }
 
+  /// cos and sin of BearingRad(i): from the tables below when they are current (the controller
+  /// keeps them), else computed (a scan filled by hand without UpdateBearings()).
+  void Direction(int i, double* c, double* s) const noexcept {
+    if (BearingsCurrent()) {
+      *c = static_cast<double>(cos_bearing[static_cast<std::size_t>(i)]);
+      *s = static_cast<double>(sin_bearing[static_cast<std::size_t>(i)]);
+    } else {
+      const double b = static_cast<double>(BearingRad(i));
+      *c = std::cos(b);
+      *s = std::sin(b);
+    }
+  }
+
   /// cos and sin of BearingRad(i) for i < count, so that behaviors need no trigonometry per
   /// beam. The controller refreshes them whenever the scan geometry changes; code that fills a
   /// LaserData by hand calls UpdateBearings() after setting count and the angles.

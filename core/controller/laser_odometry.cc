@@ -76,20 +76,12 @@ core::Pose2 LaserOdometry::Correct(const core::Pose2& odometry) noexcept {
 void LaserOdometry::ToPoints(const core::LaserData& l, int stride, Scan* out) noexcept {
   out->count = 0;
   const int n = std::clamp(l.count, 0, core::LaserData::kCapacity);
-  const bool tables = l.BearingsCurrent();
   for (int i = 0; i < n; i += stride) {
     if (!ValidRange(l, i)) continue;
     const double r = static_cast<double>(l.range_m[static_cast<std::size_t>(i)]);
     double c = 0.0;
     double s = 0.0;
-    if (tables) {
-      c = static_cast<double>(l.cos_bearing[static_cast<std::size_t>(i)]);
-      s = static_cast<double>(l.sin_bearing[static_cast<std::size_t>(i)]);
-    } else {
-      const double b = static_cast<double>(l.BearingRad(i));
-      c = std::cos(b);
-      s = std::sin(b);
-    }
+    l.Direction(i, &c, &s);
     out->x[static_cast<std::size_t>(out->count)] = static_cast<double>(l.mount_x_m) + r * c;
     out->y[static_cast<std::size_t>(out->count)] = static_cast<double>(l.mount_y_m) + r * s;
     ++out->count;
@@ -104,15 +96,14 @@ void LaserOdometry::SetKeyframe(const core::LaserData& l, std::int64_t stamp_us)
   key_mount_x_m_ = static_cast<double>(l.mount_x_m);
   key_mount_y_m_ = static_cast<double>(l.mount_y_m);
   key_mount_yaw_rad_ = static_cast<double>(l.mount_yaw_rad);
-  const bool tables = l.BearingsCurrent();
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     key_valid_[k] = false;
     if (!ValidRange(l, i)) continue;
     const double r = static_cast<double>(l.range_m[k]);
-    const double b = static_cast<double>(l.BearingRad(i));
-    const double c = tables ? static_cast<double>(l.cos_bearing[k]) : std::cos(b);
-    const double s = tables ? static_cast<double>(l.sin_bearing[k]) : std::sin(b);
+    double c = 0.0;
+    double s = 0.0;
+    l.Direction(i, &c, &s);
     key_x_[k] = key_mount_x_m_ + r * c;
     key_y_[k] = key_mount_y_m_ + r * s;
     key_valid_[k] = true;
