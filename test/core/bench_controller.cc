@@ -38,6 +38,8 @@ double Percentile(std::vector<double> v, double q) {
 
 struct Run {
   double p50 = 0, p99 = 0, max = 0, allocs_per_tick = 0;
+  double sense_p50 = 0, sense_p99 = 0;  // the frame's messages into the state, scan match included
+  std::int64_t scan_matches = 0, scan_rejects = 0;
   std::uint64_t swaps = 0, winner_changes = 0;
   int nodes = 0;
   bool ok = false;
@@ -62,6 +64,7 @@ Run Measure(const dbhg::core::Registry* registry, Make make, int ticks) {
     dbhg::controller::ToMessage(make(100 + i), messages.back().get());
   }
   std::vector<double> tick_us(static_cast<std::size_t>(ticks));
+  std::vector<double> sense_us(static_cast<std::size_t>(ticks));
   auto feed = [&](std::int64_t k) {
     frame->Make(k);
     controller->OnOdometry(frame->odometry, 0);
@@ -92,7 +95,10 @@ Run Measure(const dbhg::core::Registry* registry, Make make, int ticks) {
     if (i % kSwapEvery == 0) {
       controller->OnHierarchy(*messages[static_cast<std::size_t>(1 + i / kSwapEvery)]);
     }
+    const Clock::time_point sensed = Clock::now();
     feed(k);
+    sense_us[static_cast<std::size_t>(i)] =
+        std::chrono::duration<double, std::micro>(Clock::now() - sensed).count();
     const Clock::time_point start = Clock::now();
     controller->Tick(k * 100'000, k * 100'000, k, cmd.get(), status.get());
     tick_us[static_cast<std::size_t>(i)] =
@@ -109,6 +115,10 @@ Run Measure(const dbhg::core::Registry* registry, Make make, int ticks) {
   run.p50 = Percentile(tick_us, 0.50);
   run.p99 = Percentile(tick_us, 0.99);
   run.max = *std::max_element(tick_us.begin(), tick_us.end());
+  run.sense_p50 = Percentile(sense_us, 0.50);
+  run.sense_p99 = Percentile(sense_us, 0.99);
+  run.scan_matches = controller->laser_odometry().matches();
+  run.scan_rejects = controller->laser_odometry().rejects();
   run.ok = true;
   return run;
 }
@@ -265,6 +275,11 @@ int main(int argc, char** argv) {
         "times; "
         "%.4f allocations per tick\n",
         r.p50, r.p99, r.max, static_cast<unsigned long long>(r.winner_changes), r.allocs_per_tick);
+    std::printf(
+        "  the frame's messages into the state (laser odometry included: %lld scans matched, %lld "
+        "refused) p50 %.3f us, p99 %.3f us\n",
+        static_cast<long long>(r.scan_matches), static_cast<long long>(r.scan_rejects), r.sense_p50,
+        r.sense_p99);
   };
   report("Find/Get, behaviors/ implementations", real);
   report("Find/Get, bench stand-ins", stand_in);
@@ -278,8 +293,10 @@ int main(int argc, char** argv) {
       "%.3f,"
       "\"controller_allocs_per_tick\":%.4f,\"controller_stand_in_tick_p50_us\":%.3f,"
       "\"controller_stand_in_tick_p99_us\":%.3f,\"controller_stand_in_allocs_per_tick\":%.4f,"
-      "\"controller_trivial_tree_tick_p50_us\":%.4f,\"controller_trivial_tree_allocs\":%llu}\n",
+      "\"controller_trivial_tree_tick_p50_us\":%.4f,\"controller_trivial_tree_allocs\":%llu,"
+      "\"controller_sense_p50_us\":%.3f,\"controller_sense_p99_us\":%.3f}\n",
       real.p50, real.p99, real.max, real.allocs_per_tick, stand_in.p50, stand_in.p99,
-      stand_in.allocs_per_tick, t50, static_cast<unsigned long long>(trivial_allocations));
+      stand_in.allocs_per_tick, t50, static_cast<unsigned long long>(trivial_allocations),
+      real.sense_p50, real.sense_p99);
   return 0;
 }
