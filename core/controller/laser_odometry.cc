@@ -40,6 +40,22 @@ bool Solve3(const double (&h)[3][3], const double (&b)[3], double (&x)[3]) noexc
   return true;
 }
 
+// atan2 to within 2e-5 rad (a minimax polynomial for atan on [0, 1], then the octant): the
+// projection into the keyframe's beams needs a beam index (0.5 deg apart), not libm's last bit,
+// and std::atan2 was most of a match's time.
+double FastAtan2(double y, double x) noexcept {
+  const double ax = std::abs(x);
+  const double ay = std::abs(y);
+  const double hi = ax > ay ? ax : ay;
+  if (hi == 0.0) return 0.0;
+  const double t = (ax > ay ? ay : ax) / hi;
+  const double t2 = t * t;
+  double a = t * (0.9998660 + t2 * (-0.3302995 + t2 * (0.1801410 + t2 * (-0.0851330 + t2 * 0.0208351))));
+  if (ay > ax) a = 0.5 * kPi - a;
+  if (x < 0.0) a = kPi - a;
+  return y < 0.0 ? -a : a;
+}
+
 bool ValidRange(const core::LaserData& l, int i) noexcept {
   const float r = l.range_m[static_cast<std::size_t>(i)];
   return r > 0.02F && r < l.range_max_m - 1e-3F && std::isfinite(r);
@@ -163,7 +179,7 @@ bool LaserOdometry::Match(const core::Pose2& guess, core::Pose2* result) noexcep
       const double qy = scan_.y[static_cast<std::size_t>(i)];
       const double px = x + c * qx - s * qy;  // in the keyframe's frame
       const double py = y + s * qx + c * qy;
-      const double bearing = std::atan2(py - key_mount_y_m_, px - key_mount_x_m_) - key_mount_yaw_rad_;
+      const double bearing = FastAtan2(py - key_mount_y_m_, px - key_mount_x_m_) - key_mount_yaw_rad_;
       const int centre = static_cast<int>(std::lround(Wrap(bearing - static_cast<double>(key_angle_min_rad_)) / inc));
       int best = -1;
       double best2 = max_pair2;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -22,6 +23,7 @@
 #include "core/hierarchy.h"
 #include "test/common/alloc_counter.h"
 #include "test/core/bench_behaviors.h"
+#include "test/core/laser_scene.h"
 #include "test/core/sensor_script.h"
 
 namespace {
@@ -121,6 +123,44 @@ Run Measure(const dbhg::core::Registry* registry, Make make, int ticks) {
   run.scan_rejects = controller->laser_odometry().rejects();
   run.ok = true;
   return run;
+}
+
+// The laser odometry on scans that match: two laps of a loop in a room with two boxes (the
+// test's scene, test/core/laser_scene.h), the odometry turning 0.5 deg per metre too far. Times
+// LaserOdometry::OnScan per scan; `matched` counts the accepted ones.
+struct MatchTimes {
+  double p50 = 0, p99 = 0;
+  std::int64_t scans = 0, matched = 0;
+};
+MatchTimes MeasureScanMatch(int repeats) {
+  namespace ls = dbhg::test::laser_scene;
+  const std::vector<ls::Segment> room = ls::Room();
+  const std::vector<dbhg::core::Pose2> path = ls::Loop(2);
+  std::vector<dbhg::core::LaserData> scans;
+  scans.reserve(path.size());
+  for (const auto& p : path) scans.push_back(ls::Scan(room, p));
+  std::vector<double> us;
+  MatchTimes m;
+  for (int r = 0; r < repeats; ++r) {
+    auto lo = std::make_unique<dbhg::controller::LaserOdometry>();
+    dbhg::core::Pose2 odometry = path.front();
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      if (k > 0) {
+        dbhg::core::Pose2 step = dbhg::controller::Compose(dbhg::controller::Invert(path[k - 1]), path[k]);
+        step.theta_rad += 0.5 * ls::kPi / 180.0 * std::hypot(step.x_m, step.y_m);
+        odometry = dbhg::controller::Compose(odometry, step);
+      }
+      lo->Correct(odometry);
+      const Clock::time_point start = Clock::now();
+      lo->OnScan(scans[k], static_cast<std::int64_t>(k) * 100'000);
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+    }
+    m.matched += lo->matches();
+  }
+  m.scans = static_cast<std::int64_t>(us.size());
+  m.p50 = Percentile(us, 0.50);
+  m.p99 = Percentile(us, 0.99);
+  return m;
 }
 
 dbhg::core::NodeDescription Real(int parent, const char* type, const char* name, int rank,
@@ -281,6 +321,7 @@ int main(int argc, char** argv) {
         static_cast<long long>(r.scan_matches), static_cast<long long>(r.scan_rejects), r.sense_p50,
         r.sense_p99);
   };
+  const MatchTimes match = MeasureScanMatch(5);
   report("Find/Get, behaviors/ implementations", real);
   report("Find/Get, bench stand-ins", stand_in);
   std::printf(
@@ -289,14 +330,19 @@ int main(int argc, char** argv) {
       "tick\n",
       t50, t50 * 1000.0 / 9.0, static_cast<unsigned long long>(trivial_allocations));
   std::printf(
+      "Laser odometry, scans that match (room loop, %lld scans, %lld accepted): OnScan p50 %.2f us, "
+      "p99 %.2f us\n",
+      static_cast<long long>(match.scans), static_cast<long long>(match.matched), match.p50, match.p99);
+  std::printf(
       "{\"controller_tick_p50_us\":%.3f,\"controller_tick_p99_us\":%.3f,\"controller_tick_max_us\":"
       "%.3f,"
       "\"controller_allocs_per_tick\":%.4f,\"controller_stand_in_tick_p50_us\":%.3f,"
       "\"controller_stand_in_tick_p99_us\":%.3f,\"controller_stand_in_allocs_per_tick\":%.4f,"
       "\"controller_trivial_tree_tick_p50_us\":%.4f,\"controller_trivial_tree_allocs\":%llu,"
-      "\"controller_sense_p50_us\":%.3f,\"controller_sense_p99_us\":%.3f}\n",
+      "\"controller_sense_p50_us\":%.3f,\"controller_sense_p99_us\":%.3f,"
+      "\"laser_odometry_match_p50_us\":%.2f,\"laser_odometry_match_p99_us\":%.2f}\n",
       real.p50, real.p99, real.max, real.allocs_per_tick, stand_in.p50, stand_in.p99,
       stand_in.allocs_per_tick, t50, static_cast<unsigned long long>(trivial_allocations),
-      real.sense_p50, real.sense_p99);
+      real.sense_p50, real.sense_p99, match.p50, match.p99);
   return 0;
 }

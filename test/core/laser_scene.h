@@ -1,0 +1,91 @@
+#pragma once
+
+// A 2-D world of segments ray cast into a SICK LMS200 at the P2AT's mount, and a room with a
+// driven loop: for the laser odometry's test and its benchmark.
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "core/controller/laser_odometry.h"
+#include "core/state.h"
+
+namespace dbhg::test::laser_scene {
+
+using controller::Compose;
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Segment {
+  double x0, y0, x1, y1;
+};
+
+// A SICK LMS200 at the P2AT's mount (0.16 m ahead of the centre), 361 beams over 180 deg,
+// ray cast into segments from the true pose.
+inline core::LaserData Scan(const std::vector<Segment>& world, const core::Pose2& truth) {
+  core::LaserData l;
+  l.count = 361;
+  l.angle_min_rad = static_cast<float>(-kPi / 2);
+  l.angle_increment_rad = static_cast<float>(kPi / 360);
+  l.range_max_m = 8.19F;
+  l.mount_x_m = 0.16F;
+  l.UpdateBearings();
+  const double c = std::cos(truth.theta_rad);
+  const double s = std::sin(truth.theta_rad);
+  const double ox = truth.x_m + c * 0.16;
+  const double oy = truth.y_m + s * 0.16;
+  for (int i = 0; i < l.count; ++i) {
+    const double a = truth.theta_rad + static_cast<double>(l.BearingRad(i));
+    const double dx = std::cos(a);
+    const double dy = std::sin(a);
+    double best = 8.19;
+    for (const Segment& w : world) {
+      const double ex = w.x1 - w.x0;
+      const double ey = w.y1 - w.y0;
+      const double den = dx * ey - dy * ex;
+      if (std::abs(den) < 1e-12) continue;
+      const double t = ((w.x0 - ox) * ey - (w.y0 - oy) * ex) / den;
+      const double u = ((w.x0 - ox) * dy - (w.y0 - oy) * dx) / den;
+      if (t > 0.0 && u >= 0.0 && u <= 1.0 && t < best) best = t;
+    }
+    // A centimetre of deterministic "noise", as a real scanner has.
+    l.range_m[static_cast<std::size_t>(i)] = static_cast<float>(best + 0.01 * std::sin(17.0 * i + a));
+  }
+  return l;
+}
+
+// A 10 m x 8 m room with two boxes; the path: two laps of a 5 m x 3 m loop at 0.4 m/s with
+// turns, about 33 m.
+inline std::vector<Segment> Room() {
+  std::vector<Segment> w = {{-5, -4, 5, -4}, {5, -4, 5, 4}, {5, 4, -5, 4}, {-5, 4, -5, -4}};
+  for (const auto& b : {std::array<double, 4>{1.0, 0.0, 0.8, 0.6}, std::array<double, 4>{-2.5, 2.5, 1.0, 0.5}}) {
+    const double x0 = b[0] - b[2] / 2, x1 = b[0] + b[2] / 2, y0 = b[1] - b[3] / 2, y1 = b[1] + b[3] / 2;
+    w.push_back({x0, y0, x1, y0});
+    w.push_back({x1, y0, x1, y1});
+    w.push_back({x1, y1, x0, y1});
+    w.push_back({x0, y1, x0, y0});
+  }
+  return w;
+}
+
+inline std::vector<core::Pose2> Loop(int laps) {
+  std::vector<core::Pose2> path;
+  core::Pose2 p{-2.5, -2.0, 0.0};
+  const double legs[4] = {5.0, 3.0, 5.0, 3.0};
+  for (int lap = 0; lap < laps; ++lap) {
+    for (const double leg : legs) {
+      for (double d = 0.0; d < leg; d += 0.04) {
+        path.push_back(p);
+        p = Compose(p, core::Pose2{0.04, 0.0, 0.0});
+      }
+      for (int i = 0; i < 20; ++i) {  // 90 deg in place, 2 s
+        path.push_back(p);
+        p = Compose(p, core::Pose2{0.0, 0.0, kPi / 40});
+      }
+    }
+  }
+  path.push_back(p);
+  return path;
+}
+
+}  // namespace dbhg::test::laser_scene
