@@ -192,6 +192,7 @@ core::ConfigureResult CoverageExplore::DoConfigure(const core::Params& params) n
   if (!ReadNumber(params, "turn_cost", 0.0, 10.0, &c.turn_cost)) return ConfigureResult::Bad("turn_cost: a number in [0, 10] per rad");
   if (!ReadNumber(params, "discount", 0.1, 1.0, &c.discount)) return ConfigureResult::Bad("discount: a number in [0.1, 1]");
   if (!ReadNumber(params, "opening_gain", 0.0, 100.0, &c.opening_gain)) return ConfigureResult::Bad("opening_gain: a number in [0, 100]");
+  if (!ReadNumber(params, "frontier_gain", 0.0, 100.0, &c.frontier_gain)) return ConfigureResult::Bad("frontier_gain: a number in [0, 100]");
   if (!ReadNumber(params, "vote", 0.0, 100.0, &c.vote)) return ConfigureResult::Bad("vote: a number in [0, 100]");
   double decide_s = 1.0;
   double stuck_s = 5.0;
@@ -365,6 +366,10 @@ void CoverageExplore::FindDoorways(const core::State& state) noexcept {
 void CoverageExplore::Decide(const core::State& state, const core::Pose2& pose) noexcept {
   const core::VisitGrid& grid = state.visits;
   const double step = core::VisitGrid::kCellM;
+  const core::Frontier& frontier = grid.frontier();
+  const bool pull = config_.frontier_gain > 0.0 && frontier.valid;
+  const double frontier_rad =
+      pull ? std::atan2(frontier.waypoint_y_m - pose.y_m, frontier.waypoint_x_m - pose.x_m) : 0.0;
   double best = -kInf;
   int best_k = -1;
   double widest = -1.0;
@@ -414,6 +419,7 @@ void CoverageExplore::Decide(const core::State& state, const core::Pose2& pose) 
       const double range = std::hypot(d.x_m, d.y_m) + 1.0;  // just beyond it
       gain += config_.opening_gain * Novelty(Visits(grid, pose.x_m + range * ux, pose.y_m + range * uy));
     }
+    if (pull) gain += config_.frontier_gain * std::max(0.0, std::cos(heading - frontier_rad));
     double score = gain - config_.turn_cost * std::abs(phi);
     // Hysteresis: keep the present choice unless another is clearly better.
     if (goal_set_ && std::abs(WrapAngle(heading - goal_rad_)) < 2.5 * kStepRad) score += 1.0;

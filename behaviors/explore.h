@@ -66,10 +66,15 @@ class WallFollow final : public core::Behavior {
 /// returns, turns in place beyond 50 deg (after checking the rear swing with the sonar ring) and
 /// slows with the free distance ahead. Without progress (less than 0.25 m in stuck_s while
 /// commanding motion) it marks the cells ahead as a dead end (its own overlay on the grid, kept
-/// for this hierarchy), backs off briefly and decides again.
+/// for this hierarchy), backs off briefly and decides again. Frontier pull: when the state's grid
+/// has a frontier (the controller's breadth-first search over the cells its laser has seen
+/// free, for the nearest one beside a cell never seen), each decision adds frontier_gain *
+/// cos(difference) to each heading's score towards the search path's waypoint 2 m out: the way
+/// to ground not yet seen (round the end of a wall that hides a doorway) even when no free ray of
+/// look_m reaches it.
 /// Votes `vote` whenever its range sensor has data. Params: sensor (sonar|laser, required),
 /// look_m (4.0), open_m (0.7), margin_m (0.08), decide_s (1.0), turn_cost (0.6),
-/// discount (0.8 per cell), opening_gain (3), stuck_s (5), max_speed_m_s (0.5), max_rot_rad_s (0.8), vote (2).
+/// discount (0.8 per cell), opening_gain (3), frontier_gain (2; 0: off), stuck_s (5), max_speed_m_s (0.5), max_rot_rad_s (0.8), vote (2).
 class CoverageExplore final : public core::Behavior {
  public:
   static constexpr int kDirections = 72;  ///< candidate headings, 5 deg apart
@@ -96,6 +101,7 @@ class CoverageExplore final : public core::Behavior {
     double margin_m = 0.08;
     double turn_cost = 0.6;
     double opening_gain = 3.0;
+    double frontier_gain = 2.0;
     double discount = 0.8;
     double vote = 2.0;
     std::int64_t decide_us = 1000000;
@@ -103,8 +109,10 @@ class CoverageExplore final : public core::Behavior {
     SpeedLimits limits{0.5, 0.8};
   };
   Config config_;
+  static constexpr int kGridCells = core::VisitGrid::kCells * core::VisitGrid::kCells;
   /// Dead ends found by this hierarchy's run, added to the state's visits (same cells).
-  std::array<std::uint8_t, core::VisitGrid::kCells * core::VisitGrid::kCells> dead_ends_{};
+  std::array<std::uint8_t, kGridCells> dead_ends_{};
+
   std::array<double, kDirections> free_m_{};  ///< per robot-frame heading k * 5 deg
   /// Nearest returns (squared distances from the centre) per sector, from the last MeasureFree.
   struct Around {

@@ -4,6 +4,7 @@ add_library(dbhg_controller STATIC
   controller.cc
   controller_node.cc
   convert.cc
+  frontier.cc
   laser_odometry.cc)
 add_library(dbhg::controller ALIAS dbhg_controller)
 target_link_libraries(dbhg_controller PUBLIC dbhg::core dbhg::bus)

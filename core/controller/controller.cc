@@ -75,6 +75,18 @@ void Controller::OnLaser(const dbhg::laser_t& m, std::int64_t receive_us) noexce
 void Controller::MatchPendingScan() noexcept {
   scan_pending_ = false;
   laser_odometry_.OnScan(state_.laser, state_.laser.stamp_us);
+  // What the scan saw, from the pose as now corrected (the grid is in that frame).
+  if (state_.odometry.stamp_us == core::kNever) return;
+  const core::Pose2 pose = laser_odometry_.estimate();
+  See(state_.laser, pose, &state_.visits);
+  // The nearest frontier of what has been seen, twice a second: a breadth-first search of the
+  // grid (docs/RUNTIME.md), here in the laser's handler rather than in a behavior's tick.
+  constexpr std::int64_t kFrontierPeriodUs = 500'000;
+  const std::int64_t now = state_.laser.stamp_us;
+  if (frontier_us_ == core::kNever || now - frontier_us_ >= kFrontierPeriodUs || now < frontier_us_) {
+    frontier_us_ = now;
+    state_.visits.SetFrontier(FindFrontier(state_.visits, pose, now, &frontier_scratch_));
+  }
 }
 void Controller::OnBlobs(const dbhg::blobs_t& m, std::int64_t receive_us) noexcept {
   Fill(m, Stamp(m.header, receive_us), &state_);

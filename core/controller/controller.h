@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 
+#include "core/controller/frontier.h"
 #include "core/controller/laser_odometry.h"
 #include "core/hierarchy.h"
 #include "core/registry.h"
@@ -95,6 +96,8 @@ class Controller {
   core::HierarchyDescription description_;  // scratch for conversion
   core::State state_;
   LaserOdometry laser_odometry_;
+  FrontierScratch frontier_scratch_;
+  std::int64_t frontier_us_ = core::kNever;  // when the frontier was last searched
   bool scan_pending_ = false;  // lockstep: a scan waiting for its frame's odometry
   std::array<std::int8_t, dbhg::device_t::COUNT> device_state_{};
   bool power_seen_ = false;

@@ -1,6 +1,7 @@
 #include "core/controller/convert.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string_view>
 
 #include "core/action.h"
@@ -304,6 +305,30 @@ void Fill(const dbhg::bumpers_t& m, std::int64_t stamp_us, core::State* state) n
     b.pressed[i] = m.pressed[i];
     b.x_m[i] = m.pose_x_m[i];
     b.y_m[i] = m.pose_y_m[i];
+  }
+}
+
+void See(const core::LaserData& l, const core::Pose2& pose, core::VisitGrid* grid) noexcept {
+  constexpr double kFreeReachM = 6.0;
+  const double c = std::cos(pose.theta_rad);
+  const double s = std::sin(pose.theta_rad);
+  const double mx = static_cast<double>(l.mount_x_m);
+  const double my = static_cast<double>(l.mount_y_m);
+  const double ox = pose.x_m + c * mx - s * my;
+  const double oy = pose.y_m + s * mx + c * my;
+  const double max_m = static_cast<double>(l.range_max_m) - 1e-3;
+  const int n = std::clamp(l.count, 0, core::LaserData::kCapacity);
+  for (int i = 0; i < n; i += 2) {
+    const double r = static_cast<double>(l.range_m[static_cast<std::size_t>(i)]);
+    if (!(r > 0.02)) continue;
+    const bool hit = r < max_m;
+    const double reach = hit ? r : kFreeReachM;
+    double bc = 0.0;
+    double bs = 0.0;
+    l.Direction(i, &bc, &bs);
+    const double wx = c * bc - s * bs;  // the beam's direction, odometry frame
+    const double wy = s * bc + c * bs;
+    grid->SeeRay(ox, oy, ox + reach * wx, oy + reach * wy, hit);
   }
 }
 

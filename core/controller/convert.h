@@ -38,4 +38,9 @@ void Fill(const dbhg::blobs_t& m, std::int64_t stamp_us, core::State* state) noe
 void Fill(const dbhg::gripper_t& m, std::int64_t stamp_us, core::State* state) noexcept;
 void Fill(const dbhg::bumpers_t& m, std::int64_t stamp_us, core::State* state) noexcept;
 
+/// Marks what the scan saw in the visit grid: every second beam from the laser's position at
+/// `pose` (the robot's, odometry frame) to its return (a hit), or to 6 m when it returned
+/// nothing (seen free, no hit).
+void See(const core::LaserData& laser, const core::Pose2& pose, core::VisitGrid* grid) noexcept;
+
 }  // namespace dbhg::controller

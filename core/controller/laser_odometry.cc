@@ -89,6 +89,8 @@ core::Pose2 LaserOdometry::Correct(const core::Pose2& odometry) noexcept {
   return Compose(correction_, odometry);
 }
 
+core::Pose2 LaserOdometry::estimate() const noexcept { return Compose(correction_, odometry_); }
+
 void LaserOdometry::ToPoints(const core::LaserData& l, int stride, Scan* out) noexcept {
   out->count = 0;
   const int n = std::clamp(l.count, 0, core::LaserData::kCapacity);

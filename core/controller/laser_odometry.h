@@ -59,6 +59,8 @@ class LaserOdometry {
   const LaserOdometryConfig& config() const noexcept { return config_; }
   std::int64_t matches() const noexcept { return matches_; }
   std::int64_t rejects() const noexcept { return rejects_; }
+  /// The corrected pose of the last odometry given to Correct().
+  core::Pose2 estimate() const noexcept;
   /// The correction applied to the odometry (estimate = correction * odometry).
   const core::Pose2& correction() const noexcept { return correction_; }
 

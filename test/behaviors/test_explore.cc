@@ -162,6 +162,34 @@ TEST_CASE("CoverageExplore in a new hierarchy knows where the robot has been", "
   }
 }
 
+TEST_CASE("CoverageExplore heads for the frontier the controller found", "[explore]") {
+  // Open ground all round: without a frontier it drives straight on; with the way to a frontier
+  // 2 m to its left (right) it turns left (right).
+  for (const double side : {0.0, 1.0, -1.0}) {
+    INFO("frontier side " << side);
+    Scene open;
+    CoverageExplore b;
+    REQUIRE(b.Configure(ExploreParams("laser")).ok());
+    b.Reset();
+    core::State st = open.Render(kOrigin);
+    if (side != 0.0) {
+      core::Frontier f;
+      f.valid = true;
+      f.x_m = 0.0;
+      f.y_m = 5.0 * side;
+      f.waypoint_x_m = 0.0;
+      f.waypoint_y_m = 2.0 * side;
+      st.visits.SetFrontier(f);
+    }
+    const TickResult r = TickOnce(&b, st);
+    if (side == 0.0) {
+      CHECK(std::abs(r.action.rotation_velocity_rad_s()) < 0.1);
+    } else {
+      CHECK(r.action.rotation_velocity_rad_s() * side > 0.3);
+    }
+  }
+}
+
 TEST_CASE("CoverageExplore takes a doorway the laser sees into unvisited space", "[explore]") {
   // A wall 2.5 m ahead with a 1.2 m doorway at y in [1.4, 2.6]; open to the right as well.
   Scene s;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/controller/frontier.h"
 #include "core/visit_grid.h"
 #include "test/core/laser_scene.h"
 
@@ -132,6 +133,59 @@ TEST_CASE("VisitGrid counts entries and dwell, marks the cells around, and knows
   CHECK(g.VisitedCells() == 12);
   g.Clear();
   CHECK_FALSE(g.anchored());
+}
+
+// The grid as the controller fills it from scans taken at the centre of a 4 m x 4 m room whose
+// east wall has a doorway (y in [-0.5, 0.5]) or none: 720 beams all round, ray cast, hits at the
+// walls, nothing returned through the doorway (seen free to 6 m).
+core::VisitGrid SeenRoom(bool doorway) {
+  std::vector<Segment> walls = {{-2, -2, 2, -2}, {-2, 2, 2, 2}, {-2, -2, -2, 2}};
+  if (doorway) {
+    walls.push_back({2, -2, 2, -0.5});
+    walls.push_back({2, 0.5, 2, 2});
+  } else {
+    walls.push_back({2, -2, 2, 2});
+  }
+  core::VisitGrid g;
+  g.Mark(0.1, 0.1, 0);
+  for (int i = 0; i < 720; ++i) {
+    const double a = i * kPi / 360;
+    const double dx = std::cos(a);
+    const double dy = std::sin(a);
+    double best = 6.0;
+    for (const Segment& w : walls) {
+      const double ex = w.x1 - w.x0;
+      const double ey = w.y1 - w.y0;
+      const double den = dx * ey - dy * ex;
+      if (std::abs(den) < 1e-12) continue;
+      const double t = ((w.x0 - 0.1) * ey - (w.y0 - 0.1) * ex) / den;
+      const double u = ((w.x0 - 0.1) * dy - (w.y0 - 0.1) * dx) / den;
+      if (t > 0.0 && u >= 0.0 && u <= 1.0 && t < best) best = t;
+    }
+    g.SeeRay(0.1, 0.1, 0.1 + best * dx, 0.1 + best * dy, best < 6.0);
+  }
+  return g;
+}
+
+TEST_CASE("FindFrontier leads out through the doorway, and finds none in a closed room", "[visit_grid]") {
+  controller::FrontierScratch scratch;
+  const core::Pose2 centre{0.1, 0.1, 0.0};
+  const core::Frontier open = controller::FindFrontier(SeenRoom(true), centre, 5, &scratch);
+  REQUIRE(open.valid);
+  CHECK(open.stamp_us == 5);
+  CHECK(open.x_m > 2.0);  // beyond the east wall
+  CHECK(std::abs(open.y_m) < 1.5);
+  // The way there: 2 m along the path, east through the doorway.
+  CHECK(open.waypoint_x_m > 1.0);
+  CHECK(std::abs(open.waypoint_y_m) < 1.0);
+  // The walls' cells are occupied, so the search does not leak through them.
+  const core::VisitGrid closed = SeenRoom(false);
+  CHECK(closed.HasSightings());
+  CHECK_FALSE(controller::FindFrontier(closed, centre, 5, &scratch).valid);
+  // No sightings at all (a sonar-only run): no frontier.
+  core::VisitGrid blind;
+  blind.Mark(0.0, 0.0, 0);
+  CHECK_FALSE(controller::FindFrontier(blind, centre, 5, &scratch).valid);
 }
 
 }  // namespace
