@@ -60,6 +60,9 @@ void Controller::OnOdometry(const dbhg::odometry_t& m, std::int64_t receive_us) 
 }
 void Controller::OnSonar(const dbhg::sonar_t& m, std::int64_t receive_us) noexcept {
   Fill(m, Stamp(m.header, receive_us), &state_);
+  if (state_.odometry.stamp_us == core::kNever) return;
+  See(state_.sonar, laser_odometry_.estimate(), &state_.visits);
+  UpdateFrontier(state_.sonar.stamp_us);
 }
 void Controller::OnLaser(const dbhg::laser_t& m, std::int64_t receive_us) noexcept {
   Fill(m, Stamp(m.header, receive_us), &state_);
@@ -79,14 +82,16 @@ void Controller::MatchPendingScan() noexcept {
   if (state_.odometry.stamp_us == core::kNever) return;
   const core::Pose2 pose = laser_odometry_.estimate();
   See(state_.laser, pose, &state_.visits);
+  UpdateFrontier(state_.laser.stamp_us);
+}
+
+void Controller::UpdateFrontier(std::int64_t now_us) noexcept {
   // The nearest frontier of what has been seen, twice a second: a breadth-first search of the
-  // grid (docs/RUNTIME.md), here in the laser's handler rather than in a behavior's tick.
+  // grid (docs/RUNTIME.md), here in a sensor handler rather than in a behavior's tick.
   constexpr std::int64_t kFrontierPeriodUs = 500'000;
-  const std::int64_t now = state_.laser.stamp_us;
-  if (frontier_us_ == core::kNever || now - frontier_us_ >= kFrontierPeriodUs || now < frontier_us_) {
-    frontier_us_ = now;
-    state_.visits.SetFrontier(FindFrontier(state_.visits, pose, now, &frontier_scratch_));
-  }
+  if (frontier_us_ != core::kNever && now_us - frontier_us_ < kFrontierPeriodUs && now_us >= frontier_us_) return;
+  frontier_us_ = now_us;
+  state_.visits.SetFrontier(FindFrontier(state_.visits, laser_odometry_.estimate(), now_us, &frontier_scratch_));
 }
 void Controller::OnBlobs(const dbhg::blobs_t& m, std::int64_t receive_us) noexcept {
   Fill(m, Stamp(m.header, receive_us), &state_);

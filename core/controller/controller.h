@@ -90,6 +90,7 @@ class Controller {
                   dbhg::ubf_status_t* status) noexcept;
   void RecordTickTime(float us) noexcept;
   void MatchPendingScan() noexcept;
+  void UpdateFrontier(std::int64_t now_us) noexcept;
 
   ControllerConfig config_;
   core::HierarchyRunner runner_;

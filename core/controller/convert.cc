@@ -332,4 +332,23 @@ void See(const core::LaserData& l, const core::Pose2& pose, core::VisitGrid* gri
   }
 }
 
+void See(const core::SonarData& so, const core::Pose2& pose, core::VisitGrid* grid) noexcept {
+  constexpr double kReachM = 3.0;
+  const double c = std::cos(pose.theta_rad);
+  const double s = std::sin(pose.theta_rad);
+  const int n = std::clamp(so.count, 0, core::SonarData::kCapacity);
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double r = static_cast<double>(so.range_m[k]);
+    if (!(r > static_cast<double>(so.min_range_m)) || r > kReachM || r >= static_cast<double>(so.max_range_m) - 1e-3) continue;
+    const double sx = static_cast<double>(so.x_m[k]);
+    const double sy = static_cast<double>(so.y_m[k]);
+    const double yaw = static_cast<double>(so.yaw_rad[k]);
+    const double ox = pose.x_m + c * sx - s * sy;
+    const double oy = pose.y_m + s * sx + c * sy;
+    const double a = pose.theta_rad + yaw;
+    grid->SeeRay(ox, oy, ox + r * std::cos(a), oy + r * std::sin(a), true);
+  }
+}
+
 }  // namespace dbhg::controller

@@ -42,5 +42,8 @@ void Fill(const dbhg::bumpers_t& m, std::int64_t stamp_us, core::State* state) n
 /// `pose` (the robot's, odometry frame) to its return (a hit), or to 6 m when it returned
 /// nothing (seen free, no hit).
 void See(const core::LaserData& laser, const core::Pose2& pose, core::VisitGrid* grid) noexcept;
+/// The same for the sonar ring, returns only (a sonar that hears nothing may have missed an
+/// oblique face, so it marks nothing), out to 3 m (the cone is 0.5 m wide there).
+void See(const core::SonarData& sonar, const core::Pose2& pose, core::VisitGrid* grid) noexcept;
 
 }  // namespace dbhg::controller

@@ -275,7 +275,9 @@ void DispatchFindGet(Loop* loop, std::int64_t id, bool laser) {
 
 void CollectFirstTarget(bool laser) {
   INFO((laser ? "laser and sonar" : "sonar only"));
-  Loop loop(kWorlds + "/power.yaml");
+  // The real pack: this loop has no Resource Manager, so every device stays on, and the world's
+  // scaled 2.7 Wh (sized for the power experiment's strategies) would be empty after about 150 s.
+  Loop loop(kWorlds + "/power.yaml", 259.2);
   DispatchFindGet(&loop, 2, laser);
   const double t_get = loop.RunUntilAll(300.0);
   std::printf("%s find/get: done at %.1f s sim, holding %d, collisions %d\n", laser ? "both " : "sonar",
@@ -315,7 +317,7 @@ TEST_CASE("Collection cycle, laser and sonar: Find/Get, Deliver and Drop the fir
 
 TEST_CASE("Second target, in the cluttered room (informational)", "[.][sim]") {
   for (bool laser : {true, false}) {
-    // The real pack (259.2 Wh): the world's scaled 5 Wh is empty after about 270 s.
+    // The real pack (259.2 Wh): the world's scaled 2.7 Wh is empty after about 180 s.
     Loop loop(kWorlds + "/power.yaml", 259.2);
     DispatchFindGet(&loop, 2, laser);
     REQUIRE(loop.RunUntilAll(300.0) > 0.0);
