@@ -14,11 +14,12 @@
 # gets stuck or collides; laser navigation passes (docs/SIMULATOR.md gives the measured rates
 # and why the layout is what it is).
 #
-# Battery scale (DESIGN.md section 12; derivation in docs/SIMULATOR.md): all devices on draw
-# about 67 W (laser 20, camera 12, gripper 10, sonar 0.7, bumpers 0.25, controller PC 19.6,
-# motors ~4 at 0.4 m/s). The measured mission would deliver the second target at about
-# T = 255 s; 67 W * 0.9 T / 3600 / 0.85 = 5.0 Wh puts the all-sensors run's 15 % crossing before
-# it. The real pack is 259.2 Wh (p2at_sim --battery-capacity-wh 259.2).
+# Battery scale (DESIGN.md section 12; derivation in docs/SIMULATOR.md): the capacity that puts
+# the all-sensors run's 15 % crossing at 0.9 T, T its measured mission time: P * 0.9 T / 3600 / 0.85.
+# Measured on the whole stack (tools/experiment power, strategy none, seeds 1 to 10, at the earlier
+# 5.0 Wh, with the frontier explorer and laser odometry): T = 174 s (median), mean draw P = 52.6 W,
+# so 52.6 * 0.9 * 174 / 3600 / 0.85 = 2.7 Wh. The real pack is 259.2 Wh
+# (p2at_sim --battery-capacity-wh 259.2).
 name: power
 description: collection task, open first target, second target down a narrow cluttered passage, delivery at (5.5, -5.5)
 start: {x_m: 0.0, y_m: -2.0, theta_deg: 90.0}
@@ -77,5 +78,5 @@ targets:
   - {name: first, position: [3.5, 3.0], color: yellow}
   - {name: second, position: [-5.333, 3.645], color: yellow}
 delivery: {center: [5.5, -5.5], size: [1.5, 1.5]}
-battery: {capacity_wh: 5.0, initial_pct: 100}
+battery: {capacity_wh: 2.7, initial_pct: 100}
 stuck: {window_s: 10, distance_m: 0.3}

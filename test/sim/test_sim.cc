@@ -47,7 +47,7 @@ TEST_CASE("world files: the shipped worlds load", "[sim][world]") {
   CHECK(power.delivery->center.x == 5.5);
   CHECK(power.delivery->center.y == -5.5);
   CHECK(power.targets.size() == 2);
-  CHECK(power.battery.capacity_wh == Approx(5.0));
+  CHECK(power.battery.capacity_wh == Approx(2.7));
   CHECK(power.cylinders.size() >= 5);  // the passage's fence
 }
 

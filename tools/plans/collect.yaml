@@ -18,8 +18,9 @@ ops:
 
 deliberator:
   # Sim time after which an OP that has not completed counts as stuck. The paper's robots finish
-  # both targets in about 150 s. In our power world the second search alone takes 115 to 145 s
-  # from the delivery corner (docs/BEHAVIORS.md), so Find/Get gets 200 s before it is stuck.
+  # both targets in about 150 s. In our power world a sonar-only search takes up to about 130 s
+  # and the second (laser) search about 60 s from the delivery corner (docs/RESULTS.md), so
+  # Find/Get gets 200 s before it is stuck.
   op_timeout_s: {Find/Get: 200, Deliver: 120, Drop: 30}
   ack_timeout_s: 0.5        # wall time before an OP the sequencer has not shown is resent
   max_resends: 20
@@ -60,9 +61,9 @@ deliberator:
     # blobfinder 12, gripper 10, bumpers 0.25.
     base_draw_w: 45.09
     # Until P2AT_POWER reports the battery's capacity (then that one is used): the power world's
-    # scaled 5.0 Wh (sim_ode/worlds/power.yaml, derived in docs/SIMULATOR.md: the all-sensors
-    # run crosses 15 % at about 228 s, before the second delivery, DESIGN.md section 12).
-    capacity_wh: 5.0
+    # scaled 2.7 Wh (sim_ode/worlds/power.yaml, derived in docs/SIMULATOR.md: the all-sensors
+    # run crosses 15 % at about 157 s, before the second delivery, DESIGN.md section 12).
+    capacity_wh: 2.7
     charge_step_pct: 0.5
     max_attempts: 3         # failed attempts at one target before the mission counts as stuck
     discount: 1.0
