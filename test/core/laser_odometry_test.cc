@@ -150,19 +150,8 @@ core::VisitGrid SeenRoom(bool doorway) {
   g.Mark(0.1, 0.1, 0);
   for (int i = 0; i < 720; ++i) {
     const double a = i * kPi / 360;
-    const double dx = std::cos(a);
-    const double dy = std::sin(a);
-    double best = 6.0;
-    for (const Segment& w : walls) {
-      const double ex = w.x1 - w.x0;
-      const double ey = w.y1 - w.y0;
-      const double den = dx * ey - dy * ex;
-      if (std::abs(den) < 1e-12) continue;
-      const double t = ((w.x0 - 0.1) * ey - (w.y0 - 0.1) * ex) / den;
-      const double u = ((w.x0 - 0.1) * dy - (w.y0 - 0.1) * dx) / den;
-      if (t > 0.0 && u >= 0.0 && u <= 1.0 && t < best) best = t;
-    }
-    g.SeeRay(0.1, 0.1, 0.1 + best * dx, 0.1 + best * dy, best < 6.0);
+    const double best = laser_scene::Cast(walls, 0.1, 0.1, a, 6.0);
+    g.SeeRay(0.1, 0.1, 0.1 + best * std::cos(a), 0.1 + best * std::sin(a), best < 6.0);
   }
   return g;
 }

@@ -20,6 +20,23 @@ struct Segment {
   double x0, y0, x1, y1;
 };
 
+// Distance along the ray from (x, y) at angle a to the first segment, or max_m.
+inline double Cast(const std::vector<Segment>& world, double x, double y, double a, double max_m) {
+  const double dx = std::cos(a);
+  const double dy = std::sin(a);
+  double best = max_m;
+  for (const Segment& w : world) {
+    const double ex = w.x1 - w.x0;
+    const double ey = w.y1 - w.y0;
+    const double den = dx * ey - dy * ex;
+    if (std::abs(den) < 1e-12) continue;
+    const double t = ((w.x0 - x) * ey - (w.y0 - y) * ex) / den;
+    const double u = ((w.x0 - x) * dy - (w.y0 - y) * dx) / den;
+    if (t > 0.0 && u >= 0.0 && u <= 1.0 && t < best) best = t;
+  }
+  return best;
+}
+
 // A SICK LMS200 at the P2AT's mount (0.16 m ahead of the centre), 361 beams over 180 deg,
 // ray cast into segments from the true pose.
 inline core::LaserData Scan(const std::vector<Segment>& world, const core::Pose2& truth) {
@@ -36,18 +53,7 @@ inline core::LaserData Scan(const std::vector<Segment>& world, const core::Pose2
   const double oy = truth.y_m + s * 0.16;
   for (int i = 0; i < l.count; ++i) {
     const double a = truth.theta_rad + static_cast<double>(l.BearingRad(i));
-    const double dx = std::cos(a);
-    const double dy = std::sin(a);
-    double best = 8.19;
-    for (const Segment& w : world) {
-      const double ex = w.x1 - w.x0;
-      const double ey = w.y1 - w.y0;
-      const double den = dx * ey - dy * ex;
-      if (std::abs(den) < 1e-12) continue;
-      const double t = ((w.x0 - ox) * ey - (w.y0 - oy) * ex) / den;
-      const double u = ((w.x0 - ox) * dy - (w.y0 - oy) * dx) / den;
-      if (t > 0.0 && u >= 0.0 && u <= 1.0 && t < best) best = t;
-    }
+    const double best = Cast(world, ox, oy, a, 8.19);
     // A centimetre of deterministic "noise", as a real scanner has.
     l.range_m[static_cast<std::size_t>(i)] = static_cast<float>(best + 0.01 * std::sin(17.0 * i + a));
   }
