@@ -404,6 +404,24 @@ TEST_CASE("a stuck OP times out in sim time", "[mission]") {
   }
 }
 
+TEST_CASE("in real time an OP sent before the first stamp counts from that stamp", "[mission]") {
+  // Strategy none sends its first OP at once, before any message has given the clock; the
+  // stamps that then arrive are the wall clock's (about 1.8e9 s). The OP's timeout counts from
+  // the first of them, not from 0 (which timed the first Find/Get out at once).
+  const Plan plan = CollectPlan();
+  auto strategy = MakeStrategy(StrategyKind::kNone, plan);
+  Mission mission(plan, strategy.get(), 1, 0.0);
+  ScriptedSequencer seq([](const OpMessage&) { return ScriptedSequencer::Verdict::kComplete; });
+  seq.Receive(mission.Step(0.0));
+  REQUIRE(seq.received.size() == 1);
+  seq.time_s = 1.8e9;
+  RunMission(&mission, &seq, 100, 0.0);
+  REQUIRE(mission.records().size() >= 2);
+  CHECK(mission.records()[0].outcome == Outcome::kComplete);
+  CHECK(mission.records()[0].sent_time_s > 1.0e9);
+  CHECK(mission.phase() == Mission::Phase::kComplete);
+}
+
 TEST_CASE("an OP is resent with the same op_id until the sequencer shows it", "[mission]") {
   const Plan plan = CollectPlan();
   auto strategy = MakeStrategy(StrategyKind::kNone, plan);

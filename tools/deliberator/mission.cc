@@ -81,10 +81,18 @@ std::vector<Event> Mission::TakeEvents() {
   return out;
 }
 
+void Mission::ClockKnown() {
+  if (clock_known_) return;
+  clock_known_ = true;
+  for (OpRecord& rec : records_) rec.sent_time_s = now_s_;
+  if (start_time_s_) start_time_s_ = now_s_;
+}
+
 void Mission::OnPower(const PowerView& power, double wall_s) {
   power_seen_ = true;
   last_power_wall_s_ = wall_s;
   now_s_ = power.time_s;
+  ClockKnown();
   charge_pct_ = power.charge_pct;
   if (!start_charge_pct_) start_charge_pct_ = power.charge_pct;
   if (power.capacity_wh > 0.0) capacity_wh_ = power.capacity_wh;
@@ -112,6 +120,7 @@ void Mission::OnStatus(const StatusView& status, double wall_s) {
   status_seen_ = true;
   last_status_wall_s_ = wall_s;
   if (!power_seen_) now_s_ = status.time_s;
+  ClockKnown();
   if (!available_known_ || status.available != available_) {
     available_ = status.available;
     available_known_ = true;

@@ -220,10 +220,14 @@ class Mission {
 
   bool status_seen_ = false;
   bool power_seen_ = false;
+  /// The first stamp from the bus: OPs sent before it (at the clock's 0) count from it, so that
+  /// in real time, where stamps are the wall clock's, a timeout is not counted from 1970.
+  void ClockKnown();
   double last_status_wall_s_ = 0.0;
   double last_power_wall_s_ = 0.0;
   double last_send_wall_s_ = 0.0;
   double now_s_ = 0.0;
+  bool clock_known_ = false;  // now_s_ came from a message (before that, OPs sent at 0 are re-timed)
   std::optional<double> start_time_s_;
   std::optional<double> end_time_s_;
   std::optional<double> charge_pct_;
