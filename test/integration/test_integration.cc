@@ -419,4 +419,38 @@ TEST_CASE("tools/lib/run_trial.sh records a one-target collection through dbhg_r
   CHECK(est_error < 0.3);
 }
 
+TEST_CASE("tools/lib/run_trial.sh --realtime runs on the wall clock and the recorder counts from its start",
+          "[run_trial]") {
+  // Real time: the simulator paces itself and stamps everything with CLOCK_REALTIME; the
+  // recorder's times must still start near 0 and --until-sim-s must mean seconds of the run
+  // (it once ended such a trial at once: 1.8e9 s > 5 s).
+  const std::string out = RunDir("run_trial_realtime");
+  const std::string cmd = std::string("build_dir='") + DBHG_CONFIGURED_BUILD_DIR + "' bash '" +
+                          DBHG_SOURCE_DIR + "/tools/lib/run_trial.sh' --out '" + out +
+                          "' --world '" + kWorld + "' --plan '" + kPlan +
+                          "' --strategy none --seed 1 --realtime --until-sim-s 5"
+                          " --timeout-s 30 --quiet >'" + out + "/run_trial.log' 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream log_in(out + "/run_trial.log");
+  std::ostringstream log_text;
+  log_text << log_in.rdbuf();
+  INFO("run_trial.sh output:\n" << log_text.str());
+  REQUIRE(WIFEXITED(status));
+  REQUIRE(WEXITSTATUS(status) == 0);
+  const YAML::Node summary = YAML::LoadFile(out + "/summary.json");
+  CHECK(summary["ended_by"].as<std::string>() == "sim_time");
+  const double t = summary["sim_time_s"].as<double>();
+  CHECK(t >= 5.0);
+  CHECK(t < 8.0);
+  // The first Find/Get was dispatched and the robot drove off.
+  const YAML::Node ops = summary["ops"];
+  REQUIRE(ops.size() >= 1);
+  CHECK(ops[0]["name"].as<std::string>() == "Find/Get");
+  CHECK(ops[0]["first_seen_s"].as<double>() < 5.0);
+  CHECK(summary["path_length_m"].as<double>() > 0.3);
+  const auto trajectory = ReadCsv(out + "/trajectory.csv");
+  REQUIRE(trajectory.size() > 20);
+  CHECK(std::stod(trajectory[1][0]) < 1.0);
+}
+
 }  // namespace dbhg::integration

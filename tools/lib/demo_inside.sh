@@ -47,13 +47,15 @@ trial=(bash "$DBHG_ROOT/tools/lib/run_trial.sh" --seed 1)
 [[ "$realtime" == 1 ]] && trial+=(--realtime)
 mode=$([[ "$realtime" == 1 ]] && echo "real time" || echo "lockstep")
 report="/usr/bin/python3 $DBHG_ROOT/tools/lib/demo_report.py"
+clock=()
+[[ "$realtime" == 1 ]] && clock=(--wall)  # real time: the stamps are the wall clock's
 
 if [[ "$scenario" == power ]]; then
   dbhg_log "power scenario (paper Fig. 4): find two yellow targets, deliver them to (5.5, -5.5); strategy $strategy, $mode"
   "${trial[@]}" --out "$results/power" --world "$DBHG_ROOT/sim_ode/worlds/power.yaml" \
     --plan "$DBHG_ROOT/tools/plans/collect.yaml" --strategy "$strategy" \
     --until-delivered 2 --until-sim-s 400 --timeout-s "$([[ "$realtime" == 1 ]] && echo 450 || echo 300)" |
-    $report progress
+    $report progress "${clock[@]}"
   dbhg_log "result ($results/power)"
   $report table "$results/power"
 else
@@ -65,7 +67,7 @@ else
     "${trial[@]}" --out "$results/$variant" --world "$DBHG_ROOT/sim_ode/worlds/hallway.yaml" \
       --plan "$DBHG_ROOT/tools/plans/hallway.yaml" --strategy none "${libs[@]}" \
       --until-op Traverse --until-sim-s 90 --timeout-s "$([[ "$realtime" == 1 ]] && echo 120 || echo 60)" |
-      $report progress
+      $report progress "${clock[@]}"
   done
   dbhg_log "result ($results)"
   $report compare "$results" baseline vfh

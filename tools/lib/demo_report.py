@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """The demo's narration and result table.
 
-    demo_report.py progress            < deliberator progress lines (key=value, one per event)
+    demo_report.py progress [--wall]   < deliberator progress lines (key=value, one per event);
+                                       --wall: times from wall_s (real time, where t_s is
+                                       the wall clock's stamp, not seconds of the run)
     demo_report.py table TRIAL_DIR     the result table of one run (deliberator.json, summary.json)
     demo_report.py compare DIR NAME... the hallway comparison of several runs
 """
@@ -25,11 +27,11 @@ def fields(line):
     return out
 
 
-def progress():
+def progress(clock="t_s"):
     shown = set()
     for line in sys.stdin:
         f = fields(line.strip())
-        ev, t = f.get("event"), "%7.1f s" % float(f.get("t_s", "0"))
+        ev, t = f.get("event"), "%7.1f s" % float(f.get(clock, "0"))
         if ev == "start":
             print("%s  mission: strategy %s, %s targets, %s OPs each" % (
                 t, f.get("strategy"), f.get("targets"), f.get("ops_per_target")))
@@ -115,7 +117,7 @@ def compare(base, names):
 
 if __name__ == "__main__":
     if len(sys.argv) >= 2 and sys.argv[1] == "progress":
-        progress()
+        progress("wall_s" if "--wall" in sys.argv[2:] else "t_s")
     elif len(sys.argv) == 3 and sys.argv[1] == "table":
         table(sys.argv[2])
     elif len(sys.argv) >= 4 and sys.argv[1] == "compare":

@@ -42,6 +42,8 @@ mode=(--lockstep)
 [[ $realtime == 1 ]] && mode=(--realtime)
 cmode=(--lockstep)
 [[ $realtime == 1 ]] && cmode=()
+rmode=()
+[[ $realtime == 1 ]] && rmode=(--realtime)  # the recorder counts wall-clock stamps from its first message
 
 pids=()
 cleanup() {
@@ -56,7 +58,7 @@ trap cleanup EXIT
 pids+=($!)
 "$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" >"$out/sequencer.log" 2>&1 &
 pids+=($!)
-"$(exe dbhg_recorder)" --lcm-url "$url" --out "$out" --wall-timeout-s "$timeout_s" "${until_args[@]}" >"$out/recorder.log" 2>&1 &
+"$(exe dbhg_recorder)" --lcm-url "$url" --out "$out" --wall-timeout-s "$timeout_s" "${rmode[@]}" "${until_args[@]}" >"$out/recorder.log" 2>&1 &
 recorder=$!
 pids+=($recorder)
 sleep 0.5
@@ -81,7 +83,16 @@ pids+=($deliberator)
 start=$SECONDS
 rc=0
 while true; do
-  if ! kill -0 "$recorder" 2>/dev/null; then wait "$recorder" || rc=$?; break; fi
+  if ! kill -0 "$recorder" 2>/dev/null; then
+    wait "$recorder" || rc=$?
+    # Ended on the last delivery: the target is in the area while Drop is still finishing (2 to
+    # 3 s, which in real time are wall seconds). Let the deliberator see its mission through
+    # before the processes are stopped, for at most 5 s.
+    if grep -q '"ended_by": "delivered"' "$out/summary.json" 2>/dev/null; then
+      for _ in $(seq 25); do kill -0 "$deliberator" 2>/dev/null || break; sleep 0.2; done
+    fi
+    break
+  fi
   if ! kill -0 "$deliberator" 2>/dev/null; then
     sleep 1  # let the last status reach the recorder
     kill -TERM "$recorder" 2>/dev/null || true

@@ -31,17 +31,20 @@ struct Options {
   int until_ops_done = -1;  // stop when this many OPs ended (complete or failed)
   double wall_timeout_s = 600.0;
   double stuck_s = 30.0;  // no progress for this long counts as stuck
+  bool realtime = false;  // stamps are CLOCK_REALTIME: times count from the first message
 };
 
 void Usage(std::FILE* f) {
   std::fprintf(f,
                "usage: dbhg_recorder --out DIR [--lcm-url URL] [--until-sim-s T] [--until-delivered N]\n"
                "                     [--until-op NAME] [--until-ops-done N] [--wall-timeout-s S]\n"
-               "                     [--stuck-s S]\n"
+               "                     [--stuck-s S] [--realtime]\n"
                "Records SIM_TRUTH, P2AT_ODOMETRY, P2AT_POWER, UBF_HIERARCHY, UBF_STATUS and DBHG_STATUS\n"
                "into DIR/trajectory.csv, power.csv, switches.csv, ops.csv and DIR/summary.json.\n"
                "Ends on SIGINT/SIGTERM, or when a --until condition holds (exit 0), or after\n"
-               "--wall-timeout-s of wall time (exit 3).\n");
+               "--wall-timeout-s of wall time (exit 3). Times are the messages' stamps: sim time in\n"
+               "lockstep; with --realtime (stamps from the wall clock) they count from the first\n"
+               "message received.\n");
 }
 
 bool ParseDouble(const char* s, double* out) {
@@ -149,9 +152,17 @@ class Recorder {
   }
 
  private:
+  // A stamp in seconds of the run: sim time as it is in lockstep; in real time, from the first
+  // message (the stamps are the wall clock's).
+  double Seconds(std::int64_t utime) {
+    if (!o_.realtime) return static_cast<double>(utime) * 1e-6;
+    if (t0_us_ < 0) t0_us_ = utime;
+    return static_cast<double>(utime - t0_us_) * 1e-6;
+  }
+
   void OnTruth(const dbhg::truth_t& m) {
     truth_last_ = m;
-    sim_s_ = static_cast<double>(m.header.utime) * 1e-6;
+    sim_s_ = Seconds(m.header.utime);
     trajectory_ << sim_s_ << "," << m.x_m << "," << m.y_m << "," << m.theta_rad << ",";
     if (have_odom_) {
       trajectory_ << odom_last_.x_m << "," << odom_last_.y_m << "," << odom_last_.theta_rad;
@@ -181,7 +192,7 @@ class Recorder {
 
   void OnPower(const dbhg::power_t& m) {
     power_last_ = m;
-    const double t = static_cast<double>(m.header.utime) * 1e-6;
+    const double t = Seconds(m.header.utime);
     power_csv_ << t << "," << m.charge_pct << "," << m.draw_w;
     std::string states[dbhg::device_t::COUNT];
     for (int i = 0; i < m.count; ++i) {
@@ -202,7 +213,7 @@ class Recorder {
     status_last_ = m;
     have_status_ = true;
     static const char* kControls[] = {"velocity", "rotation_velocity", "gripper", "camera"};
-    const double t = static_cast<double>(m.header.utime) * 1e-6;
+    const double t = Seconds(m.header.utime);
     // A behavior switch: the behavior winning the velocity changes within one hierarchy.
     for (int c = 0; c < 1; ++c) {
       const int w = m.winner[c];
@@ -281,6 +292,7 @@ class Recorder {
   bool have_odom_ = false;
   dbhg::ubf_status_t status_last_{};
   bool have_status_ = false;
+  std::int64_t t0_us_ = -1;
   double sim_s_ = 0.0;
   double stuck_since_s_ = -1.0;
   double longest_stuck_s_ = 0.0;
@@ -323,6 +335,8 @@ int main(int argc, char** argv) {
     } else if (a == "--wall-timeout-s" && v && ParseDouble(argv[i + 1], &d) && d > 0) {
       o.wall_timeout_s = d;
       ++i;
+    } else if (a == "--realtime") {
+      o.realtime = true;
     } else if (a == "--stuck-s" && v && ParseDouble(argv[i + 1], &d) && d > 0) {
       o.stuck_s = d;
       ++i;
