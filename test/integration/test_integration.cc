@@ -360,21 +360,30 @@ std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
   return rows;
 }
 
+// Runs tools/lib/run_trial.sh on the power world and the test plan with `args`, output in `out`;
+// returns its exit status (std::system's) and its output in *log.
+int RunTrialScript(const std::string& out, const std::string& args, std::string* log) {
+  const std::string cmd = std::string("build_dir='") + DBHG_CONFIGURED_BUILD_DIR + "' bash '" +
+                          DBHG_SOURCE_DIR + "/tools/lib/run_trial.sh' --out '" + out +
+                          "' --world '" + kWorld + "' --plan '" + kPlan + "' " + args +
+                          " --quiet >'" + out + "/run_trial.log' 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream log_in(out + "/run_trial.log");
+  std::ostringstream text;
+  text << log_in.rdbuf();
+  *log = text.str();
+  return status;
+}
+
 }  // namespace
 
 TEST_CASE("tools/lib/run_trial.sh records a one-target collection through dbhg_recorder",
           "[run_trial]") {
   const std::string out = RunDir("run_trial");
-  const std::string cmd = std::string("build_dir='") + DBHG_CONFIGURED_BUILD_DIR + "' bash '" +
-                          DBHG_SOURCE_DIR + "/tools/lib/run_trial.sh' --out '" + out +
-                          "' --world '" + kWorld + "' --plan '" + kPlan +
-                          "' --strategy none --seed 1 --until-delivered 1 --until-sim-s 200"
-                          " --timeout-s 60 --quiet >'" + out + "/run_trial.log' 2>&1";
-  const int status = std::system(cmd.c_str());
-  std::ifstream log_in(out + "/run_trial.log");
-  std::ostringstream log_text;
-  log_text << log_in.rdbuf();
-  INFO("run_trial.sh output:\n" << log_text.str());
+  std::string log;
+  const int status =
+      RunTrialScript(out, "--strategy none --seed 1 --until-delivered 1 --until-sim-s 200 --timeout-s 60", &log);
+  INFO("run_trial.sh output:\n" << log);
   REQUIRE(WIFEXITED(status));
   REQUIRE(WEXITSTATUS(status) == 0);
 
@@ -425,16 +434,10 @@ TEST_CASE("tools/lib/run_trial.sh --realtime runs on the wall clock and the reco
   // recorder's times must still start near 0 and --until-sim-s must mean seconds of the run
   // (it once ended such a trial at once: 1.8e9 s > 5 s).
   const std::string out = RunDir("run_trial_realtime");
-  const std::string cmd = std::string("build_dir='") + DBHG_CONFIGURED_BUILD_DIR + "' bash '" +
-                          DBHG_SOURCE_DIR + "/tools/lib/run_trial.sh' --out '" + out +
-                          "' --world '" + kWorld + "' --plan '" + kPlan +
-                          "' --strategy none --seed 1 --realtime --until-sim-s 5"
-                          " --timeout-s 30 --quiet >'" + out + "/run_trial.log' 2>&1";
-  const int status = std::system(cmd.c_str());
-  std::ifstream log_in(out + "/run_trial.log");
-  std::ostringstream log_text;
-  log_text << log_in.rdbuf();
-  INFO("run_trial.sh output:\n" << log_text.str());
+  std::string log;
+  const int status =
+      RunTrialScript(out, "--strategy none --seed 1 --realtime --until-sim-s 5 --timeout-s 30", &log);
+  INFO("run_trial.sh output:\n" << log);
   REQUIRE(WIFEXITED(status));
   REQUIRE(WEXITSTATUS(status) == 0);
   const YAML::Node summary = YAML::LoadFile(out + "/summary.json");
