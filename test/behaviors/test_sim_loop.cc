@@ -250,7 +250,7 @@ TEST_CASE("Hallway to (5, 4): GoToXY with the avoiders, then with VFH added", "[
 // (sequence 2) is gated on the completion of VISUAL_TRACK_OBJECT (target-visible, condition 0).
 // The explorers' parameters as lib.yaml gives them (the last one is the vote).
 const std::vector<std::pair<const char*, double>> kExploreParams = {
-    {"cell_m", 0.5}, {"look_m", 4.0}, {"open_m", 0.7}, {"max_speed_m_s", 0.6}, {"vote", 2.0}};
+    {"look_m", 4.0}, {"open_m", 0.7}, {"max_speed_m_s", 0.6}, {"vote", 2.0}};
 
 void DispatchFindGet(Loop* loop, std::int64_t id, bool laser) {
   std::vector<NodeSpec> n = {

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "behaviors/registry.h"
@@ -215,20 +216,14 @@ dbhg::core::HierarchyDescription RealFindGet(std::int64_t id) {
   d.nodes.back().params.AddText("sensor", "sonar");
   d.nodes.back().params.AddText("color", "yellow");
   // The explorers as behaviors/lib.yaml has them (WallFollow and LaserWallFollow).
-  d.nodes.push(Real(4, "coverage_explore", "WallFollow", 1, kVW, 2));
-  d.nodes.back().params.AddText("sensor", "sonar");
-  d.nodes.back().params.AddNumber("cell_m", 0.5);
-  d.nodes.back().params.AddNumber("look_m", 4.0);
-  d.nodes.back().params.AddNumber("open_m", 0.7);
-  d.nodes.back().params.AddNumber("max_speed_m_s", 0.6);
-  d.nodes.back().params.AddNumber("vote", 2);
-  d.nodes.push(Real(4, "coverage_explore", "LaserWallFollow", 1, kVW, 3));
-  d.nodes.back().params.AddText("sensor", "laser");
-  d.nodes.back().params.AddNumber("cell_m", 0.5);
-  d.nodes.back().params.AddNumber("look_m", 4.0);
-  d.nodes.back().params.AddNumber("open_m", 0.7);
-  d.nodes.back().params.AddNumber("max_speed_m_s", 0.6);
-  d.nodes.back().params.AddNumber("vote", 3);
+  for (const auto& [name, sensor, vote] : {std::tuple{"WallFollow", "sonar", 2}, std::tuple{"LaserWallFollow", "laser", 3}}) {
+    d.nodes.push(Real(4, "coverage_explore", name, 1, kVW, vote));
+    d.nodes.back().params.AddText("sensor", sensor);
+    d.nodes.back().params.AddNumber("look_m", 4.0);
+    d.nodes.back().params.AddNumber("open_m", 0.7);
+    d.nodes.back().params.AddNumber("max_speed_m_s", 0.6);
+    d.nodes.back().params.AddNumber("vote", vote);
+  }
   d.nodes.push(Real(0, "locate_target", "LocateTarget", 1, kC, 1));
   d.nodes.back().params.AddText("color", "yellow");
   d.nodes.push(Real(0, "grab", "Grab", 1, kG, 5));

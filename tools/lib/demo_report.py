@@ -65,6 +65,16 @@ def progress(clock="t_s"):
         sys.stdout.flush()
 
 
+def print_table(rows):
+    """rows[0] is the header; columns padded to their widest cell."""
+    widths = [max(len(str(r[i])) for r in rows) for i in range(len(rows[0]))]
+    print()
+    for i, r in enumerate(rows):
+        print("  " + "  ".join(str(c).ljust(w) for c, w in zip(r, widths)))
+        if i == 0:
+            print("  " + "  ".join("-" * w for w in widths))
+
+
 def load(path):
     try:
         with open(path) as f:
@@ -82,12 +92,7 @@ def table(trial):
         rows.append((op.get("target", ""), op.get("name", ""), "+".join(sensors) or "-",
                      op.get("arbiter") or "-", ", ".join(op.get("behaviors", [])) or "-",
                      op.get("outcome", ""), "%.1f" % op.get("duration_s", 0.0)))
-    widths = [max(len(str(r[i])) for r in rows) for i in range(len(rows[0]))]
-    print()
-    for i, r in enumerate(rows):
-        print("  " + "  ".join(str(c).ljust(w) for c, w in zip(r, widths)))
-        if i == 0:
-            print("  " + "  ".join("-" * w for w in widths))
+    print_table(rows)
     print()
     print("  mission: %s (%s)" % (d.get("result", "?"), d.get("reason", "") or "all targets"))
     print("  targets delivered (ground truth): %s" % s.get("delivered", "?"))
@@ -106,12 +111,7 @@ def compare(base, names):
         err = ((s.get("truth", {}).get("x_m", 0) - goal[0]) ** 2 + (s.get("truth", {}).get("y_m", 0) - goal[1]) ** 2) ** 0.5
         rows.append((n, "yes" if ops else "no", "%.1f" % ops[0]["ended_s"] if ops else "-", "%.3f" % err,
                      "%.2f" % s.get("path_length_m", 0.0), str(s.get("behavior_switches", "?"))))
-    widths = [max(len(str(r[i])) for r in rows) for i in range(len(rows[0]))]
-    print()
-    for i, r in enumerate(rows):
-        print("  " + "  ".join(str(c).ljust(w) for c, w in zip(r, widths)))
-        if i == 0:
-            print("  " + "  ".join("-" * w for w in widths))
+    print_table(rows)
     print("\n  paper (Fig. 3): 28 s and 0.2 m without VFH, 12 s and < 0.05 m with it")
 
 
