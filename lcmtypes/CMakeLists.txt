@@ -4,7 +4,7 @@ set(DBHG_LCM_TYPES
   header_t odometry_t sonar_t laser_t blob_t blobs_t gripper_t bumpers_t frame_t cmd_t
   device_t device_cmd_t power_t truth_t
   ubf_param_t ubf_gate_t ubf_node_t ubf_condition_t ubf_hierarchy_t ubf_status_t
-  op_param_t op_task_t op_t dbhg_item_t dbhg_status_t)
+  op_param_t op_task_t op_t dbhg_item_t dbhg_status_t ack_t)
 set(DBHG_LCM_TYPES ${DBHG_LCM_TYPES} PARENT_SCOPE)
 
 set(cpp_dir ${CMAKE_CURRENT_BINARY_DIR}/cpp)
@@ -60,7 +60,7 @@ target_link_libraries(dbhg_lcmtypes INTERFACE PkgConfig::LCM)
 target_compile_features(dbhg_lcmtypes INTERFACE cxx_std_17)
 
 # Real-time transport: preallocated encode/publish, raw subscribe/decode, count validation.
-add_library(dbhg_bus STATIC bus/bus.cc bus/validate.cc)
+add_library(dbhg_bus STATIC bus/bus.cc bus/validate.cc bus/lockstep.cc bus/lcm_log.cc)
 add_library(dbhg::bus ALIAS dbhg_bus)
 target_include_directories(dbhg_bus PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dbhg_bus PUBLIC dbhg::lcmtypes Threads::Threads)

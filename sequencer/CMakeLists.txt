@@ -26,7 +26,7 @@ target_sources(dbhg_sequencer_lib PRIVATE
   script.cc)
 target_link_libraries(dbhg_sequencer_lib PUBLIC dbhg::bus)
 
-add_executable(dbhg_sequencer apps/dbhg_sequencer.cc)
+add_executable(dbhg_sequencer apps/dbhg_sequencer.cc apps/sequencer_node.cc)
 target_link_libraries(dbhg_sequencer PRIVATE dbhg::sequencer dbhg::bus)
 dbhg_target_warnings(dbhg_sequencer)
 

@@ -16,7 +16,7 @@
 
 #include "lcmtypes/bus/bus.h"
 #include "sim_ode/cli.h"
-#include "sim_ode/lcm_log.h"
+#include "lcmtypes/bus/lcm_log.h"
 #include "sim_ode/world.h"
 
 namespace {
@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
   std::string error;
   auto bus = dbhg::bus::Bus::Open(url, &error);
   if (!bus) BadInput("--lcm-url '" + url + "': " + error);
-  dbhg::sim::LcmLogWriter log;
+  dbhg::bus::LcmLogWriter log;
   if (!record.empty() && !log.Open(record))
     BadInput("--record '" + record + "': cannot create the file");
 

@@ -8,18 +8,22 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <deque>
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <set>
 #include <string>
+#include <vector>
 
 #include <poll.h>
 #include <time.h>
 
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/lockstep.h"
 #include "sim_ode/cli.h"
-#include "sim_ode/lcm_log.h"
+#include "lcmtypes/bus/lcm_log.h"
 #include "sim_ode/simulator.h"
 #include "sim_ode/world.h"
 
@@ -32,7 +36,8 @@ std::atomic<bool> g_stop{false};
 void OnSignal(int /*sig*/) { g_stop = true; }
 
 constexpr char kUsage[] =
-    "Usage: p2at_sim --world WORLD.yaml [--lockstep|--realtime] [--seed N] [--duration S]\n"
+    "Usage: p2at_sim --world WORLD.yaml [--lockstep|--realtime] [--lockstep-with NAMES]\n"
+    "                [--seed N] [--duration S]\n"
     "                [--lcm-url URL] [--fail DEVICE@T[:UNTIL]]... [--noise KEY=V[,KEY=V]]\n"
     "                [--laser-readings 181|361] [--battery-capacity-wh WH]\n"
     "                [--battery-initial-pct PCT] [--devices-off DEV[,DEV]] [--log FILE] [--quiet]\n"
@@ -42,6 +47,10 @@ constexpr char kUsage[] =
     "every 100 ms frame; obeys P2AT_CMD and P2AT_DEVICE_CMD.\n"
     "  --lockstep          (default) wait for the P2AT_CMD answering each frame, republish a\n"
     "                      frame after 200 ms of wall time without one\n"
+    "  --lockstep-with N,.. lockstep: the participants that must acknowledge each frame before\n"
+    "                      the next (default: controller). `controller` answers with P2AT_CMD,\n"
+    "                      every other name with LOCKSTEP_ACK (docs/CONTRACTS.md); a silent one\n"
+    "                      is named on stderr every 3 s of wall time\n"
     "  --realtime          step on the wall clock, apply the newest command\n"
     "  --seed N            noise seed (default 1); the same seed gives the same lockstep run\n"
     "  --duration S        stop after S simulated seconds (default: run until SIGINT/SIGTERM)\n"
@@ -80,6 +89,7 @@ struct Args {
   std::string devices_off;
   std::string log;
   std::string hold_until;
+  std::vector<std::string> lockstep_with{"controller"};
   bool quiet = false;
 };
 
@@ -135,6 +145,20 @@ Args ParseArgs(int argc, char** argv) {
       a.hold_until = value();
       if (a.hold_until.empty() || a.hold_until.size() > 15)
         BadInput("--hold-until expects a channel name of 1 to 15 characters");
+    } else if (flag == "--lockstep-with") {
+      a.lockstep_with.clear();
+      std::stringstream in(value());
+      std::string name;
+      while (std::getline(in, name, ',')) {
+        if (name.empty() || name.size() > 31) {
+          BadInput("--lockstep-with expects participant names of 1 to 31 characters");
+        }
+        for (const auto& seen : a.lockstep_with) {
+          if (seen == name) BadInput("--lockstep-with names '" + name + "' twice");
+        }
+        a.lockstep_with.push_back(name);
+      }
+      if (a.lockstep_with.empty()) BadInput("--lockstep-with needs at least one participant");
     } else if (flag == "--quiet") {
       a.quiet = true;
     } else {
@@ -185,7 +209,7 @@ std::int64_t RealtimeUs() {
 // Publishers for every channel of a frame; the log sees first publications only.
 class FramePublisher {
  public:
-  FramePublisher(dbhg::bus::Bus* bus, dbhg::sim::LcmLogWriter* log)
+  FramePublisher(dbhg::bus::Bus* bus, dbhg::bus::LcmLogWriter* log)
       : log_(log),
         odometry_(bus, dbhg::bus::kChannelOdometry),
         sonar_(bus, dbhg::bus::kChannelSonar),
@@ -222,7 +246,7 @@ class FramePublisher {
     pub.Publish(msg);
     if (first && log_ != nullptr) log_->Write(pub.channel(), msg);
   }
-  dbhg::sim::LcmLogWriter* log_;
+  dbhg::bus::LcmLogWriter* log_;
   dbhg::bus::Publisher<dbhg::odometry_t> odometry_;
   dbhg::bus::Publisher<dbhg::sonar_t> sonar_;
   dbhg::bus::Publisher<dbhg::laser_t> laser_;
@@ -257,7 +281,7 @@ int main(int argc, char** argv) {
   std::string error;
   std::unique_ptr<dbhg::bus::Bus> bus = dbhg::bus::Bus::Open(args.lcm_url, &error);
   if (!bus) BadInput("--lcm-url '" + args.lcm_url + "': " + error);
-  dbhg::sim::LcmLogWriter log;
+  dbhg::bus::LcmLogWriter log;
   if (!args.log.empty() && !log.Open(args.log))
     BadInput("--log '" + args.log + "': cannot create the file");
 
@@ -286,6 +310,32 @@ int main(int argc, char** argv) {
                                                *cmd = c;
                                                have_cmd = true;
                                              });
+  // The other participants' acknowledgements of the current frame (docs/CONTRACTS.md).
+  std::vector<std::string> participants;
+  bool controller_participates = false;
+  for (const auto& name : args.lockstep_with) {
+    if (name == "controller") {
+      controller_participates = true;
+    } else {
+      participants.push_back(name);
+    }
+  }
+  std::set<std::string> waiting(participants.begin(), participants.end());
+  std::int64_t frame_utime = 0;
+  dbhg::bus::Subscriber<dbhg::ack_t> ack_sub(
+      bus.get(), dbhg::bus::kChannelAck, [&](const dbhg::ack_t& a) {
+        if (!args.lockstep || a.header.frame != sim.frame() || a.header.utime != frame_utime) return;
+        const std::string name(dbhg::bus::GetName(a.participant));
+        waiting.erase(name);
+        if (a.leaving) {
+          participants.erase(std::remove(participants.begin(), participants.end(), name),
+                             participants.end());
+          if (!args.quiet) {
+            std::cerr << "p2at_sim: " << name << " left the lockstep at frame " << a.header.frame
+                      << "\n";
+          }
+        }
+      });
   dbhg::bus::Subscriber<dbhg::device_cmd_t> dev_sub(bus.get(), dbhg::bus::kChannelDeviceCmd,
                                                     [&](const dbhg::device_cmd_t& d) {
                                                       if (device_cmds.size() < 64)
@@ -319,8 +369,14 @@ int main(int argc, char** argv) {
 
   if (args.lockstep) {
     sim.BuildFrame(true, msgs.get());
+    frame_utime = msgs->frame.header.utime;
     publisher.Publish(*msgs, true);
     std::int64_t published_at = MonotonicUs();
+    std::int64_t frame_started_at = published_at;
+    std::int64_t last_stall_log = published_at;
+    // Every participant is done with the frame: the controller answered (when it takes part)
+    // and every other participant acknowledged.
+    auto all_done = [&] { return (answered || !controller_participates) && waiting.empty(); };
     while (!done()) {
       const std::int64_t waited_us = MonotonicUs() - published_at;
       const int timeout_ms =
@@ -330,7 +386,16 @@ int main(int argc, char** argv) {
         std::cerr << "p2at_sim: LCM handle failed\n";
         return 1;
       }
-      if (answered && !gate_open) {
+      if (!all_done() && MonotonicUs() - last_stall_log >= 3000000) {
+        // A silent participant stalls the run: say who, never hang silently.
+        std::string who = (!answered && controller_participates) ? "controller" : "";
+        for (const auto& name : waiting) who += (who.empty() ? "" : ", ") + name;
+        std::fprintf(stderr, "p2at_sim: frame %lld (%.1f s) waiting %.0f s for %s\n",
+                     static_cast<long long>(sim.frame()), sim.now_s(),
+                     static_cast<double>(MonotonicUs() - frame_started_at) * 1e-6, who.c_str());
+        last_stall_log = MonotonicUs();
+      }
+      if (all_done() && !gate_open) {
         // Held at the start: devices switch, time does not pass. The republication below
         // keeps frame 0 (with P2AT_POWER) in front of whoever waits for it.
         while (!device_cmds.empty()) {
@@ -338,17 +403,21 @@ int main(int argc, char** argv) {
           device_cmds.pop_front();
         }
       }
-      if (answered && gate_open) {
+      if (all_done() && gate_open) {
         while (!device_cmds.empty()) {
           sim.ApplyDeviceCommand(device_cmds.front());
           device_cmds.pop_front();
         }
-        sim.SetCommand(*cmd);
+        if (have_cmd) sim.SetCommand(*cmd);
         sim.Step();
         answered = false;
+        waiting.insert(participants.begin(), participants.end());
         sim.BuildFrame(true, msgs.get());
+        frame_utime = msgs->frame.header.utime;
         publisher.Publish(*msgs, true);
         published_at = MonotonicUs();
+        frame_started_at = published_at;
+        last_stall_log = published_at;
       } else if (MonotonicUs() - published_at >= 200000) {
         ++msgs->frame.republished;
         ++republications;

@@ -214,10 +214,13 @@ void Controller::Tick(std::int64_t now_us, std::int64_t header_utime, std::int64
   ++tick_;
   const float us = std::chrono::duration<float, std::micro>(Clock::now() - start).count();
   RecordTickTime(us);
-  status->tick_us_last = tick_us_last_;
-  status->tick_us_p50 = tick_us_p50_;
-  status->tick_us_p99 = tick_us_p99_;
-  status->tick_us_max = tick_us_max_;
+  // In lockstep the status carries no wall-clock measurement: two runs of one seed publish the
+  // same bytes (docs/CONTRACTS.md). The figures stay readable through tick_us_p50() and friends.
+  const bool wall_figures = config_.mode != Mode::kLockstep;
+  status->tick_us_last = wall_figures ? tick_us_last_ : 0.0F;
+  status->tick_us_p50 = wall_figures ? tick_us_p50_ : 0.0F;
+  status->tick_us_p99 = wall_figures ? tick_us_p99_ : 0.0F;
+  status->tick_us_max = wall_figures ? tick_us_max_ : 0.0F;
 }
 
 void Controller::FillStatus(std::int64_t header_utime, std::int64_t frame, std::int8_t run_state,

@@ -79,6 +79,11 @@ class Controller {
   std::int64_t ticks() const noexcept { return tick_; }
   std::uint64_t swaps() const noexcept { return runner_.swaps(); }
   std::int64_t running_id() noexcept { return runner_.active_id(); }
+  /// Tick durations [us] over the last 1024 ticks (wall clock; in lockstep only here, not in
+  /// the status).
+  float tick_us_p50() const noexcept { return tick_us_p50_; }
+  float tick_us_p99() const noexcept { return tick_us_p99_; }
+  float tick_us_max() const noexcept { return tick_us_max_; }
 
  private:
   std::int64_t Stamp(const dbhg::header_t& h, std::int64_t receive_us) const noexcept {

@@ -50,7 +50,17 @@ struct ControllerNode::Subscriptions {
             [n](const dbhg::ubf_hierarchy_t& m) { n->controller_->OnHierarchy(m); },
             [n](const dbhg::ubf_hierarchy_t& m, const char* reason) {
               n->controller_->OnInvalidHierarchy(m, reason);
-            }) {}
+            }) {
+    // A republished frame repeats its sensor messages: the state takes each once (a scan
+    // counted twice in the visit grid would make two runs of one seed differ).
+    odometry.DropRepeats();
+    sonar.DropRepeats();
+    laser.DropRepeats();
+    blobs.DropRepeats();
+    gripper.DropRepeats();
+    bumpers.DropRepeats();
+    power.DropRepeats();
+  }
 
   template <class F>
   void ForEach(F f) const {
@@ -99,7 +109,14 @@ void ControllerNode::UpdateCounters() noexcept {
 }
 
 void ControllerNode::Publish() noexcept {
-  cmd_pub_.Publish(*cmd_);
+  if (controller_->config().mode == Mode::kLockstep) {
+    // P2AT_CMD is the controller's acknowledgement of the frame: everything else it publishes
+    // for the frame goes first, so it has reached every socket before the simulator steps.
+    status_pub_.Publish(*status_);
+    cmd_pub_.Publish(*cmd_);
+    return;
+  }
+  cmd_pub_.Publish(*cmd_);  // real time: the command first, it bounds the reaction time
   status_pub_.Publish(*status_);
 }
 

@@ -158,8 +158,12 @@ int main(int argc, char** argv) {
                registry->predicates.types().size());
   const int rc = node->Run(g_stop, max_ticks);
   const auto& lo = node->controller().laser_odometry();
-  std::fprintf(stderr, "ubf_controller: stopped after %lld ticks (scans matched %lld, rejected %lld)\n",
-               static_cast<long long>(node->controller().ticks()), static_cast<long long>(lo.matches()),
-               static_cast<long long>(lo.rejects()));
+  const auto& c = node->controller();
+  std::fprintf(stderr,
+               "ubf_controller: stopped after %lld ticks (scans matched %lld, rejected %lld; tick "
+               "p50 %.1f us, p99 %.1f us, max %.1f us)\n",
+               static_cast<long long>(c.ticks()), static_cast<long long>(lo.matches()),
+               static_cast<long long>(lo.rejects()), static_cast<double>(c.tick_us_p50()),
+               static_cast<double>(c.tick_us_p99()), static_cast<double>(c.tick_us_max()));
   return rc;
 }

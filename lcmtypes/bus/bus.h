@@ -53,6 +53,7 @@ struct SubscriberCounters {
   std::uint64_t undecodable = 0;  ///< wrong fingerprint, truncated, or trailing bytes
   std::uint64_t rejected = 0;     ///< decoded but failed validation (counts above capacity, ...)
   std::uint64_t errors = 0;       ///< an exception was caught in decoding or in the callback
+  std::uint64_t repeats = 0;      ///< with DropRepeats(): a republication of the last message
 };
 
 template <class T>
@@ -132,6 +133,9 @@ class Subscriber {
   Subscriber& operator=(const Subscriber&) = delete;
 
   const SubscriberCounters& counters() const { return counters_; }
+  /// From now on a message with the same header (seq, utime, frame) as the last one delivered is
+  /// a republication (the lockstep simulator's, docs/CONTRACTS.md) and is dropped, counted.
+  void DropRepeats() noexcept { drop_repeats_ = true; }
   const char* channel() const { return channel_; }
   /// The reason the last rejected message was rejected (a static string), or nullptr.
   const char* last_reject_reason() const { return last_reason_; }
@@ -153,6 +157,15 @@ class Subscriber {
         if (on_reject_) on_reject_(*msg_, reason);
         return;
       }
+      if (drop_repeats_) {
+        const auto& h = msg_->header;
+        if (have_last_ && h.seq == last_.seq && h.utime == last_.utime && h.frame == last_.frame) {
+          ++counters_.repeats;
+          return;
+        }
+        last_ = h;
+        have_last_ = true;
+      }
       ++counters_.accepted;
       if (on_message_) on_message_(*msg_);
     } catch (...) {
@@ -173,6 +186,9 @@ class Subscriber {
   lcm_subscription_t* subscription_ = nullptr;
   SubscriberCounters counters_;
   const char* last_reason_ = nullptr;
+  bool drop_repeats_ = false;
+  bool have_last_ = false;
+  dbhg::header_t last_{};
 };
 
 /// Copies a NUL-terminated name into a fixed int8 array of LCM (truncating, always terminated).

@@ -22,6 +22,8 @@ inline constexpr char kChannelGripper[] = "P2AT_GRIPPER";
 inline constexpr char kChannelBumpers[] = "P2AT_BUMPERS";
 inline constexpr char kChannelFrame[] = "P2AT_FRAME";
 inline constexpr char kChannelTruth[] = "SIM_TRUTH";
+/// Lockstep acknowledgements of the participants other than the controller (ack_t).
+inline constexpr char kChannelAck[] = "LOCKSTEP_ACK";
 
 /// The default LCM URL of every process: multicast that never leaves the host (ttl=0).
 inline constexpr char kDefaultLcmUrl[] = "udpm://239.255.76.67:7667?ttl=0";
@@ -40,7 +42,7 @@ static_assert(internal::ShortName(kChannelOp) && internal::ShortName(kChannelDbh
                   internal::ShortName(kChannelSonar) && internal::ShortName(kChannelLaser) &&
                   internal::ShortName(kChannelBlobs) && internal::ShortName(kChannelGripper) &&
                   internal::ShortName(kChannelBumpers) && internal::ShortName(kChannelFrame) &&
-                  internal::ShortName(kChannelTruth),
+                  internal::ShortName(kChannelTruth) && internal::ShortName(kChannelAck),
               "channel names must fit libstdc++'s short-string buffer");
 
 }  // namespace dbhg::bus

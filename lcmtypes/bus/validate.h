@@ -5,6 +5,7 @@
 // floating-point fields for NaN. Each Check() returns nullptr for a valid message, otherwise a
 // static string naming the field and the rule ("sonar_t.count > 16").
 
+#include "dbhg/ack_t.hpp"
 #include "dbhg/blobs_t.hpp"
 #include "dbhg/bumpers_t.hpp"
 #include "dbhg/cmd_t.hpp"
@@ -40,5 +41,6 @@ const char* Check(const dbhg::ubf_hierarchy_t& m) noexcept;
 const char* Check(const dbhg::ubf_status_t& m) noexcept;
 const char* Check(const dbhg::op_t& m) noexcept;
 const char* Check(const dbhg::dbhg_status_t& m) noexcept;
+const char* Check(const dbhg::ack_t& m) noexcept;
 
 }  // namespace dbhg::bus

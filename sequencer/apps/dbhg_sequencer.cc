@@ -17,20 +17,17 @@
 #include <vector>
 
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/lockstep.h"
+#include "sequencer/apps/sequencer_node.h"
 #include "sequencer/executive.h"
 #include "sequencer/hierarchy_msg.h"
 #include "sequencer/library_loader.h"
 #include "sequencer/planner.h"
-#include "sequencer/robot_clock.h"
 #include "sequencer/script.h"
 
 namespace {
 
-using dbhg::sequencer::DeviceCommand;
-using dbhg::sequencer::Executive;
 using dbhg::sequencer::ExecutiveOptions;
-using dbhg::sequencer::HierarchyDispatch;
-using dbhg::sequencer::LogEntry;
 
 volatile std::sig_atomic_t g_stop = 0;
 void OnSignal(int /*signal*/) { g_stop = 1; }
@@ -39,7 +36,7 @@ constexpr char kUsage[] =
     "usage: dbhg_sequencer --behaviors LIB.yaml [--behaviors ADDON.yaml ...]\n"
     "                      [--script EVENTS.yaml] [--lcm-url URL] [--resend-ms N]\n"
     "                      [--switch-on-timeout-s S] [--status-period-ms N]\n"
-    "                      [--keep-on DEVICE ...] [--quiet]\n"
+    "                      [--keep-on DEVICE ...] [--lockstep] [--id-base N] [--quiet]\n"
     "\n"
     "The DBHG Behavior Executive. Live (no --script): reads DBHG_OP, P2AT_POWER, UBF_STATUS;\n"
     "sends UBF_HIERARCHY, P2AT_DEVICE_CMD, DBHG_STATUS; logs its decisions as JSON lines on\n"
@@ -52,6 +49,12 @@ constexpr char kUsage[] =
     "  --switch-on-timeout-s S a device switched on must publish within S (default 5)\n"
     "  --status-period-ms N    DBHG_STATUS at least this often (default 1000)\n"
     "  --keep-on DEVICE        never switch DEVICE off (sonar, laser, camera, gripper, bumpers)\n"
+    "  --lockstep              take part in the simulator's lockstep as `sequencer`: act once\n"
+    "                          per P2AT_FRAME on what arrived since the last, on sim time, and\n"
+    "                          acknowledge on LOCKSTEP_ACK (docs/CONTRACTS.md)\n"
+    "  --id-base N             hierarchy and request ids start at N (+1000 x the first lockstep\n"
+    "                          frame); default: the start time in microseconds (real time), 1\n"
+    "                          (lockstep)\n"
     "  --quiet                 no log lines on stdout (live only)\n";
 
 [[noreturn]] void BadInput(const std::string& message) {
@@ -76,131 +79,86 @@ std::int64_t MonotonicMicros() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
 }
 
-std::int64_t RealtimeMicros() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
-}
-
-// The bus side of the executive's decisions.
-class BusOutput : public dbhg::sequencer::ExecutiveOutput {
+// The node's messages onto the bus.
+class BusOutputs : public dbhg::sequencer::NodeOutputs {
  public:
-  BusOutput(dbhg::bus::Bus* bus, const dbhg::sequencer::RobotClock* clock, bool quiet)
-      : clock_(clock),
-        hierarchy_(bus, dbhg::bus::kChannelHierarchy),
+  explicit BusOutputs(dbhg::bus::Bus* bus)
+      : hierarchy_(bus, dbhg::bus::kChannelHierarchy),
         devices_(bus, dbhg::bus::kChannelDeviceCmd),
-        quiet_(quiet),
-        msg_(std::make_unique<dbhg::ubf_hierarchy_t>()) {}
-
-  void SendHierarchy(const HierarchyDispatch& dispatch) override {
-    std::string error;
-    if (!dbhg::sequencer::ToMessage(dispatch, clock_->stamp(), hierarchy_seq_++, msg_.get(),
-                                    &error)) {
-      // CheckFits ran when the item was planned; reaching here is a programming error.
-      std::cerr << "dbhg_sequencer: hierarchy " << dispatch.hierarchy_id << " not sent: " << error
-                << "\n";
-      return;
-    }
-    if (!hierarchy_.Publish(*msg_)) {
-      std::cerr << "dbhg_sequencer: publishing UBF_HIERARCHY failed\n";
-    }
+        status_(bus, dbhg::bus::kChannelDbhgStatus) {}
+  void Hierarchy(const dbhg::ubf_hierarchy_t& msg) override {
+    Count(hierarchy_.Publish(msg), "UBF_HIERARCHY");
   }
-
-  void SendDevices(const DeviceCommand& command) override {
-    dbhg::device_cmd_t msg;
-    dbhg::sequencer::ToMessage(command, clock_->stamp(), devices_seq_++, &msg);
-    if (!devices_.Publish(msg)) std::cerr << "dbhg_sequencer: publishing P2AT_DEVICE_CMD failed\n";
+  void Devices(const dbhg::device_cmd_t& msg) override {
+    Count(devices_.Publish(msg), "P2AT_DEVICE_CMD");
   }
-
-  void Log(const LogEntry& entry) override {
-    if (quiet_) return;
-    // Live lines carry the robot's time (sim time in lockstep), as every stamp sent does.
-    LogEntry stamped = entry;
-    stamped.time_us = clock_->stamp();
-    std::cout << dbhg::sequencer::LogEntryToJson(stamped) << std::endl;
+  void Status(const dbhg::dbhg_status_t& msg) override {
+    Count(status_.Publish(msg), "DBHG_STATUS");
+  }
+  int TakePublished() {
+    const int n = published_;
+    published_ = 0;
+    return n;
   }
 
  private:
-  const dbhg::sequencer::RobotClock* clock_;
+  void Count(bool ok, const char* channel) {
+    if (ok) {
+      ++published_;
+    } else {
+      std::cerr << "dbhg_sequencer: publishing " << channel << " failed\n";
+    }
+  }
   dbhg::bus::Publisher<dbhg::ubf_hierarchy_t> hierarchy_;
   dbhg::bus::Publisher<dbhg::device_cmd_t> devices_;
-  bool quiet_;
-  std::unique_ptr<dbhg::ubf_hierarchy_t> msg_;
-  std::int64_t hierarchy_seq_ = 0;
-  std::int64_t devices_seq_ = 0;
+  dbhg::bus::Publisher<dbhg::dbhg_status_t> status_;
+  int published_ = 0;
 };
 
 int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
-            ExecutiveOptions options, std::int64_t status_period_us, bool quiet) {
+            const dbhg::sequencer::NodeOptions& options, bool quiet) {
   std::string error;
   auto bus = dbhg::bus::Bus::Open(url, &error);
   if (!bus) BadInput(error);
-  // Ids stay unique across restarts: they start at the start time in microseconds, and a run
-  // sends far fewer than one hierarchy per microsecond.
-  const std::int64_t start_id = RealtimeMicros();
-  options.first_hierarchy_id = start_id;
-  options.first_request_id = start_id;
-  // Resends and switch-on timeouts count sim time in lockstep, wall time otherwise.
-  dbhg::sequencer::RobotClock clock;
-  BusOutput output(bus.get(), &clock, quiet);
-  auto now = [&clock] { return clock.Now(MonotonicMicros()); };
-  Executive executive(
-      &library,
-      [](const dbhg::sequencer::Library& lib, const dbhg::sequencer::Op& op,
-         const dbhg::sequencer::PlanContext& context) {
-        return dbhg::sequencer::PlanOp(lib, op, context);
-      },
-      &output, options);
+  BusOutputs outputs(bus.get());
+  dbhg::sequencer::SequencerNode node(&library, options, &outputs, quiet ? nullptr : &std::cout);
 
   dbhg::bus::Subscriber<dbhg::op_t> ops(
-      bus.get(), dbhg::bus::kChannelOp,
-      [&](const dbhg::op_t& msg) {
-        dbhg::sequencer::Op op;
-        dbhg::sequencer::OpCommand command{};
-        std::string why;
-        if (dbhg::sequencer::FromMessage(msg, &op, &command, &why)) {
-          executive.OnOp(now(), op, command);
-        } else {
-          executive.OnBadOp(now(), msg.op_id, msg.name, why);
-        }
-      },
-      [&](const dbhg::op_t& msg, const char* reason) {
-        executive.OnBadOp(now(), msg.op_id, msg.name, reason);
-      });
+      bus.get(), dbhg::bus::kChannelOp, [&](const dbhg::op_t& msg) { node.OnOp(msg); },
+      [&](const dbhg::op_t& msg, const char* reason) { node.OnBadOp(msg, reason); });
   dbhg::bus::Subscriber<dbhg::power_t> power(
-      bus.get(), dbhg::bus::kChannelPower, [&](const dbhg::power_t& msg) {
-        clock.OnStamp(msg.header.utime, std::nullopt, MonotonicMicros());
-        executive.OnPower(now(), dbhg::sequencer::FromMessage(msg));
-      });
+      bus.get(), dbhg::bus::kChannelPower, [&](const dbhg::power_t& msg) { node.OnPower(msg); });
   dbhg::bus::Subscriber<dbhg::ubf_status_t> status(
-      bus.get(), dbhg::bus::kChannelUbfStatus, [&](const dbhg::ubf_status_t& msg) {
-        clock.OnStamp(msg.header.utime, msg.mode == dbhg::ubf_status_t::MODE_LOCKSTEP,
-                      MonotonicMicros());
-        executive.OnStatus(now(), dbhg::sequencer::FromMessage(msg));
-      });
-  dbhg::bus::Publisher<dbhg::dbhg_status_t> status_out(bus.get(), dbhg::bus::kChannelDbhgStatus);
+      bus.get(), dbhg::bus::kChannelUbfStatus,
+      [&](const dbhg::ubf_status_t& msg) { node.OnStatus(msg); });
+  std::unique_ptr<dbhg::bus::LockstepParticipant> lockstep;
+  if (options.lockstep) {
+    power.DropRepeats();  // a republished frame repeats its P2AT_POWER
+    lockstep = std::make_unique<dbhg::bus::LockstepParticipant>(
+        bus.get(), "sequencer", [&](const dbhg::frame_t& frame) {
+          node.ActOnFrame(frame);
+          lockstep->CountPublished(outputs.TakePublished());
+        });
+  }
 
-  std::cerr << "dbhg_sequencer: " << library.behaviors.size() << " behaviors, on " << url
-            << ", first hierarchy id " << start_id << "\n";
-  std::int64_t last_status_us = -status_period_us;
-  std::int64_t status_seq = 0;
-  dbhg::dbhg_status_t status_msg;
+  std::cerr << "dbhg_sequencer: " << library.behaviors.size() << " behaviors, on " << url << ", "
+            << (options.lockstep ? "lockstep" : "real time");
+  if (!options.lockstep) std::cerr << ", first hierarchy id " << node.first_hierarchy_id();
+  std::cerr << "\n";
   while (g_stop == 0) {
     if (bus->Handle(20) < 0) {
       if (g_stop != 0 || errno == EINTR) continue;  // a signal interrupted the wait
       std::cerr << "dbhg_sequencer: LCM handle failed\n";
       return 1;
     }
-    executive.Tick(now());
-    // The heartbeat is on the wall clock: the deliberator watches it even before a frame.
-    const std::int64_t wall_us = MonotonicMicros();
-    if (executive.TakeChanged() || wall_us - last_status_us >= status_period_us) {
-      dbhg::sequencer::ToStatusMessage(executive, clock.stamp(), status_seq++, &status_msg);
-      status_out.Publish(status_msg);
-      last_status_us = wall_us;
-    }
+    if (!options.lockstep) node.TickRealtime(MonotonicMicros());
   }
-  std::cerr << "dbhg_sequencer: stopping\n";
+  std::cerr << "dbhg_sequencer: stopping";
+  if (lockstep) {
+    std::cerr << " after " << lockstep->frames_acted() << " lockstep frames (first hierarchy id "
+              << node.first_hierarchy_id() << ")";
+  }
+  std::cerr << "\n";
   return 0;
 }
 
@@ -210,8 +168,9 @@ int Main(int argc, char** argv) {
   std::vector<std::string> libraries;
   std::string script_path;
   std::string url = dbhg::bus::kDefaultLcmUrl;
-  ExecutiveOptions options;
-  std::int64_t status_period_us = 1'000'000;
+  dbhg::sequencer::NodeOptions node_options;
+  ExecutiveOptions& options = node_options.executive;
+  std::int64_t& status_period_us = node_options.status_period_us;
   bool quiet = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -242,6 +201,10 @@ int Main(int argc, char** argv) {
                  "': valid devices are sonar, laser, camera, gripper, bumpers");
       }
       options.keep_on.insert(*device);
+    } else if (arg == "--lockstep") {
+      node_options.lockstep = true;
+    } else if (arg == "--id-base") {
+      node_options.id_base = ParseLong(arg, value(), 1, 4'000'000'000'000'000'000L);
     } else if (arg == "--quiet") {
       quiet = true;
     } else {
@@ -284,7 +247,7 @@ int Main(int argc, char** argv) {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
-  return RunLive(library, url, options, status_period_us, quiet);
+  return RunLive(library, url, node_options, quiet);
 }
 
 int main(int argc, char** argv) {

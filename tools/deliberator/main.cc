@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -19,6 +20,7 @@
 
 #include "dbhg/device_t.hpp"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/lockstep.h"
 #include "tools/deliberator/mission.h"
 #include "tools/deliberator/plan.h"
 #include "tools/deliberator/power_mdp.h"
@@ -34,7 +36,7 @@ void OnSignal(int sig) { g_signal = sig; }
 constexpr char kUsage[] =
     "usage: dbhg_deliberator --plan PLAN.yaml --strategy none|strict|lenient|predictive\n"
     "                        [--lcm-url URL] [--json-summary PATH] [--op-id-base N]\n"
-    "                        [--max-wall-s S]\n"
+    "                        [--max-wall-s S] [--lockstep]\n"
     "       dbhg_deliberator --plan PLAN.yaml --print-policy [--capacity-wh WH]\n"
     "                        [--objective charge|spudd_costs] [--json]\n"
     "\n"
@@ -51,7 +53,10 @@ constexpr char kUsage[] =
     "                       (applied by the sequencer); predictive: the power MDP's policy\n"
     "  --lcm-url URL        LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
     "  --json-summary PATH  write the machine-readable summary there at the end\n"
-    "  --op-id-base N       first op_id (default: from the wall clock, unique across restarts)\n"
+    "  --op-id-base N       op_ids start at N (+1000 x the first frame in lockstep; default:\n"
+    "                       from the wall clock in real time, 1 in lockstep)\n"
+    "  --lockstep           take part in the simulator's lockstep as `deliberator`: act once\n"
+    "                       per P2AT_FRAME, timers on sim time, acknowledge on LOCKSTEP_ACK\n"
     "  --max-wall-s S       give up after S seconds of wall time (default: no limit)\n"
     "  --print-policy       solve the predictive MDP offline, print its policy, exit (no bus)\n"
     "  --capacity-wh WH     battery capacity for --print-policy (default: the plan's)\n"
@@ -80,6 +85,7 @@ struct Options {
   std::string json_summary;
   std::optional<std::int64_t> op_id_base;
   double max_wall_s = 0.0;
+  bool lockstep = false;
   bool print_policy = false;
   double capacity_wh = 0.0;
   std::string objective;
@@ -112,6 +118,8 @@ Options ParseArgs(int argc, char** argv) {
     } else if (arg == "--max-wall-s") {
       o.max_wall_s = ParseNumber(arg, value());
       if (o.max_wall_s < 0) BadInput("--max-wall-s: must be >= 0");
+    } else if (arg == "--lockstep") {
+      o.lockstep = true;
     } else if (arg == "--print-policy") {
       o.print_policy = true;
     } else if (arg == "--capacity-wh") {
@@ -271,19 +279,39 @@ int Run(const Options& o) {
   if (!bus) BadInput("--lcm-url '" + o.lcm_url + "': " + error);
 
   const double start_wall = WallNow();
-  const std::int64_t op_id_base =
-      o.op_id_base.value_or(std::chrono::duration_cast<std::chrono::milliseconds>(
-                                std::chrono::system_clock::now().time_since_epoch())
-                                .count() *
-                            1000);
-  Mission mission(plan, strategy.get(), op_id_base, start_wall);
+  // Real time: op_ids unique across restarts from the wall clock. Lockstep: from the run (the
+  // base and the first frame acted on), so that two runs of one seed send the same OPs.
+  std::unique_ptr<Mission> mission;
+  auto start_mission = [&](std::int64_t first_op_id, double start_clock_s) {
+    mission = std::make_unique<Mission>(plan, strategy.get(), first_op_id, start_clock_s,
+                                        o.lockstep ? std::function<double()>(WallNow)
+                                                   : std::function<double()>());
+  };
+  if (!o.lockstep) {
+    start_mission(o.op_id_base.value_or(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                            std::chrono::system_clock::now().time_since_epoch())
+                                            .count() *
+                                        1000),
+                  start_wall);
+  }
 
   bus::Publisher<op_t> publisher(bus.get(), bus::kChannelOp, 4096);
-  bus::Subscriber<dbhg_status_t> status_sub(
-      bus.get(), bus::kChannelDbhgStatus,
-      [&](const dbhg_status_t& m) { mission.OnStatus(ToView(m), WallNow()); });
+  std::vector<dbhg_status_t> statuses;  // lockstep: what arrived since the last frame
+  std::vector<power_t> powers;
+  bus::Subscriber<dbhg_status_t> status_sub(bus.get(), bus::kChannelDbhgStatus,
+                                            [&](const dbhg_status_t& m) {
+                                              if (o.lockstep) {
+                                                if (m.header.frame >= 1) statuses.push_back(m);
+                                              } else {
+                                                mission->OnStatus(ToView(m), WallNow());
+                                              }
+                                            });
   bus::Subscriber<power_t> power_sub(bus.get(), bus::kChannelPower, [&](const power_t& m) {
-    mission.OnPower(ToView(m), WallNow());
+    if (o.lockstep) {
+      if (m.header.frame >= 1) powers.push_back(m);
+    } else {
+      mission->OnPower(ToView(m), WallNow());
+    }
   });
 
   std::signal(SIGINT, OnSignal);
@@ -291,50 +319,82 @@ int Run(const Options& o) {
   std::cout << "t_s=0.000 wall_s=0.000 event=start strategy=" << StrategyName(strategy->kind())
             << " plan=" << plan.path << " targets=" << plan.deliberator.targets.size()
             << " ops_per_target=" << plan.ops.size() << " lcm_url=\"" << o.lcm_url << "\""
-            << std::endl;
+            << (o.lockstep ? " lockstep=1" : "") << std::endl;
 
   std::int64_t seq = 0;
+  std::int64_t frame = 0;  // header.frame of what is sent (the frame acted on, in lockstep)
+  int published = 0;
   auto publish = [&](const std::vector<OpMessage>& messages) {
     for (const auto& msg : messages) {
-      const op_t m = ToMessage(msg, seq++);
+      op_t m = ToMessage(msg, seq++);
+      m.header.frame = frame;
       if (!publisher.Publish(m)) std::cerr << "dbhg_deliberator: publishing DBHG_OP failed\n";
+      ++published;
       if (msg.op.tasks.empty()) {
         // The clearing RESET is the last word: repeat it (same op_id) against datagram loss.
         for (int i = 0; i < 2; ++i) {
-          bus->Handle(30);
+          if (!o.lockstep) bus->Handle(30);  // never inside a handler (lockstep acts in one)
           publisher.Publish(m);
+          ++published;
         }
       }
     }
   };
   auto flush_events = [&]() {
-    for (const auto& e : mission.TakeEvents()) std::cout << FormatEvent(e) << "\n";
+    for (const auto& e : mission->TakeEvents()) std::cout << FormatEvent(e) << "\n";
     std::cout.flush();
   };
 
-  while (!mission.done()) {
-    bus->Handle(20);
-    const double now = WallNow();
-    if (g_signal != 0) {
-      publish(mission.Abort(std::string("interrupted by signal ") + std::to_string(g_signal), now));
-    } else if (o.max_wall_s > 0 && now - start_wall > o.max_wall_s) {
-      publish(mission.Abort("--max-wall-s " + std::to_string(o.max_wall_s) + " s elapsed", now));
-    } else {
-      publish(mission.Step(now));
-    }
-    flush_events();
+  std::unique_ptr<bus::LockstepParticipant> lockstep;
+  if (o.lockstep) {
+    power_sub.DropRepeats();  // a republished frame repeats its P2AT_POWER
+    lockstep = std::make_unique<bus::LockstepParticipant>(
+        bus.get(), "deliberator", [&](const frame_t& f) {
+          if (!mission) start_mission(o.op_id_base.value_or(1) + 1000 * f.header.frame, 0.0);
+          frame = f.header.frame;
+          published = 0;
+          const double clock_s = static_cast<double>(f.header.utime) * 1e-6;
+          for (const auto& p : powers) mission->OnPower(ToView(p), clock_s);
+          for (const auto& st : statuses) mission->OnStatus(ToView(st), clock_s);
+          powers.clear();
+          statuses.clear();
+          if (!mission->done()) publish(mission->Step(clock_s));
+          flush_events();
+          lockstep->CountPublished(published);
+          if (mission->done()) lockstep->Leave();  // this frame's acknowledgement says so
+        });
   }
 
+  // Lockstep: until the acknowledgement that leaves went out; real time: until the mission ends.
+  auto running = [&] { return o.lockstep ? !lockstep->left() : !mission->done(); };
+  while (running()) {
+    bus->Handle(20);
+    const double now = WallNow();
+    if (g_signal != 0 || (o.max_wall_s > 0 && now - start_wall > o.max_wall_s)) {
+      if (!mission) start_mission(o.op_id_base.value_or(1), 0.0);
+      const std::string why = g_signal != 0
+                                  ? std::string("interrupted by signal ") + std::to_string(g_signal)
+                                  : "--max-wall-s " + std::to_string(o.max_wall_s) + " s elapsed";
+      publish(mission->Abort(why, o.lockstep ? mission->time_s() : now));
+      flush_events();
+      break;
+    }
+    if (!o.lockstep) {
+      publish(mission->Step(now));
+      flush_events();
+    }
+  }
+  Mission& m_done = *mission;
   if (!o.json_summary.empty()) {
     std::ofstream out(o.json_summary);
-    out << SummaryJson(mission) << "\n";
+    out << SummaryJson(m_done) << "\n";
     if (!out) std::cerr << "dbhg_deliberator: cannot write " << o.json_summary << "\n";
   }
   if (status_sub.counters().rejected + power_sub.counters().rejected > 0) {
     std::cerr << "dbhg_deliberator: rejected " << status_sub.counters().rejected
               << " DBHG_STATUS and " << power_sub.counters().rejected << " P2AT_POWER messages\n";
   }
-  return mission.phase() == Mission::Phase::kComplete ? 0 : 1;
+  return m_done.phase() == Mission::Phase::kComplete ? 0 : 1;
 }
 
 }  // namespace

@@ -67,12 +67,17 @@ const char* OutcomeName(Outcome outcome) {
 }
 
 Mission::Mission(const Plan& plan, Strategy* strategy, std::int64_t first_op_id,
-                 double start_wall_s)
-    : plan_(plan), strategy_(strategy), next_op_id_(first_op_id), start_wall_s_(start_wall_s) {}
+                 double start_wall_s, std::function<double()> wall)
+    : plan_(plan),
+      strategy_(strategy),
+      next_op_id_(first_op_id),
+      wall_(std::move(wall)),
+      start_clock_s_(start_wall_s),
+      start_wall_s_(wall_ ? wall_() : start_wall_s) {}
 
 void Mission::Emit(const std::string& name, std::vector<std::pair<std::string, std::string>> fields,
                    double wall_s) {
-  events_.push_back(Event{now_s_, wall_s - start_wall_s_, name, std::move(fields)});
+  events_.push_back(Event{now_s_, ReportWall(wall_s) - start_wall_s_, name, std::move(fields)});
 }
 
 std::vector<Event> Mission::TakeEvents() {
@@ -188,7 +193,7 @@ void Mission::OnStatus(const StatusView& status, double wall_s) {
       phase_ = Phase::kComplete;
       reason_ = "every target delivered";
       end_time_s_ = now_s_;
-      end_wall_s_ = wall_s;
+      end_wall_s_ = ReportWall(wall_s);
       Emit("mission_complete",
            {{"targets", std::to_string(targets_completed_)},
             {"mission_time_s", Num(now_s_ - start_time_s_.value_or(now_s_), 3)},
@@ -220,7 +225,7 @@ std::vector<OpMessage> Mission::Step(double wall_s) {
       if (!strategy_->NeedsCharge() || power_seen_) {
         next_reset_ = true;
         Decide(wall_s);
-      } else if (wall_s - start_wall_s_ > d.start_timeout_s) {
+      } else if (wall_s - start_clock_s_ > d.start_timeout_s) {
         Fail("no P2AT_POWER report within " + Num(d.start_timeout_s, 1) +
                  " s (the predictive strategy needs the charge)",
              wall_s);
@@ -242,7 +247,7 @@ std::vector<OpMessage> Mission::Step(double wall_s) {
           break;
         }
         ++rec.resends;
-        last_send_wall_s_ = wall_s;
+        last_send_wall_s_ = ReportWall(wall_s);
         outbox_.push_back(last_message_);
         Emit("resend",
              {{"op_id", std::to_string(rec.op_id)},
@@ -307,7 +312,7 @@ void Mission::Decide(double wall_s) {
   const auto& op = plan_.ops[static_cast<std::size_t>(op_index_)];
   DecisionRecord rec;
   rec.time_s = now_s_;
-  rec.wall_s = wall_s - start_wall_s_;
+  rec.wall_s = ReportWall(wall_s) - start_wall_s_;
   rec.target = target_;
   rec.target_name = target.name;
   rec.op = op.name;
@@ -361,12 +366,12 @@ void Mission::Send(OpMessage::Command command, double wall_s, std::vector<OpMess
   rec.policy = option_.policy;
   rec.allowed = option_.allowed;
   rec.sent_time_s = now_s_;
-  rec.sent_wall_s = wall_s - start_wall_s_;
+  rec.sent_wall_s = ReportWall(wall_s) - start_wall_s_;
   rec.charge_at_send_pct = charge_pct_.value_or(-1.0);
   records_.push_back(rec);
 
   last_message_ = msg;
-  last_send_wall_s_ = wall_s;
+  last_send_wall_s_ = ReportWall(wall_s);
   last_item_status_ = static_cast<ItemStatus>(-1);
   phase_ = Phase::kAwaitingAck;
   out->push_back(msg);
@@ -387,7 +392,7 @@ void Mission::Finish(Outcome outcome, double wall_s) {
   OpRecord& rec = current();
   rec.outcome = outcome;
   rec.end_time_s = now_s_;
-  rec.end_wall_s = wall_s - start_wall_s_;
+  rec.end_wall_s = ReportWall(wall_s) - start_wall_s_;
   rec.charge_at_end_pct = charge_pct_.value_or(-1.0);
   rec.available_at_end = available_;
 }
@@ -425,7 +430,7 @@ void Mission::Fail(const std::string& reason, double wall_s) {
   phase_ = Phase::kFailed;
   reason_ = reason;
   end_time_s_ = now_s_;
-  end_wall_s_ = wall_s;
+  end_wall_s_ = ReportWall(wall_s);
   Emit("mission_failed",
        {{"targets", std::to_string(targets_completed_)},
         {"charge_pct", charge_pct_ ? Num(*charge_pct_, 1) : "unknown"},

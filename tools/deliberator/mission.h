@@ -22,6 +22,7 @@
 //   an OP allows); without device reports, the same available_data on DBHG_STATUS.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -156,7 +157,11 @@ class Mission {
   enum class Phase : std::uint8_t { kStarting = 0, kAwaitingAck, kRunning, kComplete, kFailed };
 
   /// `strategy` must outlive the mission. op ids count up from `first_op_id`.
-  Mission(const Plan& plan, Strategy* strategy, std::int64_t first_op_id, double start_wall_s);
+  /// The `wall_s` arguments of every method are the deliberator's clock for its timers (resend,
+  /// silence, start): the wall clock in real time, the frame's sim time in lockstep. `wall`, when
+  /// given, is the wall clock for the report's wall-time fields (default: that same clock).
+  Mission(const Plan& plan, Strategy* strategy, std::int64_t first_op_id, double start_wall_s,
+          std::function<double()> wall = nullptr);
 
   void OnStatus(const StatusView& status, double wall_s);
   void OnPower(const PowerView& power, double wall_s);
@@ -206,6 +211,9 @@ class Mission {
   const Plan& plan_;
   Strategy* strategy_;
   std::int64_t next_op_id_;
+  double ReportWall(double clock_s) const { return wall_ ? wall_() : clock_s; }
+  std::function<double()> wall_;
+  double start_clock_s_;
   double start_wall_s_;
   double end_wall_s_ = 0.0;
   Phase phase_ = Phase::kStarting;

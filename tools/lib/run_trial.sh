@@ -42,8 +42,18 @@ mode=(--lockstep)
 [[ $realtime == 1 ]] && mode=(--realtime)
 cmode=(--lockstep)
 [[ $realtime == 1 ]] && cmode=()
-rmode=()
-[[ $realtime == 1 ]] && rmode=(--realtime)  # the recorder counts wall-clock stamps from its first message
+# Lockstep: every process that decides takes part (docs/CONTRACTS.md); the simulator waits for
+# all four at every frame, frame 0 is the roll call (no sleeps needed), and ids derive from the
+# seed, so one seed gives the same messages on every channel. The recorder writes them all to
+# bus.lcmlog and ends one frame after its condition, or when the deliberator has left.
+rmode=(--lockstep --until-left deliberator --bus-log "$out/bus.lcmlog")
+qmode=(--lockstep --id-base $((seed * 1000000000 + 1)))
+dmode=(--lockstep --op-id-base $((seed * 1000000000 + 1)))
+smode=(--lockstep-with controller,sequencer,deliberator,recorder)
+if [[ $realtime == 1 ]]; then
+  rmode=(--realtime)  # the recorder counts wall-clock stamps from its first message
+  qmode=() dmode=() smode=()
+fi
 
 pids=()
 cleanup() {
@@ -56,24 +66,21 @@ trap cleanup EXIT
 
 "$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" >"$out/controller.log" 2>&1 &
 pids+=($!)
-"$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" >"$out/sequencer.log" 2>&1 &
+"$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" "${qmode[@]}" >"$out/sequencer.log" 2>&1 &
 pids+=($!)
 "$(exe dbhg_recorder)" --lcm-url "$url" --out "$out" --wall-timeout-s "$timeout_s" "${rmode[@]}" "${until_args[@]}" >"$out/recorder.log" 2>&1 &
 recorder=$!
 pids+=($recorder)
-sleep 0.5
-# In lockstep the simulator holds its clock at 0 until the deliberator's first OP, so no sim time
-# (and no charge) passes while the processes start.
-hold=()
-[[ $realtime == 1 ]] || hold=(--hold-until DBHG_OP)
-"$(exe p2at_sim)" --lcm-url "$url" --world "$world" --seed "$seed" "${mode[@]}" "${hold[@]}" "${sim_args[@]}" >"$out/sim.log" 2>&1 &
+# Real time has no roll call: give the subscribers a moment before the robot and the OPs.
+[[ $realtime == 1 ]] && sleep 0.5
+"$(exe p2at_sim)" --lcm-url "$url" --world "$world" --seed "$seed" "${mode[@]}" "${smode[@]}" "${sim_args[@]}" >"$out/sim.log" 2>&1 &
 pids+=($!)
-sleep 0.3
+[[ $realtime == 1 ]] && sleep 0.3
 if [[ $quiet == 1 ]]; then
-  "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" \
+  "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
     --json-summary "$out/deliberator.json" >"$out/deliberator.log" 2>&1 &
 else
-  "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" \
+  "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
     --json-summary "$out/deliberator.json" > >(tee "$out/deliberator.log") 2>&1 &
 fi
 deliberator=$!
@@ -91,6 +98,13 @@ while true; do
     if grep -q '"ended_by": "delivered"' "$out/summary.json" 2>/dev/null; then
       for _ in $(seq 25); do kill -0 "$deliberator" 2>/dev/null || break; sleep 0.2; done
     fi
+    break
+  fi
+  if [[ $realtime == 0 ]] && ! kill -0 "$deliberator" 2>/dev/null; then
+    # Lockstep: the recorder ends by itself one frame after the deliberator left; wait for it.
+    for _ in $(seq 50); do kill -0 "$recorder" 2>/dev/null || break; sleep 0.1; done
+    kill -TERM "$recorder" 2>/dev/null || true
+    wait "$recorder" || true
     break
   fi
   if ! kill -0 "$deliberator" 2>/dev/null; then

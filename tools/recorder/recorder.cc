@@ -15,7 +15,11 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/lcm_log.h"
+#include "lcmtypes/bus/lockstep.h"
 
 namespace {
 
@@ -32,19 +36,29 @@ struct Options {
   double wall_timeout_s = 600.0;
   double stuck_s = 30.0;  // no progress for this long counts as stuck
   bool realtime = false;  // stamps are CLOCK_REALTIME: times count from the first message
+  bool lockstep = false;  // take part in the lockstep as `recorder`
+  std::string bus_log;    // every message of every channel, lcm-logger format
+  std::string until_left;  // stop when this lockstep participant has left
 };
 
 void Usage(std::FILE* f) {
   std::fprintf(f,
                "usage: dbhg_recorder --out DIR [--lcm-url URL] [--until-sim-s T] [--until-delivered N]\n"
                "                     [--until-op NAME] [--until-ops-done N] [--wall-timeout-s S]\n"
-               "                     [--stuck-s S] [--realtime]\n"
+               "                     [--stuck-s S] [--realtime] [--lockstep] [--bus-log FILE]\n"
+               "                     [--until-left PARTICIPANT]\n"
                "Records SIM_TRUTH, P2AT_ODOMETRY, P2AT_POWER, UBF_HIERARCHY, UBF_STATUS and DBHG_STATUS\n"
                "into DIR/trajectory.csv, power.csv, switches.csv, ops.csv and DIR/summary.json.\n"
                "Ends on SIGINT/SIGTERM, or when a --until condition holds (exit 0), or after\n"
                "--wall-timeout-s of wall time (exit 3). Times are the messages' stamps: sim time in\n"
                "lockstep; with --realtime (stamps from the wall clock) they count from the first\n"
-               "message received.\n");
+               "message received.\n"
+               "  --lockstep        take part in the simulator's lockstep as `recorder`: the run\n"
+               "                    waits for it; it ends one frame after its end condition, so\n"
+               "                    that every output of the last frame is recorded\n"
+               "  --bus-log FILE    write every message of every channel to FILE (lcm-logger\n"
+               "                    format, stamped with the receive time)\n"
+               "  --until-left P    end when lockstep participant P has left (e.g. deliberator)\n");
 }
 
 bool ParseDouble(const char* s, double* out) {
@@ -98,6 +112,10 @@ class Recorder {
         hierarchy_(bus, dbhg::bus::kChannelHierarchy, [this](const dbhg::ubf_hierarchy_t& m) { OnHierarchy(m); }),
         status_(bus, dbhg::bus::kChannelUbfStatus, [this](const dbhg::ubf_status_t& m) { OnStatus(m); }),
         dbhg_(bus, dbhg::bus::kChannelDbhgStatus, [this](const dbhg::dbhg_status_t& m) { OnDbhg(m); }) {
+    // A republished frame repeats the simulator's messages: each is recorded once.
+    truth_.DropRepeats();
+    odom_.DropRepeats();
+    power_.DropRepeats();
     trajectory_.open(o.out + "/trajectory.csv");
     trajectory_ << "t_s,truth_x_m,truth_y_m,truth_theta_rad,odom_x_m,odom_y_m,odom_theta_rad,"
                    "charge_pct,delivered,stuck,collisions,path_length_m,est_x_m,est_y_m,est_theta_rad\n";
@@ -112,6 +130,10 @@ class Recorder {
   }
 
   bool Done() const { return done_; }
+  void Finish(const char* why) {
+    if (!done_) ended_by_ = why;
+    done_ = true;
+  }
 
   void WriteSummary(const char* ended_by) {
     std::ofstream s(o_.out + "/summary.json");
@@ -203,13 +225,19 @@ class Recorder {
     power_csv_ << "\n";
   }
 
+  // Lockstep: what a participant sends while acting on the roll call (frame 0) is ignored; a
+  // participant that joined late may not have heard it (docs/CONTRACTS.md).
+  bool RollCall(const dbhg::header_t& h) const { return o_.lockstep && h.frame < 1; }
+
   void OnHierarchy(const dbhg::ubf_hierarchy_t& m) {
+    if (RollCall(m.header)) return;
     auto& names = hierarchy_names_[m.hierarchy_id];
     names.clear();
     for (int i = 0; i < m.node_count; ++i) names.emplace_back(dbhg::bus::GetName(m.nodes[i].name));
   }
 
   void OnStatus(const dbhg::ubf_status_t& m) {
+    if (RollCall(m.header)) return;
     status_last_ = m;
     have_status_ = true;
     static const char* kControls[] = {"velocity", "rotation_velocity", "gripper", "camera"};
@@ -236,6 +264,7 @@ class Recorder {
   }
 
   void OnDbhg(const dbhg::dbhg_status_t& m) {
+    if (RollCall(m.header)) return;
     const double t = sim_s_;
     int ended = 0;
     for (const auto& item : m.items) {
@@ -263,10 +292,6 @@ class Recorder {
     if (o_.until_ops_done > 0 && ended >= o_.until_ops_done) Finish("ops_done");
   }
 
-  void Finish(const char* why) {
-    if (!done_) ended_by_ = why;
-    done_ = true;
-  }
 
  public:
   const char* ended_by() const { return ended_by_; }
@@ -337,6 +362,12 @@ int main(int argc, char** argv) {
       ++i;
     } else if (a == "--realtime") {
       o.realtime = true;
+    } else if (a == "--lockstep") {
+      o.lockstep = true;
+    } else if (a == "--bus-log" && v) {
+      o.bus_log = argv[++i];
+    } else if (a == "--until-left" && v) {
+      o.until_left = argv[++i];
     } else if (a == "--stuck-s" && v && ParseDouble(argv[i + 1], &d) && d > 0) {
       o.stuck_s = d;
       ++i;
@@ -360,10 +391,50 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   Recorder rec(o, bus.get());
+
+  // The whole bus, as lcm-logger would write it.
+  dbhg::bus::LcmLogWriter bus_log;
+  lcm_subscription_t* all = nullptr;
+  if (!o.bus_log.empty()) {
+    if (!bus_log.Open(o.bus_log)) {
+      std::fprintf(stderr, "dbhg_recorder: --bus-log '%s': cannot create the file\n", o.bus_log.c_str());
+      return 2;
+    }
+    all = lcm_subscribe(
+        bus->lcm(), ".*",
+        [](const lcm_recv_buf_t* rbuf, const char* channel, void* log) {
+          static_cast<dbhg::bus::LcmLogWriter*>(log)->WriteRaw(channel, rbuf->data, rbuf->data_size,
+                                                               rbuf->recv_utime);
+        },
+        &bus_log);
+  }
+  std::unique_ptr<dbhg::bus::Subscriber<dbhg::ack_t>> acks;
+  if (!o.until_left.empty()) {
+    acks = std::make_unique<dbhg::bus::Subscriber<dbhg::ack_t>>(
+        bus.get(), dbhg::bus::kChannelAck, [&](const dbhg::ack_t& a) {
+          if (a.leaving && dbhg::bus::GetName(a.participant) == o.until_left) rec.Finish("participant_left");
+        });
+  }
+  // Lockstep: the end condition seen at frame k, the recorder acts on k+1 (by then every output
+  // of frame k has arrived) and leaves with that frame's acknowledgement.
+  int finishing = 0;  // 0 running, 1 end seen, 2 leaving
+  std::unique_ptr<dbhg::bus::LockstepParticipant> lockstep;
+  if (o.lockstep) {
+    lockstep = std::make_unique<dbhg::bus::LockstepParticipant>(
+        bus.get(), "recorder", [&](const dbhg::frame_t&) {
+          if (finishing == 1) {
+            finishing = 2;
+            lockstep->Leave();
+          } else if (finishing == 0 && rec.Done()) {
+            finishing = 1;
+          }
+        });
+  }
+  auto running = [&] { return o.lockstep ? !lockstep->left() : !rec.Done(); };
   timespec start{};
   clock_gettime(CLOCK_MONOTONIC, &start);
   int rc = 0;
-  while (g_stop == 0 && !rec.Done()) {
+  while (g_stop == 0 && running()) {
     bus->Handle(100);
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
@@ -372,6 +443,8 @@ int main(int argc, char** argv) {
       break;
     }
   }
+  if (all != nullptr) lcm_unsubscribe(bus->lcm(), all);
+  bus_log.Close();
   rec.Flush();
   rec.WriteSummary(rc == 3 ? "wall_timeout" : rec.ended_by());
   return rc;

@@ -1,0 +1,73 @@
+#pragma once
+
+// The lockstep protocol's participant side (docs/CONTRACTS.md, "Lockstep"), for every process
+// that decides except the controller, whose P2AT_CMD is its acknowledgement.
+//
+//  - On the first P2AT_FRAME of frame k (k >= 1) the participant acts: the callback processes
+//    what the process received since the previous frame and publishes its outputs. Then it
+//    acknowledges k on LOCKSTEP_ACK. The simulator steps to k+1 only when every participant has
+//    acknowledged k, so every output of frame k has reached every socket before frame k+1.
+//  - Frame 0 is the roll call: acknowledged, never acted on. When the simulator publishes frame 1
+//    every participant is subscribed, so no message that matters is sent before someone listens.
+//  - A republished frame (same number and stamp) gets the same acknowledgement, byte for byte.
+//  - Leave(): the next acknowledgement says `leaving`; the simulator stops waiting for it.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "dbhg/ack_t.hpp"
+#include "dbhg/frame_t.hpp"
+#include "lcmtypes/bus/bus.h"
+
+namespace dbhg::bus {
+
+/// When an input is acted on, by the frame it carries (header.frame): a message the simulator
+/// sends with frame k is acted on at frame k (it precedes P2AT_FRAME k); a message a participant
+/// sends while acting on frame k is acted on at frame k + 1. Live and replay agree on this.
+std::int64_t ActedOnAt(const char* channel, std::int64_t message_frame) noexcept;
+/// True for the channels the simulator publishes (sensors, power, truth, frame).
+bool FromSimulator(const char* channel) noexcept;
+
+class LockstepParticipant {
+ public:
+  /// Called once per frame k >= 1, before the acknowledgement.
+  using OnFrame = std::function<void(const dbhg::frame_t& frame)>;
+
+  /// `name` is the participant's name in `p2at_sim --lockstep-with` (at most 31 bytes).
+  LockstepParticipant(Bus* bus, const std::string& name, OnFrame on_frame);
+
+  /// The next acknowledgement carries `leaving`.
+  void Leave() noexcept { leaving_ = true; }
+  /// True once an acknowledgement with `leaving` went out.
+  bool left() const noexcept { return left_; }
+  /// The last frame acknowledged (-1 before any) and its stamp.
+  std::int64_t frame() const noexcept { return frame_; }
+  std::int64_t utime() const noexcept { return utime_; }
+  /// Count a message published while acting (reported in the acknowledgement).
+  void CountPublished(int n = 1) noexcept { published_ += n; }
+  /// Frames acted on, and republications answered again.
+  std::uint64_t frames_acted() const noexcept { return acted_; }
+  std::uint64_t reacknowledged() const noexcept { return reacked_; }
+  const std::string& name() const noexcept { return name_; }
+
+ private:
+  void OnFrameMessage(const dbhg::frame_t& f);
+
+  std::string name_;
+  OnFrame on_frame_;
+  Publisher<dbhg::ack_t> ack_pub_;
+  std::unique_ptr<Subscriber<dbhg::frame_t>> frame_sub_;
+  dbhg::ack_t ack_{};
+  std::int64_t frame_ = -1;
+  std::int64_t utime_ = -1;
+  std::int64_t seq_ = 0;
+  int published_ = 0;
+  bool leaving_ = false;
+  bool left_ = false;
+  std::uint64_t acted_ = 0;
+  std::uint64_t reacked_ = 0;
+};
+
+}  // namespace dbhg::bus

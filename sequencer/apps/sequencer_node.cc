@@ -1,0 +1,180 @@
+#include "sequencer/apps/sequencer_node.h"
+
+#include <ctime>
+#include <iostream>
+
+#include "sequencer/hierarchy_msg.h"
+#include "sequencer/planner.h"
+#include "sequencer/script.h"
+
+namespace dbhg::sequencer {
+namespace {
+
+std::int64_t RealtimeMicros() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
+}
+
+std::int64_t MonotonicMicros() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
+}
+
+// Inputs of the roll call (frame 0) are ignored in lockstep: a participant that joined late may
+// not have heard them (docs/CONTRACTS.md).
+template <class T>
+bool AfterRollCall(const T& msg) {
+  return msg.header.frame >= 1;
+}
+
+}  // namespace
+
+SequencerNode::SequencerNode(const Library* library, const NodeOptions& options,
+                             NodeOutputs* outputs, std::ostream* log)
+    : library_(library),
+      options_(options),
+      outputs_(outputs),
+      log_(log),
+      hierarchy_msg_(std::make_unique<dbhg::ubf_hierarchy_t>()),
+      status_msg_(std::make_unique<dbhg::dbhg_status_t>()) {
+  // Real time: ids unique across restarts from the start time in microseconds (a run sends far
+  // fewer than one hierarchy per microsecond), unless the run names its base.
+  if (!options_.lockstep) EnsureExecutive(options_.id_base.value_or(RealtimeMicros()));
+}
+
+SequencerNode::~SequencerNode() = default;
+
+void SequencerNode::EnsureExecutive(std::int64_t first_id) {
+  if (executive_) return;
+  first_id_ = first_id;
+  ExecutiveOptions e = options_.executive;
+  e.first_hierarchy_id = first_id;
+  e.first_request_id = first_id;
+  executive_ = std::make_unique<Executive>(
+      library_,
+      [](const Library& lib, const Op& op, const PlanContext& context) {
+        return PlanOp(lib, op, context);
+      },
+      this, e);
+}
+
+void SequencerNode::HandleOp(std::int64_t now_us, const dbhg::op_t& msg,
+                             const char* reject_reason) {
+  if (reject_reason != nullptr) {
+    executive_->OnBadOp(now_us, msg.op_id, msg.name, reject_reason);
+    return;
+  }
+  Op op;
+  OpCommand command{};
+  std::string why;
+  if (FromMessage(msg, &op, &command, &why)) {
+    executive_->OnOp(now_us, op, command);
+  } else {
+    executive_->OnBadOp(now_us, msg.op_id, msg.name, why);
+  }
+}
+
+void SequencerNode::OnOp(const dbhg::op_t& msg) {
+  if (options_.lockstep) {
+    if (AfterRollCall(msg)) ops_.push_back({msg, nullptr});
+    return;
+  }
+  HandleOp(clock_.Now(MonotonicMicros()), msg, nullptr);
+}
+
+void SequencerNode::OnBadOp(const dbhg::op_t& msg, const char* reason) {
+  if (options_.lockstep) {
+    if (AfterRollCall(msg)) ops_.push_back({msg, reason});
+    return;
+  }
+  HandleOp(clock_.Now(MonotonicMicros()), msg, reason);
+}
+
+void SequencerNode::OnPower(const dbhg::power_t& msg) {
+  if (options_.lockstep) {
+    if (AfterRollCall(msg)) powers_.push_back(msg);
+    return;
+  }
+  const std::int64_t mono = MonotonicMicros();
+  clock_.OnStamp(msg.header.utime, std::nullopt, mono);
+  stamp_ = clock_.stamp();
+  executive_->OnPower(clock_.Now(mono), FromMessage(msg));
+}
+
+void SequencerNode::OnStatus(const dbhg::ubf_status_t& msg) {
+  if (options_.lockstep) {
+    if (AfterRollCall(msg)) statuses_.push_back(msg);
+    return;
+  }
+  const std::int64_t mono = MonotonicMicros();
+  clock_.OnStamp(msg.header.utime, msg.mode == dbhg::ubf_status_t::MODE_LOCKSTEP, mono);
+  stamp_ = clock_.stamp();
+  executive_->OnStatus(clock_.Now(mono), FromMessage(msg));
+}
+
+void SequencerNode::ActOnFrame(const dbhg::frame_t& frame) {
+  EnsureExecutive(options_.id_base.value_or(1) + 1000 * frame.header.frame);
+  const std::int64_t now = frame.header.utime;
+  stamp_ = now;
+  frame_ = frame.header.frame;
+  for (const auto& p : powers_) executive_->OnPower(now, FromMessage(p));
+  for (const auto& s : statuses_) executive_->OnStatus(now, FromMessage(s));
+  for (const auto& o : ops_) HandleOp(now, o.msg, o.reject_reason);
+  powers_.clear();
+  statuses_.clear();
+  ops_.clear();
+  executive_->Tick(now);
+  if (executive_->TakeChanged() || !status_sent_ ||
+      now - last_status_us_ >= options_.status_period_us) {
+    last_status_us_ = now;
+    PublishStatus();
+  }
+}
+
+void SequencerNode::TickRealtime(std::int64_t monotonic_us) {
+  executive_->Tick(clock_.Now(monotonic_us));
+  // The heartbeat is on the wall clock: the deliberator watches it even before a frame.
+  if (executive_->TakeChanged() || !status_sent_ ||
+      monotonic_us - last_status_us_ >= options_.status_period_us) {
+    last_status_us_ = monotonic_us;
+    PublishStatus();
+  }
+}
+
+void SequencerNode::PublishStatus() {
+  status_sent_ = true;
+  ToStatusMessage(*executive_, stamp_, status_seq_++, status_msg_.get());
+  status_msg_->header.frame = frame_;
+  outputs_->Status(*status_msg_);
+}
+
+void SequencerNode::SendHierarchy(const HierarchyDispatch& dispatch) {
+  std::string error;
+  if (!ToMessage(dispatch, stamp_, hierarchy_seq_++, hierarchy_msg_.get(), &error)) {
+    // CheckFits ran when the item was planned; reaching here is a programming error.
+    std::cerr << "dbhg_sequencer: hierarchy " << dispatch.hierarchy_id << " not sent: " << error
+              << "\n";
+    return;
+  }
+  hierarchy_msg_->header.frame = frame_;
+  outputs_->Hierarchy(*hierarchy_msg_);
+}
+
+void SequencerNode::SendDevices(const DeviceCommand& command) {
+  dbhg::device_cmd_t msg;
+  ToMessage(command, stamp_, devices_seq_++, &msg);
+  msg.header.frame = frame_;
+  outputs_->Devices(msg);
+}
+
+void SequencerNode::Log(const LogEntry& entry) {
+  if (log_ == nullptr) return;
+  // Log lines carry the robot's time (sim time in lockstep), as every stamp sent does.
+  LogEntry stamped = entry;
+  stamped.time_us = stamp_;
+  *log_ << LogEntryToJson(stamped) << std::endl;
+}
+
+}  // namespace dbhg::sequencer

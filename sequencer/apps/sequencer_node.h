@@ -1,0 +1,103 @@
+#pragma once
+
+// The live Behavior Executive's adapter to the bus messages, shared by the live process and
+// `dbhg_sequencer --replay` (docs/CONTRACTS.md, "Lockstep" and "Replay").
+//  - Real time: every message is handed to the executive when it arrives; the executive counts
+//    the robot's clock (RobotClock).
+//  - Lockstep: messages are kept until the next P2AT_FRAME, then taken in a fixed order (power,
+//    controller status, OPs; each in arrival order), the executive ticks at the frame's sim time,
+//    and DBHG_STATUS goes out on a change or every status period of sim time. Inputs of frame 0
+//    (the roll call) are ignored. Ids start at `id_base + 1000 * first frame`, so a restarted
+//    sequencer never repeats one and two runs of one seed use the same.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <vector>
+
+#include "dbhg/dbhg_status_t.hpp"
+#include "dbhg/device_cmd_t.hpp"
+#include "dbhg/frame_t.hpp"
+#include "dbhg/op_t.hpp"
+#include "dbhg/power_t.hpp"
+#include "dbhg/ubf_hierarchy_t.hpp"
+#include "dbhg/ubf_status_t.hpp"
+#include "sequencer/executive.h"
+#include "sequencer/library_loader.h"
+#include "sequencer/robot_clock.h"
+
+namespace dbhg::sequencer {
+
+/// Where the node's messages go: the bus, or a replay's comparison.
+class NodeOutputs {
+ public:
+  virtual ~NodeOutputs() = default;
+  virtual void Hierarchy(const dbhg::ubf_hierarchy_t& msg) = 0;
+  virtual void Devices(const dbhg::device_cmd_t& msg) = 0;
+  virtual void Status(const dbhg::dbhg_status_t& msg) = 0;
+};
+
+struct NodeOptions {
+  ExecutiveOptions executive;
+  std::int64_t status_period_us = 1'000'000;
+  bool lockstep = false;
+  /// Ids derive from it; without it (real time only) from the start time.
+  std::optional<std::int64_t> id_base;
+};
+
+class SequencerNode : public ExecutiveOutput {
+ public:
+  /// `library`, `outputs` and `log` (nullptr: no log lines) must outlive the node.
+  SequencerNode(const Library* library, const NodeOptions& options, NodeOutputs* outputs,
+                std::ostream* log);
+  ~SequencerNode() override;
+
+  void OnOp(const dbhg::op_t& msg);
+  void OnBadOp(const dbhg::op_t& msg, const char* reason);
+  void OnPower(const dbhg::power_t& msg);
+  void OnStatus(const dbhg::ubf_status_t& msg);
+
+  /// Lockstep: acts on frame `frame` (k >= 1) with what arrived since the last one.
+  void ActOnFrame(const dbhg::frame_t& frame);
+  /// Real time: resends, timeouts, the status heartbeat; `monotonic_us` is the wall clock.
+  void TickRealtime(std::int64_t monotonic_us);
+
+  std::int64_t first_hierarchy_id() const { return first_id_; }
+  const Executive* executive() const { return executive_.get(); }
+
+ private:
+  void SendHierarchy(const HierarchyDispatch& dispatch) override;
+  void SendDevices(const DeviceCommand& command) override;
+  void Log(const LogEntry& entry) override;
+  void EnsureExecutive(std::int64_t first_id);
+  void HandleOp(std::int64_t now_us, const dbhg::op_t& msg, const char* reject_reason);
+  void PublishStatus();
+
+  const Library* library_;
+  NodeOptions options_;
+  NodeOutputs* outputs_;
+  std::ostream* log_;
+  std::unique_ptr<Executive> executive_;
+  RobotClock clock_;
+  std::int64_t first_id_ = 0;
+  std::int64_t stamp_ = 0;  // header.utime of what the node publishes
+  std::int64_t frame_ = 0;  // header.frame of what the node publishes
+  std::int64_t last_status_us_ = 0;
+  bool status_sent_ = false;
+  std::int64_t hierarchy_seq_ = 0;
+  std::int64_t devices_seq_ = 0;
+  std::int64_t status_seq_ = 0;
+  std::unique_ptr<dbhg::ubf_hierarchy_t> hierarchy_msg_;
+  std::unique_ptr<dbhg::dbhg_status_t> status_msg_;
+  // Lockstep: what arrived since the last frame.
+  struct PendingOp {
+    dbhg::op_t msg;
+    const char* reject_reason;  // nullptr: it passed the bus checks
+  };
+  std::vector<dbhg::power_t> powers_;
+  std::vector<dbhg::ubf_status_t> statuses_;
+  std::vector<PendingOp> ops_;
+};
+
+}  // namespace dbhg::sequencer
