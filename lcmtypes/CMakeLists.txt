@@ -49,7 +49,18 @@ add_custom_command(
   COMMENT "javac + jar: ${DBHG_TYPES_JAR}"
   VERBATIM)
 
-add_custom_target(dbhg_lcmtypes_cpp DEPENDS ${cpp_headers})
+# Every field of every type as (path, value): the replays name the first field that differs.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(fields_header ${cpp_dir}/dbhg/fields.hpp)
+add_custom_command(
+  OUTPUT ${fields_header}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${cpp_dir}/dbhg
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen/lcm_fields.py ${fields_header} ${lcm_files}
+  DEPENDS ${lcm_files} ${CMAKE_CURRENT_SOURCE_DIR}/gen/lcm_fields.py
+  COMMENT "lcm_fields.py: dbhg/fields.hpp"
+  VERBATIM)
+
+add_custom_target(dbhg_lcmtypes_cpp DEPENDS ${cpp_headers} ${fields_header})
 add_custom_target(dbhg_lcmtypes_jar ALL DEPENDS ${DBHG_TYPES_JAR})
 
 add_library(dbhg_lcmtypes INTERFACE)
@@ -60,7 +71,8 @@ target_link_libraries(dbhg_lcmtypes INTERFACE PkgConfig::LCM)
 target_compile_features(dbhg_lcmtypes INTERFACE cxx_std_17)
 
 # Real-time transport: preallocated encode/publish, raw subscribe/decode, count validation.
-add_library(dbhg_bus STATIC bus/bus.cc bus/validate.cc bus/lockstep.cc bus/lcm_log.cc)
+add_library(dbhg_bus STATIC bus/bus.cc bus/validate.cc bus/lockstep.cc bus/lcm_log.cc
+  bus/replay.cc)
 add_library(dbhg::bus ALIAS dbhg_bus)
 target_include_directories(dbhg_bus PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dbhg_bus PUBLIC dbhg::lcmtypes Threads::Threads)

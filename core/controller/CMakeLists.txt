@@ -5,7 +5,8 @@ add_library(dbhg_controller STATIC
   controller_node.cc
   convert.cc
   frontier.cc
-  laser_odometry.cc)
+  laser_odometry.cc
+  replay.cc)
 add_library(dbhg::controller ALIAS dbhg_controller)
 target_link_libraries(dbhg_controller PUBLIC dbhg::core dbhg::bus)
 dbhg_target_warnings(dbhg_controller)

@@ -1,6 +1,7 @@
 #include "core/controller/controller_node.h"
 
 #include <cerrno>
+#include <cstring>
 #include <ctime>
 
 #include <poll.h>
@@ -32,17 +33,17 @@ struct ControllerNode::Subscriptions {
 
   Subscriptions(bus::Bus* b, ControllerNode* n)
       : odometry(b, bus::kChannelOdometry,
-                 [n](const dbhg::odometry_t& m) { n->controller_->OnOdometry(m, MonotonicUs()); }),
+                 [n](const dbhg::odometry_t& m) { n->controller_->OnOdometry(m, n->monotonic_()); }),
         sonar(b, bus::kChannelSonar,
-              [n](const dbhg::sonar_t& m) { n->controller_->OnSonar(m, MonotonicUs()); }),
+              [n](const dbhg::sonar_t& m) { n->controller_->OnSonar(m, n->monotonic_()); }),
         laser(b, bus::kChannelLaser,
-              [n](const dbhg::laser_t& m) { n->controller_->OnLaser(m, MonotonicUs()); }),
+              [n](const dbhg::laser_t& m) { n->controller_->OnLaser(m, n->monotonic_()); }),
         blobs(b, bus::kChannelBlobs,
-              [n](const dbhg::blobs_t& m) { n->controller_->OnBlobs(m, MonotonicUs()); }),
+              [n](const dbhg::blobs_t& m) { n->controller_->OnBlobs(m, n->monotonic_()); }),
         gripper(b, bus::kChannelGripper,
-                [n](const dbhg::gripper_t& m) { n->controller_->OnGripper(m, MonotonicUs()); }),
+                [n](const dbhg::gripper_t& m) { n->controller_->OnGripper(m, n->monotonic_()); }),
         bumpers(b, bus::kChannelBumpers,
-                [n](const dbhg::bumpers_t& m) { n->controller_->OnBumpers(m, MonotonicUs()); }),
+                [n](const dbhg::bumpers_t& m) { n->controller_->OnBumpers(m, n->monotonic_()); }),
         power(b, bus::kChannelPower, [n](const dbhg::power_t& m) { n->controller_->OnPower(m); }),
         frame(b, bus::kChannelFrame, [n](const dbhg::frame_t& m) { n->OnFrame(m); }),
         hierarchy(
@@ -60,6 +61,19 @@ struct ControllerNode::Subscriptions {
     gripper.DropRepeats();
     bumpers.DropRepeats();
     power.DropRepeats();
+  }
+
+  void Inject(const char* channel, const void* data, std::size_t size) noexcept {
+    auto is = [channel](const char* c) { return std::strcmp(channel, c) == 0; };
+    if (is(bus::kChannelOdometry)) odometry.Receive(data, size);
+    if (is(bus::kChannelSonar)) sonar.Receive(data, size);
+    if (is(bus::kChannelLaser)) laser.Receive(data, size);
+    if (is(bus::kChannelBlobs)) blobs.Receive(data, size);
+    if (is(bus::kChannelGripper)) gripper.Receive(data, size);
+    if (is(bus::kChannelBumpers)) bumpers.Receive(data, size);
+    if (is(bus::kChannelPower)) power.Receive(data, size);
+    if (is(bus::kChannelFrame)) frame.Receive(data, size);
+    if (is(bus::kChannelHierarchy)) hierarchy.Receive(data, size);
   }
 
   template <class F>
@@ -97,6 +111,10 @@ ControllerNode::ControllerNode(std::unique_ptr<bus::Bus> b, const core::Registry
 }
 
 ControllerNode::~ControllerNode() = default;
+
+void ControllerNode::Inject(const char* channel, const void* data, std::size_t size) noexcept {
+  subs_->Inject(channel, data, size);
+}
 
 void ControllerNode::UpdateCounters() noexcept {
   std::uint64_t undecodable = 0;
@@ -140,7 +158,7 @@ void ControllerNode::OnFrame(const dbhg::frame_t& frame) noexcept {
 
 void ControllerNode::TickNow() noexcept {
   UpdateCounters();
-  controller_->Tick(MonotonicUs(), RealtimeUs(), last_frame_seen_, cmd_.get(), status_.get());
+  controller_->Tick(monotonic_(), realtime_(), last_frame_seen_, cmd_.get(), status_.get());
   Publish();
 }
 

@@ -52,6 +52,15 @@ class ControllerNode {
   std::uint64_t repeated_frames() const noexcept { return repeated_frames_; }
   bus::Bus* bus() noexcept { return bus_.get(); }
 
+  /// A datagram as if it had arrived on `channel` (the replay's input; unknown channels ignored).
+  void Inject(const char* channel, const void* data, std::size_t size) noexcept;
+  /// The clocks the handlers and real-time ticks read (a replay substitutes recorded times).
+  using Clock = std::int64_t (*)() noexcept;
+  void SetClocks(Clock monotonic, Clock realtime) noexcept {
+    monotonic_ = monotonic;
+    realtime_ = realtime;
+  }
+
  private:
   ControllerNode(std::unique_ptr<bus::Bus> bus, const core::Registry* registry,
                  const ControllerConfig& config);
@@ -75,6 +84,8 @@ class ControllerNode {
   std::int64_t answered_utime_ = -1;
   std::int64_t last_frame_seen_ = -1;
   std::uint64_t repeated_frames_ = 0;
+  Clock monotonic_ = MonotonicUs;
+  Clock realtime_ = RealtimeUs;
 };
 
 }  // namespace dbhg::controller

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <iostream>
 #include <memory>
 #include <string>
 
@@ -15,6 +16,7 @@
 
 #include "behaviors/registry.h"
 #include "core/controller/controller_node.h"
+#include "core/controller/replay.h"
 #include "lcmtypes/bus/channels.h"
 
 namespace {
@@ -38,6 +40,9 @@ constexpr char kUsage[] =
     "  --ticks N             exit after N ticks (default: run until SIGINT/SIGTERM)\n"
     "  --rt-priority N       run SCHED_FIFO at priority 1..99 with memory locked (needs\n"
     "                        CAP_SYS_NICE and CAP_IPC_LOCK; default: ordinary scheduling)\n"
+    "  --replay LOG          feed a recorded run's inputs into a fresh controller and check\n"
+    "                        every P2AT_CMD and UBF_STATUS against the recorded ones: exit 0\n"
+    "                        \"N outputs reproduced\", 1 naming the first divergence (no bus)\n"
     "  --list-behaviors      print the behavior implementations compiled in, one a line, and exit\n"
     "  --list-predicates     print the condition predicates compiled in, one a line, and exit\n"
     "  --help                this text\n";
@@ -68,6 +73,7 @@ int main(int argc, char** argv) {
   bool list_behaviors = false;
   bool list_predicates = false;
   int rt_priority = 0;
+  std::string replay;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> const char* {
@@ -101,6 +107,8 @@ int main(int argc, char** argv) {
       const double p = ParseNumber(arg, value());
       if (p < 1.0 || p > 99.0 || p != std::floor(p)) Bad("--rt-priority: an integer in 1..99");
       rt_priority = static_cast<int>(p);
+    } else if (arg == "--replay") {
+      replay = value();
     } else if (arg == "--list-behaviors") {
       list_behaviors = true;
     } else if (arg == "--list-predicates") {
@@ -129,6 +137,11 @@ int main(int argc, char** argv) {
     return 0;
   }
 
+  if (!replay.empty()) {
+    const int rc = dbhg::controller::ReplayLog(replay, registry.get(), config, std::cout);
+    if (rc == 2) std::exit(2);
+    return rc;
+  }
   std::string error;
   auto node = dbhg::controller::ControllerNode::Create(url, registry.get(), config, &error);
   if (node == nullptr) Bad("--lcm-url: " + error);

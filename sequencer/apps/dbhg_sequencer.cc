@@ -10,14 +10,18 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <algorithm>
 #include <exception>
+#include <limits>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/lcm_log.h"
 #include "lcmtypes/bus/lockstep.h"
+#include "lcmtypes/bus/replay.h"
 #include "sequencer/apps/sequencer_node.h"
 #include "sequencer/executive.h"
 #include "sequencer/hierarchy_msg.h"
@@ -34,7 +38,8 @@ void OnSignal(int /*signal*/) { g_stop = 1; }
 
 constexpr char kUsage[] =
     "usage: dbhg_sequencer --behaviors LIB.yaml [--behaviors ADDON.yaml ...]\n"
-    "                      [--script EVENTS.yaml] [--lcm-url URL] [--resend-ms N]\n"
+    "                      [--script EVENTS.yaml | --replay BUS.lcmlog] [--lcm-url URL]\n"
+    "                      [--resend-ms N]\n"
     "                      [--switch-on-timeout-s S] [--status-period-ms N]\n"
     "                      [--keep-on DEVICE ...] [--lockstep] [--id-base N] [--quiet]\n"
     "\n"
@@ -44,6 +49,11 @@ constexpr char kUsage[] =
     "prints the dispatch log (format: docs/EXECUTIVE.md).\n"
     "  --behaviors FILE        behavior library; repeat for add-ons (required)\n"
     "  --script FILE           run a script instead of the bus\n"
+    "  --replay LOG            feed a recorded run's inputs (DBHG_OP, UBF_STATUS, P2AT_POWER,\n"
+    "                          by frame in lockstep) into a fresh executive and check every\n"
+    "                          output against the recorded one: exit 0 \"N outputs reproduced\",\n"
+    "                          1 naming the first divergence (give the run's options, --id-base\n"
+    "                          included, or it is taken from the first recorded id)\n"
     "  --lcm-url URL           default udpm://239.255.76.67:7667?ttl=0\n"
     "  --resend-ms N           resend a hierarchy or device command until echoed (default 250)\n"
     "  --switch-on-timeout-s S a device switched on must publish within S (default 5)\n"
@@ -162,11 +172,146 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
   return 0;
 }
 
+// A replay's outputs: checked against the recorded ones.
+class ReplayOutputs : public dbhg::sequencer::NodeOutputs {
+ public:
+  explicit ReplayOutputs(dbhg::bus::OutputCheck* check) : check_(check) {}
+  void Hierarchy(const dbhg::ubf_hierarchy_t& msg) override {
+    check_->Check(dbhg::bus::kChannelHierarchy, msg);
+  }
+  void Devices(const dbhg::device_cmd_t& msg) override {
+    check_->Check(dbhg::bus::kChannelDeviceCmd, msg);
+  }
+  void Status(const dbhg::dbhg_status_t& msg) override {
+    check_->Check(dbhg::bus::kChannelDbhgStatus, msg);
+  }
+
+ private:
+  dbhg::bus::OutputCheck* check_;
+};
+
+// The first id the recorded sequencer used: its hierarchy and request counters both start there.
+std::int64_t FirstRecordedId(const std::vector<dbhg::bus::LogEvent>& events) {
+  std::int64_t first = -1;
+  auto take = [&first](std::int64_t id) {
+    if (id > 0 && (first < 0 || id < first)) first = id;
+  };
+  for (const auto& e : events) {
+    if (e.channel == dbhg::bus::kChannelHierarchy) {
+      dbhg::ubf_hierarchy_t m;
+      if (m.decode(e.data.data(), 0, static_cast<int>(e.data.size())) > 0) take(m.hierarchy_id);
+    } else if (e.channel == dbhg::bus::kChannelDeviceCmd) {
+      dbhg::device_cmd_t m;
+      if (m.decode(e.data.data(), 0, static_cast<int>(e.data.size())) > 0) take(m.request_id);
+    }
+  }
+  return first;
+}
+
+// dbhg_sequencer --replay: the recorded inputs into a fresh executive, its outputs checked
+// (docs/CONTRACTS.md, "Replay").
+int RunReplay(const dbhg::sequencer::Library& library, const std::string& path,
+              dbhg::sequencer::NodeOptions options, bool id_base_given) {
+  using dbhg::bus::kChannelDbhgStatus;
+  using dbhg::bus::kChannelDeviceCmd;
+  using dbhg::bus::kChannelHierarchy;
+  std::vector<dbhg::bus::LogEvent> events;
+  std::string error;
+  if (!dbhg::bus::ReadLog(path, &events, &error)) BadInput("--replay: " + error);
+  const std::vector<std::string> inputs{dbhg::bus::kChannelPower, dbhg::bus::kChannelUbfStatus,
+                                        dbhg::bus::kChannelOp};
+  const dbhg::bus::FramedLog framed = dbhg::bus::FrameInputs(events, inputs);
+  auto bus = dbhg::bus::Bus::Open("memq://", &error);  // subscribers only: nothing is sent
+  if (!bus) BadInput(error);
+  const bool lockstep = framed.lockstep;
+  std::int64_t first_frame = 1;
+  for (const auto& f : framed.frames) {
+    if (f.number >= 1) {
+      first_frame = f.number;
+      break;
+    }
+  }
+  const std::int64_t first_id = FirstRecordedId(events);
+  if (!id_base_given && first_id > 0) {
+    options.id_base = lockstep ? first_id - 1000 * first_frame : first_id;
+  }
+  // The log ends while the last frame's outputs are under way: those are not compared.
+  const std::int64_t last_frame =
+      lockstep && !framed.frames.empty() ? framed.frames.back().number - 1
+                                         : std::numeric_limits<std::int64_t>::max();
+  dbhg::bus::OutputCheck check(events, {kChannelHierarchy, kChannelDeviceCmd, kChannelDbhgStatus},
+                               last_frame);
+  ReplayOutputs outputs(&check);
+  std::int64_t replay_clock_us = 0;
+  options.lockstep = lockstep;
+  options.monotonic_us = [&replay_clock_us] { return replay_clock_us; };
+  dbhg::sequencer::SequencerNode node(&library, options, &outputs, nullptr);
+  dbhg::bus::Subscriber<dbhg::op_t> ops(
+      bus.get(), dbhg::bus::kChannelOp, [&](const dbhg::op_t& msg) { node.OnOp(msg); },
+      [&](const dbhg::op_t& msg, const char* reason) { node.OnBadOp(msg, reason); });
+  dbhg::bus::Subscriber<dbhg::power_t> power(
+      bus.get(), dbhg::bus::kChannelPower, [&](const dbhg::power_t& msg) { node.OnPower(msg); });
+  dbhg::bus::Subscriber<dbhg::ubf_status_t> status(
+      bus.get(), dbhg::bus::kChannelUbfStatus,
+      [&](const dbhg::ubf_status_t& msg) { node.OnStatus(msg); });
+  auto feed = [&](const dbhg::bus::LogEvent& e) {
+    if (e.channel == dbhg::bus::kChannelOp) ops.Receive(e.data.data(), e.data.size());
+    if (e.channel == dbhg::bus::kChannelPower) power.Receive(e.data.data(), e.data.size());
+    if (e.channel == dbhg::bus::kChannelUbfStatus) status.Receive(e.data.data(), e.data.size());
+  };
+  std::int64_t frames = 0;
+  if (lockstep) {
+    power.DropRepeats();
+    for (const auto& f : framed.frames) {
+      if (f.number < 1 || f.number > last_frame) continue;  // the roll call; the cut last frame
+      for (const std::string& channel : inputs) {
+        const auto it = f.inputs.find(channel);
+        if (it == f.inputs.end()) continue;
+        for (const auto* e : it->second) feed(*e);
+      }
+      dbhg::frame_t frame;
+      frame.decode(f.frame->data.data(), 0, static_cast<int>(f.frame->data.size()));
+      node.ActOnFrame(frame);
+      ++frames;
+    }
+  } else {
+    // Real time: the inputs in recorded order at their receive times, the executive ticked after
+    // each and every 20 ms between (as the live loop does). The interleaving with the process's
+    // own timers is not in the log, so some outputs may differ (docs/CONTRACTS.md).
+    for (const auto& e : events) {
+      if (std::find(inputs.begin(), inputs.end(), e.channel) == inputs.end()) continue;
+      while (replay_clock_us > 0 && e.timestamp - replay_clock_us > 20'000) {
+        replay_clock_us += 20'000;
+        node.TickRealtime(replay_clock_us);
+      }
+      replay_clock_us = e.timestamp;
+      feed(e);
+      node.TickRealtime(replay_clock_us);
+    }
+  }
+  check.Finish();
+  if (check.diverged() == 0) {
+    std::cout << check.reproduced() << " outputs reproduced ("
+              << (lockstep ? std::to_string(frames) + " lockstep frames" : "real time")
+              << ", first id " << node.first_hierarchy_id() << ")\n";
+    return 0;
+  }
+  std::cout << check.diverged() << " outputs diverge, " << check.reproduced()
+            << " reproduced; first divergence: "
+            << dbhg::bus::OutputCheck::Describe(check.divergences().front()) << "\n";
+  if (!lockstep) {
+    std::cout << "(a real-time log does not record when the sequencer's own timers fired, so a "
+                 "replay of one reproduces only part of its outputs)\n";
+  }
+  return 1;
+}
+
 }  // namespace
 
 int Main(int argc, char** argv) {
   std::vector<std::string> libraries;
   std::string script_path;
+  std::string replay_path;
   std::string url = dbhg::bus::kDefaultLcmUrl;
   dbhg::sequencer::NodeOptions node_options;
   ExecutiveOptions& options = node_options.executive;
@@ -185,6 +330,8 @@ int Main(int argc, char** argv) {
       libraries.push_back(value());
     } else if (arg == "--script") {
       script_path = value();
+    } else if (arg == "--replay") {
+      replay_path = value();
     } else if (arg == "--lcm-url") {
       url = value();
     } else if (arg == "--resend-ms") {
@@ -224,6 +371,10 @@ int Main(int argc, char** argv) {
     std::cerr << "dbhg_sequencer: warning: " << warning << "\n";
   }
 
+  if (!replay_path.empty()) {
+    if (!script_path.empty()) BadInput("--replay and --script exclude each other");
+    return RunReplay(library, replay_path, node_options, node_options.id_base.has_value());
+  }
   if (!script_path.empty()) {
     dbhg::sequencer::Script script;
     try {

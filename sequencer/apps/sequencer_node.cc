@@ -39,6 +39,7 @@ SequencerNode::SequencerNode(const Library* library, const NodeOptions& options,
       log_(log),
       hierarchy_msg_(std::make_unique<dbhg::ubf_hierarchy_t>()),
       status_msg_(std::make_unique<dbhg::dbhg_status_t>()) {
+  if (!options_.monotonic_us) options_.monotonic_us = MonotonicMicros;
   // Real time: ids unique across restarts from the start time in microseconds (a run sends far
   // fewer than one hierarchy per microsecond), unless the run names its base.
   if (!options_.lockstep) EnsureExecutive(options_.id_base.value_or(RealtimeMicros()));
@@ -81,7 +82,7 @@ void SequencerNode::OnOp(const dbhg::op_t& msg) {
     if (AfterRollCall(msg)) ops_.push_back({msg, nullptr});
     return;
   }
-  HandleOp(clock_.Now(MonotonicMicros()), msg, nullptr);
+  HandleOp(clock_.Now(options_.monotonic_us()), msg, nullptr);
 }
 
 void SequencerNode::OnBadOp(const dbhg::op_t& msg, const char* reason) {
@@ -89,7 +90,7 @@ void SequencerNode::OnBadOp(const dbhg::op_t& msg, const char* reason) {
     if (AfterRollCall(msg)) ops_.push_back({msg, reason});
     return;
   }
-  HandleOp(clock_.Now(MonotonicMicros()), msg, reason);
+  HandleOp(clock_.Now(options_.monotonic_us()), msg, reason);
 }
 
 void SequencerNode::OnPower(const dbhg::power_t& msg) {
@@ -97,7 +98,7 @@ void SequencerNode::OnPower(const dbhg::power_t& msg) {
     if (AfterRollCall(msg)) powers_.push_back(msg);
     return;
   }
-  const std::int64_t mono = MonotonicMicros();
+  const std::int64_t mono = options_.monotonic_us();
   clock_.OnStamp(msg.header.utime, std::nullopt, mono);
   stamp_ = clock_.stamp();
   executive_->OnPower(clock_.Now(mono), FromMessage(msg));
@@ -108,7 +109,7 @@ void SequencerNode::OnStatus(const dbhg::ubf_status_t& msg) {
     if (AfterRollCall(msg)) statuses_.push_back(msg);
     return;
   }
-  const std::int64_t mono = MonotonicMicros();
+  const std::int64_t mono = options_.monotonic_us();
   clock_.OnStamp(msg.header.utime, msg.mode == dbhg::ubf_status_t::MODE_LOCKSTEP, mono);
   stamp_ = clock_.stamp();
   executive_->OnStatus(clock_.Now(mono), FromMessage(msg));

@@ -11,6 +11,7 @@
 //    sequencer never repeats one and two runs of one seed use the same.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -44,6 +45,8 @@ struct NodeOptions {
   bool lockstep = false;
   /// Ids derive from it; without it (real time only) from the start time.
   std::optional<std::int64_t> id_base;
+  /// Real time: the monotonic clock [us] (a replay substitutes the recorded receive times).
+  std::function<std::int64_t()> monotonic_us;
 };
 
 class SequencerNode : public ExecutiveOutput {

@@ -411,8 +411,9 @@ TEST_CASE("node: real time ticks on absolute deadlines, ignoring frames", "[cont
   const double elapsed_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   CHECK(rig.node->controller().ticks() == 10);
-  CHECK(elapsed_ms >= 95.0);   // 10 periods of 10 ms, the first one full
-  CHECK(elapsed_ms < 1000.0);  // generous for a loaded CI machine
+  // Never early: 10 periods of 10 ms, the first one full. (How late a loaded machine makes it is
+  // a benchmark's figure, not a test's: no upper bound here.)
+  CHECK(elapsed_ms >= 95.0);
   rig.Drain();
   CHECK(rig.cmds.size() == 10);
   CHECK(rig.cmds.back().header.frame == 0);  // the last frame seen

@@ -39,3 +39,9 @@ target_link_libraries(bench_stack PRIVATE dbhg_integration_stack)
 target_compile_definitions(bench_stack PRIVATE DBHG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(bench_stack ${integration_exes})
 dbhg_target_warnings(bench_stack)
+
+# Determinism: the same seed gives the same messages on every channel, also under CPU load.
+add_test(NAME integration.determinism
+  COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/determinism_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(integration.determinism PROPERTIES LABELS "integration;netns" TIMEOUT 300)

@@ -118,6 +118,7 @@ int main(int argc, char** argv) {
     o.seed = seed + r;
     o.behaviors = {std::string(DBHG_SOURCE_DIR) + "/behaviors/lib.yaml"};
     o.with_recorder = true;
+    o.listener_participates = false;  // the benchmark's listener only watches the clock
     o.recorder_args = {"--until-sim-s", std::to_string(sim_s), "--wall-timeout-s", "300"};
     const double started = WallNowS();
     try {

@@ -146,6 +146,10 @@ void BusLog::Narrow() {
   power_sub_.reset();
 }
 
+void BusLog::JoinLockstep() {
+  lockstep_ = std::make_unique<bus::LockstepParticipant>(bus_, "listener", nullptr);
+}
+
 void BusLog::Handle(int timeout_ms) { bus_->Handle(timeout_ms); }
 
 bool BusLog::HandleUntil(const std::function<bool()>& done, double timeout_s) {
@@ -293,45 +297,51 @@ Stack::Stack(const StackOptions& o, const Executables& exe, BusLog* log) : optio
   if (o.behaviors.empty()) throw std::runtime_error("Stack: no --behaviors library");
   const std::string url = bus::kDefaultLcmUrl;
   const std::string& out = o.out_dir;
+  std::string participants = "controller,sequencer,deliberator";
   if (o.with_recorder) {
+    participants += ",recorder";
     recorder_ = std::make_unique<Process>(
-        Concat({exe.recorder, "--lcm-url", url, "--out", out}, o.recorder_args),
+        Concat({exe.recorder, "--lcm-url", url, "--out", out, "--lockstep"}, o.recorder_args),
         out + "/recorder.log");
   }
+  if (o.listener_participates) {
+    participants += ",listener";
+    log->JoinLockstep();
+  }
+  // Ids from the seed, as run_trial.sh derives them: one seed, the same messages.
+  const std::string id_base = std::to_string(static_cast<std::int64_t>(o.seed) * 1'000'000'000 + 1);
   controller_ = std::make_unique<Process>(
       std::vector<std::string>{exe.controller, "--lcm-url", url, "--lockstep"},
       out + "/controller.log");
-  std::vector<std::string> seq{exe.sequencer, "--lcm-url", url};
+  std::vector<std::string> seq{exe.sequencer, "--lcm-url", url, "--lockstep", "--id-base", id_base};
   for (const std::string& b : o.behaviors) seq.insert(seq.end(), {"--behaviors", b});
   sequencer_ = std::make_unique<Process>(seq, out + "/sequencer.log");
-  // The simulator holds its clock at 0 until the first DBHG_OP (no sim time passes while the
-  // deliberator starts), so the run starts with its first objective, as in run_trial.sh.
+  deliberator_ = std::make_unique<Process>(
+      std::vector<std::string>{exe.deliberator, "--lcm-url", url, "--plan", o.plan, "--strategy",
+                               o.strategy, "--json-summary", out + "/deliberator.json",
+                               "--lockstep", "--op-id-base", id_base},
+      out + "/deliberator.log");
   sim_ = std::make_unique<Process>(
       Concat({exe.sim, "--lcm-url", url, "--world", o.world, "--seed", std::to_string(o.seed),
-              "--lockstep", "--hold-until", "DBHG_OP"},
+              "--lockstep", "--lockstep-with", participants},
              o.sim_args),
       out + "/sim.log");
-  // The held simulator republishes frame 0 (with P2AT_POWER) every 200 ms and the controller
-  // answers it (UBF_STATUS); the sequencer's heartbeat is DBHG_STATUS.
+  // Frame 1 follows the roll call: its DBHG_STATUS says every participant has joined.
   const bool up = log->HandleUntil(
       [&] {
-        return (log->seen_ubf_status() && log->seen_dbhg_status() && log->seen_power()) ||
-               !controller_->Running() || !sequencer_->Running() || !sim_->Running();
+        return log->seen_dbhg_status() || !controller_->Running() || !sequencer_->Running() ||
+               !sim_->Running() || !deliberator_->Running();
       },
       o.start_timeout_s);
-  if (!up || !controller_->Running() || !sequencer_->Running() || !sim_->Running()) {
+  if (!up || !log->seen_dbhg_status()) {
     const std::string tails = LogTails();
     StopAll();
     throw std::runtime_error("the stack did not come up within " +
-                             std::to_string(o.start_timeout_s) + " s (UBF_STATUS " +
-                             (log->seen_ubf_status() ? "seen" : "not seen") + ", DBHG_STATUS " +
-                             (log->seen_dbhg_status() ? "seen" : "not seen") + ", P2AT_POWER " +
-                             (log->seen_power() ? "seen" : "not seen") + ")\n" + tails);
+                             std::to_string(o.start_timeout_s) +
+                             " s (no DBHG_STATUS after the roll call; p2at_sim's log names "
+                             "whom it waited for)\n" +
+                             tails);
   }
-  deliberator_ = std::make_unique<Process>(
-      std::vector<std::string>{exe.deliberator, "--lcm-url", url, "--plan", o.plan, "--strategy",
-                               o.strategy, "--json-summary", out + "/deliberator.json"},
-      out + "/deliberator.log");
 }
 
 Stack::~Stack() { StopAll(); }

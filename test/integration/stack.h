@@ -26,6 +26,7 @@
 #include "dbhg/ubf_hierarchy_t.hpp"
 #include "dbhg/ubf_status_t.hpp"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/lockstep.h"
 
 namespace dbhg::integration {
 
@@ -81,6 +82,9 @@ struct StackOptions {
   bool with_recorder = false;
   std::vector<std::string> recorder_args;  ///< --until-sim-s 150, ...
   double start_timeout_s = 15.0;       ///< wall time for every process to show itself on the bus
+  /// The test's BusLog takes part in the lockstep as `listener`: the simulator waits for it at
+  /// every frame, so it hears every message (a benchmark turns it off to weigh nothing).
+  bool listener_participates = true;
 };
 
 /// What the listener saw of one OP's dispatch item: one entry per change of status, hierarchy
@@ -116,6 +120,8 @@ class BusLog {
   /// Keeps only SIM_TRUTH and DBHG_OP (after start-up, so that a benchmark's listener weighs
   /// little). Call outside Handle().
   void Narrow();
+  /// Takes part in the lockstep as `listener` (acknowledges every frame; see StackOptions).
+  void JoinLockstep();
   /// Handles messages for up to `timeout_ms`.
   void Handle(int timeout_ms);
   /// Handles messages until `done()` holds or `timeout_s` of wall time passed.
@@ -176,11 +182,12 @@ class BusLog {
   std::unique_ptr<bus::Subscriber<power_t>> power_sub_;
   std::unique_ptr<bus::Subscriber<truth_t>> truth_sub_;
   std::unique_ptr<bus::Subscriber<op_t>> op_sub_;
+  std::unique_ptr<bus::LockstepParticipant> lockstep_;
 };
 
-/// The stack, started in run_trial.sh's order: recorder (if any), controller and sequencer,
-/// then the simulator held at 0 s until the first DBHG_OP; once each has shown itself on the
-/// bus (`log` sees UBF_STATUS, DBHG_STATUS and P2AT_POWER), the deliberator.
+/// The stack in lockstep, every process that decides a participant (as tools/lib/run_trial.sh
+/// starts it): all start at once, the simulator's roll call (frame 0) waits for each, and the
+/// stack is up when `log` sees the first DBHG_STATUS (frame 1: everyone has joined).
 class Stack {
  public:
   /// Throws std::runtime_error when a process does not come up within start_timeout_s.

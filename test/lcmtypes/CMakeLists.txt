@@ -39,7 +39,7 @@ add_custom_target(dbhg_checks_jar ALL DEPENDS ${check_jar})
 
 list(JOIN DBHG_LCM_TYPES "," type_list)
 list(LENGTH DBHG_LCM_TYPES type_count)
-set(channel_count 15)
+set(channel_count 16)
 set(check_cp "${LCM_JAR}:${JCHART2D_JAR}:${DBHG_TYPES_JAR}:${check_jar}")
 add_test(NAME lcmtypes.lcm_spy_decodes_every_channel
   COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/spy_test.sh ${check_cp}

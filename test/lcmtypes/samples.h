@@ -14,6 +14,7 @@
 #include "dbhg/dbhg_status_t.hpp"
 #include "dbhg/device_cmd_t.hpp"
 #include "dbhg/device_t.hpp"
+#include "dbhg/ack_t.hpp"
 #include "dbhg/frame_t.hpp"
 #include "dbhg/gripper_t.hpp"
 #include "dbhg/laser_t.hpp"
@@ -124,6 +125,13 @@ inline void Fill(dbhg::frame_t* m, std::int64_t seq = 7) {
   m->channels = dbhg::frame_t::HAS_ODOMETRY | dbhg::frame_t::HAS_SONAR | dbhg::frame_t::HAS_LASER;
   m->lockstep = true;
   m->republished = 0;
+}
+
+inline void Fill(dbhg::ack_t* m, std::int64_t seq = 7) {
+  Fill(&m->header, seq);
+  bus::SetName(m->participant, "sequencer");
+  m->leaving = false;
+  m->published = 2;
 }
 
 inline void Fill(dbhg::cmd_t* m, std::int64_t seq = 7) {
@@ -344,8 +352,9 @@ void ForEachChannel(F&& f, std::int64_t seq = 7) {
   one(bus::kChannelBumpers, dbhg::bumpers_t{});
   one(bus::kChannelFrame, dbhg::frame_t{});
   one(bus::kChannelTruth, dbhg::truth_t{});
+  one(bus::kChannelAck, dbhg::ack_t{});
 }
 
-inline constexpr int kChannelCount = 15;
+inline constexpr int kChannelCount = 16;
 
 }  // namespace dbhg::samples

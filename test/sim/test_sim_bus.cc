@@ -285,14 +285,20 @@ TEST_CASE("bus: in real time the firmware stops the motors 2 s after the last co
   auto bus = dbhg::bus::Bus::Open(kUrl, &error);
   REQUIRE(bus);
   dbhg::bus::Publisher<dbhg::cmd_t> cmd_pub(bus.get(), dbhg::bus::kChannelCmd);
-  std::vector<std::pair<double, double>> speed;  // (wall s since the command, truth m/s)
+  // (s since the command by the simulator's own real-time stamps, truth m/s): the watchdog is
+  // judged on the simulator's clock, not on when this test happened to read the messages.
+  std::vector<std::pair<double, double>> speed;
   double sent_at = -1.0;
+  double sent_stamp_s = -1.0;
   bool lockstep_seen = false;
   std::int64_t utime = 0;
   dbhg::bus::Subscriber<dbhg::truth_t> ts(bus.get(), dbhg::bus::kChannelTruth,
                                           [&](const dbhg::truth_t& m) {
-                                            if (sent_at > 0)
-                                              speed.emplace_back(NowS() - sent_at, m.velocity_m_s);
+                                            if (sent_stamp_s > 0)
+                                              speed.emplace_back(
+                                                  static_cast<double>(m.header.utime) * 1e-6 -
+                                                      sent_stamp_s,
+                                                  m.velocity_m_s);
                                           });
   dbhg::bus::Subscriber<dbhg::frame_t> fs(bus.get(), dbhg::bus::kChannelFrame,
                                           [&](const dbhg::frame_t& f) {
@@ -304,6 +310,8 @@ TEST_CASE("bus: in real time the firmware stops the motors 2 s after the last co
                                               c.velocity_m_s = 0.5;
                                               cmd_pub.Publish(c);  // one command, then silence
                                               sent_at = NowS();
+                                              sent_stamp_s =
+                                                  static_cast<double>(f.header.utime) * 1e-6;
                                             }
                                           });
   Child sim({P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", "--realtime", "--duration",

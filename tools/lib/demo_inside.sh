@@ -22,7 +22,7 @@ sleep 0.5
 "$publisher" --lcm-url "$url" --rounds 1 >/dev/null
 sleep 0.3
 kill -INT "$logger"; wait "$logger" 2>/dev/null || true
-java -cp "/usr/share/java/lcm.jar:$types_jar:$checks_jar" dbhg.check.LogCheck "$work/bus.lcmlog" 15 "$types"
+java -cp "/usr/share/java/lcm.jar:$types_jar:$checks_jar" dbhg.check.LogCheck "$work/bus.lcmlog" 16 "$types"
 
 if [[ "$spy" == 1 && -z "${DISPLAY:-}" ]]; then
   echo "--spy: no DISPLAY, so lcm-spy cannot open a window here; run it where X is available" >&2
