@@ -56,7 +56,16 @@ int ReplayLog(const std::string& path, const core::Registry* registry,
   const std::int64_t last_frame = framed.lockstep && !framed.frames.empty()
                                       ? framed.frames.back().number - 1
                                       : std::numeric_limits<std::int64_t>::max();
-  bus::OutputCheck check(events, {bus::kChannelCmd, bus::kChannelUbfStatus}, last_frame);
+  const std::int64_t first_compared =
+      framed.lockstep ? 1 : std::numeric_limits<std::int64_t>::min();
+  bus::OutputCheck check(events, {bus::kChannelCmd, bus::kChannelUbfStatus}, first_compared,
+                         last_frame);
+  if (!framed.lockstep) {
+    for (const char* f : {"tick_us_last", "tick_us_p50", "tick_us_p99", "tick_us_max",
+                          "deadline_misses"}) {
+      check.Ignore(std::string("ubf_status_t.") + f);
+    }
+  }
   std::int64_t ticks = node->controller().ticks();
   auto check_tick = [&] {
     if (node->controller().ticks() == ticks) return;

@@ -40,19 +40,20 @@ FramedLog FrameInputs(const std::vector<LogEvent>& events, const std::vector<std
 }
 
 OutputCheck::OutputCheck(const std::vector<LogEvent>& events,
-                         const std::vector<std::string>& channels, std::int64_t last_frame)
-    : last_frame_(last_frame) {
+                         const std::vector<std::string>& channels, std::int64_t first_frame,
+                         std::int64_t last_frame)
+    : first_frame_(first_frame), last_frame_(last_frame) {
   const std::set<std::string> wanted(channels.begin(), channels.end());
   for (const LogEvent& e : events) {
     if (wanted.count(e.channel) == 0) continue;
     RawHeader h;
-    if (!ReadHeader(e.data, &h) || h.frame < 1 || h.frame > last_frame_) continue;
+    if (!ReadHeader(e.data, &h) || h.frame < first_frame_ || h.frame > last_frame_) continue;
     recorded_[e.channel].push_back(&e);
   }
 }
 
 const LogEvent* OutputCheck::Next(const std::string& channel, std::int64_t frame) {
-  if (frame < 1 || frame > last_frame_) return nullptr;  // not compared (see the constructor)
+  if (frame < first_frame_ || frame > last_frame_) return nullptr;  // not compared
   auto& list = recorded_[channel];
   std::size_t& i = cursor_[channel];
   if (i >= list.size()) {

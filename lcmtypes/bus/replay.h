@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -43,10 +44,11 @@ FramedLog FrameInputs(const std::vector<LogEvent>& events, const std::vector<std
 
 class OutputCheck {
  public:
-  /// The recorded outputs of `channels` in `events` (LOCKSTEP_ACK excluded), those of frames
-  /// after `last_frame` left out (a log ends while the last frame's outputs are under way).
+  /// The recorded outputs of `channels` in `events` of frames `first_frame` to `last_frame`
+  /// (lockstep: 1, the roll call left out, to the frame before the log's last, whose outputs
+  /// were under way when it ended; real time: every frame).
   OutputCheck(const std::vector<LogEvent>& events, const std::vector<std::string>& channels,
-              std::int64_t last_frame);
+              std::int64_t first_frame, std::int64_t last_frame);
 
   /// Checks one replayed output. Decodes the recorded counterpart into a T to name the field.
   template <class T>
@@ -71,22 +73,32 @@ class OutputCheck {
       fields::FieldList b;
       fields::Fields(recorded, T::getTypeName(), &a);
       fields::Fields(replayed, T::getTypeName(), &b);
+      bool only_ignored = true;
       for (std::size_t i = 0; i < a.size() || i < b.size(); ++i) {
         const std::string fa = i < a.size() ? a[i].first : "(none)";
         const std::string fb = i < b.size() ? b[i].first : "(none)";
         const std::string va = i < a.size() ? a[i].second : "(none)";
         const std::string vb = i < b.size() ? b[i].second : "(none)";
         if (fa != fb || va != vb) {
+          if (fa == fb && ignored_.count(fa) != 0) continue;
+          only_ignored = false;
           d.field = fa == fb ? fa : fa + " / " + fb;
           d.recorded = va;
           d.replayed = vb;
           break;
         }
       }
+      if (only_ignored) {
+        ++reproduced_;
+        return;
+      }
     }
     Diverged(std::move(d));
   }
 
+  /// Differences in these fields ("ubf_status_t.tick_us_last") do not count: the wall-clock
+  /// figures of a real-time run, which no replay reproduces.
+  void Ignore(const std::string& field) { ignored_.insert(field); }
   /// Outputs recorded (up to the last frame) that the replay never produced count as diverged.
   void Finish();
   std::int64_t reproduced() const { return reproduced_; }
@@ -98,12 +110,14 @@ class OutputCheck {
   const LogEvent* Next(const std::string& channel, std::int64_t frame);
   void Diverged(Divergence d);
 
+  std::int64_t first_frame_;
   std::int64_t last_frame_;
   std::map<std::string, std::vector<const LogEvent*>> recorded_;
   std::map<std::string, std::size_t> cursor_;
   std::int64_t reproduced_ = 0;
   std::int64_t diverged_ = 0;
   std::vector<Divergence> divergences_;  // the first few
+  std::set<std::string> ignored_;
 };
 
 }  // namespace dbhg::bus

@@ -239,8 +239,9 @@ int RunReplay(const dbhg::sequencer::Library& library, const std::string& path,
   const std::int64_t last_frame =
       lockstep && !framed.frames.empty() ? framed.frames.back().number - 1
                                          : std::numeric_limits<std::int64_t>::max();
+  const std::int64_t first_compared = lockstep ? 1 : std::numeric_limits<std::int64_t>::min();
   dbhg::bus::OutputCheck check(events, {kChannelHierarchy, kChannelDeviceCmd, kChannelDbhgStatus},
-                               last_frame);
+                               first_compared, last_frame);
   ReplayOutputs outputs(&check);
   std::int64_t replay_clock_us = 0;
   options.lockstep = lockstep;

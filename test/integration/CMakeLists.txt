@@ -45,3 +45,9 @@ add_test(NAME integration.determinism
   COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/determinism_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(integration.determinism PROPERTIES LABELS "integration;netns" TIMEOUT 300)
+
+# Replay: a recorded trial's inputs into a fresh sequencer and controller reproduce its outputs.
+add_test(NAME integration.replay
+  COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(integration.replay PROPERTIES LABELS "integration;netns" TIMEOUT 240)
