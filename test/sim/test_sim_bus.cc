@@ -277,6 +277,62 @@ TEST_CASE("bus: P2AT_DEVICE_CMD switches devices, P2AT_POWER reports them, --fai
   CHECK(blob_frames.rbegin()->first == 9);
 }
 
+TEST_CASE("bus: lockstep waits for every named participant, names a silent one, lets one leave",
+          "[sim][netns][lockstep]") {
+  const TempDir scratch;
+  const std::string& dir = scratch;
+  std::string error;
+  auto bus = dbhg::bus::Bus::Open(kUrl, &error);
+  REQUIRE(bus);
+  dbhg::bus::Publisher<dbhg::ack_t> ack_pub(bus.get(), dbhg::bus::kChannelAck);
+  std::vector<dbhg::frame_t> frames;  // first publications only
+  dbhg::bus::Subscriber<dbhg::frame_t> fs(bus.get(), dbhg::bus::kChannelFrame,
+                                          [&](const dbhg::frame_t& f) {
+                                            if (f.republished == 0) frames.push_back(f);
+                                          });
+  auto ack = [&](const char* who, const dbhg::frame_t& f, bool leaving) {
+    dbhg::ack_t a{};
+    a.header = f.header;
+    dbhg::bus::SetName(a.participant, who);
+    a.leaving = leaving;
+    ack_pub.Publish(a);
+  };
+  // No controller: the simulator waits for `ghost` and `test` only.
+  Child sim({P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", "--lockstep",
+             "--lockstep-with", "ghost,test", "--duration", "2", "--lcm-url", kUrl},
+            dir + "/sim.err");
+  // `test` acknowledges whatever it gets; `ghost` stays silent: frame 0 is republished and
+  // the simulator says whom it waits for, but never steps.
+  const double end = NowS() + 20;
+  auto stalled_named = [&] { return Slurp(dir + "/sim.err").find("for ghost") != std::string::npos; };
+  while (!stalled_named() && NowS() < end) {
+    bus->Handle(50);
+    if (!frames.empty()) ack("test", frames.back(), false);
+  }
+  REQUIRE(stalled_named());
+  REQUIRE(frames.size() == 1);  // still frame 0
+  CHECK(frames[0].header.frame == 0);
+  // A wrong frame number and an unknown name do not count.
+  dbhg::frame_t other = frames[0];
+  other.header.frame = 5;
+  ack("ghost", other, false);
+  ack("stranger", frames[0], false);
+  for (int i = 0; i < 10; ++i) bus->Handle(20);
+  CHECK(frames.size() == 1);
+  // `ghost` answers and leaves at once; `test` leaves at frame 1: the run goes on alone.
+  ack("ghost", frames[0], true);
+  while (frames.size() < 2 && NowS() < end) bus->Handle(20);
+  REQUIRE(frames.size() >= 2);
+  CHECK(frames[1].header.frame == 1);
+  ack("test", frames[1], true);
+  REQUIRE(sim.Wait(20) == 0);
+  const std::string err = Slurp(dir + "/sim.err");
+  INFO(err);
+  CHECK(err.find("ghost left the lockstep at frame 0") != std::string::npos);
+  CHECK(err.find("test left the lockstep at frame 1") != std::string::npos);
+  CHECK(err.find("20 frames, 2.0 s simulated") != std::string::npos);
+}
+
 TEST_CASE("bus: in real time the firmware stops the motors 2 s after the last command",
           "[sim][netns][realtime]") {
   const TempDir scratch;
