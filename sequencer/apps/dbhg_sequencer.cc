@@ -133,17 +133,9 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
   BusOutputs outputs(bus.get());
   dbhg::sequencer::SequencerNode node(&library, options, &outputs, quiet ? nullptr : &std::cout);
 
-  dbhg::bus::Subscriber<dbhg::op_t> ops(
-      bus.get(), dbhg::bus::kChannelOp, [&](const dbhg::op_t& msg) { node.OnOp(msg); },
-      [&](const dbhg::op_t& msg, const char* reason) { node.OnBadOp(msg, reason); });
-  dbhg::bus::Subscriber<dbhg::power_t> power(
-      bus.get(), dbhg::bus::kChannelPower, [&](const dbhg::power_t& msg) { node.OnPower(msg); });
-  dbhg::bus::Subscriber<dbhg::ubf_status_t> status(
-      bus.get(), dbhg::bus::kChannelUbfStatus,
-      [&](const dbhg::ubf_status_t& msg) { node.OnStatus(msg); });
+  dbhg::sequencer::NodeSubscriptions subscriptions(bus.get(), &node, options.lockstep);
   std::unique_ptr<dbhg::bus::LockstepParticipant> lockstep;
   if (options.lockstep) {
-    power.DropRepeats();  // a republished frame repeats its P2AT_POWER
     lockstep = std::make_unique<dbhg::bus::LockstepParticipant>(
         bus.get(), "sequencer", [&](const dbhg::frame_t& frame) {
           node.ActOnFrame(frame);
@@ -247,22 +239,13 @@ int RunReplay(const dbhg::sequencer::Library& library, const std::string& path,
   options.lockstep = lockstep;
   options.monotonic_us = [&replay_clock_us] { return replay_clock_us; };
   dbhg::sequencer::SequencerNode node(&library, options, &outputs, nullptr);
-  dbhg::bus::Subscriber<dbhg::op_t> ops(
-      bus.get(), dbhg::bus::kChannelOp, [&](const dbhg::op_t& msg) { node.OnOp(msg); },
-      [&](const dbhg::op_t& msg, const char* reason) { node.OnBadOp(msg, reason); });
-  dbhg::bus::Subscriber<dbhg::power_t> power(
-      bus.get(), dbhg::bus::kChannelPower, [&](const dbhg::power_t& msg) { node.OnPower(msg); });
-  dbhg::bus::Subscriber<dbhg::ubf_status_t> status(
-      bus.get(), dbhg::bus::kChannelUbfStatus,
-      [&](const dbhg::ubf_status_t& msg) { node.OnStatus(msg); });
+  // The live process's subscriptions, handed the recorded datagrams.
+  dbhg::sequencer::NodeSubscriptions subscriptions(bus.get(), &node, lockstep);
   auto feed = [&](const dbhg::bus::LogEvent& e) {
-    if (e.channel == dbhg::bus::kChannelOp) ops.Receive(e.data.data(), e.data.size());
-    if (e.channel == dbhg::bus::kChannelPower) power.Receive(e.data.data(), e.data.size());
-    if (e.channel == dbhg::bus::kChannelUbfStatus) status.Receive(e.data.data(), e.data.size());
+    subscriptions.Inject(e.channel, e.data.data(), e.data.size());
   };
   std::int64_t frames = 0;
   if (lockstep) {
-    power.DropRepeats();
     for (const auto& f : framed.frames) {
       if (f.number < 1 || f.number > last_frame) continue;  // the roll call; the cut last frame
       for (const std::string& channel : inputs) {

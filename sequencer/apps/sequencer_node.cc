@@ -178,4 +178,20 @@ void SequencerNode::Log(const LogEntry& entry) {
   *log_ << LogEntryToJson(stamped) << std::endl;
 }
 
+NodeSubscriptions::NodeSubscriptions(bus::Bus* bus, SequencerNode* node, bool lockstep)
+    : ops_(
+          bus, bus::kChannelOp, [node](const dbhg::op_t& msg) { node->OnOp(msg); },
+          [node](const dbhg::op_t& msg, const char* reason) { node->OnBadOp(msg, reason); }),
+      power_(bus, bus::kChannelPower, [node](const dbhg::power_t& msg) { node->OnPower(msg); }),
+      status_(bus, bus::kChannelUbfStatus,
+              [node](const dbhg::ubf_status_t& msg) { node->OnStatus(msg); }) {
+  if (lockstep) power_.DropRepeats();  // a republished frame repeats its P2AT_POWER
+}
+
+void NodeSubscriptions::Inject(const std::string& channel, const void* data, std::size_t size) {
+  if (channel == bus::kChannelOp) ops_.Receive(data, size);
+  if (channel == bus::kChannelPower) power_.Receive(data, size);
+  if (channel == bus::kChannelUbfStatus) status_.Receive(data, size);
+}
+
 }  // namespace dbhg::sequencer

@@ -24,6 +24,7 @@
 #include "dbhg/power_t.hpp"
 #include "dbhg/ubf_hierarchy_t.hpp"
 #include "dbhg/ubf_status_t.hpp"
+#include "lcmtypes/bus/bus.h"
 #include "sequencer/executive.h"
 #include "sequencer/library_loader.h"
 #include "sequencer/robot_clock.h"
@@ -101,6 +102,20 @@ class SequencerNode : public ExecutiveOutput {
   std::vector<dbhg::power_t> powers_;
   std::vector<dbhg::ubf_status_t> statuses_;
   std::vector<PendingOp> ops_;
+};
+
+/// The node's subscriptions (DBHG_OP, P2AT_POWER, UBF_STATUS), the same live and in a replay:
+/// the bus delivers to them, or a replay hands them the recorded datagrams (Inject).
+class NodeSubscriptions {
+ public:
+  NodeSubscriptions(bus::Bus* bus, SequencerNode* node, bool lockstep);
+  /// A datagram as if it had arrived on `channel`; other channels are ignored.
+  void Inject(const std::string& channel, const void* data, std::size_t size);
+
+ private:
+  bus::Subscriber<dbhg::op_t> ops_;
+  bus::Subscriber<dbhg::power_t> power_;
+  bus::Subscriber<dbhg::ubf_status_t> status_;
 };
 
 }  // namespace dbhg::sequencer
