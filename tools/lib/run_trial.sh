@@ -3,13 +3,15 @@
 # the recorder's end condition, the deliberator's exit, or a wall-clock timeout.
 #   run_trial.sh --out DIR --world WORLD.yaml --plan PLAN.yaml --strategy S --seed N
 #                [--behaviors LIB.yaml]... [--realtime] [--until-delivered N] [--until-op NAME]
-#                [--until-sim-s T] [--timeout-s S] [--sim-arg ARG]... [--quiet]
+#                [--until-sim-s T] [--timeout-s S] [--sim-arg ARG]... [--two-hosts] [--quiet]
+# --two-hosts (inside tools/twohost-run): the robot's side (p2at_sim, ubf_controller and the
+# recorder) on host B, the sequencer and the deliberator on host A, across the impaired link.
 # Logs of every process go to DIR/*.log; the deliberator's progress is echoed unless --quiet.
 set -euo pipefail
 [[ "${DBHG_NETNS:-}" == 1 ]] || { echo "run_trial.sh: run me through tools/netns-run" >&2; exit 2; }
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
-out="" world="" plan="" strategy=none seed=1 realtime=0 quiet=0 timeout_s=300
+out="" world="" plan="" strategy=none seed=1 realtime=0 quiet=0 timeout_s=300 two_hosts=0
 behaviors=() until_args=() sim_args=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -23,6 +25,7 @@ while [[ $# -gt 0 ]]; do
     --until-delivered|--until-op|--until-sim-s|--until-ops-done) until_args+=("$1" "$2"); shift 2 ;;
     --timeout-s) timeout_s=$2; shift 2 ;;
     --sim-arg) sim_args+=("$2"); shift 2 ;;
+    --two-hosts) two_hosts=1; shift ;;
     --quiet) quiet=1; shift ;;
     *) echo "run_trial.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
@@ -38,6 +41,14 @@ exe() {
 }
 mkdir -p "$out"
 url="udpm://239.255.76.67:7667?ttl=0"
+on_a=() on_b=()  # one machine: every process here
+if [[ $two_hosts == 1 ]]; then
+  [[ -n "${DBHG_HOST_A:-}" && -n "${DBHG_HOST_B:-}" ]] ||
+    { echo "run_trial.sh: --two-hosts runs inside tools/twohost-run" >&2; exit 2; }
+  url=$DBHG_TWOHOST_URL
+  on_a=(ip netns exec "$DBHG_HOST_A")
+  on_b=(ip netns exec "$DBHG_HOST_B")
+fi
 mode=(--lockstep)
 [[ $realtime == 1 ]] && mode=(--realtime)
 cmode=(--lockstep)
@@ -64,23 +75,23 @@ cleanup() {
 }
 trap cleanup EXIT
 
-"$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" >"$out/controller.log" 2>&1 &
+"${on_b[@]}" "$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" >"$out/controller.log" 2>&1 &
 pids+=($!)
-"$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" "${qmode[@]}" >"$out/sequencer.log" 2>&1 &
+"${on_a[@]}" "$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" "${qmode[@]}" >"$out/sequencer.log" 2>&1 &
 pids+=($!)
-"$(exe dbhg_recorder)" --lcm-url "$url" --out "$out" --wall-timeout-s "$timeout_s" "${rmode[@]}" "${until_args[@]}" >"$out/recorder.log" 2>&1 &
+"${on_b[@]}" "$(exe dbhg_recorder)" --lcm-url "$url" --out "$out" --wall-timeout-s "$timeout_s" "${rmode[@]}" "${until_args[@]}" >"$out/recorder.log" 2>&1 &
 recorder=$!
 pids+=($recorder)
 # Real time has no roll call: give the subscribers a moment before the robot and the OPs.
 [[ $realtime == 1 ]] && sleep 0.5
-"$(exe p2at_sim)" --lcm-url "$url" --world "$world" --seed "$seed" "${mode[@]}" "${smode[@]}" "${sim_args[@]}" >"$out/sim.log" 2>&1 &
+"${on_b[@]}" "$(exe p2at_sim)" --lcm-url "$url" --world "$world" --seed "$seed" "${mode[@]}" "${smode[@]}" "${sim_args[@]}" >"$out/sim.log" 2>&1 &
 pids+=($!)
 [[ $realtime == 1 ]] && sleep 0.3
 if [[ $quiet == 1 ]]; then
-  "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
+  "${on_a[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
     --json-summary "$out/deliberator.json" >"$out/deliberator.log" 2>&1 &
 else
-  "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
+  "${on_a[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
     --json-summary "$out/deliberator.json" > >(tee "$out/deliberator.log") 2>&1 &
 fi
 deliberator=$!
