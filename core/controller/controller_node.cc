@@ -33,18 +33,40 @@ struct ControllerNode::Subscriptions {
 
   Subscriptions(bus::Bus* b, ControllerNode* n)
       : odometry(b, bus::kChannelOdometry,
-                 [n](const dbhg::odometry_t& m) { n->controller_->OnOdometry(m, n->monotonic_()); }),
+                 [n](const dbhg::odometry_t& m) {
+                   n->Seen(dbhg::frame_t::HAS_ODOMETRY, m.header);
+                   n->controller_->OnOdometry(m, n->monotonic_());
+                 }),
         sonar(b, bus::kChannelSonar,
-              [n](const dbhg::sonar_t& m) { n->controller_->OnSonar(m, n->monotonic_()); }),
+              [n](const dbhg::sonar_t& m) {
+                n->Seen(dbhg::frame_t::HAS_SONAR, m.header);
+                n->controller_->OnSonar(m, n->monotonic_());
+              }),
         laser(b, bus::kChannelLaser,
-              [n](const dbhg::laser_t& m) { n->controller_->OnLaser(m, n->monotonic_()); }),
+              [n](const dbhg::laser_t& m) {
+                n->Seen(dbhg::frame_t::HAS_LASER, m.header);
+                n->controller_->OnLaser(m, n->monotonic_());
+              }),
         blobs(b, bus::kChannelBlobs,
-              [n](const dbhg::blobs_t& m) { n->controller_->OnBlobs(m, n->monotonic_()); }),
+              [n](const dbhg::blobs_t& m) {
+                n->Seen(dbhg::frame_t::HAS_BLOBS, m.header);
+                n->controller_->OnBlobs(m, n->monotonic_());
+              }),
         gripper(b, bus::kChannelGripper,
-                [n](const dbhg::gripper_t& m) { n->controller_->OnGripper(m, n->monotonic_()); }),
+                [n](const dbhg::gripper_t& m) {
+                  n->Seen(dbhg::frame_t::HAS_GRIPPER, m.header);
+                  n->controller_->OnGripper(m, n->monotonic_());
+                }),
         bumpers(b, bus::kChannelBumpers,
-                [n](const dbhg::bumpers_t& m) { n->controller_->OnBumpers(m, n->monotonic_()); }),
-        power(b, bus::kChannelPower, [n](const dbhg::power_t& m) { n->controller_->OnPower(m); }),
+                [n](const dbhg::bumpers_t& m) {
+                  n->Seen(dbhg::frame_t::HAS_BUMPERS, m.header);
+                  n->controller_->OnBumpers(m, n->monotonic_());
+                }),
+        power(b, bus::kChannelPower,
+              [n](const dbhg::power_t& m) {
+                n->Seen(dbhg::frame_t::HAS_POWER, m.header);
+                n->controller_->OnPower(m);
+              }),
         frame(b, bus::kChannelFrame, [n](const dbhg::frame_t& m) { n->OnFrame(m); }),
         hierarchy(
             b, bus::kChannelHierarchy,
@@ -112,6 +134,24 @@ ControllerNode::ControllerNode(std::unique_ptr<bus::Bus> b, const core::Registry
 
 ControllerNode::~ControllerNode() = default;
 
+void ControllerNode::Seen(std::int32_t bit, const dbhg::header_t& h) noexcept {
+  for (int i = 0; i < kSeenChannels; ++i) {
+    if (bit == (1 << i)) {
+      seen_frame_[static_cast<std::size_t>(i)] = h.frame;
+      seen_utime_[static_cast<std::size_t>(i)] = h.utime;
+    }
+  }
+}
+
+bool ControllerNode::Complete(const dbhg::frame_t& frame) const noexcept {
+  for (int i = 0; i < kSeenChannels; ++i) {
+    if ((frame.channels & (1 << i)) == 0) continue;
+    const auto k = static_cast<std::size_t>(i);
+    if (seen_frame_[k] != frame.header.frame || seen_utime_[k] != frame.header.utime) return false;
+  }
+  return true;
+}
+
 void ControllerNode::Inject(const char* channel, const void* data, std::size_t size) noexcept {
   subs_->Inject(channel, data, size);
 }
@@ -145,6 +185,12 @@ void ControllerNode::OnFrame(const dbhg::frame_t& frame) noexcept {
     // A republication: the same answer, no tick (docs/CONTRACTS.md, lockstep step 2).
     ++repeated_frames_;
     cmd_pub_.Publish(*cmd_);
+    return;
+  }
+  // Tick only on the whole frame: a controller that joined while the frame was being published,
+  // or lost one of its datagrams, waits for the republication instead of acting on part of it.
+  if (!Complete(frame)) {
+    ++incomplete_frames_;
     return;
   }
   UpdateCounters();

@@ -10,6 +10,7 @@
 //    while it waits.
 // Create() is configure time; once it returns, handling, ticking and publishing allocate nothing.
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -50,6 +51,9 @@ class ControllerNode {
   const dbhg::ubf_status_t& last_status() const noexcept { return *status_; }
   /// Republications answered without a tick.
   std::uint64_t repeated_frames() const noexcept { return repeated_frames_; }
+  /// Lockstep frames not answered because one of their messages had not arrived (answered
+  /// when the republication completes them).
+  std::uint64_t incomplete_frames() const noexcept { return incomplete_frames_; }
   bus::Bus* bus() noexcept { return bus_.get(); }
 
   /// A datagram as if it had arrived on `channel` (the replay's input; unknown channels ignored).
@@ -65,6 +69,10 @@ class ControllerNode {
   ControllerNode(std::unique_ptr<bus::Bus> bus, const core::Registry* registry,
                  const ControllerConfig& config);
   void OnFrame(const dbhg::frame_t& frame) noexcept;
+  /// A sensor message of channel `bit` (frame_t::HAS_*) arrived with header `h`.
+  void Seen(std::int32_t bit, const dbhg::header_t& h) noexcept;
+  /// Every channel the frame lists (truth aside: not the controller's) arrived for it.
+  bool Complete(const dbhg::frame_t& frame) const noexcept;
   void Publish() noexcept;
   void UpdateCounters() noexcept;
   int RunLockstep(const std::atomic<bool>& stop, std::int64_t max_ticks) noexcept;
@@ -84,6 +92,10 @@ class ControllerNode {
   std::int64_t answered_utime_ = -1;
   std::int64_t last_frame_seen_ = -1;
   std::uint64_t repeated_frames_ = 0;
+  std::uint64_t incomplete_frames_ = 0;
+  static constexpr int kSeenChannels = 7;  // HAS_ODOMETRY .. HAS_POWER
+  std::array<std::int64_t, kSeenChannels> seen_frame_{-1, -1, -1, -1, -1, -1, -1};
+  std::array<std::int64_t, kSeenChannels> seen_utime_{-1, -1, -1, -1, -1, -1, -1};
   Clock monotonic_ = MonotonicUs;
   Clock realtime_ = RealtimeUs;
 };

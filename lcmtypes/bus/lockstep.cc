@@ -28,12 +28,29 @@ LockstepParticipant::LockstepParticipant(Bus* bus, const std::string& name, OnFr
       bus, kChannelFrame, [this](const dbhg::frame_t& f) { OnFrameMessage(f); });
 }
 
+void LockstepParticipant::Seen(std::int32_t has_bit, const dbhg::header_t& h) noexcept {
+  for (int i = 0; i < 8; ++i) {
+    if (has_bit == (1 << i)) {
+      seen_frame_[i] = h.frame;
+      seen_utime_[i] = h.utime;
+    }
+  }
+}
+
 void LockstepParticipant::OnFrameMessage(const dbhg::frame_t& f) {
   if (!f.lockstep || left_) return;
   if (f.header.frame == frame_ && f.header.utime == utime_) {
     ++reacked_;
     ack_pub_.Publish(ack_);  // a republication: the same answer
     return;
+  }
+  for (int i = 0; i < 8; ++i) {
+    const std::int32_t bit = 1 << i;
+    if ((required_ & f.channels & bit) == 0) continue;
+    if (seen_frame_[i] != f.header.frame || seen_utime_[i] != f.header.utime) {
+      ++incomplete_;  // the republication will complete it
+      return;
+    }
   }
   published_ = 0;
   if (f.header.frame >= 1 && on_frame_) {

@@ -38,6 +38,16 @@ class LockstepParticipant {
   /// `name` is the participant's name in `p2at_sim --lockstep-with` (at most 31 bytes).
   LockstepParticipant(Bus* bus, const std::string& name, OnFrame on_frame);
 
+  /// The participant needs the simulator's message `has_bit` (frame_t::HAS_*) of every frame
+  /// that lists it: it acts on a frame only once that message has arrived for it (Seen), and
+  /// otherwise waits for the republication, so a lost datagram or a join in the middle of a
+  /// frame never makes it act on part of one.
+  void Require(std::int32_t has_bit) noexcept { required_ |= has_bit; }
+  /// The process's subscriber accepted the simulator's message `has_bit` with header `h`.
+  void Seen(std::int32_t has_bit, const dbhg::header_t& h) noexcept;
+  /// Frames not acted on yet because a required message was missing.
+  std::uint64_t incomplete() const noexcept { return incomplete_; }
+
   /// The next acknowledgement carries `leaving`.
   void Leave() noexcept { leaving_ = true; }
   /// True once an acknowledgement with `leaving` went out.
@@ -67,6 +77,10 @@ class LockstepParticipant {
   bool leaving_ = false;
   bool left_ = false;
   std::uint64_t acted_ = 0;
+  std::uint64_t incomplete_ = 0;
+  std::int32_t required_ = 0;
+  std::int64_t seen_frame_[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
+  std::int64_t seen_utime_[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
   std::uint64_t reacked_ = 0;
 };
 

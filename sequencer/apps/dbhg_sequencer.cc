@@ -133,7 +133,6 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
   BusOutputs outputs(bus.get());
   dbhg::sequencer::SequencerNode node(&library, options, &outputs, quiet ? nullptr : &std::cout);
 
-  dbhg::sequencer::NodeSubscriptions subscriptions(bus.get(), &node, options.lockstep);
   std::unique_ptr<dbhg::bus::LockstepParticipant> lockstep;
   if (options.lockstep) {
     lockstep = std::make_unique<dbhg::bus::LockstepParticipant>(
@@ -141,7 +140,10 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
           node.ActOnFrame(frame);
           lockstep->CountPublished(outputs.TakePublished());
         });
+    lockstep->Require(dbhg::frame_t::HAS_POWER);
   }
+  dbhg::sequencer::NodeSubscriptions subscriptions(bus.get(), &node, options.lockstep,
+                                                   lockstep.get());
 
   std::cerr << "dbhg_sequencer: " << library.behaviors.size() << " behaviors, on " << url << ", "
             << (options.lockstep ? "lockstep" : "real time");

@@ -178,11 +178,16 @@ void SequencerNode::Log(const LogEntry& entry) {
   *log_ << LogEntryToJson(stamped) << std::endl;
 }
 
-NodeSubscriptions::NodeSubscriptions(bus::Bus* bus, SequencerNode* node, bool lockstep)
+NodeSubscriptions::NodeSubscriptions(bus::Bus* bus, SequencerNode* node, bool lockstep,
+                                     bus::LockstepParticipant* participant)
     : ops_(
           bus, bus::kChannelOp, [node](const dbhg::op_t& msg) { node->OnOp(msg); },
           [node](const dbhg::op_t& msg, const char* reason) { node->OnBadOp(msg, reason); }),
-      power_(bus, bus::kChannelPower, [node](const dbhg::power_t& msg) { node->OnPower(msg); }),
+      power_(bus, bus::kChannelPower,
+             [node, participant](const dbhg::power_t& msg) {
+               if (participant != nullptr) participant->Seen(dbhg::frame_t::HAS_POWER, msg.header);
+               node->OnPower(msg);
+             }),
       status_(bus, bus::kChannelUbfStatus,
               [node](const dbhg::ubf_status_t& msg) { node->OnStatus(msg); }) {
   if (lockstep) power_.DropRepeats();  // a republished frame repeats its P2AT_POWER

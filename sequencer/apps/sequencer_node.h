@@ -25,6 +25,7 @@
 #include "dbhg/ubf_hierarchy_t.hpp"
 #include "dbhg/ubf_status_t.hpp"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/lockstep.h"
 #include "sequencer/executive.h"
 #include "sequencer/library_loader.h"
 #include "sequencer/robot_clock.h"
@@ -108,7 +109,9 @@ class SequencerNode : public ExecutiveOutput {
 /// the bus delivers to them, or a replay hands them the recorded datagrams (Inject).
 class NodeSubscriptions {
  public:
-  NodeSubscriptions(bus::Bus* bus, SequencerNode* node, bool lockstep);
+  /// `lockstep` (nullptr in real time and in a replay) is told of every P2AT_POWER accepted.
+  NodeSubscriptions(bus::Bus* bus, SequencerNode* node, bool lockstep,
+                    bus::LockstepParticipant* participant = nullptr);
   /// A datagram as if it had arrived on `channel`; other channels are ignored.
   void Inject(const std::string& channel, const void* data, std::size_t size);
 

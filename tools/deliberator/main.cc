@@ -306,7 +306,9 @@ int Run(const Options& o) {
                                                 mission->OnStatus(ToView(m), WallNow());
                                               }
                                             });
+  std::unique_ptr<bus::LockstepParticipant> lockstep;
   bus::Subscriber<power_t> power_sub(bus.get(), bus::kChannelPower, [&](const power_t& m) {
+    if (lockstep) lockstep->Seen(frame_t::HAS_POWER, m.header);
     if (o.lockstep) {
       if (m.header.frame >= 1) powers.push_back(m);
     } else {
@@ -345,7 +347,6 @@ int Run(const Options& o) {
     std::cout.flush();
   };
 
-  std::unique_ptr<bus::LockstepParticipant> lockstep;
   if (o.lockstep) {
     power_sub.DropRepeats();  // a republished frame repeats its P2AT_POWER
     lockstep = std::make_unique<bus::LockstepParticipant>(
@@ -363,6 +364,7 @@ int Run(const Options& o) {
           lockstep->CountPublished(published);
           if (mission->done()) lockstep->Leave();  // this frame's acknowledgement says so
         });
+    lockstep->Require(frame_t::HAS_POWER);
   }
 
   // Lockstep: until the acknowledgement that leaves went out; real time: until the mission ends.

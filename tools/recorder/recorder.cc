@@ -106,9 +106,19 @@ class Recorder {
  public:
   Recorder(const Options& o, dbhg::bus::Bus* bus)
       : o_(o),
-        truth_(bus, dbhg::bus::kChannelTruth, [this](const dbhg::truth_t& m) { OnTruth(m); }),
-        odom_(bus, dbhg::bus::kChannelOdometry, [this](const dbhg::odometry_t& m) { odom_last_ = m; have_odom_ = true; }),
-        power_(bus, dbhg::bus::kChannelPower, [this](const dbhg::power_t& m) { OnPower(m); }),
+        truth_(bus, dbhg::bus::kChannelTruth, [this](const dbhg::truth_t& m) {
+          Seen(dbhg::frame_t::HAS_TRUTH, m.header);
+          OnTruth(m);
+        }),
+        odom_(bus, dbhg::bus::kChannelOdometry, [this](const dbhg::odometry_t& m) {
+          Seen(dbhg::frame_t::HAS_ODOMETRY, m.header);
+          odom_last_ = m;
+          have_odom_ = true;
+        }),
+        power_(bus, dbhg::bus::kChannelPower, [this](const dbhg::power_t& m) {
+          Seen(dbhg::frame_t::HAS_POWER, m.header);
+          OnPower(m);
+        }),
         hierarchy_(bus, dbhg::bus::kChannelHierarchy, [this](const dbhg::ubf_hierarchy_t& m) { OnHierarchy(m); }),
         status_(bus, dbhg::bus::kChannelUbfStatus, [this](const dbhg::ubf_status_t& m) { OnStatus(m); }),
         dbhg_(bus, dbhg::bus::kChannelDbhgStatus, [this](const dbhg::dbhg_status_t& m) { OnDbhg(m); }) {
@@ -130,6 +140,13 @@ class Recorder {
   }
 
   bool Done() const { return done_; }
+  /// Lockstep: the participant that must hear of every simulator message the recorder needs.
+  void SetLockstep(dbhg::bus::LockstepParticipant* p) {
+    lockstep_ = p;
+    p->Require(dbhg::frame_t::HAS_TRUTH);
+    p->Require(dbhg::frame_t::HAS_ODOMETRY);
+    p->Require(dbhg::frame_t::HAS_POWER);
+  }
   void Finish(const char* why) {
     if (!done_) ended_by_ = why;
     done_ = true;
@@ -228,6 +245,9 @@ class Recorder {
   // Lockstep: what a participant sends while acting on the roll call (frame 0) is ignored; a
   // participant that joined late may not have heard it (docs/CONTRACTS.md).
   bool RollCall(const dbhg::header_t& h) const { return o_.lockstep && h.frame < 1; }
+  void Seen(std::int32_t bit, const dbhg::header_t& h) {
+    if (lockstep_ != nullptr) lockstep_->Seen(bit, h);
+  }
 
   void OnHierarchy(const dbhg::ubf_hierarchy_t& m) {
     if (RollCall(m.header)) return;
@@ -304,6 +324,7 @@ class Recorder {
 
  private:
   Options o_;
+  dbhg::bus::LockstepParticipant* lockstep_ = nullptr;
   dbhg::bus::Subscriber<dbhg::truth_t> truth_;
   dbhg::bus::Subscriber<dbhg::odometry_t> odom_;
   dbhg::bus::Subscriber<dbhg::power_t> power_;
@@ -429,6 +450,7 @@ int main(int argc, char** argv) {
             finishing = 1;
           }
         });
+    rec.SetLockstep(lockstep.get());
   }
   auto running = [&] { return o.lockstep ? !lockstep->left() : !rec.Done(); };
   timespec start{};
