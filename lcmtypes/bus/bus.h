@@ -46,6 +46,10 @@ class Bus {
   lcm_t* lcm_;
 };
 
+/// Messages a subscription may hold before LCM drops new ones (LCM's default is 30). LCM's
+/// receive thread keeps them in buffers it preallocates (2,000) and grows only beyond.
+inline constexpr int kQueueCapacity = 2000;
+
 /// What a subscriber saw.
 struct SubscriberCounters {
   std::uint64_t received = 0;     ///< datagrams handed to the handler
@@ -124,6 +128,9 @@ class Subscriber {
         msg_(std::make_unique<T>()) {
     subscription_ = lcm_subscribe(lcm_, channel_, &Subscriber::Dispatch, this);
     if (subscription_ == nullptr) throw std::runtime_error(std::string("cannot subscribe to ") + channel);
+    // LCM drops a subscription's messages beyond 30 waiting to be handled; a process that falls
+    // behind for a few frames (a loaded machine) must not lose any (docs/CONTRACTS.md).
+    lcm_subscription_set_queue_capacity(subscription_, kQueueCapacity);
   }
   ~Subscriber() {
     // Never called from inside a handler (LCM 1.3.1 forbids unsubscribing there).

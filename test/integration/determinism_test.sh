@@ -11,7 +11,12 @@ compare=$(find "$build" -type f -name dbhg_lcmlog_compare -perm -u+x | head -n 1
 command -v stress-ng >/dev/null || { echo "determinism_test: stress-ng is missing (tools/test installs it)" >&2; exit 2; }
 work=$(mktemp -d)
 stress=""
-cleanup() { [[ -n "$stress" ]] && kill "$stress" 2>/dev/null; wait 2>/dev/null || true; rm -rf "$work"; }
+ok=0
+cleanup() {
+  [[ -n "$stress" ]] && kill "$stress" 2>/dev/null
+  wait 2>/dev/null || true
+  if [[ $ok == 1 ]]; then rm -rf "$work"; else echo "determinism_test: the runs are kept in $work"; fi
+}
 trap cleanup EXIT
 
 trial() {  # trial NAME OUT ARGS...
@@ -50,3 +55,4 @@ check power_predictive --world "$src/sim_ode/worlds/power.yaml" --plan "$src/too
 check hallway_vfh --world "$src/sim_ode/worlds/hallway.yaml" --plan "$src/tools/plans/hallway.yaml" \
   --behaviors "$src/behaviors/lib.yaml" --behaviors "$src/behaviors/vfh.yaml" --strategy none \
   --seed 2 --until-sim-s 25
+ok=1

@@ -428,6 +428,7 @@ int main(int argc, char** argv) {
                                                                rbuf->recv_utime);
         },
         &bus_log);
+    lcm_subscription_set_queue_capacity(all, 0);  // unbounded: the log must miss nothing
   }
   std::unique_ptr<dbhg::bus::Subscriber<dbhg::ack_t>> acks;
   if (!o.until_left.empty()) {
