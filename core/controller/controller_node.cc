@@ -242,6 +242,7 @@ int ControllerNode::RunRealtime(const std::atomic<bool>& stop, std::int64_t max_
       }
       continue;
     }
+    lateness_.Add(MonotonicUs() - deadline);
     TickNow();
     deadline += period_us;
     if (deadline <= MonotonicUs()) {

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "core/controller/controller.h"
+#include "core/latency_histogram.h"
 #include "core/registry.h"
 #include "dbhg/frame_t.hpp"
 #include "lcmtypes/bus/bus.h"
@@ -54,6 +55,8 @@ class ControllerNode {
   /// Lockstep frames not answered because one of their messages had not arrived (answered
   /// when the republication completes them).
   std::uint64_t incomplete_frames() const noexcept { return incomplete_frames_; }
+  /// Real time: how late each tick started after its deadline [us], over the whole run.
+  const core::LatencyHistogram& lateness() const noexcept { return lateness_; }
   bus::Bus* bus() noexcept { return bus_.get(); }
 
   /// A datagram as if it had arrived on `channel` (the replay's input; unknown channels ignored).
@@ -93,6 +96,7 @@ class ControllerNode {
   std::int64_t last_frame_seen_ = -1;
   std::uint64_t repeated_frames_ = 0;
   std::uint64_t incomplete_frames_ = 0;
+  core::LatencyHistogram lateness_;
   static constexpr int kSeenChannels = 7;  // HAS_ODOMETRY .. HAS_POWER
   std::array<std::int64_t, kSeenChannels> seen_frame_{-1, -1, -1, -1, -1, -1, -1};
   std::array<std::int64_t, kSeenChannels> seen_utime_{-1, -1, -1, -1, -1, -1, -1};

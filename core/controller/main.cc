@@ -142,11 +142,11 @@ int main(int argc, char** argv) {
     if (rc == 2) std::exit(2);
     return rc;
   }
-  std::string error;
-  auto node = dbhg::controller::ControllerNode::Create(url, registry.get(), config, &error);
-  if (node == nullptr) Bad("--lcm-url: " + error);
   if (rt_priority > 0) {
-    // Everything the run needs is allocated now; lock it in and take a real-time priority.
+    // Lock the memory and take a real-time priority before the node exists: LCM's receive
+    // thread, created with the node, inherits the policy. (Left at ordinary priority, a starved
+    // receive thread holds LCM's lock while the real-time tick waits for it: an inversion that
+    // cost ticks of 24 ms under stress-ng in bench_rt.)
     sched_param param{};
     param.sched_priority = rt_priority;
     if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0 || sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
@@ -156,6 +156,9 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
+  std::string error;
+  auto node = dbhg::controller::ControllerNode::Create(url, registry.get(), config, &error);
+  if (node == nullptr) Bad("--lcm-url: " + error);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   // Configure is over: from here on nothing allocates.
@@ -172,6 +175,17 @@ int main(int argc, char** argv) {
   const int rc = node->Run(g_stop, max_ticks);
   const auto& lo = node->controller().laser_odometry();
   const auto& c = node->controller();
+  if (config.mode != Mode::kLockstep) {
+    const auto& late = node->lateness();
+    std::fprintf(stderr,
+                 "ubf_controller: tick lateness over %llu ticks: p50 %lld us, p99 %lld us, max "
+                 "%lld us; %lld deadline misses\n",
+                 static_cast<unsigned long long>(late.count()),
+                 static_cast<long long>(late.Percentile(0.50)),
+                 static_cast<long long>(late.Percentile(0.99)),
+                 static_cast<long long>(late.max_us()),
+                 static_cast<long long>(node->last_status().deadline_misses));
+  }
   std::fprintf(stderr,
                "ubf_controller: stopped after %lld ticks (scans matched %lld, rejected %lld; tick "
                "p50 %.1f us, p99 %.1f us, max %.1f us)\n",

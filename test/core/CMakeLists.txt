@@ -1,6 +1,6 @@
 # core/ and core/controller/ tests (label core), the zero-allocation proof (label alloc) and
 # the controller benchmarks.
-add_executable(test_core arbiters_test.cc hierarchy_test.cc)
+add_executable(test_core arbiters_test.cc hierarchy_test.cc latency_histogram_test.cc)
 target_link_libraries(test_core PRIVATE dbhg::core dbhg_catch_main)
 dbhg_target_warnings(test_core)
 catch_discover_tests(test_core TEST_PREFIX "core: " PROPERTIES LABELS core)
@@ -37,3 +37,8 @@ target_link_libraries(bench_lcm PRIVATE dbhg::controller)
 target_compile_definitions(bench_lcm PRIVATE DBHG_UBF_CONTROLLER="$<TARGET_FILE:ubf_controller>")
 add_dependencies(bench_lcm ubf_controller)
 dbhg_target_warnings(bench_lcm)
+
+# bench_rt: the real-time loop at 1 ms under stress-ng, without and with SCHED_FIFO.
+add_executable(bench_rt bench_rt.cc)
+target_link_libraries(bench_rt PRIVATE dbhg::controller dbhg::behaviors Threads::Threads)
+dbhg_target_warnings(bench_rt)

@@ -1,0 +1,196 @@
+// bench_rt: ubf_controller's real-time loop at the limit. Runs a ControllerNode in real time at
+// --period-us (1 ms: 10^5 ticks in 100 s) while a second thread feeds it a full sensor frame
+// (361 beams, 16 sonars, blobs, ...) every 10 ms over LCM, with the CPU saturated by
+// `stress-ng --cpu 2`, twice in one run: with ordinary scheduling, then SCHED_FIFO at
+// --rt-priority with memory locked (needs CAP_SYS_NICE and CAP_IPC_LOCK). For each it reports
+// how late every tick started after its absolute deadline (p50, p99, max) and the deadline
+// misses (a tick more than a whole period late). Run inside tools/netns-run. Last stdout line:
+//   {"rt_ticks":..,"rt_deadline_misses":..,"rt_lateness_p50_us":..,...,"plain_...":..}
+//   bench_rt [--ticks N] [--period-us P] [--rt-priority N] [--no-stress] [--only plain|rt]
+
+#include <sched.h>
+#include <signal.h>
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "behaviors/registry.h"
+#include "core/controller/controller_node.h"
+#include "lcmtypes/bus/bus.h"
+#include "test/core/sensor_script.h"
+
+namespace {
+
+[[noreturn]] void Bad(const std::string& what) {
+  std::fprintf(stderr, "bench_rt: %s (see --help)\n", what.c_str());
+  std::exit(2);
+}
+
+struct Figures {
+  std::uint64_t ticks = 0;
+  std::int64_t misses = 0;
+  std::int64_t p50 = 0, p99 = 0, max = 0;
+};
+
+// One run of the node in real time; `rt_priority` 0: ordinary scheduling.
+Figures RunOnce(const std::string& url, const dbhg::core::Registry* registry, long ticks,
+                long period_us, int rt_priority) {
+  dbhg::controller::ControllerConfig config;
+  config.mode = dbhg::controller::Mode::kRealtime;
+  config.period_us = period_us;
+  std::string error;
+  std::atomic<bool> stop{false};
+  std::atomic<bool> feeding{true};
+  // The feeder (the simulator's stand-in) starts first, so that it keeps ordinary scheduling.
+  std::thread feeder([&] {
+    std::string feeder_error;
+    auto bus = dbhg::bus::Bus::Open(url, &feeder_error);
+    if (bus == nullptr) return;
+    dbhg::bus::Publisher<dbhg::odometry_t> odometry(bus.get(), dbhg::bus::kChannelOdometry);
+    dbhg::bus::Publisher<dbhg::sonar_t> sonar(bus.get(), dbhg::bus::kChannelSonar);
+    dbhg::bus::Publisher<dbhg::laser_t> laser(bus.get(), dbhg::bus::kChannelLaser);
+    dbhg::bus::Publisher<dbhg::blobs_t> blobs(bus.get(), dbhg::bus::kChannelBlobs);
+    dbhg::bus::Publisher<dbhg::power_t> power(bus.get(), dbhg::bus::kChannelPower);
+    auto frame = std::make_unique<dbhg::test::SensorFrame>();
+    for (std::int64_t k = 0; feeding.load(); ++k) {
+      frame->Make(k);
+      odometry.Publish(frame->odometry);
+      sonar.Publish(frame->sonar);
+      laser.Publish(frame->laser);
+      blobs.Publish(frame->blobs);
+      power.Publish(frame->power);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  });
+  if (rt_priority > 0) {
+    // Before the node exists: LCM's receive thread, created with it, inherits the policy (a
+    // receive thread left at ordinary priority holds LCM's lock while starved: an inversion).
+    sched_param param{};
+    param.sched_priority = rt_priority;
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0 ||
+        sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+      feeding = false;
+      feeder.join();
+      Bad(std::string("--rt-priority: ") + std::strerror(errno) +
+          " (needs CAP_SYS_NICE and CAP_IPC_LOCK)");
+    }
+  }
+  auto node = dbhg::controller::ControllerNode::Create(url, registry, config, &error);
+  if (node == nullptr) Bad("LCM: " + error);
+  node->Run(stop, ticks);
+  if (rt_priority > 0) {
+    sched_param normal{};
+    sched_setscheduler(0, SCHED_OTHER, &normal);
+    munlockall();
+  }
+  feeding = false;
+  feeder.join();
+  Figures f;
+  const auto& late = node->lateness();
+  f.ticks = late.count();
+  f.misses = node->last_status().deadline_misses;
+  f.p50 = late.Percentile(0.50);
+  f.p99 = late.Percentile(0.99);
+  f.max = late.max_us();
+  return f;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  long ticks = 100'000;
+  long period_us = 1000;
+  int rt_priority = 50;
+  bool stress = true;
+  std::string only;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::puts(
+          "usage: bench_rt [--ticks N (default 100000)] [--period-us P (default 1000)]\n"
+          "                [--rt-priority N (default 50)] [--no-stress] [--only plain|rt]\n"
+          "The controller's real-time loop under `stress-ng --cpu 2`, without and with\n"
+          "SCHED_FIFO: tick lateness p50/p99/max and deadline misses. Run it inside\n"
+          "tools/netns-run.");
+      return 0;
+    }
+    if (a == "--no-stress") {
+      stress = false;
+      continue;
+    }
+    if (i + 1 >= argc) Bad(a + " needs a value");
+    const char* v = argv[++i];
+    if (a == "--ticks") {
+      ticks = std::atol(v);
+      if (ticks < 1000) Bad("--ticks must be >= 1000");
+    } else if (a == "--period-us") {
+      period_us = std::atol(v);
+      if (period_us < 100 || period_us > 1'000'000) Bad("--period-us must be within 100..1e6");
+    } else if (a == "--rt-priority") {
+      rt_priority = std::atoi(v);
+      if (rt_priority < 1 || rt_priority > 99) Bad("--rt-priority must be within 1..99");
+    } else if (a == "--only") {
+      only = v;
+      if (only != "plain" && only != "rt") Bad("--only: plain or rt");
+    } else {
+      Bad("unknown argument '" + a + "'");
+    }
+  }
+  if (std::getenv("DBHG_NETNS") == nullptr) Bad("run me inside tools/netns-run");
+  auto registry = std::make_unique<dbhg::core::Registry>();
+  if (!dbhg::behaviors::RegisterAll(registry.get())) Bad("RegisterAll failed");
+  pid_t stressor = -1;
+  if (stress) {
+    stressor = fork();
+    if (stressor == 0) {
+      execlp("stress-ng", "stress-ng", "--cpu", "2", "--quiet", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    int status = 0;
+    if (waitpid(stressor, &status, WNOHANG) == stressor) Bad("stress-ng did not start");
+  }
+  const std::string url = dbhg::bus::kDefaultLcmUrl;
+  std::string json = "{";
+  for (const char* mode : {"plain", "rt"}) {
+    if (!only.empty() && only != mode) continue;
+    const bool rt = std::strcmp(mode, "rt") == 0;
+    std::fprintf(stderr, "bench_rt: %s: %ld ticks of %ld us%s%s\n", mode, ticks, period_us,
+                 rt ? ", SCHED_FIFO, memory locked" : ", ordinary scheduling",
+                 stress ? ", CPU saturated by stress-ng --cpu 2" : "");
+    const Figures f = RunOnce(url, registry.get(), ticks, period_us, rt ? rt_priority : 0);
+    std::fprintf(stderr,
+                 "bench_rt: %s: %llu ticks, lateness p50 %lld us, p99 %lld us, max %lld us, %lld "
+                 "deadline misses\n",
+                 mode, static_cast<unsigned long long>(f.ticks), static_cast<long long>(f.p50),
+                 static_cast<long long>(f.p99), static_cast<long long>(f.max),
+                 static_cast<long long>(f.misses));
+    char part[400];
+    std::snprintf(part, sizeof part,
+                  "%s\"%s_ticks\":%llu,\"%s_deadline_misses\":%lld,\"%s_lateness_p50_us\":%lld,"
+                  "\"%s_lateness_p99_us\":%lld,\"%s_lateness_max_us\":%lld",
+                  json.size() > 1 ? "," : "", mode, static_cast<unsigned long long>(f.ticks), mode,
+                  static_cast<long long>(f.misses), mode, static_cast<long long>(f.p50), mode,
+                  static_cast<long long>(f.p99), mode, static_cast<long long>(f.max));
+    json += part;
+  }
+  if (stressor > 0) {
+    kill(stressor, SIGTERM);
+    waitpid(stressor, nullptr, 0);
+  }
+  char tail[120];
+  std::snprintf(tail, sizeof tail, ",\"rt_period_us\":%ld,\"rt_stress\":%s}", period_us,
+                stress ? "true" : "false");
+  std::printf("%s%s\n", json.c_str(), tail);
+  return 0;
+}
