@@ -1,5 +1,7 @@
 #include "test/integration/stack.h"
 
+#include <sched.h>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -32,7 +34,8 @@ double WallNowS() {
 // ---------------------------------------------------------------------------------------------
 // Process
 
-Process::Process(const std::vector<std::string>& args, const std::string& log_path)
+Process::Process(const std::vector<std::string>& args, const std::string& log_path,
+                 const std::vector<int>& cpus)
     : log_path_(log_path) {
   if (args.empty()) throw std::runtime_error("Process: no command");
   name_ = args[0].substr(args[0].find_last_of('/') + 1);
@@ -46,6 +49,12 @@ Process::Process(const std::vector<std::string>& args, const std::string& log_pa
     // The child dies with its parent (a test killed by ctest's TIMEOUT leaves no orphan).
     prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (getppid() != parent) _exit(127);
+    if (!cpus.empty()) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      for (int c : cpus) CPU_SET(c, &set);
+      sched_setaffinity(0, sizeof set, &set);
+    }
     const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
       dup2(fd, 1);
@@ -293,7 +302,29 @@ std::string Tail(const std::string& path, int lines) {
 
 }  // namespace
 
+namespace {
+
+// Lockstep CPU placement (as tools/lib/common.sh's dbhg_cpu_split): the simulator alone on the
+// first CPU this process may use, every other process on the rest; none with a single CPU.
+void SplitCpus(std::vector<int>* sim, std::vector<int>* rest) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return;
+  std::vector<int> cpus;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &set)) cpus.push_back(c);
+  }
+  if (cpus.size() < 2) return;
+  sim->assign(cpus.begin(), cpus.begin() + 1);
+  rest->assign(cpus.begin() + 1, cpus.end());
+}
+
+}  // namespace
+
 Stack::Stack(const StackOptions& o, const Executables& exe, BusLog* log) : options_(o) {
+  std::vector<int> sim_cpus;
+  std::vector<int> rest_cpus;
+  SplitCpus(&sim_cpus, &rest_cpus);
   if (o.behaviors.empty()) throw std::runtime_error("Stack: no --behaviors library");
   const std::string url = bus::kDefaultLcmUrl;
   const std::string& out = o.out_dir;
@@ -302,7 +333,7 @@ Stack::Stack(const StackOptions& o, const Executables& exe, BusLog* log) : optio
     participants += ",recorder";
     recorder_ = std::make_unique<Process>(
         Concat({exe.recorder, "--lcm-url", url, "--out", out, "--lockstep"}, o.recorder_args),
-        out + "/recorder.log");
+        out + "/recorder.log", rest_cpus);
   }
   if (o.listener_participates) {
     participants += ",listener";
@@ -312,20 +343,20 @@ Stack::Stack(const StackOptions& o, const Executables& exe, BusLog* log) : optio
   const std::string id_base = std::to_string(static_cast<std::int64_t>(o.seed) * 1'000'000'000 + 1);
   controller_ = std::make_unique<Process>(
       std::vector<std::string>{exe.controller, "--lcm-url", url, "--lockstep"},
-      out + "/controller.log");
+      out + "/controller.log", rest_cpus);
   std::vector<std::string> seq{exe.sequencer, "--lcm-url", url, "--lockstep", "--id-base", id_base};
   for (const std::string& b : o.behaviors) seq.insert(seq.end(), {"--behaviors", b});
-  sequencer_ = std::make_unique<Process>(seq, out + "/sequencer.log");
+  sequencer_ = std::make_unique<Process>(seq, out + "/sequencer.log", rest_cpus);
   deliberator_ = std::make_unique<Process>(
       std::vector<std::string>{exe.deliberator, "--lcm-url", url, "--plan", o.plan, "--strategy",
                                o.strategy, "--json-summary", out + "/deliberator.json",
                                "--lockstep", "--op-id-base", id_base},
-      out + "/deliberator.log");
+      out + "/deliberator.log", rest_cpus);
   sim_ = std::make_unique<Process>(
       Concat({exe.sim, "--lcm-url", url, "--world", o.world, "--seed", std::to_string(o.seed),
               "--lockstep", "--lockstep-with", participants},
              o.sim_args),
-      out + "/sim.log");
+      out + "/sim.log", sim_cpus);
   // Frame 1 follows the roll call: its DBHG_STATUS says every participant has joined.
   const bool up = log->HandleUntil(
       [&] {

@@ -36,8 +36,10 @@ double WallNowS();
 /// A child process with stdout and stderr in a log file; killed and reaped on destruction.
 class Process {
  public:
-  /// Starts `args[0]` (an absolute path) with `args`; throws std::runtime_error when fork fails.
-  Process(const std::vector<std::string>& args, const std::string& log_path);
+  /// Starts `args[0]` (an absolute path) with `args`, on the CPUs `cpus` (empty: wherever the
+  /// parent may run); throws std::runtime_error when fork fails.
+  Process(const std::vector<std::string>& args, const std::string& log_path,
+          const std::vector<int>& cpus = {});
   ~Process();
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;

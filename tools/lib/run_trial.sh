@@ -42,6 +42,14 @@ exe() {
 mkdir -p "$out"
 url="udpm://239.255.76.67:7667?ttl=0"
 on_a=() on_b=()  # one machine: every process here
+pin_sim=() pin_rest=()
+if [[ $realtime == 0 && $two_hosts == 0 ]]; then
+  dbhg_cpu_split  # lockstep: the simulator on a CPU of its own (tools/lib/common.sh)
+  if [[ -n "$dbhg_sim_cpus" ]]; then
+    pin_sim=(taskset -c "$dbhg_sim_cpus")
+    pin_rest=(taskset -c "$dbhg_rest_cpus")
+  fi
+fi
 if [[ $two_hosts == 1 ]]; then
   [[ -n "${DBHG_HOST_A:-}" && -n "${DBHG_HOST_B:-}" ]] ||
     { echo "run_trial.sh: --two-hosts runs inside tools/twohost-run" >&2; exit 2; }
@@ -75,23 +83,23 @@ cleanup() {
 }
 trap cleanup EXIT
 
-"${on_b[@]}" "$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" >"$out/controller.log" 2>&1 &
+"${on_b[@]}" "${pin_rest[@]}" "$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" >"$out/controller.log" 2>&1 &
 pids+=($!)
-"${on_a[@]}" "$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" "${qmode[@]}" >"$out/sequencer.log" 2>&1 &
+"${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" "${qmode[@]}" >"$out/sequencer.log" 2>&1 &
 pids+=($!)
-"${on_b[@]}" "$(exe dbhg_recorder)" --lcm-url "$url" --out "$out" --wall-timeout-s "$timeout_s" "${rmode[@]}" "${until_args[@]}" >"$out/recorder.log" 2>&1 &
+"${on_b[@]}" "${pin_rest[@]}" "$(exe dbhg_recorder)" --lcm-url "$url" --out "$out" --wall-timeout-s "$timeout_s" "${rmode[@]}" "${until_args[@]}" >"$out/recorder.log" 2>&1 &
 recorder=$!
 pids+=($recorder)
 # Real time has no roll call: give the subscribers a moment before the robot and the OPs.
 [[ $realtime == 1 ]] && sleep 0.5
-"${on_b[@]}" "$(exe p2at_sim)" --lcm-url "$url" --world "$world" --seed "$seed" "${mode[@]}" "${smode[@]}" "${sim_args[@]}" >"$out/sim.log" 2>&1 &
+"${on_b[@]}" "${pin_sim[@]}" "$(exe p2at_sim)" --lcm-url "$url" --world "$world" --seed "$seed" "${mode[@]}" "${smode[@]}" "${sim_args[@]}" >"$out/sim.log" 2>&1 &
 pids+=($!)
 [[ $realtime == 1 ]] && sleep 0.3
 if [[ $quiet == 1 ]]; then
-  "${on_a[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
+  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
     --json-summary "$out/deliberator.json" >"$out/deliberator.log" 2>&1 &
 else
-  "${on_a[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
+  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
     --json-summary "$out/deliberator.json" > >(tee "$out/deliberator.log") 2>&1 &
 fi
 deliberator=$!
