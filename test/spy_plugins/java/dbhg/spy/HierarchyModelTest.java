@@ -140,6 +140,10 @@ public class HierarchyModelTest {
     assertEquals(7, m.tick);
     assertEquals(0.7, m.timeS(), 1e-9);
     assertTrue(m.lockstep);
+    assertEquals("sim 0.700 s", m.time());
+    s.mode = ubf_status_t.MODE_REALTIME;
+    s.header.utime = 1_797_499_433_037_000L;  // CLOCK_REALTIME in real time
+    assertEquals("09:23:53.037 UTC", HierarchyModel.of(h, s).time());
     assertEquals("RUNNING", m.state);
     assertEquals(3, m.accepted);
     assertEquals(1, m.rejected);

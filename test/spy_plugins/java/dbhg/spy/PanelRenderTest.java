@@ -98,7 +98,7 @@ public class PanelRenderTest {
     assertThat(drawn, hasItem("RUNNING"));
     assertThat(drawn, hasItem("COMPLETE"));
     assertThat(drawn, hasItem("QUEUED"));
-    assertThat(drawn, hasItem("arbiter highest_activation"));
+    assertThat(drawn, hasItem("hierarchy 42   arbiter highest_activation"));
     assertThat(drawn, hasItem("behaviors: LaserAroundObstacle, GoToXYT"));
     assertThat(drawn, hasItem("Running OP 2 Deliver under hierarchy 42."));
     assertThat(drawn, hasItem("laser"));

@@ -272,6 +272,13 @@ public final class HierarchyModel {
     return utimeUs / 1e6;
   }
 
+  /** The tick time as the view prints it: sim seconds, or the wall clock's UTC time of day. */
+  public String time() {
+    if (lockstep) return String.format(Locale.ROOT, "sim %.3f s", timeS());
+    return java.time.format.DateTimeFormatter.ofPattern("HH:mm:ss.SSS 'UTC'", Locale.ROOT)
+        .format(java.time.Instant.ofEpochMilli(utimeUs / 1000).atZone(java.time.ZoneOffset.UTC));
+  }
+
   private void buildTree(ubf_hierarchy_t h, int hn, ubf_status_t s, int statusNodes,
       List<Condition> conds, List<Node> out, List<String> warn) {
     List<List<Integer>> children = new ArrayList<>();

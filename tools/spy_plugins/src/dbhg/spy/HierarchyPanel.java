@@ -63,7 +63,7 @@ final class HierarchyPanel extends ModelPanel {
     pill(g, paint, m.state, x + w, y, stateColor, Color.WHITE, bold);
     y += lineHeight(g, title) + 2;
     y = paragraph(g, paint, String.format(java.util.Locale.ROOT,
-        "tick %d   t %.3f s   frame %d   %s   tick p99 %.1f us", m.tick, m.timeS(), m.frame,
+        "tick %d   %s   frame %d   %s   tick p99 %.1f us", m.tick, m.time(), m.frame,
         m.lockstep ? "lockstep" : "real time", m.tickUsP99), x, y, inner, plain, INK);
     y = paragraph(g, paint, "hierarchies accepted " + m.accepted + ", rejected " + m.rejected
         + "   messages undecodable " + m.undecodableMessages + ", rejected "

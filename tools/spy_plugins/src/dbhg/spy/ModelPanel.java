@@ -153,8 +153,10 @@ abstract class ModelPanel extends JComponent implements Scrollable {
     if (paint) {
       g.setColor(RULE);
       g.fillRect(x, top, w, h);
-      if (!Float.isNaN(v) && max > min) {
-        float f = Math.max(0f, Math.min(1f, (v - min) / (max - min)));
+      if (!Float.isNaN(v)) {
+        // A one-value range (GoToXYT votes 3 in 3..3) is full when the vote is that value.
+        float f = max > min ? Math.max(0f, Math.min(1f, (v - min) / (max - min)))
+            : v >= max && v != 0 ? 1f : 0f;
         g.setColor(fill);
         g.fillRect(x, top, Math.round(f * w), h);
       }

@@ -45,6 +45,8 @@ public final class QueueModel {
   }
 
   public final long utimeUs;
+  /** The status's header sequence number (which message this model shows). */
+  public final long seq;
   public final String executiveState;
   public final long currentOpId;
   public final long hierarchyId;
@@ -59,6 +61,7 @@ public final class QueueModel {
 
   private QueueModel(dbhg_status_t s) {
     utimeUs = s.header == null ? 0 : s.header.utime;
+    seq = s.header == null ? 0 : s.header.seq;
     executiveState = Vocabulary.executiveState(s.executive_state);
     currentOpId = s.current_op_id;
     hierarchyId = s.hierarchy_id;

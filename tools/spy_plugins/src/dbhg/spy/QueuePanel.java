@@ -102,10 +102,11 @@ final class QueuePanel extends ModelPanel {
 
   private int cardText(Graphics2D g, boolean paint, QueueModel.Item it, int x, int y, int w) {
     int cx = x + pill(g, paint, it.status, x, y, statusColor(it.status), Color.WHITE, bold) + 8;
-    cx += text(g, paint, "OP " + it.opId + "  " + it.name, cx, y, bold, INK) + 12;
-    if (it.hierarchyId != 0) cx += text(g, paint, "hierarchy " + it.hierarchyId, cx, y, plain, MUTED) + 12;
-    if (!it.arbiter.isEmpty()) text(g, paint, "arbiter " + it.arbiter, cx, y, plain, MUTED);
+    text(g, paint, "OP " + it.opId + "  " + it.name, cx, y, bold, INK);
     y += lineHeight(g, bold) + 2;
+    String plan = (it.hierarchyId != 0 ? "hierarchy " + it.hierarchyId + "   " : "")
+        + (it.arbiter.isEmpty() ? "" : "arbiter " + it.arbiter);
+    if (!plan.isEmpty()) y = paragraph(g, paint, plan, x, y, w, plain, MUTED);
     if (!it.behaviors.isEmpty()) {
       y = paragraph(g, paint, "behaviors: " + String.join(", ", it.behaviors), x, y, w, plain, INK);
     }
