@@ -27,9 +27,8 @@ java -cp "/usr/share/java/lcm.jar:$types_jar:$checks_jar" dbhg.check.LogCheck "$
 if [[ "$spy" == 1 && -z "${DISPLAY:-}" ]]; then
   echo "--spy: no DISPLAY, so lcm-spy cannot open a window here; run it where X is available" >&2
 elif [[ "$spy" == 1 ]]; then
-  dbhg_log "opening lcm-spy on the namespace's bus"
-  java -Djava.net.preferIPv4Stack=true -cp "/usr/share/java/lcm.jar:/usr/share/java/jchart2d.jar:$types_jar" \
-    lcm.spy.Spy --lcm-url="$url" >/dev/null 2>&1 &
+  dbhg_log "opening lcm-spy on the namespace's bus (UBF_STATUS and DBHG_STATUS open the plugins)"
+  "$DBHG_ROOT/tools/lcm-spy" --build-dir "$build_dir" --lcm-url="$url" >/dev/null 2>&1 &
   pids+=($!)
 fi
 
