@@ -4,7 +4,8 @@
 # lcm-spy's menu action, what they drew compared with the bus, a screenshot to PNG.
 #   spy_live_test.sh CLASSPATH BUILD_DIR OUT_DIR
 set -euo pipefail
-[[ "${DBHG_NETNS:-}" == 1 ]] || { echo "spy_live_test.sh: run me through tools/netns-run" >&2; exit 2; }
+[[ "${DBHG_NETNS:-}" == 1 ]] ||
+  { echo "spy_live_test.sh: run me through tools/netns-run" >&2; exit 2; }
 [[ $# -eq 3 ]] || { echo "usage: spy_live_test.sh CLASSPATH BUILD_DIR OUT_DIR" >&2; exit 2; }
 classpath=$1 build_dir=$2 out=$3
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -13,7 +14,10 @@ url="udpm://239.255.76.67:7667?ttl=0"
 rm -rf "$out"
 mkdir -p "$out"
 pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
+cleanup() {
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+}
 trap cleanup EXIT
 
 display=":$((90 + RANDOM % 400))"
@@ -27,7 +31,11 @@ java -Djava.net.preferIPv4Stack=true -Xmx384m -Ddbhg.lcm.url="$url" -cp "$classp
   dbhg.spy.LiveSpyCheck "$url" "$out" "$out/ready" 90 >"$out/check.log" 2>&1 &
 check=$!
 pids+=($check)
-for _ in $(seq 300); do [[ -e "$out/ready" ]] && break; kill -0 "$check" 2>/dev/null || break; sleep 0.1; done
+for _ in $(seq 300); do
+  [[ -e "$out/ready" ]] && break
+  kill -0 "$check" 2>/dev/null || break
+  sleep 0.1
+done
 [[ -e "$out/ready" ]] || { echo "lcm-spy did not start"; cat "$out/check.log"; exit 1; }
 
 # One collection cycle in real time: Find/Get, then the swap to Deliver at about 15 s.

@@ -48,7 +48,8 @@ public class HierarchyModelTest {
     assertTrue(m.node("LaserWallFollow").isLastSibling());
     assertFalse(m.node("SonarApproachTarget").isLastSibling());
     assertTrue(m.node("group-2").isLastSibling());
-    assertEquals(Arrays.asList("color=yellow", "sensor=laser"), m.node("LaserApproachTarget").params);
+    assertEquals(Arrays.asList("color=yellow", "sensor=laser"),
+        m.node("LaserApproachTarget").params);
     assertEquals(Arrays.asList("look_m=4", "max_speed_m_s=0.6"), m.node("LaserWallFollow").params);
   }
 
@@ -62,7 +63,8 @@ public class HierarchyModelTest {
     assertEquals(5f, sonar.voteMax, 0f);
     assertEquals(Arrays.asList("LaserApproachTarget", "LaserApproachTarget", null, "LocateTarget"),
         m.winners);
-    assertEquals(Arrays.asList("velocity", "rotation_velocity"), m.node("LaserApproachTarget").wins);
+    assertEquals(Arrays.asList("velocity", "rotation_velocity"),
+        m.node("LaserApproachTarget").wins);
     assertEquals(Arrays.asList("camera"), m.node("LocateTarget").wins);
     assertTrue(m.node("Grab").wins.isEmpty());
     // The winning path runs through the arbiters above each winner.
@@ -115,7 +117,8 @@ public class HierarchyModelTest {
     HierarchyModel m = HierarchyModel.of(h, Messages.findGetStatus(h, 7));
     assertThat(m.explanation, hasItem(
         "LaserApproachTarget sets velocity, rotation_velocity (rank 1, vote 6.00 in 0.00..6.00)"));
-    assertThat(m.explanation, hasItem("LocateTarget sets camera (rank 1, vote 4.00 in 0.00..4.00)"));
+    assertThat(m.explanation,
+        hasItem("LocateTarget sets camera (rank 1, vote 4.00 in 0.00..4.00)"));
     assertThat(m.explanation, hasItem("Nothing sets gripper."));
     assertThat(m.explanation, hasItem(
         "Grab waits for its gate: target-visible = true (is false)"));
@@ -204,7 +207,8 @@ public class HierarchyModelTest {
   public void countsComeFromTheMessagesAtAnyCapacity() {
     int capacity = 256;
     ubf_node_t[] nodes = new ubf_node_t[capacity];
-    nodes[0] = Messages.node(true, -1, "highest_activation", "root", 1, 0, 1, Messages.V, new int[0]);
+    nodes[0] =
+        Messages.node(true, -1, "highest_activation", "root", 1, 0, 1, Messages.V, new int[0]);
     for (int i = 1; i < capacity; i++) {
       nodes[i] = Messages.node(false, (i - 1) / 2, "go_to_xyt", "B" + i, i, 0, 1, Messages.V,
           new int[0]);

@@ -55,7 +55,9 @@ final class Messages {
     n.controls = (byte) controls;
     n.param_count = (byte) params.length;
     n.params = new ubf_param_t[ubf_node_t.MAX_PARAMS];
-    for (int i = 0; i < n.params.length; i++) n.params[i] = i < params.length ? params[i] : param("", 0);
+    for (int i = 0; i < n.params.length; i++) {
+      n.params[i] = i < params.length ? params[i] : param("", 0);
+    }
     n.gate_count = (byte) gateConditions.length;
     n.gates = new ubf_gate_t[ubf_node_t.MAX_GATES];
     for (int i = 0; i < n.gates.length; i++) {
@@ -73,7 +75,9 @@ final class Messages {
     c.name = name(name, 32);
     c.param_count = (byte) params.length;
     c.params = new ubf_param_t[ubf_node_t.MAX_PARAMS];
-    for (int i = 0; i < c.params.length; i++) c.params[i] = i < params.length ? params[i] : param("", 0);
+    for (int i = 0; i < c.params.length; i++) {
+      c.params[i] = i < params.length ? params[i] : param("", 0);
+    }
     return c;
   }
 

@@ -67,9 +67,12 @@ public class PanelRenderTest {
   public void hierarchyOfFullCapacityIsDrawnWhole() {
     int capacity = ubf_hierarchy_t.MAX_NODES;
     ubf_node_t[] nodes = new ubf_node_t[capacity];
-    nodes[0] = Messages.node(true, -1, "highest_activation", "root", 1, 0, 5, Messages.V, new int[0]);
+    nodes[0] =
+        Messages.node(true, -1, "highest_activation", "root", 1, 0, 5, Messages.V, new int[0]);
     for (int i = 1; i < capacity; i++) {
-      nodes[i] = Messages.node(i < 4, i < 4 ? 0 : 1 + i % 3, i < 4 ? "highest_activation" : "go_to_xyt",
+      boolean arbiter = i < 4;  // three groups under the root, the behaviors spread over them
+      nodes[i] = Messages.node(arbiter, arbiter ? 0 : 1 + i % 3,
+          arbiter ? "highest_activation" : "go_to_xyt",
           "Behavior" + i, i, 0, 5, Messages.V, new int[] {0});
     }
     ubf_hierarchy_t h = Messages.hierarchy(9, "Full", nodes,

@@ -140,6 +140,7 @@ public final class LiveSpyCheck {
 
   /** The drawn hierarchy against this process's own copy of the same two messages. */
   private void checkHierarchy(Painted<HierarchyModel> p) {
+    int before = failures.size();
     HierarchyModel m = p.model;
     ubf_hierarchy_t h;
     ubf_status_t s;
@@ -197,10 +198,12 @@ public final class LiveSpyCheck {
     }
     System.out.println("hierarchy " + m.hierarchyId + " '" + m.hierarchyName + "' at tick "
         + m.tick + ": " + busNames.size() + " nodes " + busNames + ", winners per control "
-        + busWinners + ", " + h.condition_count + " conditions: drawn as on the bus");
+        + busWinners + ", " + h.condition_count + " conditions: "
+        + (failures.size() == before ? "drawn as on the bus" : "NOT drawn as on the bus"));
   }
 
   private void checkQueue(Painted<QueueModel> p) {
+    int before = failures.size();
     QueueModel m = p.model;
     if (m == null) {
       fail("the queue view drew no DBHG_STATUS");
@@ -214,7 +217,9 @@ public final class LiveSpyCheck {
       fail("the queue view shows DBHG_STATUS seq " + m.seq + ", not received here");
       return;
     }
-    if (s.item_count != m.items.size()) fail("items: bus " + s.item_count + ", view " + m.items.size());
+    if (s.item_count != m.items.size()) {
+      fail("items: bus " + s.item_count + ", view " + m.items.size());
+    }
     String joined = p.joined();
     List<String> seen = new ArrayList<>();
     for (int i = 0; i < s.item_count && i < m.items.size(); i++) {
@@ -233,7 +238,8 @@ public final class LiveSpyCheck {
       seen.add(s.items[i].name + " " + status);
     }
     System.out.println("dispatch queue (DBHG_STATUS seq " + m.seq + "): " + seen
-        + ", executive " + m.executiveState + ": drawn as on the bus");
+        + ", executive " + m.executiveState + ": "
+        + (failures.size() == before ? "drawn as on the bus" : "NOT drawn as on the bus"));
   }
 
   private static int count(BufferedImage image, Rectangle r, Color c) {

@@ -361,7 +361,8 @@ public final class HierarchyModel {
       if (Boolean.FALSE.equals(n.gateOpen)) {
         List<String> why = new ArrayList<>();
         for (Gate g : n.failingGates()) why.add(g.toString());
-        out.add(n.name + " waits for its gate" + (why.isEmpty() ? "" : ": " + String.join(", ", why)));
+        out.add(n.name + " waits for its gate"
+            + (why.isEmpty() ? "" : ": " + String.join(", ", why)));
       } else if (n.vote > 0) {
         List<String> lost = new ArrayList<>();
         for (String c : n.controls) {
