@@ -28,8 +28,11 @@ if [[ "$spy" == 1 && -z "${DISPLAY:-}" ]]; then
   echo "--spy: no DISPLAY, so lcm-spy cannot open a window here; run it where X is available" >&2
 elif [[ "$spy" == 1 ]]; then
   dbhg_log "opening lcm-spy on the namespace's bus (UBF_STATUS and DBHG_STATUS open the plugins)"
-  "$DBHG_ROOT/tools/lcm-spy" --build-dir "$build_dir" --lcm-url="$url" >/dev/null 2>&1 &
+  "$DBHG_ROOT/tools/lcm-spy" --build-dir "$build_dir" --lcm-url="$url" >"$work/spy.log" 2>&1 &
   pids+=($!)
+  # The sequencer sends a hierarchy only until the controller echoes it: start the run once the
+  # plugins listen (lcm-spy prints "Found N plugins" when its start-up is done).
+  for _ in $(seq 200); do grep -q '^Found [0-9]* plugins' "$work/spy.log" && break; sleep 0.1; done
 fi
 
 if [[ -z "$DBHG_EXE_SIM" || -z "$DBHG_EXE_CONTROLLER" || -z "$DBHG_EXE_SEQUENCER" || -z "$DBHG_EXE_DELIBERATOR" ]]; then

@@ -33,6 +33,7 @@ public class HierarchyModelTest {
         "LaserWallFollow", "group-2", "Grab", "LocateTarget"), names(m));
     HierarchyModel.Node root = m.node("root");
     assertTrue(root.arbiter);
+    assertTrue(root.described);
     assertEquals("utility_fusion", root.type);
     assertEquals(0, root.depth);
     HierarchyModel.Node grab = m.node("Grab");
@@ -186,6 +187,9 @@ public class HierarchyModelTest {
     assertEquals("Deliver", m.hierarchyName);
     assertEquals(Arrays.asList("node 0", "node 1", "node 2", "node 3"), names(m));
     assertEquals(Arrays.asList("velocity", "rotation_velocity"), m.node("node 3").wins);
+    assertFalse(m.node("node 3").described);
+    assertTrue(Float.isNaN(m.node("node 3").voteMax));
+    assertThat(m.explanation, hasItem("node 3 sets velocity, rotation_velocity (vote 3.00)"));
     assertThat(m.warnings.get(0), containsString("UBF_HIERARCHY 42 was not seen"));
     assertTrue(HierarchyModel.of(deliver, s).warnings.isEmpty());
   }

@@ -55,7 +55,7 @@ public class PanelRenderTest {
     assertThat(drawn, hasItem("not-carrying: true"));
     assertThat(drawn, hasItem("6.00  in 0.00..6.00"));
     assertThat(drawn, hasItem("hierarchy 41"));
-    assertThat(drawn, hasItem("ran since lcm-spy started: AllStop > Find/Get"));
+    assertThat(drawn, hasItem("ran since this view opened: AllStop > Find/Get"));
     assertTrue(count(image, ModelPanel.WINNER) > 100);
     assertTrue(count(image, HierarchyPanel.BAR_FILL) > 100);
     assertTrue(colours(image) > 20);
@@ -108,6 +108,22 @@ public class PanelRenderTest {
     assertThat(drawn, hasItem("blobfinder"));  // drawn too, as not available
     assertTrue(count(image, ModelPanel.ACCENT) > 50);
     assertTrue(colours(image) > 20);
+  }
+
+  /** lcm-spy started after the dispatch: the status's nodes by index, no invented ranges. */
+  @Test
+  public void anUnseenHierarchyIsDrawnByIndex() {
+    ubf_hierarchy_t deliver = Messages.deliver(42);
+    HierarchyPanel p = new HierarchyPanel();
+    p.show(HierarchyModel.of(null, Messages.status(deliver, 9, new float[] {3, 0, 0, 3},
+        new boolean[] {true, true, true, true}, new int[] {3, 3, -1, -1}, new int[] {0, 0})),
+        Collections.emptyList());
+    p.render(1000);
+    List<String> drawn = p.drawnText();
+    assertThat(drawn, hasItem("node 3"));
+    assertThat(drawn, hasItem("3.00  (range unknown)"));
+    assertThat(drawn, hasItem("velocity, rotation_velocity"));
+    for (String s : drawn) assertTrue(s, !s.contains("rank") && !s.contains(" in "));
   }
 
   @Test

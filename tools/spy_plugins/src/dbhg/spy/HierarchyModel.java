@@ -89,6 +89,8 @@ public final class HierarchyModel {
     public final List<String> params;
     /** Controls this node wins this tick (a behavior's, from the status's winner field). */
     public final List<String> wins = new ArrayList<>();
+    /** Whether the hierarchy message described this node (else only its index is known). */
+    public final boolean described;
     /** For each level 1..depth, whether the ancestor at that level has later siblings. */
     final boolean[] continues;
     boolean lastSibling = true;
@@ -96,6 +98,8 @@ public final class HierarchyModel {
 
     Node(int index, int parent, int depth, ubf_node_t msg, List<Gate> gates, float vote,
         Boolean gateOpen, boolean[] continues) {
+      this.described = msg != null;
+      if (msg == null) msg = anonymous(index);
       this.index = index;
       this.parent = parent;
       this.depth = depth;
@@ -211,12 +215,7 @@ public final class HierarchyModel {
       warn.add("UBF_HIERARCHY " + s.hierarchy_id + " was not seen since lcm-spy started: nodes "
           + "are shown by index until the next hierarchy is dispatched");
       for (int i = 0; i < statusNodes; i++) {
-        ubf_node_t anonymous = new ubf_node_t();
-        anonymous.kind = ubf_node_t.KIND_BEHAVIOR;
-        anonymous.name = ("node " + i).getBytes(java.nio.charset.StandardCharsets.UTF_8);
-        anonymous.type = new byte[0];
-        anonymous.params = new ubf_param_t[0];
-        drawn.add(new Node(i, -1, 0, anonymous, Collections.emptyList(), s.node_vote[i],
+        drawn.add(new Node(i, -1, 0, null, Collections.emptyList(), s.node_vote[i],
             s.node_gate[i], new boolean[0]));
       }
       for (int i = 0; i < statusConditions; i++) {
@@ -350,14 +349,15 @@ public final class HierarchyModel {
     }
     for (Map.Entry<Node, List<String>> e : byWinner.entrySet()) {
       Node n = e.getKey();
-      out.add(n.name + " sets " + String.join(", ", e.getValue()) + " (rank " + n.rank
-          + ", vote " + vote(n.vote) + " in " + vote(n.voteMin) + ".." + vote(n.voteMax) + ")");
+      out.add(n.name + " sets " + String.join(", ", e.getValue()) + (n.described ? " (rank "
+          + n.rank + ", vote " + vote(n.vote) + " in " + vote(n.voteMin) + ".." + vote(n.voteMax)
+          + ")" : " (vote " + vote(n.vote) + ")"));
     }
     if (hierarchyId != 0 && !unset.isEmpty()) {
       out.add("Nothing sets " + String.join(", ", unset) + ".");
     }
     for (Node n : nodes) {
-      if (n.arbiter || !n.wins.isEmpty()) continue;
+      if (n.arbiter || !n.wins.isEmpty() || !n.described) continue;
       if (Boolean.FALSE.equals(n.gateOpen)) {
         List<String> why = new ArrayList<>();
         for (Gate g : n.failingGates()) why.add(g.toString());
@@ -384,6 +384,18 @@ public final class HierarchyModel {
           + (rejectDetail.isEmpty() ? "" : " (" + rejectDetail + ")"));
     }
     return out;
+  }
+
+  /** A node the status counts but no hierarchy message describes: its index is all we know. */
+  private static ubf_node_t anonymous(int index) {
+    ubf_node_t n = new ubf_node_t();
+    n.kind = ubf_node_t.KIND_BEHAVIOR;
+    n.name = ("node " + index).getBytes(java.nio.charset.StandardCharsets.UTF_8);
+    n.type = new byte[0];
+    n.params = new ubf_param_t[0];
+    n.vote_min = Float.NaN;
+    n.vote_max = Float.NaN;
+    return n;
   }
 
   private static int indexOf(String control) {

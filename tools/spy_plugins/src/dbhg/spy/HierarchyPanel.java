@@ -78,7 +78,7 @@ final class HierarchyPanel extends ModelPanel {
         + list(m.dataStale) + "   off on purpose: " + list(m.dataOff), x, y, inner, plain,
         m.dataStale.isEmpty() ? INK : BAD);
     if (history.size() > 1) {
-      y = paragraph(g, paint, "ran since lcm-spy started: " + String.join(" > ", history), x, y,
+      y = paragraph(g, paint, "ran since this view opened: " + String.join(" > ", history), x, y,
           inner, plain, MUTED);
     }
     for (String warning : m.warnings) y = paragraph(g, paint, warning, x, y, inner, plain, WARN);
@@ -131,17 +131,21 @@ final class HierarchyPanel extends ModelPanel {
           Color.WHITE, small) + 5;
       cx += text(g, paint, n.name, cx, base, bold, n.arbiter && n.onWinningPath()
           ? WINNER.darker() : ink) + 6;
-      cx += text(g, paint, n.type, cx, base, plain, MUTED) + 6;
-      text(g, paint, "rank " + n.rank + "  seq " + n.seq, cx, base, small, MUTED);
-      if (!n.arbiter) {
+      if (n.described) {
+        cx += text(g, paint, n.type, cx, base, plain, MUTED) + 6;
+        text(g, paint, "rank " + n.rank + "  seq " + n.seq, cx, base, small, MUTED);
+      }
+      if (!n.described) {
+        text(g, paint, HierarchyModel.vote(n.vote) + "  (range unknown)", voteX, base, small, INK);
+      } else if (!n.arbiter) {
         voteBar(g, paint, n.vote, n.voteMin, n.voteMax, voteX, base, BAR,
             n.wins.isEmpty() ? BAR_FILL : WINNER);
-        if (n.gateOpen != null) {
-          pill(g, paint, n.gateOpen ? "open" : "closed", gateX, base, n.gateOpen ? GOOD : BAD,
-              Color.WHITE, small);
-        }
       } else {
         text(g, paint, "vote " + HierarchyModel.vote(n.vote), voteX, base, small, MUTED);
+      }
+      if (!n.arbiter && n.gateOpen != null) {
+        pill(g, paint, n.gateOpen ? "open" : "closed", gateX, base, n.gateOpen ? GOOD : BAD,
+            Color.WHITE, small);
       }
       if (!n.wins.isEmpty()) {
         pill(g, paint, String.join(", ", n.wins), winX, base, WINNER, Color.WHITE, bold);
