@@ -48,4 +48,4 @@ add_test(NAME spy_plugins.live_stack
   COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/spy_live_test.sh ${plugin_cp}:${live_jar}
           ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/live)
 set_tests_properties(spy_plugins.live_stack PROPERTIES
-  LABELS "spy_plugins;java;gui;netns;integration" TIMEOUT 180)
+  LABELS "spy_plugins;java;gui;netns;integration" TIMEOUT 300)

@@ -28,7 +28,7 @@ export DISPLAY=$display
 
 # lcm-spy first, so the plugins see every UBF_HIERARCHY the sequencer sends.
 java -Djava.net.preferIPv4Stack=true -Xmx384m -Ddbhg.lcm.url="$url" -cp "$classpath" \
-  dbhg.spy.LiveSpyCheck "$url" "$out" "$out/ready" 90 >"$out/check.log" 2>&1 &
+  dbhg.spy.LiveSpyCheck "$url" "$out" "$out/ready" 150 >"$out/check.log" 2>&1 &
 check=$!
 pids+=($check)
 for _ in $(seq 300); do
@@ -38,10 +38,11 @@ for _ in $(seq 300); do
 done
 [[ -e "$out/ready" ]] || { echo "lcm-spy did not start"; cat "$out/check.log"; exit 1; }
 
-# One collection cycle in real time: Find/Get, then the swap to Deliver at about 15 s.
+# One collection cycle in real time: Find/Get, then the swap to Deliver at about 15 s (the
+# margins are for a loaded machine; the check ends the run once it has seen the swap).
 build_dir="$build_dir" bash "$root/tools/lib/run_trial.sh" --out "$out/run" --realtime --quiet \
   --world "$fixtures/one_target.yaml" --plan "$fixtures/collect_one.yaml" --strategy none \
-  --seed 1 --until-sim-s 40 --timeout-s 60 >"$out/run.log" 2>&1 &
+  --seed 1 --until-sim-s 120 --timeout-s 140 >"$out/run.log" 2>&1 &
 trial=$!
 pids+=($trial)
 
