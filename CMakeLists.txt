@@ -24,6 +24,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(DbhgWarnings)
 include(DbhgLayers)
+include(DbhgJava)
 
 if(DBHG_SANITIZE AND DBHG_TSAN)
   message(FATAL_ERROR "DBHG_SANITIZE and DBHG_TSAN cannot be combined")

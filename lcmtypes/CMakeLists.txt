@@ -9,16 +9,13 @@ set(DBHG_LCM_TYPES ${DBHG_LCM_TYPES} PARENT_SCOPE)
 
 set(cpp_dir ${CMAKE_CURRENT_BINARY_DIR}/cpp)
 set(java_dir ${CMAKE_CURRENT_BINARY_DIR}/java)
-set(class_dir ${CMAKE_CURRENT_BINARY_DIR}/classes)
 set(lcm_files)
 set(cpp_headers)
 set(java_sources)
-set(class_files)
 foreach(type IN LISTS DBHG_LCM_TYPES)
   list(APPEND lcm_files ${CMAKE_CURRENT_SOURCE_DIR}/${type}.lcm)
   list(APPEND cpp_headers ${cpp_dir}/dbhg/${type}.hpp)
   list(APPEND java_sources ${java_dir}/dbhg/${type}.java)
-  list(APPEND class_files ${class_dir}/dbhg/${type}.class)
 endforeach()
 
 add_custom_command(
@@ -39,18 +36,10 @@ add_custom_command(
 
 set(DBHG_TYPES_JAR ${CMAKE_CURRENT_BINARY_DIR}/dbhg_lcmtypes.jar)
 set(DBHG_TYPES_JAR ${DBHG_TYPES_JAR} CACHE INTERNAL "The project's LCM types jar")
-add_custom_command(
-  OUTPUT ${DBHG_TYPES_JAR}
-  COMMAND ${CMAKE_COMMAND} -E rm -rf ${class_dir}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${class_dir}
-  COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -source 8 -target 8 -cp ${LCM_JAR} -d ${class_dir} ${java_sources}
-  COMMAND ${Java_JAR_EXECUTABLE} cf ${DBHG_TYPES_JAR} -C ${class_dir} .
-  DEPENDS ${java_sources}
-  COMMENT "javac + jar: ${DBHG_TYPES_JAR}"
-  VERBATIM)
+dbhg_add_jar(TARGET dbhg_lcmtypes_jar JAR ${DBHG_TYPES_JAR} CLASSPATH ${LCM_JAR}
+  SOURCES ${java_sources} JAVAC_FLAGS -nowarn -source 8 -target 8)
 
 add_custom_target(dbhg_lcmtypes_cpp DEPENDS ${cpp_headers})
-add_custom_target(dbhg_lcmtypes_jar ALL DEPENDS ${DBHG_TYPES_JAR})
 
 add_library(dbhg_lcmtypes INTERFACE)
 add_library(dbhg::lcmtypes ALIAS dbhg_lcmtypes)

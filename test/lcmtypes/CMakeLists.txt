@@ -21,21 +21,11 @@ target_include_directories(dbhg_publish_samples PRIVATE ${PROJECT_SOURCE_DIR})
 dbhg_target_warnings(dbhg_publish_samples)
 
 # Java checks, compiled against LCM's jar and the project's types jar.
-set(check_classes ${CMAKE_CURRENT_BINARY_DIR}/check_classes)
 set(check_jar ${CMAKE_CURRENT_BINARY_DIR}/dbhg_checks.jar)
-set(check_sources
-  ${CMAKE_CURRENT_SOURCE_DIR}/java/lcm/spy/SpyProbe.java
-  ${CMAKE_CURRENT_SOURCE_DIR}/java/dbhg/check/LogCheck.java)
-add_custom_command(
-  OUTPUT ${check_jar}
-  COMMAND ${CMAKE_COMMAND} -E rm -rf ${check_classes}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${check_classes}
-  COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -cp ${LCM_JAR}:${DBHG_TYPES_JAR} -d ${check_classes} ${check_sources}
-  COMMAND ${Java_JAR_EXECUTABLE} cf ${check_jar} -C ${check_classes} .
-  DEPENDS ${check_sources} ${DBHG_TYPES_JAR} dbhg_lcmtypes_jar
-  COMMENT "javac + jar: ${check_jar}"
-  VERBATIM)
-add_custom_target(dbhg_checks_jar ALL DEPENDS ${check_jar})
+dbhg_add_jar(TARGET dbhg_checks_jar JAR ${check_jar} CLASSPATH ${LCM_JAR}:${DBHG_TYPES_JAR}
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/java/lcm/spy/SpyProbe.java
+          ${CMAKE_CURRENT_SOURCE_DIR}/java/dbhg/check/LogCheck.java
+  JAVAC_FLAGS -nowarn DEPENDS ${DBHG_TYPES_JAR} dbhg_lcmtypes_jar)
 
 list(JOIN DBHG_LCM_TYPES "," type_list)
 list(LENGTH DBHG_LCM_TYPES type_count)

@@ -11,11 +11,9 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; rm -rf "$work"; }
 trap cleanup EXIT
 
-display=":$((90 + RANDOM % 400))"
-Xvfb "$display" -nolisten tcp -screen 0 1280x800x24 >"$work/xvfb.log" 2>&1 &
-pids+=($!)
-for _ in $(seq 50); do [[ -e "/tmp/.X11-unix/X${display#:}" ]] && break; sleep 0.1; done
-export DISPLAY=$display
+source "$(dirname "$0")/../../tools/lib/common.sh"
+dbhg_xvfb "$work/xvfb.log"
+pids+=("$DBHG_XVFB_PID")
 
 java -Djava.net.preferIPv4Stack=true -Xmx256m -cp "$classpath" lcm.spy.SpyProbe \
   "$url" "$channels" 20 "$work/ready" "$types" >"$work/probe.log" 2>&1 &

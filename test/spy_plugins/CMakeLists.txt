@@ -17,24 +17,14 @@ set(live_sources
 
 # One jar of JUnit tests, one of the live check (kept apart: lcm-spy's class scan loads every
 # class on its classpath, and the live check's classpath has no JUnit).
-function(dbhg_java_jar target jar classpath)
-  set(classes ${CMAKE_CURRENT_BINARY_DIR}/${target}_classes)
-  add_custom_command(
-    OUTPUT ${jar}
-    COMMAND ${CMAKE_COMMAND} -E rm -rf ${classes}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${classes}
-    COMMAND ${Java_JAVAC_EXECUTABLE} -Xlint:all -Werror -cp ${classpath} -d ${classes} ${ARGN}
-    COMMAND ${Java_JAR_EXECUTABLE} cf ${jar} -C ${classes} .
-    DEPENDS ${ARGN} ${DBHG_SPY_PLUGINS_JAR} dbhg_spy_plugins_jar
-    COMMENT "javac + jar: ${jar}"
-    VERBATIM)
-  add_custom_target(${target} ALL DEPENDS ${jar})
-endfunction()
 set(tests_jar ${CMAKE_CURRENT_BINARY_DIR}/dbhg_spy_tests.jar)
 set(live_jar ${CMAKE_CURRENT_BINARY_DIR}/dbhg_spy_live.jar)
-dbhg_java_jar(dbhg_spy_tests_jar ${tests_jar} ${plugin_cp}:${JUNIT4_JAR}:${HAMCREST_JAR}
-              ${test_sources})
-dbhg_java_jar(dbhg_spy_live_jar ${live_jar} ${plugin_cp} ${live_sources})
+set(jar_deps ${DBHG_SPY_PLUGINS_JAR} dbhg_spy_plugins_jar)
+dbhg_add_jar(TARGET dbhg_spy_tests_jar JAR ${tests_jar}
+  CLASSPATH ${plugin_cp}:${JUNIT4_JAR}:${HAMCREST_JAR} SOURCES ${test_sources}
+  JAVAC_FLAGS -Xlint:all -Werror DEPENDS ${jar_deps})
+dbhg_add_jar(TARGET dbhg_spy_live_jar JAR ${live_jar} CLASSPATH ${plugin_cp}
+  SOURCES ${live_sources} JAVAC_FLAGS -Xlint:all -Werror DEPENDS ${jar_deps})
 
 foreach(name IN LISTS junit_classes)
   add_test(NAME spy_plugins.${name}

@@ -20,11 +20,9 @@ cleanup() {
 }
 trap cleanup EXIT
 
-display=":$((90 + RANDOM % 400))"
-Xvfb "$display" -nolisten tcp -screen 0 1600x1000x24 >"$out/xvfb.log" 2>&1 &
-pids+=($!)
-for _ in $(seq 50); do [[ -e "/tmp/.X11-unix/X${display#:}" ]] && break; sleep 0.1; done
-export DISPLAY=$display
+source "$root/tools/lib/common.sh"
+dbhg_xvfb "$out/xvfb.log" 1600x1000x24
+pids+=("$DBHG_XVFB_PID")
 
 # lcm-spy first, so the plugins see every UBF_HIERARCHY the sequencer sends.
 java -Djava.net.preferIPv4Stack=true -Xmx384m -Ddbhg.lcm.url="$url" -cp "$classpath" \

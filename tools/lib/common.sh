@@ -13,6 +13,20 @@ DBHG_PACKAGES=(
   python3 python3-matplotlib python3-numpy python3-yaml graphviz
 )
 
+# dbhg_xvfb LOG [SCREEN]: starts Xvfb on a display no other X server holds, waits for it, exports
+# DISPLAY and sets DBHG_XVFB_PID (the caller stops it). For the headless GUI tests.
+dbhg_xvfb() {
+  local n
+  for _ in $(seq 20); do
+    n=$((90 + RANDOM % 400))
+    [[ -e "/tmp/.X$n-lock" || -e "/tmp/.X11-unix/X$n" ]] || break
+  done
+  Xvfb ":$n" -nolisten tcp -screen 0 "${2:-1280x800x24}" >"$1" 2>&1 &
+  DBHG_XVFB_PID=$!
+  for _ in $(seq 50); do [[ -e "/tmp/.X11-unix/X$n" ]] && break; sleep 0.1; done
+  export DISPLAY=":$n"
+}
+
 dbhg_log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
 dbhg_die() { printf 'error: %s\n' "$*" >&2; exit 1; }
 

@@ -10,6 +10,7 @@ import static org.junit.Assert.assertTrue;
 import dbhg.dbhg_status_t;
 import dbhg.ubf_hierarchy_t;
 import dbhg.ubf_status_t;
+import java.util.List;
 import javax.swing.Action;
 import javax.swing.JDesktopPane;
 import javax.swing.SwingUtilities;
@@ -58,7 +59,8 @@ public class PluginTest {
     JDesktopPane desktop = new JDesktopPane();
     desktop.setSize(900, 700);
     SwingUtilities.invokeAndWait(() -> plugin.getAction(desktop, cd).actionPerformed(null));
-    HierarchyView view = HierarchyView.open().get(HierarchyView.open().size() - 1);
+    List<HierarchyView> views = ViewWindow.open(HierarchyView.class);
+    HierarchyView view = views.get(views.size() - 1);
     assertEquals("Find/Get", model(view).hierarchyName);
 
     bus.publish("UBF_STATUS", Messages.status(deliver, 2, new float[] {3, 0, 0, 3},
@@ -73,7 +75,7 @@ public class PluginTest {
     assertEquals("GoToXYT", m.winners.get(0));
     assertEquals(1, desktop.getAllFrames().length);
     SwingUtilities.invokeAndWait(() -> desktop.getAllFrames()[0].doDefaultCloseAction());
-    assertFalse(HierarchyView.open().contains(view));
+    assertFalse(ViewWindow.open(HierarchyView.class).contains(view));
   }
 
   @Test
@@ -84,14 +86,15 @@ public class PluginTest {
     JDesktopPane desktop = new JDesktopPane();
     desktop.setSize(700, 600);
     SwingUtilities.invokeAndWait(() -> plugin.getAction(desktop, cd).actionPerformed(null));
-    QueueView view = QueueView.open().get(QueueView.open().size() - 1);
+    List<QueueView> views = ViewWindow.open(QueueView.class);
+    QueueView view = views.get(views.size() - 1);
     BusTap.shared().lcm().publish("DBHG_STATUS", QueueModelTest.collecting());
     waitFor(() -> view.snapshot() != null);
     QueueModel m = view.snapshot();
     assertEquals("Deliver", m.current().name);
     SwingUtilities.invokeAndWait(view::refresh);
     SwingUtilities.invokeAndWait(() -> view.panel.render(700));
-    java.util.concurrent.atomic.AtomicReference<java.util.List<String>> drawn =
+    java.util.concurrent.atomic.AtomicReference<List<String>> drawn =
         new java.util.concurrent.atomic.AtomicReference<>();
     SwingUtilities.invokeAndWait(() -> drawn.set(view.panel.drawnText()));
     assertThat(drawn.get(), hasItem("OP 3  Drop"));
@@ -102,7 +105,7 @@ public class PluginTest {
     try {
       SwingUtilities.invokeAndWait(() -> {
         view.refresh();
-        out[0] = (HierarchyModel) view.panel.model();
+        out[0] = view.panel.model();
       });
     } catch (Exception e) {
       throw new AssertionError(e);

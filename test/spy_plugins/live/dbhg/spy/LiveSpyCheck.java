@@ -63,37 +63,25 @@ public final class LiveSpyCheck {
     return new String(b, 0, n, StandardCharsets.UTF_8);
   }
 
+  /** Keeps every message of `channel` (decoded here, not by the plugins) under its key. */
+  private <T> void record(LCM lcm, String channel, BusTap.Decoder<T> decoder,
+      java.util.function.Function<T, Long> key, Map<Long, T> into) {
+    lcm.subscribe(channel, (LCM l, String ch, LCMDataInputStream in) -> {
+      try {
+        T msg = decoder.decode(in);
+        synchronized (this) {
+          into.put(key.apply(msg), msg);
+        }
+      } catch (IOException e) {
+        System.out.println("undecodable " + channel + ": " + e);
+      }
+    });
+  }
+
   private void listen(LCM lcm) {
-    lcm.subscribe("UBF_HIERARCHY", (LCM l, String ch, LCMDataInputStream in) -> {
-      try {
-        ubf_hierarchy_t h = new ubf_hierarchy_t(in);
-        synchronized (this) {
-          hierarchies.put(h.hierarchy_id, h);
-        }
-      } catch (IOException e) {
-        System.out.println("undecodable UBF_HIERARCHY: " + e);
-      }
-    });
-    lcm.subscribe("UBF_STATUS", (LCM l, String ch, LCMDataInputStream in) -> {
-      try {
-        ubf_status_t s = new ubf_status_t(in);
-        synchronized (this) {
-          statusByTick.put(s.tick, s);
-        }
-      } catch (IOException e) {
-        System.out.println("undecodable UBF_STATUS: " + e);
-      }
-    });
-    lcm.subscribe("DBHG_STATUS", (LCM l, String ch, LCMDataInputStream in) -> {
-      try {
-        dbhg_status_t s = new dbhg_status_t(in);
-        synchronized (this) {
-          queueBySeq.put(s.header.seq, s);
-        }
-      } catch (IOException e) {
-        System.out.println("undecodable DBHG_STATUS: " + e);
-      }
-    });
+    record(lcm, "UBF_HIERARCHY", ubf_hierarchy_t::new, h -> h.hierarchy_id, hierarchies);
+    record(lcm, "UBF_STATUS", ubf_status_t::new, s -> s.tick, statusByTick);
+    record(lcm, "DBHG_STATUS", dbhg_status_t::new, s -> s.header.seq, queueBySeq);
   }
 
   private void fail(String what) {
@@ -122,12 +110,8 @@ public final class LiveSpyCheck {
     }
   }
 
-  private static Painted<HierarchyModel> painted(HierarchyView v) throws Exception {
-    return onSwing(() -> new Painted<>((HierarchyModel) v.panel.drawnModel(), v.panel.drawnText()));
-  }
-
-  private static Painted<QueueModel> painted(QueueView v) throws Exception {
-    return onSwing(() -> new Painted<>((QueueModel) v.panel.drawnModel(), v.panel.drawnText()));
+  private static <M> Painted<M> painted(ModelPanel<M> panel) throws Exception {
+    return onSwing(() -> new Painted<>(panel.drawnModel(), panel.drawnText()));
   }
 
   private static boolean ready(HierarchyModel m, long notId) {
@@ -303,8 +287,8 @@ public final class LiveSpyCheck {
       SpyAccess.open(spy, hp, statusCd);
       SpyAccess.open(spy, qp, queueCd);
     });
-    HierarchyView hv = HierarchyView.open().get(0);
-    QueueView qv = QueueView.open().get(0);
+    HierarchyView hv = ViewWindow.open(HierarchyView.class).get(0);
+    QueueView qv = ViewWindow.open(QueueView.class).get(0);
     Thread.sleep(500);
     SwingUtilities.invokeAndWait(() -> {
       place("Hierarchy: ", new Rectangle(0, 0, 1040, 1000));
@@ -317,10 +301,10 @@ public final class LiveSpyCheck {
     List<String> shown = new ArrayList<>();
     Painted<HierarchyModel> last = null;
     for (int phase = 0; phase < 2; phase++) {
-      Painted<HierarchyModel> p = painted(hv);
+      Painted<HierarchyModel> p = painted(hv.panel);
       while (!ready(p.model, firstId) && System.currentTimeMillis() < deadline) {
         Thread.sleep(200);
-        p = painted(hv);
+        p = painted(hv.panel);
       }
       if (!ready(p.model, firstId)) {
         fail(phase == 0 ? "the hierarchy view never drew a hierarchy with a winner"
@@ -333,10 +317,10 @@ public final class LiveSpyCheck {
       last = p;
       screenshot(hv, new File(out, "spy_screen_" + (phase + 1) + ".png"));
     }
-    Painted<QueueModel> q = painted(qv);
+    Painted<QueueModel> q = painted(qv.panel);
     while (q.model == null && System.currentTimeMillis() < deadline) {
       Thread.sleep(200);
-      q = painted(qv);
+      q = painted(qv.panel);
     }
     checkQueue(q);
 

@@ -13,7 +13,7 @@ import java.util.List;
  * controls it wins (highlighted). Above it the hierarchy, tick and counters, and why the robot
  * does what it does; below it the monitored conditions.
  */
-final class HierarchyPanel extends ModelPanel {
+final class HierarchyPanel extends ModelPanel<HierarchyModel> {
   private static final long serialVersionUID = 1L;
   private static final int ROW = 22;
   private static final int INDENT = 18;
@@ -22,26 +22,16 @@ final class HierarchyPanel extends ModelPanel {
   static final Color BEHAVIOR = new Color(0x00, 0x69, 0x5C);
   static final Color BAR_FILL = new Color(0x1E, 0x88, 0xE5);
 
-  private transient HierarchyModel model;
   private List<String> history = Collections.emptyList();
-  private String notice = "Waiting for UBF_STATUS...";
 
+  HierarchyPanel() {
+    super("Waiting for UBF_STATUS...");
+  }
+
+  /** Shows `m` with the names of the hierarchies that ran since the view opened. */
   void show(HierarchyModel m, List<String> ran) {
-    model = m;
     history = ran;
-    revalidate();
-    repaint();
-  }
-
-  /** A line shown when there is no model yet (or the bus could not be opened). */
-  void notice(String s) {
-    notice = s;
-    repaint();
-  }
-
-  @Override
-  Object model() {
-    return model;
+    show(m);
   }
 
   @Override
@@ -49,7 +39,7 @@ final class HierarchyPanel extends ModelPanel {
     int x = PAD;
     int inner = width - 2 * PAD;
     int y = PAD + g.getFontMetrics(title).getAscent();
-    HierarchyModel m = model;
+    HierarchyModel m = model();
     if (m == null) {
       text(g, paint, notice, x, y, title, MUTED);
       return y + PAD;

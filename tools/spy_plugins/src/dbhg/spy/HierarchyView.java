@@ -2,14 +2,10 @@ package dbhg.spy;
 
 import dbhg.ubf_status_t;
 import java.awt.Dimension;
-import java.util.ArrayList;
-import java.util.List;
 import javax.swing.JDesktopPane;
 
 /** One open hierarchy view: a status channel's tracker, fed from the bus, and its panel. */
 final class HierarchyView {
-  private static final List<HierarchyView> OPEN = new ArrayList<>();
-
   final String channel;
   final HierarchyTracker tracker;
   final HierarchyPanel panel = new HierarchyPanel();
@@ -22,21 +18,10 @@ final class HierarchyView {
 
   /** Opens a view of `channel` (a UBF_STATUS channel) in `desktop`; `last` seeds it. */
   static HierarchyView open(JDesktopPane desktop, String channel, Object last) {
-    BusTap bus = BusTap.shared();
-    HierarchyView view = new HierarchyView(channel, bus.hierarchies);
+    HierarchyView view = new HierarchyView(channel, BusTap.shared().hierarchies);
     if (last instanceof ubf_status_t) view.tracker.onStatus((ubf_status_t) last);
-    if (bus.error() != null) view.panel.notice(bus.error());
-    AutoCloseable sub = bus.listen(channel, ubf_status_t::new, view.tracker::onStatus);
-    ViewWindow.open(desktop, "Hierarchy: " + channel, view.panel, new Dimension(1000, 720),
-        view::refresh, () -> {
-          sub.close();
-          synchronized (OPEN) {
-            OPEN.remove(view);
-          }
-        });
-    synchronized (OPEN) {
-      OPEN.add(view);
-    }
+    ViewWindow.open(desktop, "Hierarchy: " + channel, view, view.panel, new Dimension(1000, 720),
+        view::refresh, channel, ubf_status_t::new, view.tracker::onStatus);
     return view;
   }
 
@@ -47,12 +32,5 @@ final class HierarchyView {
     shown = v;
     HierarchyModel m = tracker.snapshot();
     if (m != null) panel.show(m, tracker.history());
-  }
-
-  /** The views open now, oldest first. */
-  static List<HierarchyView> open() {
-    synchronized (OPEN) {
-      return new ArrayList<>(OPEN);
-    }
   }
 }

@@ -21,7 +21,7 @@ import javax.swing.Scrollable;
  * the current width) and paints, so what is measured is what is drawn. Records the text of its
  * last paint, which the tests compare with the bus.
  */
-abstract class ModelPanel extends JComponent implements Scrollable {
+abstract class ModelPanel<M> extends JComponent implements Scrollable {
   private static final long serialVersionUID = 1L;
 
   static final Color INK = new Color(0x21, 0x21, 0x21);
@@ -46,13 +46,34 @@ abstract class ModelPanel extends JComponent implements Scrollable {
 
   private final List<String> drawn = new ArrayList<>();
   private List<String> lastDrawn = Collections.emptyList();
-  private Object lastDrawnModel;
+  private transient M model;
+  private transient M lastDrawnModel;
+  /** Shown instead of a model before the first message (or when the bus cannot be opened). */
+  String notice;
+
+  ModelPanel(String notice) {
+    this.notice = notice;
+  }
 
   /** One pass over the model: measures when `paint` is false. Returns the height used. */
   abstract int layout(Graphics2D g, int width, boolean paint);
 
-  /** The model the last paint drew (to pair the recorded text with what was shown). */
-  abstract Object model();
+  /** Shows `m` (on Swing's thread). */
+  void show(M m) {
+    model = m;
+    revalidate();
+    repaint();
+  }
+
+  void notice(String s) {
+    notice = s;
+    repaint();
+  }
+
+  /** The model shown now, or null. */
+  M model() {
+    return model;
+  }
 
   @Override
   protected void paintComponent(Graphics graphics) {
@@ -62,7 +83,7 @@ abstract class ModelPanel extends JComponent implements Scrollable {
       g.setColor(Color.WHITE);
       g.fillRect(0, 0, getWidth(), getHeight());
       drawn.clear();
-      Object m = model();
+      M m = model;
       layout(g, getWidth(), true);
       lastDrawn = Collections.unmodifiableList(new ArrayList<>(drawn));
       lastDrawnModel = m;
@@ -77,7 +98,7 @@ abstract class ModelPanel extends JComponent implements Scrollable {
   }
 
   /** The model of the last paint. Call on Swing's thread. */
-  Object drawnModel() {
+  M drawnModel() {
     return lastDrawnModel;
   }
 

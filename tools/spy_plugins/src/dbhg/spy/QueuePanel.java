@@ -8,26 +8,11 @@ import java.awt.Graphics2D;
  * (each data source of the vocabulary, available or not), and one card per item with its status,
  * hierarchy, arbiter, behaviors, orderings and explanation.
  */
-final class QueuePanel extends ModelPanel {
+final class QueuePanel extends ModelPanel<QueueModel> {
   private static final long serialVersionUID = 1L;
 
-  private transient QueueModel model;
-  private String notice = "Waiting for DBHG_STATUS...";
-
-  void show(QueueModel m) {
-    model = m;
-    revalidate();
-    repaint();
-  }
-
-  void notice(String s) {
-    notice = s;
-    repaint();
-  }
-
-  @Override
-  Object model() {
-    return model;
+  QueuePanel() {
+    super("Waiting for DBHG_STATUS...");
   }
 
   static Color statusColor(String status) {
@@ -52,7 +37,7 @@ final class QueuePanel extends ModelPanel {
     int x = PAD;
     int inner = width - 2 * PAD;
     int y = PAD + g.getFontMetrics(title).getAscent();
-    QueueModel m = model;
+    QueueModel m = model();
     if (m == null) {
       text(g, paint, notice, x, y, title, MUTED);
       return y + PAD;

@@ -2,14 +2,10 @@ package dbhg.spy;
 
 import dbhg.dbhg_status_t;
 import java.awt.Dimension;
-import java.util.ArrayList;
-import java.util.List;
 import javax.swing.JDesktopPane;
 
 /** One open queue view: a DBHG_STATUS channel's latest message and its panel. */
 final class QueueView {
-  private static final List<QueueView> OPEN = new ArrayList<>();
-
   final String channel;
   final QueuePanel panel = new QueuePanel();
   private dbhg_status_t latest;
@@ -21,21 +17,10 @@ final class QueueView {
   }
 
   static QueueView open(JDesktopPane desktop, String channel, Object last) {
-    BusTap bus = BusTap.shared();
     QueueView view = new QueueView(channel);
     if (last instanceof dbhg_status_t) view.onStatus((dbhg_status_t) last);
-    if (bus.error() != null) view.panel.notice(bus.error());
-    AutoCloseable sub = bus.listen(channel, dbhg_status_t::new, view::onStatus);
-    ViewWindow.open(desktop, "Dispatch queue: " + channel, view.panel, new Dimension(760, 640),
-        view::refresh, () -> {
-          sub.close();
-          synchronized (OPEN) {
-            OPEN.remove(view);
-          }
-        });
-    synchronized (OPEN) {
-      OPEN.add(view);
-    }
+    ViewWindow.open(desktop, "Dispatch queue: " + channel, view, view.panel,
+        new Dimension(760, 640), view::refresh, channel, dbhg_status_t::new, view::onStatus);
     return view;
   }
 
@@ -58,11 +43,5 @@ final class QueueView {
     shown = v;
     QueueModel m = snapshot();
     if (m != null) panel.show(m);
-  }
-
-  static List<QueueView> open() {
-    synchronized (OPEN) {
-      return new ArrayList<>(OPEN);
-    }
   }
 }

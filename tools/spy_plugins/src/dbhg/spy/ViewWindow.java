@@ -7,6 +7,9 @@ import java.awt.Window;
 import java.awt.event.WindowAdapter;
 import java.awt.event.WindowEvent;
 import java.beans.PropertyVetoException;
+import java.util.ArrayList;
+import java.util.List;
+import java.util.function.Consumer;
 import javax.swing.JDesktopPane;
 import javax.swing.JFrame;
 import javax.swing.JInternalFrame;
@@ -18,16 +21,35 @@ import javax.swing.event.InternalFrameEvent;
 
 /**
  * A plugin view inside the desktop pane lcm-spy gives it: one maximized internal frame with the
- * panel in a scroll pane, refreshed every REFRESH_MS while open, and the window grown to `size`
- * (lcm-spy opens plugin windows at 500 x 400). Closing the frame or the window stops it.
+ * panel in a scroll pane, fed from its channel on the bus, refreshed every REFRESH_MS while open,
+ * and the window grown to `size` (lcm-spy opens plugin windows at 500 x 400). Closing the frame
+ * or the window unsubscribes it. Keeps the views open now, for the tests.
  */
 final class ViewWindow {
   static final int REFRESH_MS = 100;
+  private static final List<Object> OPEN = new ArrayList<>();
 
   private ViewWindow() {}
 
-  static JInternalFrame open(JDesktopPane desktop, String title, ModelPanel panel, Dimension size,
-      Runnable refresh, AutoCloseable subscription) {
+  /**
+   * Opens `view` (shown by `panel`, refreshed by `refresh`) with the messages of `channel`
+   * decoded by `decoder` and handed to `sink` on LCM's thread.
+   */
+  static <T> JInternalFrame open(JDesktopPane desktop, String title, Object view,
+      ModelPanel<?> panel, Dimension size, Runnable refresh, String channel,
+      BusTap.Decoder<T> decoder, Consumer<T> sink) {
+    BusTap bus = BusTap.shared();
+    if (bus.error() != null) panel.notice(bus.error());
+    AutoCloseable sub = bus.listen(channel, decoder, sink);
+    synchronized (OPEN) {
+      OPEN.add(view);
+    }
+    AutoCloseable subscription = () -> {
+      sub.close();
+      synchronized (OPEN) {
+        OPEN.remove(view);
+      }
+    };
     JInternalFrame frame = new JInternalFrame(title, true, true, true, true);
     JScrollPane scroll = new JScrollPane(panel);
     scroll.getVerticalScrollBar().setUnitIncrement(16);
@@ -76,5 +98,16 @@ final class ViewWindow {
     refresh.run();
     timer.start();
     return frame;
+  }
+
+  /** The views of that class open now, oldest first. */
+  static <V> List<V> open(Class<V> kind) {
+    List<V> out = new ArrayList<>();
+    synchronized (OPEN) {
+      for (Object v : OPEN) {
+        if (kind.isInstance(v)) out.add(kind.cast(v));
+      }
+    }
+    return out;
   }
 }
