@@ -2,3 +2,4 @@
 add_subdirectory(recorder)
 add_subdirectory(deliberator)
 add_subdirectory(linkemu)
+add_subdirectory(spy_plugins)

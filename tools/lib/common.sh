@@ -8,7 +8,7 @@ DBHG_PACKAGES=(
   g++ cmake ninja-build pkg-config
   liblcm-dev liblcm-bin liblcm-java libglib2.0-dev
   libeigen3-dev libode-dev libyaml-cpp-dev catch2
-  openjdk-17-jdk-headless libjchart2d-java xvfb
+  openjdk-17-jdk-headless libjchart2d-java xvfb junit4 libhamcrest-java
   iproute2 util-linux procps stress-ng
   python3 python3-matplotlib python3-numpy python3-yaml graphviz
 )
@@ -35,6 +35,20 @@ dbhg_cpu_split() {
     dbhg_sim_cpus=${cpus[0]}
     dbhg_rest_cpus=$(IFS=,; echo "${cpus[*]:1}")
   fi
+}
+
+# dbhg_xvfb LOG [SCREEN]: starts Xvfb on a display no other X server holds, waits for it, exports
+# DISPLAY and sets DBHG_XVFB_PID (the caller stops it). For the headless GUI tests.
+dbhg_xvfb() {
+  local n
+  for _ in $(seq 20); do
+    n=$((90 + RANDOM % 400))
+    [[ -e "/tmp/.X$n-lock" || -e "/tmp/.X11-unix/X$n" ]] || break
+  done
+  Xvfb ":$n" -nolisten tcp -screen 0 "${2:-1280x800x24}" >"$1" 2>&1 &
+  DBHG_XVFB_PID=$!
+  for _ in $(seq 50); do [[ -e "/tmp/.X11-unix/X$n" ]] && break; sleep 0.1; done
+  export DISPLAY=":$n"
 }
 
 dbhg_log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
