@@ -1,17 +1,29 @@
 # ODE simulator of the P2AT: physics, sensors, gripper, battery, faults (dbhg::sim, no bus and no
 # clock), the p2at_sim process that adapts it to LCM, the bench_sim benchmark and the log tool.
+# The wire protocols of the real robot (P2OS, SICK LMS200) and serial lines: no ODE, no bus; the
+# simulator's serial devices and tools/bridge (p2at_bridge) share them.
+add_library(dbhg_wire STATIC
+  wire/lms200.cc
+  wire/p2os.cc
+  wire/serial_port.cc)
+add_library(dbhg::wire ALIAS dbhg_wire)
+target_include_directories(dbhg_wire PUBLIC ${PROJECT_SOURCE_DIR})
+dbhg_target_warnings(dbhg_wire)
+
 add_library(dbhg_sim STATIC
   battery.cc
   gripper.cc
   physics.cc
   simulator.cc
+  wire_devices.cc
   world.cc)
 add_library(dbhg::sim ALIAS dbhg_sim)
 target_include_directories(dbhg_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dbhg_sim PUBLIC dbhg::lcmtypes PkgConfig::ODE Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(dbhg_sim PUBLIC dbhg::lcmtypes dbhg::wire PkgConfig::ODE Eigen3::Eigen
+  PRIVATE yaml-cpp)
 dbhg_target_warnings(dbhg_sim)
 
-add_executable(p2at_sim p2at_sim_main.cc)
+add_executable(p2at_sim p2at_sim_main.cc serial_pty_mode.cc)
 target_link_libraries(p2at_sim PRIVATE dbhg::sim dbhg::bus)
 dbhg_target_warnings(p2at_sim)
 

@@ -20,6 +20,7 @@
 #include "lcmtypes/bus/bus.h"
 #include "sim_ode/cli.h"
 #include "sim_ode/lcm_log.h"
+#include "sim_ode/serial_pty_mode.h"
 #include "sim_ode/simulator.h"
 #include "sim_ode/world.h"
 
@@ -57,6 +58,9 @@ constexpr char kUsage[] =
     "  --hold-until CHAN   lockstep: hold the clock at 0 s (frame 0 republished, devices\n"
     "                      switchable) until the first message on channel CHAN, e.g. DBHG_OP,\n"
     "                      so that a run's time starts with its first objective\n"
+    "  --serial-pty        real time, the robot as a P2OS device and the laser as an LMS200\n"
+    "                      on pseudo-terminals (docs/ROBOT.md); prints 'p2os: PATH' and\n"
+    "                      'lms200: PATH' first; LCM keeps P2AT_BLOBS and SIM_TRUTH only\n"
     "  --quiet             no progress on stderr\n"
     "Exit status: 0 done, 1 runtime failure, 2 bad input.\n";
 
@@ -81,6 +85,7 @@ struct Args {
   std::string log;
   std::string hold_until;
   bool quiet = false;
+  bool serial_pty = false;
 };
 
 Args ParseArgs(int argc, char** argv) {
@@ -137,11 +142,16 @@ Args ParseArgs(int argc, char** argv) {
         BadInput("--hold-until expects a channel name of 1 to 15 characters");
     } else if (flag == "--quiet") {
       a.quiet = true;
+    } else if (flag == "--serial-pty") {
+      a.serial_pty = true;
     } else {
       BadInput("unknown argument '" + flag + "'");
     }
   }
   if (a.world.empty()) BadInput("--world WORLD.yaml is required");
+  if (a.serial_pty && (!a.hold_until.empty() || !a.log.empty()))
+    BadInput("--serial-pty runs in real time and takes neither --hold-until nor --log");
+  if (a.serial_pty) a.lockstep = false;
   return a;
 }
 
@@ -264,6 +274,9 @@ int main(int argc, char** argv) {
   dbhg::sim::SimOptions options;
   options.seed = args.seed;
   Simulator sim(world, options);
+  if (args.serial_pty) {
+    return dbhg::sim::RunSerialPty(&sim, bus.get(), {args.duration_s, args.quiet}, g_stop);
+  }
   auto msgs = std::make_unique<FrameMessages>();
   FramePublisher publisher(bus.get(), log.is_open() ? &log : nullptr);
 

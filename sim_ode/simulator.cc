@@ -110,12 +110,13 @@ void Simulator::SetCommand(const dbhg::cmd_t& cmd) {
   if (cmd.gripper_set && DataAvailable(Device::kGripper)) {
     gripper_.Apply(static_cast<Gripper::Command>(std::clamp<int>(cmd.gripper, 0, 5)));
   }
-  if (cmd.camera_set && std::isfinite(cmd.camera_pan_rad) && std::isfinite(cmd.camera_tilt_rad)) {
-    pan_target_rad_ = std::clamp(static_cast<double>(cmd.camera_pan_rad), -p2at::kPanLimitRad,
-                                 p2at::kPanLimitRad);
-    tilt_target_rad_ = std::clamp(static_cast<double>(cmd.camera_tilt_rad), -p2at::kTiltLimitRad,
-                                  p2at::kTiltLimitRad);
-  }
+  if (cmd.camera_set) SetCamera(cmd.camera_pan_rad, cmd.camera_tilt_rad);
+}
+
+void Simulator::SetCamera(double pan_rad, double tilt_rad) {
+  if (!std::isfinite(pan_rad) || !std::isfinite(tilt_rad)) return;
+  pan_target_rad_ = std::clamp(pan_rad, -p2at::kPanLimitRad, p2at::kPanLimitRad);
+  tilt_target_rad_ = std::clamp(tilt_rad, -p2at::kTiltLimitRad, p2at::kTiltLimitRad);
 }
 
 void Simulator::ApplyDeviceCommand(const dbhg::device_cmd_t& cmd) {

@@ -63,6 +63,8 @@ class Simulator {
 
   /// The controller's command, in force from now (resets the firmware watchdog).
   void SetCommand(const dbhg::cmd_t& cmd);
+  /// Points the pan/tilt unit (within its limits); what SetCommand does with `camera_set`.
+  void SetCamera(double pan_rad, double tilt_rad);
   /// Switches devices; failed devices, the encoders and the controller PC ignore it.
   void ApplyDeviceCommand(const dbhg::device_cmd_t& cmd);
   /// Advances one frame period (100 ms of simulated time).
