@@ -1,3 +1,4 @@
 # tools: see the README's table; targets are added as the layer is built.
 add_subdirectory(recorder)
 add_subdirectory(deliberator)
+add_subdirectory(bridge)

@@ -81,8 +81,9 @@ int SerialPort::Read(std::vector<std::uint8_t>* out, std::size_t max) {
     out->insert(out->end(), buf, buf + n);
     return static_cast<int>(n);
   }
-  if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) return 0;
-  return -1;  // 0: end of file; EIO: the other side hung up
+  // A raw tty with VMIN = VTIME = 0 reads 0 bytes when nothing waits: not an end of file.
+  if (n == 0 || errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return 0;
+  return -1;  // EIO: the other side hung up
 }
 
 bool SerialPort::Write(const std::vector<std::uint8_t>& data) {

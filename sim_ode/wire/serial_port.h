@@ -24,8 +24,8 @@ class SerialPort {
   bool Open(const std::string& path, int baud, std::string* error);
   /// Changes the line speed (the LMS200 switches after its mode change). @return false if refused.
   bool SetBaud(int baud);
-  /// Reads what is waiting, at most `max`, appending to `out`. @return bytes read, -1 on a
-  /// hang-up or error.
+  /// Reads what is waiting, at most `max`, appending to `out`. @return bytes read (0: none
+  /// waiting), -1 on an error such as the other side of a pseudo-terminal hanging up.
   int Read(std::vector<std::uint8_t>* out, std::size_t max = 4096);
   /// Writes all of `data` (waiting up to 200 ms for room). @return false if it could not.
   bool Write(const std::vector<std::uint8_t>& data);
