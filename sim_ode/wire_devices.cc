@@ -142,9 +142,11 @@ void P2osDevice::Execute(const p2os::Command& c) {
       return;
     case k::kVel2:
       if (has_int) {
+        // ARIA sends the two bytes as one signed short (left high, right low): a negative short
+        // travels as its magnitude after 0x1B, so rebuild the short's bits first.
         const int u = c.value & 0xFFFF;
-        const double left = static_cast<std::int8_t>(u & 0xFF) * p2os::kVel2DivisorMmS / 1000.0;
-        const double right = static_cast<std::int8_t>(u >> 8) * p2os::kVel2DivisorMmS / 1000.0;
+        const double right = static_cast<std::int8_t>(u & 0xFF) * p2os::kVel2DivisorMmS / 1000.0;
+        const double left = static_cast<std::int8_t>(u >> 8) * p2os::kVel2DivisorMmS / 1000.0;
         drive_.velocity_m_s = (left + right) / 2;
         drive_.rotation_velocity_rad_s = (right - left) / p2at::kEffectiveTrackM;
       }

@@ -37,7 +37,7 @@ inline constexpr std::uint8_t kRvel = 21;    // int: rotation velocity [deg/s]
 inline constexpr std::uint8_t kSonar = 28;   // int: 1 sonar on, 0 off
 inline constexpr std::uint8_t kStop = 29;    // stop the wheels, motors stay enabled
 inline constexpr std::uint8_t kDigout = 30;  // int: high byte mask, low byte levels
-inline constexpr std::uint8_t kVel2 = 32;    // int: high byte right, low byte left [x20 mm/s]
+inline constexpr std::uint8_t kVel2 = 32;    // int: low byte right, high byte left [x20 mm/s]
 inline constexpr std::uint8_t kGripper = 33; // int: gripper::k*
 }  // namespace cmd
 
