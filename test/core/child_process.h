@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -18,8 +19,10 @@ namespace dbhg::test {
 
 class ChildProcess {
  public:
-  /// Starts `argv[0]` with `argv`; pid() is -1 when fork failed.
-  explicit ChildProcess(const std::vector<std::string>& argv) {
+  /// Starts `argv[0]` with `argv`; pid() is -1 when fork failed. Non-empty `stdout_path` and
+  /// `stderr_path` receive the child's output.
+  explicit ChildProcess(const std::vector<std::string>& argv, const std::string& stdout_path = "",
+                        const std::string& stderr_path = "") {
     std::vector<char*> args;
     for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
@@ -28,6 +31,12 @@ class ChildProcess {
     if (pid_ == 0) {
       prctl(PR_SET_PDEATHSIG, SIGKILL);
       if (getppid() != parent) _exit(127);
+      const std::string* paths[2] = {&stdout_path, &stderr_path};
+      for (int fd = 1; fd <= 2; ++fd) {
+        if (paths[fd - 1]->empty()) continue;
+        const int out = open(paths[fd - 1]->c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (out >= 0) dup2(out, fd);
+      }
       execv(args[0], args.data());
       _exit(127);
     }
