@@ -87,12 +87,13 @@ int RunSerialPty(Simulator* sim, bus::Bus* bus, const SerialPtyOptions& options,
     }
     msgs->truth.header.utime = utime;
     truth_pub.Publish(msgs->truth);
-    out.clear();
-    robot.AppendSip(*msgs, &out);
-    if (!out.empty()) p2os_pty.master().Write(out);
+    // The scan first: a client reading both lines then has it when the SIP of its frame comes.
     out.clear();
     laser.AppendScan(*msgs, &out);
     if (!out.empty()) lms_pty.master().Write(out);
+    out.clear();
+    robot.AppendSip(*msgs, &out);
+    if (!out.empty()) p2os_pty.master().Write(out);
   };
   auto done = [&] {
     return stop.load() || (options.duration_s > 0.0 && sim->now_s() >= options.duration_s - 1e-9);

@@ -1,7 +1,8 @@
 # Integration: the whole stack over the real bus, as separate processes in lockstep, each case
 # inside tools/netns-run (labels integration;netns). stack.{h,cc} starts the processes (as
 # tools/lib/run_trial.sh does) and records the bus; bench_stack uses it for tools/bench.
-set(integration_exes p2at_sim ubf_controller dbhg_sequencer dbhg_deliberator dbhg_recorder)
+set(integration_exes p2at_sim ubf_controller dbhg_sequencer dbhg_deliberator dbhg_recorder
+  p2at_bridge)
 
 add_library(dbhg_integration_stack STATIC stack.cc)
 target_link_libraries(dbhg_integration_stack PUBLIC dbhg::bus)
@@ -27,7 +28,7 @@ dbhg_target_warnings(integration_tests)
 
 # One ctest test per case, each in its own namespace; --warn NoTests fails a tag matching nothing.
 # integration.vfh holds behaviors/vfh.yaml to VFH serving Deliver (no code change).
-foreach(tag IN ITEMS collect laser_loss vfh run_trial)
+foreach(tag IN ITEMS collect laser_loss vfh run_trial bridge)
   add_test(NAME integration.${tag}
     COMMAND ${DBHG_NETNS_RUN} $<TARGET_FILE:integration_tests> "[${tag}]" --warn NoTests)
   set_tests_properties(integration.${tag} PROPERTIES LABELS "integration;netns" TIMEOUT 180)

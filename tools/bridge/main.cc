@@ -286,6 +286,12 @@ int main(int argc, char** argv) {
                      {laser_port.fd(), POLLIN, 0}};
     ::poll(fds, laser_port.is_open() ? 3 : 2, 20);
     if (fds[0].revents & POLLIN) bus->Drain();
+    // The laser first: a scan that arrived with a SIP goes out in that SIP's frame.
+    if (laser_port.is_open()) {
+      scans.clear();
+      laser.Tick(MonotonicUs(), bridge.laser_wanted(), &scans);
+      for (const auto& s : scans) bridge.OnScan(s, MonotonicUs());
+    }
     in.clear();
     if (robot_port.Read(&in) < 0 || (fds[1].revents & (POLLHUP | POLLERR))) {
       std::cerr << "p2at_bridge: " << args.port << ": the line hung up\n";
@@ -298,11 +304,6 @@ int main(int argc, char** argv) {
       bridge.OnSip(sip, last_sip_us, RealtimeUs(), frame.get(), &out);
       flush();
       publisher.Publish(*frame);
-    }
-    if (laser_port.is_open()) {
-      scans.clear();
-      laser.Tick(MonotonicUs(), bridge.laser_wanted(), &scans);
-      for (const auto& s : scans) bridge.OnScan(s, MonotonicUs());
     }
     bridge.KeepAlive(MonotonicUs(), &out);
     flush();

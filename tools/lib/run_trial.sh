@@ -3,13 +3,15 @@
 # the recorder's end condition, the deliberator's exit, or a wall-clock timeout.
 #   run_trial.sh --out DIR --world WORLD.yaml --plan PLAN.yaml --strategy S --seed N
 #                [--behaviors LIB.yaml]... [--realtime] [--until-delivered N] [--until-op NAME]
-#                [--until-sim-s T] [--timeout-s S] [--sim-arg ARG]... [--quiet]
+#                [--until-sim-s T] [--timeout-s S] [--sim-arg ARG]... [--bridge] [--quiet]
+# --bridge (real time only): the simulator speaks P2OS and LMS200 on pseudo-terminals and
+# p2at_bridge puts it on the bus (tools/lib/bridge_trial.sh).
 # Logs of every process go to DIR/*.log; the deliberator's progress is echoed unless --quiet.
 set -euo pipefail
 [[ "${DBHG_NETNS:-}" == 1 ]] || { echo "run_trial.sh: run me through tools/netns-run" >&2; exit 2; }
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
-out="" world="" plan="" strategy=none seed=1 realtime=0 quiet=0 timeout_s=300
+out="" world="" plan="" strategy=none seed=1 realtime=0 quiet=0 timeout_s=300 bridge=0
 behaviors=() until_args=() sim_args=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -24,10 +26,12 @@ while [[ $# -gt 0 ]]; do
     --timeout-s) timeout_s=$2; shift 2 ;;
     --sim-arg) sim_args+=("$2"); shift 2 ;;
     --quiet) quiet=1; shift ;;
+    --bridge) bridge=1; shift ;;
     *) echo "run_trial.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
 [[ -n "$out" && -n "$world" && -n "$plan" ]] || { echo "run_trial.sh: --out, --world and --plan are required" >&2; exit 2; }
+[[ $bridge == 0 || $realtime == 1 ]] || { echo "run_trial.sh: --bridge needs --realtime" >&2; exit 2; }
 [[ ${#behaviors[@]} -gt 0 ]] || behaviors=(--behaviors "$DBHG_ROOT/behaviors/lib.yaml")
 build_dir=${build_dir:-$DBHG_ROOT/build}
 exe() {
@@ -66,8 +70,13 @@ sleep 0.5
 # (and no charge) passes while the processes start.
 hold=()
 [[ $realtime == 1 ]] || hold=(--hold-until DBHG_OP)
-"$(exe p2at_sim)" --lcm-url "$url" --world "$world" --seed "$seed" "${mode[@]}" "${hold[@]}" "${sim_args[@]}" >"$out/sim.log" 2>&1 &
-pids+=($!)
+if [[ $bridge == 1 ]]; then
+  source "$(dirname "${BASH_SOURCE[0]}")/bridge_trial.sh"
+  start_sim_and_bridge
+else
+  "$(exe p2at_sim)" --lcm-url "$url" --world "$world" --seed "$seed" "${mode[@]}" "${hold[@]}" "${sim_args[@]}" >"$out/sim.log" 2>&1 &
+  pids+=($!)
+fi
 sleep 0.3
 if [[ $quiet == 1 ]]; then
   "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" \
