@@ -341,39 +341,6 @@ TEST_CASE("adding behaviors/vfh.yaml changes the dispatched Deliver hierarchy by
   CHECK(std::count(vfh.velocity_winners.begin(), vfh.velocity_winners.end(), vfh_node) == 1);
 }
 
-TEST_CASE("a one-target collection completes in real time over p2at_bridge and the simulator's "
-          "serial devices",
-          "[bridge]") {
-  const std::string out = RunDir("run_trial_bridge");
-  std::string log;
-  const int status = RunTrialScript(
-      out, "--strategy none --seed 1 --realtime --bridge --until-delivered 1 --until-sim-s 150 "
-           "--timeout-s 150",
-      &log);
-  INFO("run_trial.sh output:\n" << log);
-  REQUIRE(WIFEXITED(status));
-  REQUIRE(WEXITSTATUS(status) == 0);
-  const YAML::Node summary = YAML::LoadFile(out + "/summary.json");
-  CHECK(summary["ended_by"].as<std::string>() == "delivered");
-  CHECK(summary["delivered"].as<int>() == 1);
-  const YAML::Node ops = summary["ops"];
-  REQUIRE(ops.size() == 3);
-  CHECK(ops[0]["name"].as<std::string>() == "Find/Get");
-  CHECK(ops[0]["status"].as<std::string>() == "complete");
-  CHECK(ops[1]["name"].as<std::string>() == "Deliver");
-  CHECK(ops[1]["status"].as<std::string>() == "complete");
-  // The robot's channels came from the bridge: the simulator printed its terminals and the
-  // bridge connected to them.
-  std::ifstream sim_out(out + "/sim.out");
-  std::string first;
-  std::getline(sim_out, first);
-  CHECK(first.rfind("p2os: /dev/", 0) == 0);
-  std::ifstream bridge_log(out + "/bridge.log");
-  const std::string bridge_text((std::istreambuf_iterator<char>(bridge_log)),
-                                std::istreambuf_iterator<char>());
-  CHECK(bridge_text.find("connected to 'dbhg_sim'") != std::string::npos);
-}
-
 }  // namespace dbhg::integration
 
 namespace dbhg::integration {
@@ -519,9 +486,9 @@ TEST_CASE("a one-target collection completes in real time over p2at_bridge and t
   std::getline(sim_out, first);
   CHECK(first.rfind("p2os: /dev/", 0) == 0);
   std::ifstream bridge_log(out + "/bridge.log");
-  const std::string bridge_text((std::istreambuf_iterator<char>(bridge_log)),
-                                std::istreambuf_iterator<char>());
-  CHECK(bridge_text.find("connected to 'dbhg_sim'") != std::string::npos);
+  std::ostringstream bridge_text;
+  bridge_text << bridge_log.rdbuf();
+  CHECK(bridge_text.str().find("connected to 'dbhg_sim'") != std::string::npos);
 }
 
 }  // namespace dbhg::integration
