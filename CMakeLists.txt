@@ -8,8 +8,8 @@ project(dbhg VERSION 0.1.0 LANGUAGES C CXX)
 #   core/controller/                       ubf_controller (the only part of core that sees LCM)
 #   behaviors/ dbhg::behaviors             P2AT behaviors, predicates, registry, lib.yaml
 #   sequencer/ dbhg::sequencer             DBHG: library, resources, planner, arbitration, executive
-#   sim_ode/   dbhg::sim                   ODE P2AT simulator, worlds, p2at_sim
-#   tools/                                 deliberator, experiments, demo/test/bench entry points
+#   sim_ode/   dbhg::sim, dbhg::wire       ODE P2AT simulator, worlds, p2at_sim; wire protocols
+#   tools/                                 deliberator, p2at_bridge, experiments, demo/test/bench
 #   test/                                  Catch2 tests per layer, integration tests, benchmarks
 
 option(DBHG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -73,3 +73,4 @@ endforeach()
 dbhg_forbid_link(dbhg_core dbhg_lcmtypes dbhg_bus dbhg_behaviors dbhg_sim yaml-cpp PkgConfig::LCM PkgConfig::ODE)
 dbhg_forbid_link(dbhg_behaviors dbhg_lcmtypes dbhg_bus dbhg_sim yaml-cpp PkgConfig::LCM PkgConfig::ODE)
 dbhg_forbid_link(dbhg_sim dbhg_core dbhg_behaviors)
+dbhg_forbid_link(dbhg_wire dbhg_lcmtypes dbhg_bus dbhg_sim PkgConfig::LCM PkgConfig::ODE)

@@ -86,6 +86,7 @@ struct Args {
   std::string hold_until;
   bool quiet = false;
   bool serial_pty = false;
+  bool lockstep_given = false;
 };
 
 Args ParseArgs(int argc, char** argv) {
@@ -103,6 +104,7 @@ Args ParseArgs(int argc, char** argv) {
       a.world = value();
     } else if (flag == "--lockstep") {
       a.lockstep = true;
+      a.lockstep_given = true;
     } else if (flag == "--realtime") {
       a.lockstep = false;
     } else if (flag == "--seed") {
@@ -149,8 +151,8 @@ Args ParseArgs(int argc, char** argv) {
     }
   }
   if (a.world.empty()) BadInput("--world WORLD.yaml is required");
-  if (a.serial_pty && (!a.hold_until.empty() || !a.log.empty()))
-    BadInput("--serial-pty runs in real time and takes neither --hold-until nor --log");
+  if (a.serial_pty && (a.lockstep_given || !a.hold_until.empty() || !a.log.empty()))
+    BadInput("--serial-pty runs in real time: no --lockstep, --hold-until or --log");
   if (a.serial_pty) a.lockstep = false;
   return a;
 }

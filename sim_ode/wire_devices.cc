@@ -162,8 +162,9 @@ void P2osDevice::Execute(const p2os::Command& c) {
         const auto mask = static_cast<std::uint8_t>((c.value >> 8) & 0xFF);
         const auto levels = static_cast<std::uint8_t>(c.value & 0xFF);
         const auto next = static_cast<std::uint8_t>((digout_ & ~mask) | (levels & mask));
+        // The selected level is applied even when unchanged: the laser may have started off.
         const std::uint8_t laser_bit = 1U << kLaserPowerDigout;
-        if ((next ^ digout_) & laser_bit) Power(dbhg::device_t::LASER, (next & laser_bit) != 0);
+        if (mask & laser_bit) Power(dbhg::device_t::LASER, (next & laser_bit) != 0);
         digout_ = next;
       }
       Drive();

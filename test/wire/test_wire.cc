@@ -366,9 +366,12 @@ TEST_CASE("sim: the P2OS device does the handshake, obeys commands and reports i
   const p2os::Sip quiet = dev.BuildSip(*frame);
   CHECK(quiet.sonar_count == 0);
   CHECK((quiet.flags & p2os::kFlagSonars) == 0);
-  // DIGOUT clears output 0: the laser loses power.
+  // DIGOUT clears output 0: the laser loses power; setting it again powers it.
   send(p2os::EncodeCommandInt(p2os::cmd::kDigout, 0x0100));
   CHECK(sim.device_state(dbhg::sim::Device::kLaser) == dbhg::sim::DeviceState::kOff);
+  CHECK(dev.digout() == 0xFE);
+  send(p2os::EncodeCommandInt(p2os::cmd::kDigout, 0x0101));
+  CHECK(sim.device_state(dbhg::sim::Device::kLaser) == dbhg::sim::DeviceState::kOn);
   // CLOSE: back to waiting for SYNC0, no more SIPs.
   send(p2os::EncodeCommand(p2os::cmd::kClose));
   CHECK(dev.state() == dbhg::sim::P2osDevice::State::kWaitSync0);

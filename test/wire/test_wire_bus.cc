@@ -300,6 +300,8 @@ TEST_CASE("p2at_bridge and p2at_sim --serial-pty: --help, bad input exits 2, a s
   CHECK(run({P2AT_BRIDGE_PATH, "--port", "/dev/null", "--devices-off", "encoders"}) == 2);
   CHECK(run({P2AT_BRIDGE_PATH, "--port", "/dev/null", "--start-pose", "1,2"}) == 2);
   CHECK(run({P2AT_SIM_PATH, "--world", kWorld, "--serial-pty", "--hold-until", "DBHG_OP"}) == 2);
+  CHECK(run({P2AT_SIM_PATH, "--world", kWorld, "--serial-pty", "--lockstep"}) == 2);
+  CHECK(Slurp(dir + "/err").find("--serial-pty runs in real time") != std::string::npos);
 
   // A line on which nothing answers the SYNCs: the bridge gives up with exit 1.
   dbhg::wire::PtyPair silent;
