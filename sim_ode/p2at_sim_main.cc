@@ -22,11 +22,14 @@
 #include "sim_ode/lcm_log.h"
 #include "sim_ode/serial_pty_mode.h"
 #include "sim_ode/simulator.h"
+#include "sim_ode/wall_clock.h"
 #include "sim_ode/world.h"
 
 namespace {
 
 using dbhg::sim::FrameMessages;
+using dbhg::sim::MonotonicUs;
+using dbhg::sim::RealtimeUs;
 using dbhg::sim::Simulator;
 
 std::atomic<bool> g_stop{false};
@@ -180,18 +183,6 @@ dbhg::sim::WorldSpec BuildWorld(const Args& a) {
     w.initially_on[static_cast<int>(*d)] = false;
   }
   return w;
-}
-
-std::int64_t MonotonicUs() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
-std::int64_t RealtimeUs() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
 }
 
 // Publishers for every channel of a frame; the log sees first publications only.

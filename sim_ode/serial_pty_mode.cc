@@ -1,32 +1,19 @@
 #include "sim_ode/serial_pty_mode.h"
 
 #include <poll.h>
-#include <time.h>
 
-#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "dbhg/device_t.hpp"
+#include "sim_ode/wall_clock.h"
 #include "sim_ode/wire/serial_port.h"
 #include "sim_ode/wire_devices.h"
 
 namespace dbhg::sim {
 namespace {
-
-std::int64_t MonotonicUs() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
-std::int64_t RealtimeUs() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
-}
 
 // Reads what a client wrote on `port` into `device` and writes its replies back.
 template <class Device>

@@ -2,22 +2,17 @@
 
 #include <poll.h>
 
-#include <chrono>
+#include "sim_ode/wall_clock.h"
 
 namespace dbhg::bridge {
 namespace {
 
 namespace p2os = wire::p2os;
 namespace lms = wire::lms200;
+using sim::MonotonicUs;
 
 constexpr std::int64_t kReplyTimeoutUs = 1000000;
 constexpr std::int64_t kScanTimeoutUs = 1500000;
-
-std::int64_t MonotonicUs() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 // Waits up to `timeout_us` for a packet whose type is `type`; other packets (SIPs of a server
 // still open) are dropped. @return false on timeout or a dead line.

@@ -20,6 +20,7 @@
 #include "dbhg/blobs_t.hpp"
 #include "lcmtypes/bus/bus.h"
 #include "sim_ode/cli.h"
+#include "sim_ode/wall_clock.h"
 #include "sim_ode/world.h"
 #include "tools/bridge/bridge.h"
 #include "tools/bridge/links.h"
@@ -29,6 +30,8 @@ namespace {
 using dbhg::bridge::Bridge;
 using dbhg::bridge::BridgeConfig;
 using dbhg::bridge::BridgeFrame;
+using dbhg::sim::MonotonicUs;
+using dbhg::sim::RealtimeUs;
 
 std::atomic<bool> g_stop{false};
 void OnSignal(int /*sig*/) { g_stop = true; }
@@ -169,18 +172,6 @@ Args ParseArgs(int argc, char** argv) {
   if (a.port.empty()) BadInput("--port DEV is required");
   a.config.have_laser = !a.laser_port.empty();
   return a;
-}
-
-std::int64_t MonotonicUs() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
-std::int64_t RealtimeUs() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
 }
 
 class FramePublisher {
