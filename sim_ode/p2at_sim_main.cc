@@ -172,15 +172,9 @@ dbhg::sim::WorldSpec BuildWorld(const Args& a) {
   if (a.laser_readings != 0) w.laser_readings = a.laser_readings;
   if (a.capacity_wh > 0.0) w.battery.capacity_wh = a.capacity_wh;
   if (a.initial_pct >= 0.0) w.battery.initial_pct = a.initial_pct;
-  std::stringstream in(a.devices_off);
-  std::string name;
-  while (std::getline(in, name, ',')) {
-    const auto d = dbhg::sim::ParseDevice(name);
-    if (!d || *d == dbhg::sim::Device::kEncoders || *d == dbhg::sim::Device::kControllerPc) {
-      BadInput("--devices-off: '" + name +
-               "' is not a switchable device (sonar laser camera gripper bumpers motors)");
-    }
-    w.initially_on[static_cast<int>(*d)] = false;
+  const auto off = dbhg::sim::cli::SwitchableDevices("p2at_sim", "--devices-off", a.devices_off);
+  for (int i = 0; i < dbhg::sim::kDeviceCount; ++i) {
+    if (off[i]) w.initially_on[i] = false;
   }
   return w;
 }

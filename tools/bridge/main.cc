@@ -145,15 +145,9 @@ Args ParseArgs(int argc, char** argv) {
       a.config.capacity_wh = Number(flag, value());
       if (a.config.capacity_wh <= 0.0) BadInput("--battery-capacity-wh must be > 0");
     } else if (flag == "--devices-off") {
-      std::stringstream in(value());
-      std::string name;
-      while (std::getline(in, name, ',')) {
-        const auto d = dbhg::sim::ParseDevice(name);
-        if (!d || *d == dbhg::sim::Device::kEncoders || *d == dbhg::sim::Device::kControllerPc) {
-          BadInput("--devices-off: '" + name +
-                   "' is not a switchable device (sonar laser camera gripper bumpers motors)");
-        }
-        a.config.initially_on[static_cast<int>(*d)] = false;
+      const auto off = dbhg::sim::cli::SwitchableDevices("p2at_bridge", flag, value());
+      for (int d = 0; d < dbhg::sim::kDeviceCount; ++d) {
+        if (off[d]) a.config.initially_on[d] = false;
       }
     } else if (flag == "--connect-timeout-s") {
       a.connect_timeout_s = Number(flag, value());
