@@ -377,6 +377,37 @@ TEST_CASE("sim: the P2OS device does the handshake, obeys commands and reports i
   CHECK(dev.state() == dbhg::sim::P2osDevice::State::kWaitSync0);
 }
 
+TEST_CASE("sim: the P2OS device's firmware stops the wheels 2 s after the last packet",
+          "[wire][device]") {
+  // Any packet restarts P2OS's watchdog, a PULSE too: that is why p2at_bridge stops the wheels
+  // itself when the controller falls silent.
+  for (const bool pulses : {false, true}) {
+    INFO("pulses " << pulses);
+    dbhg::sim::Simulator sim(World(), {});
+    dbhg::sim::P2osDevice dev(&sim);
+    Bytes out;
+    for (std::uint8_t c : {p2os::cmd::kSync0, p2os::cmd::kSync1, p2os::cmd::kSync2,
+                           p2os::cmd::kOpen}) {
+      const Bytes b = p2os::EncodeCommand(c);
+      dev.Receive(b.data(), b.size(), &out);
+    }
+    REQUIRE(dev.state() == dbhg::sim::P2osDevice::State::kOpen);
+    const Bytes vel = p2os::EncodeCommandInt(p2os::cmd::kVel, 400);
+    dev.Receive(vel.data(), vel.size(), &out);
+    const Bytes pulse = p2os::EncodeCommand(p2os::cmd::kPulse);
+    for (int frame = 1; frame <= 45; ++frame) {
+      if (pulses && frame % 5 == 0) dev.Receive(pulse.data(), pulse.size(), &out);
+      sim.Step();
+    }
+    // 4.5 s: without packets the watchdog fired at 2 s and 0.4 m/s braked away at 0.3 m/s^2.
+    if (pulses) {
+      CHECK(sim.truth_velocity_m_s() > 0.35);
+    } else {
+      CHECK(std::abs(sim.truth_velocity_m_s()) < 0.02);
+    }
+  }
+}
+
 TEST_CASE("sim: the LMS200 device answers its start-up and streams the world's scans",
           "[wire][device]") {
   dbhg::sim::Simulator sim(World(), {});
