@@ -40,8 +40,9 @@ inline std::array<bool, kDeviceCount> SwitchableDevices(const char* program,
   while (std::getline(in, name, ',')) {
     const auto d = ParseDevice(name);
     if (!d || *d == Device::kEncoders || *d == Device::kControllerPc) {
-      BadInput(program, flag + ": '" + name +
-                            "' is not a switchable device (sonar laser camera gripper bumpers motors)");
+      BadInput(program,
+               flag + ": '" + name +
+                   "' is not a switchable device (sonar laser camera gripper bumpers motors)");
     }
     named[static_cast<int>(*d)] = true;
   }

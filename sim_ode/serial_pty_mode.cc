@@ -1,11 +1,11 @@
 #include "sim_ode/serial_pty_mode.h"
 
-#include <poll.h>
-
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <poll.h>
 
 #include "dbhg/device_t.hpp"
 #include "sim_ode/wall_clock.h"
@@ -49,18 +49,20 @@ int RunSerialPty(Simulator* sim, bus::Bus* bus, const SerialPtyOptions& options,
   bus::Subscriber<dbhg::cmd_t> cmd_sub(bus, bus::kChannelCmd, [sim](const dbhg::cmd_t& c) {
     if (c.camera_set) sim->SetCamera(c.camera_pan_rad, c.camera_tilt_rad);
   });
-  bus::Subscriber<dbhg::device_cmd_t> dev_sub(
-      bus, bus::kChannelDeviceCmd, [sim](const dbhg::device_cmd_t& d) {
-        dbhg::device_cmd_t camera{};
-        for (int i = 0; i < d.count && i < 8; ++i) {
-          if (d.device[i] != dbhg::device_t::CAMERA) continue;
-          camera.device[camera.count] = d.device[i];
-          camera.on[camera.count] = d.on[i];
-          ++camera.count;
-        }
-        camera.request_id = d.request_id;
-        if (camera.count > 0) sim->ApplyDeviceCommand(camera);
-      });
+  bus::Subscriber<dbhg::device_cmd_t> dev_sub(bus, bus::kChannelDeviceCmd,
+                                              [sim](const dbhg::device_cmd_t& d) {
+                                                dbhg::device_cmd_t camera{};
+                                                for (int i = 0; i < d.count && i < 8; ++i) {
+                                                  if (d.device[i] != dbhg::device_t::CAMERA)
+                                                    continue;
+                                                  camera.device[camera.count] = d.device[i];
+                                                  camera.on[camera.count] = d.on[i];
+                                                  ++camera.count;
+                                                }
+                                                camera.request_id = d.request_id;
+                                                if (camera.count > 0)
+                                                  sim->ApplyDeviceCommand(camera);
+                                              });
 
   auto msgs = std::make_unique<FrameMessages>();
   std::vector<std::uint8_t> in;

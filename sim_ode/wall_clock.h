@@ -3,10 +3,10 @@
 // The two clocks of real time (docs/CONTRACTS.md): the monotonic one paces loops and measures
 // timeouts, CLOCK_REALTIME stamps messages.
 
-#include <time.h>
-
 #include <chrono>
 #include <cstdint>
+
+#include <time.h>
 
 namespace dbhg::sim {
 

@@ -172,13 +172,25 @@ void P2osDevice::Execute(const p2os::Command& c) {
     case k::kGripper: {
       Gripper::Command g = Gripper::Command::kNone;
       switch (has_int ? c.value : 0) {
-        case p2os::gripper::kOpen: g = Gripper::Command::kOpen; break;
-        case p2os::gripper::kClose: g = Gripper::Command::kClose; break;
+        case p2os::gripper::kOpen:
+          g = Gripper::Command::kOpen;
+          break;
+        case p2os::gripper::kClose:
+          g = Gripper::Command::kClose;
+          break;
         case p2os::gripper::kStop:
-        case p2os::gripper::kLiftStop: g = Gripper::Command::kStop; break;
-        case p2os::gripper::kLiftUp: g = Gripper::Command::kLiftUp; break;
-        case p2os::gripper::kLiftDown: g = Gripper::Command::kLiftDown; break;
-        default: ++counters_.unknown_commands; break;
+        case p2os::gripper::kLiftStop:
+          g = Gripper::Command::kStop;
+          break;
+        case p2os::gripper::kLiftUp:
+          g = Gripper::Command::kLiftUp;
+          break;
+        case p2os::gripper::kLiftDown:
+          g = Gripper::Command::kLiftDown;
+          break;
+        default:
+          ++counters_.unknown_commands;
+          break;
       }
       dbhg::cmd_t cmd = drive_;
       cmd.camera_set = false;
@@ -211,9 +223,8 @@ p2os::Sip P2osDevice::BuildSip(const FrameMessages& frame) const {
   };
   sip.x_raw = counter(x_mm);
   sip.y_raw = counter(y_mm);
-  sip.theta_raw = static_cast<std::int16_t>(
-      std::clamp(Round(WrapAngle(odo.theta_rad - start.theta_rad) / p2os::kAngleConvRad), -2048,
-                 2047));
+  sip.theta_raw = static_cast<std::int16_t>(std::clamp(
+      Round(WrapAngle(odo.theta_rad - start.theta_rad) / p2os::kAngleConvRad), -2048, 2047));
   const dbhg::odometry_t& o = frame.odometry;
   const bool have_odometry = (frame.channels & dbhg::frame_t::HAS_ODOMETRY) != 0;
   sip.left_vel = static_cast<std::int16_t>(have_odometry ? Round(o.left_wheel_m_s * 1000.0) : 0);
@@ -227,7 +238,8 @@ p2os::Sip P2osDevice::BuildSip(const FrameMessages& frame) const {
     // Bit 4 is switch 0 of the ring, bit 0 switch 4 (Player reads them from the top bit down).
     for (int i = 0; i < 5; ++i) {
       if (frame.bumpers.pressed[i]) sip.front_bumpers |= static_cast<std::uint8_t>(1U << (4 - i));
-      if (frame.bumpers.pressed[5 + i]) sip.rear_bumpers |= static_cast<std::uint8_t>(1U << (4 - i));
+      if (frame.bumpers.pressed[5 + i])
+        sip.rear_bumpers |= static_cast<std::uint8_t>(1U << (4 - i));
     }
   }
   sip.control = sip.theta_raw;
@@ -240,8 +252,9 @@ p2os::Sip P2osDevice::BuildSip(const FrameMessages& frame) const {
     sip.sonar_count = std::min<int>(frame.sonar.count, p2os::Sip::kMaxSonarReadings);
     for (int i = 0; i < sip.sonar_count; ++i) {
       sip.sonar_number[i] = static_cast<std::uint8_t>(i);
-      sip.sonar_range[i] = static_cast<std::uint16_t>(
-          std::clamp(Round(static_cast<double>(frame.sonar.range_m[i]) * 1000.0 / p2os::kRangeConvMm), 0, 0xFFFF));
+      sip.sonar_range[i] = static_cast<std::uint16_t>(std::clamp(
+          Round(static_cast<double>(frame.sonar.range_m[i]) * 1000.0 / p2os::kRangeConvMm), 0,
+          0xFFFF));
     }
   }
   sip.has_io = true;
@@ -280,7 +293,8 @@ void Lms200Device::Reply(std::uint8_t command, const std::vector<std::uint8_t>& 
   lms::AppendTelegram(lms::kReplyAddress, command, body.data(), body.size(), out);
 }
 
-void Lms200Device::Receive(const std::uint8_t* data, std::size_t n, std::vector<std::uint8_t>* out) {
+void Lms200Device::Receive(const std::uint8_t* data, std::size_t n,
+                           std::vector<std::uint8_t>* out) {
   if (!UpdatePower()) {
     reader_.Reset();
     return;  // a scanner without power hears nothing
@@ -298,13 +312,27 @@ void Lms200Device::Handle(const lms::Telegram& t, std::vector<std::uint8_t>* out
       case lms::mode::kInstallation:
         ok = t.size == 9 && std::memcmp(&t.data[1], "SICK_LMS", 8) == 0;
         break;
-      case lms::mode::kContinuousAll: streaming_ = true; break;
-      case lms::mode::kStopContinuous: streaming_ = false; break;
-      case lms::mode::kBaud38400: baud_ = 38400; break;
-      case lms::mode::kBaud19200: baud_ = 19200; break;
-      case lms::mode::kBaud9600: baud_ = 9600; break;
-      case lms::mode::kBaud500k: baud_ = 500000; break;
-      default: ok = false; break;
+      case lms::mode::kContinuousAll:
+        streaming_ = true;
+        break;
+      case lms::mode::kStopContinuous:
+        streaming_ = false;
+        break;
+      case lms::mode::kBaud38400:
+        baud_ = 38400;
+        break;
+      case lms::mode::kBaud19200:
+        baud_ = 19200;
+        break;
+      case lms::mode::kBaud9600:
+        baud_ = 9600;
+        break;
+      case lms::mode::kBaud500k:
+        baud_ = 500000;
+        break;
+      default:
+        ok = false;
+        break;
     }
     if (!ok) ++counters_.refused;
     out->push_back(lms::kAck);
@@ -315,8 +343,8 @@ void Lms200Device::Handle(const lms::Telegram& t, std::vector<std::uint8_t>* out
     const int width = t.data[0] | (t.data[1] << 8);
     const int res = t.data[2] | (t.data[3] << 8);
     // The simulated scanner's resolution is the world's; other variants are refused.
-    const bool ok = width == 180 && ((res == 100 && readings_ == 181) ||
-                                     (res == 50 && readings_ == 361));
+    const bool ok =
+        width == 180 && ((res == 100 && readings_ == 181) || (res == 50 && readings_ == 361));
     if (!ok) ++counters_.refused;
     out->push_back(lms::kAck);
     Reply(lms::cmd::kVariantReply,
@@ -333,7 +361,8 @@ void Lms200Device::AppendScan(const FrameMessages& frame, std::vector<std::uint8
   const int n = std::clamp<int>(frame.laser.count, 0, dbhg::laser_t::MAX_RANGES);
   for (int i = 0; i < n; ++i) {
     mm[i] = static_cast<std::uint16_t>(
-        std::clamp(Round(static_cast<double>(frame.laser.range_m[i]) * 1000.0), 0, static_cast<int>(lms::kRangeMask)));
+        std::clamp(Round(static_cast<double>(frame.laser.range_m[i]) * 1000.0), 0,
+                   static_cast<int>(lms::kRangeMask)));
   }
   const auto bytes = lms::EncodeScan(mm, n, 0x00);
   out->insert(out->end(), bytes.begin(), bytes.end());

@@ -51,7 +51,7 @@ class P2osDevice {
   Simulator* sim_;
   State state_ = State::kWaitSync0;
   wire::p2os::PacketReader reader_;
-  dbhg::cmd_t drive_{};  // the velocities in force
+  dbhg::cmd_t drive_{};         // the velocities in force
   std::uint8_t digout_ = 0xFF;  // every output high at power-up: the laser is powered
   Counters counters_;
   std::vector<std::uint8_t> payload_;

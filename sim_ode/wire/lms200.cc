@@ -42,7 +42,8 @@ bool AppendTelegram(std::uint8_t address, std::uint8_t command, const std::uint8
 std::vector<std::uint8_t> EncodeModeChange(std::uint8_t mode) {
   std::vector<std::uint8_t> data{mode};
   if (mode == mode::kInstallation) {
-    for (char c : {'S', 'I', 'C', 'K', '_', 'L', 'M', 'S'}) data.push_back(static_cast<std::uint8_t>(c));
+    for (char c : {'S', 'I', 'C', 'K', '_', 'L', 'M', 'S'})
+      data.push_back(static_cast<std::uint8_t>(c));
   }
   std::vector<std::uint8_t> out;
   AppendTelegram(kHostAddress, cmd::kModeChange, data.data(), data.size(), &out);
@@ -85,7 +86,8 @@ bool DecodeScan(const Telegram& t, std::vector<std::uint16_t>* ranges_mm) {
   if (t.size != 2 + 2 * count + 1) return false;  // values, then the status byte
   ranges_mm->resize(count);
   for (std::size_t i = 0; i < count; ++i) {
-    const std::uint16_t v = static_cast<std::uint16_t>(t.data[2 + 2 * i] | (t.data[3 + 2 * i] << 8));
+    const std::uint16_t v =
+        static_cast<std::uint16_t>(t.data[2 + 2 * i] | (t.data[3 + 2 * i] << 8));
     (*ranges_mm)[i] = static_cast<std::uint16_t>(v & kRangeMask);
   }
   return true;

@@ -25,18 +25,18 @@ inline constexpr std::size_t kMaxData = 812;  // the longest telegram the LMS200
 
 /// Request (host to scanner) and reply command bytes.
 namespace cmd {
-inline constexpr std::uint8_t kModeChange = 0x20;     // data: mode [, password]
+inline constexpr std::uint8_t kModeChange = 0x20;       // data: mode [, password]
 inline constexpr std::uint8_t kModeChangeReply = 0xA0;  // data: 0x00 done, then status
-inline constexpr std::uint8_t kVariant = 0x3B;        // data: width [deg], resolution [0.01 deg]
-inline constexpr std::uint8_t kVariantReply = 0xBB;   // data: 1 accepted, width, res, status
-inline constexpr std::uint8_t kScanReply = 0xB0;      // data: count word, values, status
+inline constexpr std::uint8_t kVariant = 0x3B;          // data: width [deg], resolution [0.01 deg]
+inline constexpr std::uint8_t kVariantReply = 0xBB;     // data: 1 accepted, width, res, status
+inline constexpr std::uint8_t kScanReply = 0xB0;        // data: count word, values, status
 inline constexpr std::uint8_t kNotAcknowledged = 0x92;
 }  // namespace cmd
 
 /// Operating modes of the mode-change request.
 namespace mode {
-inline constexpr std::uint8_t kInstallation = 0x00;  // needs the password "SICK_LMS"
-inline constexpr std::uint8_t kContinuousAll = 0x24; // stream every scan
+inline constexpr std::uint8_t kInstallation = 0x00;   // needs the password "SICK_LMS"
+inline constexpr std::uint8_t kContinuousAll = 0x24;  // stream every scan
 inline constexpr std::uint8_t kStopContinuous = 0x25;
 inline constexpr std::uint8_t kBaud38400 = 0x40;
 inline constexpr std::uint8_t kBaud19200 = 0x41;

@@ -31,14 +31,14 @@ inline constexpr std::uint8_t kSync2 = 2;
 inline constexpr std::uint8_t kPulse = 0;
 inline constexpr std::uint8_t kOpen = 1;
 inline constexpr std::uint8_t kClose = 2;
-inline constexpr std::uint8_t kEnable = 4;   // int: 1 motors on, 0 off
-inline constexpr std::uint8_t kVel = 11;     // int: forward velocity [mm/s]
-inline constexpr std::uint8_t kRvel = 21;    // int: rotation velocity [deg/s]
-inline constexpr std::uint8_t kSonar = 28;   // int: 1 sonar on, 0 off
-inline constexpr std::uint8_t kStop = 29;    // stop the wheels, motors stay enabled
-inline constexpr std::uint8_t kDigout = 30;  // int: high byte mask, low byte levels
-inline constexpr std::uint8_t kVel2 = 32;    // int: low byte right, high byte left [x20 mm/s]
-inline constexpr std::uint8_t kGripper = 33; // int: gripper::k*
+inline constexpr std::uint8_t kEnable = 4;    // int: 1 motors on, 0 off
+inline constexpr std::uint8_t kVel = 11;      // int: forward velocity [mm/s]
+inline constexpr std::uint8_t kRvel = 21;     // int: rotation velocity [deg/s]
+inline constexpr std::uint8_t kSonar = 28;    // int: 1 sonar on, 0 off
+inline constexpr std::uint8_t kStop = 29;     // stop the wheels, motors stay enabled
+inline constexpr std::uint8_t kDigout = 30;   // int: high byte mask, low byte levels
+inline constexpr std::uint8_t kVel2 = 32;     // int: low byte right, high byte left [x20 mm/s]
+inline constexpr std::uint8_t kGripper = 33;  // int: gripper::k*
 }  // namespace cmd
 
 /// Argument types that follow the command number.
@@ -61,10 +61,10 @@ inline constexpr std::uint8_t kSipStopped = 0x32;
 inline constexpr std::uint8_t kSipMoving = 0x33;
 
 /// P2AT conversion factors (ARIA ArRobotP2AT, params/p2at.p).
-inline constexpr double kDistConvMm = 1.32;      // xpos, ypos unit
-inline constexpr double kAngleConvRad = 0.001534; // theta unit (2 pi / 4096)
-inline constexpr double kVelConvMmS = 1.0;       // lvel, rvel unit
-inline constexpr double kRangeConvMm = 0.268;    // sonar range unit
+inline constexpr double kDistConvMm = 1.32;        // xpos, ypos unit
+inline constexpr double kAngleConvRad = 0.001534;  // theta unit (2 pi / 4096)
+inline constexpr double kVelConvMmS = 1.0;         // lvel, rvel unit
+inline constexpr double kRangeConvMm = 0.268;      // sonar range unit
 inline constexpr double kDiffConv = 0.0034;      // rot_vel [rad/s] = (rvel - lvel) * kDiffConv / 2
 inline constexpr double kVel2DivisorMmS = 20.0;  // VEL2 wheel unit
 /// xpos and ypos are 15-bit counters that wrap.
@@ -110,8 +110,8 @@ struct Command {
   enum class Arg : std::uint8_t { kNone, kInt, kString };
   std::uint8_t number = 0;
   Arg arg = Arg::kNone;
-  int value = 0;       // kInt: signed value
-  std::string text;    // kString
+  int value = 0;     // kInt: signed value
+  std::string text;  // kString
 };
 
 /// Decodes a command packet. @return false when the argument is malformed (a type byte we do
@@ -125,8 +125,8 @@ class PacketReader {
   struct Counters {
     std::uint64_t packets = 0;
     std::uint64_t bad_checksum = 0;
-    std::uint64_t bad_count = 0;       // byte count below 3 or above 200
-    std::uint64_t skipped_bytes = 0;   // bytes discarded while hunting for a header
+    std::uint64_t bad_count = 0;      // byte count below 3 or above 200
+    std::uint64_t skipped_bytes = 0;  // bytes discarded while hunting for a header
   };
 
   void Feed(const std::uint8_t* data, std::size_t n);

@@ -35,7 +35,9 @@ std::vector<p2os::Packet> ReadAll(p2os::PacketReader* reader, const Bytes& bytes
   return found;
 }
 
-Bytes Payload(const p2os::Packet& p) { return Bytes(p.payload.begin(), p.payload.begin() + p.size); }
+Bytes Payload(const p2os::Packet& p) {
+  return Bytes(p.payload.begin(), p.payload.begin() + p.size);
+}
 
 // A standard SIP written out field by field (P2OS manual, ARIA's processMotorPacket):
 // type 0x33 (moving); xpos 0x1234; ypos 0x0010; theta 1024 (90 deg); lvel 100, rvel -100 mm/s;
@@ -44,10 +46,10 @@ Bytes Payload(const p2os::Packet& p) { return Bytes(p.payload.begin(), p.payload
 // analog port 0, gripper switches 0x34 (open, lift at a limit, outer beam broken, no paddle
 // contact), analog 0, digin 0, digout 0xFF, battery x10 = 123. Its checksum, summed by hand as
 // big-endian words with the odd last byte XORed in: 0xA3C7.
-const Bytes kSipPacket = {0xFA, 0xFB, 0x23, 0x33, 0x34, 0x12, 0x10, 0x00, 0x00, 0x04, 0x64, 0x00,
-                          0x9C, 0xFF, 0x7B, 0x05, 0x20, 0x00, 0x04, 0x1F, 0x00, 0x00, 0x02, 0x03,
-                          0xE8, 0x03, 0x0C, 0x2F, 0x3F, 0x00, 0x34, 0x00, 0x00, 0xFF, 0x7B, 0x00,
-                          0xA3, 0xC7};
+const Bytes kSipPacket = {0xFA, 0xFB, 0x23, 0x33, 0x34, 0x12, 0x10, 0x00, 0x00, 0x04,
+                          0x64, 0x00, 0x9C, 0xFF, 0x7B, 0x05, 0x20, 0x00, 0x04, 0x1F,
+                          0x00, 0x00, 0x02, 0x03, 0xE8, 0x03, 0x0C, 0x2F, 0x3F, 0x00,
+                          0x34, 0x00, 0x00, 0xFF, 0x7B, 0x00, 0xA3, 0xC7};
 
 p2os::Sip HandSip() {
   p2os::Sip s;
@@ -112,7 +114,8 @@ TEST_CASE("p2os: the checksum sums big-endian words and XORs an odd last byte", 
   CHECK(p2os::Checksum(wrap, 4) == 0x0001);  // the sum is kept to 16 bits
 }
 
-TEST_CASE("p2os: a SIP written out by hand decodes field by field, and encodes back", "[wire][p2os]") {
+TEST_CASE("p2os: a SIP written out by hand decodes field by field, and encodes back",
+          "[wire][p2os]") {
   p2os::PacketReader reader;
   const auto packets = ReadAll(&reader, kSipPacket, 5);
   REQUIRE(packets.size() == 1);
@@ -290,8 +293,8 @@ TEST_CASE("lms200: the reader skips the ACK byte, checks the CRC and resynchroni
 
 TEST_CASE("lms200: a scan round-trips and its count is checked", "[wire][lms200]") {
   // A 3-value scan by hand: B0, count word 0x4003 (mm), 1000 mm, 8191 mm, 0 mm, status 0x10.
-  const std::uint8_t body[] = {0x02, 0x80, 0x0A, 0x00, 0xB0, 0x03, 0x40, 0xE8,
-                               0x03, 0xFF, 0x1F, 0x00, 0x00, 0x10};
+  const std::uint8_t body[] = {0x02, 0x80, 0x0A, 0x00, 0xB0, 0x03, 0x40,
+                               0xE8, 0x03, 0xFF, 0x1F, 0x00, 0x00, 0x10};
   const std::uint16_t crc = lms::Crc(body, sizeof(body));
   Bytes stream(body, body + sizeof(body));
   stream.push_back(static_cast<std::uint8_t>(crc & 0xFF));
@@ -386,8 +389,8 @@ TEST_CASE("sim: the P2OS device's firmware stops the wheels 2 s after the last p
     dbhg::sim::Simulator sim(World(), {});
     dbhg::sim::P2osDevice dev(&sim);
     Bytes out;
-    for (std::uint8_t c : {p2os::cmd::kSync0, p2os::cmd::kSync1, p2os::cmd::kSync2,
-                           p2os::cmd::kOpen}) {
+    for (std::uint8_t c :
+         {p2os::cmd::kSync0, p2os::cmd::kSync1, p2os::cmd::kSync2, p2os::cmd::kOpen}) {
       const Bytes b = p2os::EncodeCommand(c);
       dev.Receive(b.data(), b.size(), &out);
     }
@@ -492,8 +495,8 @@ TEST_CASE("bridge: SIPs become the frame p2at_sim publishes; odometry follows th
   CHECK(frame->odometry.header.utime == 1100);
   CHECK_FALSE(frame->frame.lockstep);
   using F = dbhg::frame_t;
-  CHECK(frame->channels == (F::HAS_ODOMETRY | F::HAS_SONAR | F::HAS_GRIPPER | F::HAS_BUMPERS |
-                            F::HAS_POWER));
+  CHECK(frame->channels ==
+        (F::HAS_ODOMETRY | F::HAS_SONAR | F::HAS_GRIPPER | F::HAS_BUMPERS | F::HAS_POWER));
   CHECK(frame->sonar.range_m[3] == Approx(0.268));
   CHECK(frame->sonar.range_m[0] == Approx(dbhg::sim::p2at::kSonarMaxRangeM));  // never read
   CHECK(frame->bumpers.pressed[0]);  // front switch 0 is bit 4

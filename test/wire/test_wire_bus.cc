@@ -34,7 +34,9 @@ using Clock = std::chrono::steady_clock;
 
 const std::string kWorld = DBHG_WORLDS_DIR "/hallway.yaml";
 
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 std::string Slurp(const std::string& path) {
   std::ifstream in(path);
@@ -94,8 +96,8 @@ struct Watch {
 
   void Seen(const dbhg::header_t& h, int bit) {
     seen_bits[h.frame] |= bit;
-    stamps_agree = stamps_agree && (frame_utime.count(h.frame) == 0 ||
-                                    frame_utime[h.frame] == h.utime);
+    stamps_agree =
+        stamps_agree && (frame_utime.count(h.frame) == 0 || frame_utime[h.frame] == h.utime);
     utime_by_frame[h.frame].insert(h.utime);
   }
   // The frames whose messages all carried one stamp, and whose bits list exactly them (the
@@ -189,9 +191,9 @@ TEST_CASE("p2at_bridge over p2at_sim --serial-pty looks like p2at_sim --realtime
 
   Watch watch(bus.get());
   // The hallway world starts at (0, 0) facing +x.
-  ChildProcess bridge({P2AT_BRIDGE_PATH, "--port", p2os, "--laser-port", lms, "--start-pose",
-                       "0,0,0"},
-                      "", dir + "/bridge.err");
+  ChildProcess bridge(
+      {P2AT_BRIDGE_PATH, "--port", p2os, "--laser-port", lms, "--start-pose", "0,0,0"}, "",
+      dir + "/bridge.err");
   Spin(bus.get(), 3.0);
   INFO("bridge:\n" << Slurp(dir + "/bridge.err"));
   REQUIRE(watch.frame_channels.size() > 10);

@@ -71,30 +71,45 @@ void Bridge::Start(std::int64_t now_us, std::vector<std::uint8_t>* p2os) {
   }
 }
 
-void Bridge::SendGripper(std::int8_t command, std::int64_t now_us, std::vector<std::uint8_t>* p2os) {
-  auto send = [&](int arg) { Send(p2os::EncodeCommandInt(p2os::cmd::kGripper, arg), now_us, p2os); };
+void Bridge::SendGripper(std::int8_t command, std::int64_t now_us,
+                         std::vector<std::uint8_t>* p2os) {
+  auto send = [&](int arg) {
+    Send(p2os::EncodeCommandInt(p2os::cmd::kGripper, arg), now_us, p2os);
+  };
   switch (command) {
-    case dbhg::cmd_t::GRIPPER_OPEN: send(p2os::gripper::kOpen); break;
-    case dbhg::cmd_t::GRIPPER_CLOSE: send(p2os::gripper::kClose); break;
-    case dbhg::cmd_t::GRIPPER_LIFT_UP: send(p2os::gripper::kLiftUp); lift_up_ = true; break;
-    case dbhg::cmd_t::GRIPPER_LIFT_DOWN: send(p2os::gripper::kLiftDown); lift_up_ = false; break;
+    case dbhg::cmd_t::GRIPPER_OPEN:
+      send(p2os::gripper::kOpen);
+      break;
+    case dbhg::cmd_t::GRIPPER_CLOSE:
+      send(p2os::gripper::kClose);
+      break;
+    case dbhg::cmd_t::GRIPPER_LIFT_UP:
+      send(p2os::gripper::kLiftUp);
+      lift_up_ = true;
+      break;
+    case dbhg::cmd_t::GRIPPER_LIFT_DOWN:
+      send(p2os::gripper::kLiftDown);
+      lift_up_ = false;
+      break;
     case dbhg::cmd_t::GRIPPER_STOP:
       send(p2os::gripper::kStop);
       send(p2os::gripper::kLiftStop);
       break;
-    default: return;
+    default:
+      return;
   }
   last_gripper_ = command;
   last_gripper_us_ = now_us;
 }
 
-void Bridge::OnCommand(const dbhg::cmd_t& cmd, std::int64_t now_us, std::vector<std::uint8_t>* p2os) {
+void Bridge::OnCommand(const dbhg::cmd_t& cmd, std::int64_t now_us,
+                       std::vector<std::uint8_t>* p2os) {
   ++counters_.commands;
   last_cmd_us_ = now_us;
   const double v = std::isfinite(cmd.velocity_m_s) ? cmd.velocity_m_s : 0.0;
   const double w = std::isfinite(cmd.rotation_velocity_rad_s) ? cmd.rotation_velocity_rad_s : 0.0;
-  const int vel_mm_s = static_cast<int>(std::lround(
-      std::clamp(v, -p2at::kMaxVelocityMS, p2at::kMaxVelocityMS) * 1000.0));
+  const int vel_mm_s = static_cast<int>(
+      std::lround(std::clamp(v, -p2at::kMaxVelocityMS, p2at::kMaxVelocityMS) * 1000.0));
   const int rvel_deg_s = static_cast<int>(std::lround(
       std::clamp(w, -p2at::kMaxRotVelocityRadS, p2at::kMaxRotVelocityRadS) / p2at::kDeg));
   Send(p2os::EncodeCommandInt(p2os::cmd::kVel, vel_mm_s), now_us, p2os);
@@ -146,8 +161,7 @@ std::int8_t Bridge::device_state(int d, std::int64_t now_us) const {
   if (!wanted_[d]) return D::STATE_OFF;
   if (d == kMotors) {
     // Enabled but the firmware reports them off a second later: the stop button, or a fault.
-    return motors_reported_ || now_us - switched_us_[d] < kSecondUs ? D::STATE_ON
-                                                                     : D::STATE_FAILED;
+    return motors_reported_ || now_us - switched_us_[d] < kSecondUs ? D::STATE_ON : D::STATE_FAILED;
   }
   const std::int64_t last = last_data_us_[d];
   if (last >= 0 && now_us - last <= kFreshUs) return D::STATE_PUBLISHING;
@@ -175,8 +189,8 @@ void Bridge::FillOdometry(const p2os::Sip& sip, dbhg::odometry_t* m) {
   const double s = std::sin(config_.start_theta_rad);
   m->x_m = config_.start_x_m + c * lx - s * ly;
   m->y_m = config_.start_y_m + s * lx + c * ly;
-  m->theta_rad = WrapAngle(config_.start_theta_rad +
-                           static_cast<double>(theta_counts_) * p2os::kAngleConvRad);
+  m->theta_rad =
+      WrapAngle(config_.start_theta_rad + static_cast<double>(theta_counts_) * p2os::kAngleConvRad);
   m->left_wheel_m_s = sip.left_vel * p2os::kVelConvMmS / 1000.0;
   m->right_wheel_m_s = sip.right_vel * p2os::kVelConvMmS / 1000.0;
   m->velocity_m_s = (m->left_wheel_m_s + m->right_wheel_m_s) / 2;
@@ -196,8 +210,8 @@ void Bridge::FillSonar(const p2os::Sip& sip, dbhg::sonar_t* m) {
   m->min_range_m = static_cast<float>(p2at::kSonarMinRangeM);
   m->cone_rad = static_cast<float>(p2at::kSonarConeRad);
   for (int i = 0; i < p2at::kSonarCount; ++i) {
-    m->range_m[i] = static_cast<float>(
-        std::clamp(sonar_m_[i], p2at::kSonarMinRangeM, p2at::kSonarMaxRangeM));
+    m->range_m[i] =
+        static_cast<float>(std::clamp(sonar_m_[i], p2at::kSonarMinRangeM, p2at::kSonarMaxRangeM));
     m->pose_x_m[i] = static_cast<float>(p2at::kSonarPoses[i][0]);
     m->pose_y_m[i] = static_cast<float>(p2at::kSonarPoses[i][1]);
     m->pose_yaw_rad[i] = static_cast<float>(p2at::kSonarPoses[i][2]);
@@ -211,7 +225,8 @@ void Bridge::FillGripper(const p2os::Sip& sip, dbhg::gripper_t* m) const {
   if (g & b::kPaddlesMoving) {
     m->paddles = dbhg::gripper_t::PADDLES_MOVING;
   } else {
-    m->paddles = (g & b::kNotOpen) ? dbhg::gripper_t::PADDLES_CLOSED : dbhg::gripper_t::PADDLES_OPEN;
+    m->paddles =
+        (g & b::kNotOpen) ? dbhg::gripper_t::PADDLES_CLOSED : dbhg::gripper_t::PADDLES_OPEN;
   }
   if ((g & b::kLiftMoving) || (g & b::kLiftNotMaxed)) {
     m->lift = dbhg::gripper_t::LIFT_MOVING;
@@ -223,9 +238,10 @@ void Bridge::FillGripper(const p2os::Sip& sip, dbhg::gripper_t* m) const {
   m->paddle_gap_m = static_cast<float>(m->paddles == dbhg::gripper_t::PADDLES_OPEN     ? max_gap
                                        : m->paddles == dbhg::gripper_t::PADDLES_MOVING ? max_gap / 2
                                                                                        : 0.0);
-  m->lift_height_m = static_cast<float>(m->lift == dbhg::gripper_t::LIFT_UP       ? p2at::kLiftMaxM
-                                        : m->lift == dbhg::gripper_t::LIFT_MOVING ? p2at::kLiftMaxM / 2
-                                                                                  : 0.0);
+  m->lift_height_m =
+      static_cast<float>(m->lift == dbhg::gripper_t::LIFT_UP       ? p2at::kLiftMaxM
+                         : m->lift == dbhg::gripper_t::LIFT_MOVING ? p2at::kLiftMaxM / 2
+                                                                   : 0.0);
   m->inner_beam_broken = (g & b::kInnerBeam) != 0;
   m->outer_beam_broken = (g & b::kOuterBeam) != 0;
   m->holding = holding && m->paddles == dbhg::gripper_t::PADDLES_CLOSED;
@@ -267,8 +283,9 @@ void Bridge::FillPower(const p2os::Sip& sip, std::int64_t now_us, dbhg::power_t*
       const double wheels = (std::abs(sip.left_vel) + std::abs(sip.right_vel)) / 2000.0;
       w = PowerModel::MotorsW(wheels);
     } else if (d == dbhg::device_t::CONTROLLER_PC) {
-      w = PowerModel::ControllerPcW(device_state(kLaser, now_us) == dbhg::device_t::STATE_PUBLISHING,
-                                    device_state(kCamera, now_us) == dbhg::device_t::STATE_PUBLISHING);
+      w = PowerModel::ControllerPcW(
+          device_state(kLaser, now_us) == dbhg::device_t::STATE_PUBLISHING,
+          device_state(kCamera, now_us) == dbhg::device_t::STATE_PUBLISHING);
     } else if (on) {
       w = PowerModel::NominalW(static_cast<Device>(d), 0.0);
     }
@@ -320,7 +337,8 @@ void Bridge::OnSip(const p2os::Sip& sip, std::int64_t now_us, std::int64_t utime
     l.mount_y_m = static_cast<float>(p2at::kLaserMountYM);
     l.mount_yaw_rad = 0.0F;
     for (int i = 0; i < dbhg::laser_t::MAX_RANGES; ++i) {
-      l.range_m[i] = i < n ? static_cast<float>(scan_mm_[static_cast<std::size_t>(i)] / 1000.0) : 0.0F;
+      l.range_m[i] =
+          i < n ? static_cast<float>(scan_mm_[static_cast<std::size_t>(i)] / 1000.0) : 0.0F;
     }
     Stamp(&l.header, utime, frame_, &seq_[2]);
     out->channels |= F::HAS_LASER;

@@ -26,8 +26,8 @@ struct BridgeConfig {
   double start_x_m = 0.0;  ///< the robot's pose in the world frame when the bridge starts
   double start_y_m = 0.0;
   double start_theta_rad = 0.0;
-  bool have_laser = true;    ///< a laser port was given
-  int laser_digout = 0;      ///< digital output powering the laser; -1: none (always powered)
+  bool have_laser = true;      ///< a laser port was given
+  int laser_digout = 0;        ///< digital output powering the laser; -1: none (always powered)
   double cmd_timeout_s = 0.5;  ///< no P2AT_CMD for this long: the bridge stops the motors
   double capacity_wh = 259.0;  ///< three 12 V 7.2 Ah batteries (DESIGN.md section 12)
   std::array<bool, 8> initially_on{true, true, true, true, true, true, true, true};
@@ -52,7 +52,7 @@ class Bridge {
     std::uint64_t commands = 0;
     std::uint64_t watchdog_stops = 0;  ///< times the bridge zeroed the velocities itself
     std::uint64_t scans = 0;
-    std::uint64_t scans_dropped = 0;   ///< wrong beam count
+    std::uint64_t scans_dropped = 0;  ///< wrong beam count
   };
 
   explicit Bridge(const BridgeConfig& config);
@@ -70,8 +70,8 @@ class Bridge {
   void OnScan(const std::vector<std::uint16_t>& ranges_mm, std::int64_t now_us);
   /// A SIP arrived at `now_us` (monotonic), stamped `utime` (CLOCK_REALTIME): fills the frame.
   /// Runs the watchdog, which may append a stop to `p2os`.
-  void OnSip(const wire::p2os::Sip& sip, std::int64_t now_us, std::int64_t utime,
-             BridgeFrame* out, std::vector<std::uint8_t>* p2os);
+  void OnSip(const wire::p2os::Sip& sip, std::int64_t now_us, std::int64_t utime, BridgeFrame* out,
+             std::vector<std::uint8_t>* p2os);
   /// Appends a PULSE when nothing was sent for a second (keeps the link alive).
   void KeepAlive(std::int64_t now_us, std::vector<std::uint8_t>* p2os);
 
@@ -82,8 +82,7 @@ class Bridge {
   const Counters& counters() const { return counters_; }
 
  private:
-  static constexpr int kSonar = 1, kLaser = 2, kCamera = 3, kGripper = 4, kBumpers = 5,
-                       kMotors = 6;
+  static constexpr int kSonar = 1, kLaser = 2, kCamera = 3, kGripper = 4, kBumpers = 5, kMotors = 6;
   void Send(const std::vector<std::uint8_t>& bytes, std::int64_t now_us,
             std::vector<std::uint8_t>* p2os);
   void SendGripper(std::int8_t command, std::int64_t now_us, std::vector<std::uint8_t>* p2os);

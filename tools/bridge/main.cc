@@ -3,9 +3,6 @@
 // (docs/CONTRACTS.md), so the controller, sequencer and deliberator cannot tell them apart.
 // docs/ROBOT.md: how to run it, what it maps, what differs from the simulator.
 
-#include <poll.h>
-#include <time.h>
-
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -16,6 +13,9 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <poll.h>
+#include <time.h>
 
 #include "dbhg/blobs_t.hpp"
 #include "lcmtypes/bus/bus.h"
@@ -212,14 +212,16 @@ int main(int argc, char** argv) {
   std::unique_ptr<dbhg::bus::Bus> bus = dbhg::bus::Bus::Open(args.lcm_url, &error);
   if (!bus) BadInput("--lcm-url '" + args.lcm_url + "': " + error);
   dbhg::wire::SerialPort robot_port;
-  if (!robot_port.Open(args.port, args.baud, &error)) BadInput("--port '" + args.port + "': " + error);
+  if (!robot_port.Open(args.port, args.baud, &error))
+    BadInput("--port '" + args.port + "': " + error);
   dbhg::wire::SerialPort laser_port;
   if (!args.laser_port.empty() && !laser_port.Open(args.laser_port, 9600, &error))
     BadInput("--laser-port '" + args.laser_port + "': " + error);
 
   p2os::PacketReader reader;
   dbhg::bridge::RobotIdentity identity;
-  if (!dbhg::bridge::P2osHandshake(&robot_port, &reader, args.connect_timeout_s, &identity, &error)) {
+  if (!dbhg::bridge::P2osHandshake(&robot_port, &reader, args.connect_timeout_s, &identity,
+                                   &error)) {
     std::cerr << "p2at_bridge: " << args.port << ": " << error << "\n";
     return 1;
   }
@@ -233,7 +235,8 @@ int main(int argc, char** argv) {
   Bridge bridge(args.config);
   std::vector<std::uint8_t> out;
   auto flush = [&] {
-    if (!out.empty() && !robot_port.Write(out)) std::cerr << "p2at_bridge: write to the robot failed\n";
+    if (!out.empty() && !robot_port.Write(out))
+      std::cerr << "p2at_bridge: write to the robot failed\n";
     out.clear();
   };
   bridge.Start(MonotonicUs(), &out);
@@ -244,11 +247,11 @@ int main(int argc, char** argv) {
                                                bridge.OnCommand(c, MonotonicUs(), &out);
                                                flush();
                                              });
-  dbhg::bus::Subscriber<dbhg::device_cmd_t> dev_sub(bus.get(), dbhg::bus::kChannelDeviceCmd,
-                                                    [&](const dbhg::device_cmd_t& d) {
-                                                      bridge.OnDeviceCommand(d, MonotonicUs(), &out);
-                                                      flush();
-                                                    });
+  dbhg::bus::Subscriber<dbhg::device_cmd_t> dev_sub(
+      bus.get(), dbhg::bus::kChannelDeviceCmd, [&](const dbhg::device_cmd_t& d) {
+        bridge.OnDeviceCommand(d, MonotonicUs(), &out);
+        flush();
+      });
   dbhg::bus::Subscriber<dbhg::blobs_t> blobs_sub(
       bus.get(), dbhg::bus::kChannelBlobs,
       [&](const dbhg::blobs_t& /*b*/) { bridge.OnBlobs(MonotonicUs()); });
@@ -267,8 +270,8 @@ int main(int argc, char** argv) {
     const std::int64_t now = MonotonicUs();
     if (args.duration_s > 0 && now - start_us >= static_cast<std::int64_t>(args.duration_s * 1e6))
       break;
-    pollfd fds[3] = {{bus->fileno(), POLLIN, 0}, {robot_port.fd(), POLLIN, 0},
-                     {laser_port.fd(), POLLIN, 0}};
+    pollfd fds[3] = {
+        {bus->fileno(), POLLIN, 0}, {robot_port.fd(), POLLIN, 0}, {laser_port.fd(), POLLIN, 0}};
     ::poll(fds, laser_port.is_open() ? 3 : 2, 20);
     if (fds[0].revents & POLLIN) bus->Drain();
     // The laser first: a scan that arrived with a SIP goes out in that SIP's frame.
@@ -308,32 +311,32 @@ int main(int argc, char** argv) {
   }
   // Stop the wheels and close the server, as a client leaving P2OS does.
   out = p2os::EncodeCommandInt(p2os::cmd::kVel, 0);
-  for (const auto& bytes : {p2os::EncodeCommandInt(p2os::cmd::kRvel, 0),
-                            p2os::EncodeCommand(p2os::cmd::kClose)}) {
+  for (const auto& bytes :
+       {p2os::EncodeCommandInt(p2os::cmd::kRvel, 0), p2os::EncodeCommand(p2os::cmd::kClose)}) {
     out.insert(out.end(), bytes.begin(), bytes.end());
   }
   flush();
   if (laser_port.is_open()) {
-    laser_port.Write(dbhg::wire::lms200::EncodeModeChange(dbhg::wire::lms200::mode::kStopContinuous));
+    laser_port.Write(
+        dbhg::wire::lms200::EncodeModeChange(dbhg::wire::lms200::mode::kStopContinuous));
   }
   if (!args.quiet) {
     const auto& c = bridge.counters();
     const auto& rc = reader.counters();
     const auto& lc = laser.reader_counters();
-    std::fprintf(stderr,
-                 "p2at_bridge: %llu frames, %llu commands, %llu watchdog stops, %llu scans (%llu "
-                 "dropped), p2os %llu bad checksums %llu skipped bytes, lms200 %llu bad CRCs, %llu "
-                 "laser restarts, %llu reconnects\n",
-                 static_cast<unsigned long long>(c.frames),
-                 static_cast<unsigned long long>(c.commands),
-                 static_cast<unsigned long long>(c.watchdog_stops),
-                 static_cast<unsigned long long>(c.scans),
-                 static_cast<unsigned long long>(c.scans_dropped),
-                 static_cast<unsigned long long>(rc.bad_checksum),
-                 static_cast<unsigned long long>(rc.skipped_bytes),
-                 static_cast<unsigned long long>(lc.bad_crc),
-                 static_cast<unsigned long long>(laser.restarts()),
-                 static_cast<unsigned long long>(reconnects));
+    std::fprintf(
+        stderr,
+        "p2at_bridge: %llu frames, %llu commands, %llu watchdog stops, %llu scans (%llu "
+        "dropped), p2os %llu bad checksums %llu skipped bytes, lms200 %llu bad CRCs, %llu "
+        "laser restarts, %llu reconnects\n",
+        static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.commands),
+        static_cast<unsigned long long>(c.watchdog_stops), static_cast<unsigned long long>(c.scans),
+        static_cast<unsigned long long>(c.scans_dropped),
+        static_cast<unsigned long long>(rc.bad_checksum),
+        static_cast<unsigned long long>(rc.skipped_bytes),
+        static_cast<unsigned long long>(lc.bad_crc),
+        static_cast<unsigned long long>(laser.restarts()),
+        static_cast<unsigned long long>(reconnects));
   }
   return 0;
 }

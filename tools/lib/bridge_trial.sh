@@ -1,5 +1,6 @@
-# Sourced by run_trial.sh --bridge: the robot as p2at_sim --serial-pty behind p2at_bridge, so that
-# the controller, sequencer and deliberator meet the bridge the real P2AT would have (docs/ROBOT.md).
+# Sourced by run_trial.sh --bridge: the robot as p2at_sim --serial-pty behind p2at_bridge, so
+# that the controller, sequencer and deliberator meet the bridge the real P2AT would have
+# (docs/ROBOT.md).
 # Uses run_trial.sh's exe, url, world, seed, sim_args, out and pids.
 
 # Starts the simulator on pseudo-terminals and the bridge on them; appends both to pids.
@@ -15,7 +16,10 @@ start_sim_and_bridge() {
   local p2os lms
   p2os=$(sed -n 's/^p2os: //p' "$out/sim.out")
   lms=$(sed -n 's/^lms200: //p' "$out/sim.out")
-  [[ -n "$p2os" && -n "$lms" ]] || { echo "run_trial.sh: p2at_sim --serial-pty printed no paths" >&2; exit 1; }
+  if [[ -z "$p2os" || -z "$lms" ]]; then
+    echo "run_trial.sh: p2at_sim --serial-pty printed no paths" >&2
+    exit 1
+  fi
   # The bridge's odometry starts at the robot's pose in the world, as an operator would give it.
   local pose
   pose=$(python3 -c 'import math, sys, yaml
