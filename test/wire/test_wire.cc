@@ -13,9 +13,11 @@
 #include "sim_ode/simulator.h"
 #include "sim_ode/wire/lms200.h"
 #include "sim_ode/wire/p2os.h"
+#include "sim_ode/wire/serial_port.h"
 #include "sim_ode/wire_devices.h"
 #include "sim_ode/world.h"
 #include "tools/bridge/bridge.h"
+#include "tools/bridge/links.h"
 
 namespace {
 
@@ -595,4 +597,52 @@ TEST_CASE("bridge: device states follow the switches and the data", "[wire][brid
   dbhg::bridge::Bridge without(no_laser);
   CHECK(without.device_state(D::LASER, 0) == D::STATE_FAILED);
   CHECK_FALSE(without.laser_wanted());
+}
+
+TEST_CASE("bridge: the laser link starts the simulated LMS200 over a pseudo-terminal",
+          "[wire][bridge]") {
+  // The bridge's side on the terminal a client would open, the scanner on its master side.
+  for (const int readings : {181, 361}) {
+    for (const bool matching : {true, false}) {
+      INFO(readings << " beams, the scanner set to " << (matching ? "the same" : "the other"));
+      dbhg::sim::WorldSpec world = World();
+      world.laser_readings = matching ? readings : (readings == 181 ? 361 : 181);
+      dbhg::sim::Simulator sim(world, {});
+      dbhg::sim::Lms200Device scanner(&sim, world.laser_readings);
+      dbhg::wire::PtyPair pty;
+      std::string error;
+      REQUIRE(pty.Open(&error));
+      dbhg::wire::SerialPort port;
+      REQUIRE(port.Open(pty.slave_path(), 9600, &error));
+      dbhg::bridge::LaserLink link(&port, readings, 38400);
+      auto frame = std::make_unique<dbhg::sim::FrameMessages>();
+      std::vector<std::vector<std::uint16_t>> scans;
+      Bytes in, out;
+      std::int64_t now_us = 0;
+      for (int step = 0; step < 60; ++step, now_us += 50000) {
+        link.Tick(now_us, true, &scans);
+        in.clear();
+        pty.master().Read(&in);
+        out.clear();
+        scanner.Receive(in.data(), in.size(), &out);
+        if (step % 2 == 0) {  // a frame every 100 ms
+          sim.Step();
+          sim.BuildFrame(false, frame.get());
+          scanner.AppendScan(*frame, &out);
+        }
+        if (!out.empty()) REQUIRE(pty.master().Write(out));
+      }
+      if (matching) {
+        CHECK(link.state() == dbhg::bridge::LaserLink::State::kStreaming);
+        CHECK(scanner.baud() == 38400);
+        REQUIRE_FALSE(scans.empty());
+        CHECK(static_cast<int>(scans.back().size()) == readings);
+        CHECK(link.refusals() == 0);
+      } else {
+        CHECK(scans.empty());
+        CHECK(link.refusals() > 0);  // the variant is refused, and asked again
+        CHECK(link.state() != dbhg::bridge::LaserLink::State::kStreaming);
+      }
+    }
+  }
 }

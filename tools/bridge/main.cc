@@ -266,6 +266,7 @@ int main(int argc, char** argv) {
   const std::int64_t start_us = MonotonicUs();
   std::int64_t last_sip_us = start_us;
   std::uint64_t reconnects = 0;
+  bool laser_refused = false;
   while (!g_stop.load()) {
     const std::int64_t now = MonotonicUs();
     if (args.duration_s > 0 && now - start_us >= static_cast<std::int64_t>(args.duration_s * 1e6))
@@ -279,6 +280,11 @@ int main(int argc, char** argv) {
       scans.clear();
       laser.Tick(MonotonicUs(), bridge.laser_wanted(), &scans);
       for (const auto& s : scans) bridge.OnScan(s, MonotonicUs());
+      if (!laser_refused && laser.refusals() > 0) {
+        laser_refused = true;  // said once; the summary counts the restarts
+        std::cerr << "p2at_bridge: the LMS200 refused a start-up request: check "
+                     "--laser-readings and --laser-baud\n";
+      }
     }
     in.clear();
     if (robot_port.Read(&in) < 0 || (fds[1].revents & (POLLHUP | POLLERR))) {
