@@ -24,12 +24,16 @@
 #include "lcmtypes/bus/lockstep.h"
 #include "sim_ode/cli.h"
 #include "lcmtypes/bus/lcm_log.h"
+#include "sim_ode/serial_pty_mode.h"
 #include "sim_ode/simulator.h"
+#include "sim_ode/wall_clock.h"
 #include "sim_ode/world.h"
 
 namespace {
 
 using dbhg::sim::FrameMessages;
+using dbhg::sim::MonotonicUs;
+using dbhg::sim::RealtimeUs;
 using dbhg::sim::Simulator;
 
 std::atomic<bool> g_stop{false};
@@ -66,6 +70,9 @@ constexpr char kUsage[] =
     "  --hold-until CHAN   lockstep: hold the clock at 0 s (frame 0 republished, devices\n"
     "                      switchable) until the first message on channel CHAN, e.g. DBHG_OP,\n"
     "                      so that a run's time starts with its first objective\n"
+    "  --serial-pty        real time, the robot as a P2OS device and the laser as an LMS200\n"
+    "                      on pseudo-terminals (docs/ROBOT.md); prints 'p2os: PATH' and\n"
+    "                      'lms200: PATH' first; LCM keeps P2AT_BLOBS and SIM_TRUTH only\n"
     "  --quiet             no progress on stderr\n"
     "Exit status: 0 done, 1 runtime failure, 2 bad input.\n";
 
@@ -91,6 +98,8 @@ struct Args {
   std::string hold_until;
   std::vector<std::string> lockstep_with{"controller"};
   bool quiet = false;
+  bool serial_pty = false;
+  bool lockstep_given = false;
 };
 
 Args ParseArgs(int argc, char** argv) {
@@ -108,6 +117,7 @@ Args ParseArgs(int argc, char** argv) {
       a.world = value();
     } else if (flag == "--lockstep") {
       a.lockstep = true;
+      a.lockstep_given = true;
     } else if (flag == "--realtime") {
       a.lockstep = false;
     } else if (flag == "--seed") {
@@ -161,11 +171,16 @@ Args ParseArgs(int argc, char** argv) {
       if (a.lockstep_with.empty()) BadInput("--lockstep-with needs at least one participant");
     } else if (flag == "--quiet") {
       a.quiet = true;
+    } else if (flag == "--serial-pty") {
+      a.serial_pty = true;
     } else {
       BadInput("unknown argument '" + flag + "'");
     }
   }
   if (a.world.empty()) BadInput("--world WORLD.yaml is required");
+  if (a.serial_pty && (a.lockstep_given || !a.hold_until.empty() || !a.log.empty()))
+    BadInput("--serial-pty runs in real time: no --lockstep, --hold-until or --log");
+  if (a.serial_pty) a.lockstep = false;
   return a;
 }
 
@@ -181,29 +196,11 @@ dbhg::sim::WorldSpec BuildWorld(const Args& a) {
   if (a.laser_readings != 0) w.laser_readings = a.laser_readings;
   if (a.capacity_wh > 0.0) w.battery.capacity_wh = a.capacity_wh;
   if (a.initial_pct >= 0.0) w.battery.initial_pct = a.initial_pct;
-  std::stringstream in(a.devices_off);
-  std::string name;
-  while (std::getline(in, name, ',')) {
-    const auto d = dbhg::sim::ParseDevice(name);
-    if (!d || *d == dbhg::sim::Device::kEncoders || *d == dbhg::sim::Device::kControllerPc) {
-      BadInput("--devices-off: '" + name +
-               "' is not a switchable device (sonar laser camera gripper bumpers motors)");
-    }
-    w.initially_on[static_cast<int>(*d)] = false;
+  const auto off = dbhg::sim::cli::SwitchableDevices("p2at_sim", "--devices-off", a.devices_off);
+  for (int i = 0; i < dbhg::sim::kDeviceCount; ++i) {
+    if (off[i]) w.initially_on[i] = false;
   }
   return w;
-}
-
-std::int64_t MonotonicUs() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
-std::int64_t RealtimeUs() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
 }
 
 // Publishers for every channel of a frame; the log sees first publications only.
@@ -288,6 +285,9 @@ int main(int argc, char** argv) {
   dbhg::sim::SimOptions options;
   options.seed = args.seed;
   Simulator sim(world, options);
+  if (args.serial_pty) {
+    return dbhg::sim::RunSerialPty(&sim, bus.get(), {args.duration_s, args.quiet}, g_stop);
+  }
   auto msgs = std::make_unique<FrameMessages>();
   FramePublisher publisher(bus.get(), log.is_open() ? &log : nullptr);
 
