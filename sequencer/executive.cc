@@ -448,6 +448,7 @@ void Executive::Tick(std::int64_t now_us) {
   if (pending_echo_ && now_us - last_send_us_ >= options_.resend_period_us) {
     last_send_us_ = now_us;
     ++resends_;
+    ++total_resends_;
     output_->SendHierarchy(pending_);
     // Logged the first few times, then now and then: a controller that is not up yet would
     // otherwise fill the log.

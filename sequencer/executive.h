@@ -163,6 +163,8 @@ class Executive {
   const std::map<std::string, bool>& belief() const { return belief_; }
   /// Set by every change worth a DBHG_STATUS; cleared by the caller.
   bool TakeChanged();
+  /// Hierarchies sent again because the controller had not echoed them yet, over the run.
+  std::int64_t total_resends() const { return total_resends_; }
 
  private:
   Item& Head() { return queue_.front(); }
@@ -204,6 +206,7 @@ class Executive {
   HierarchyDispatch pending_;  // what is being dispatched (resent until echoed)
   bool pending_echo_ = false;
   int resends_ = 0;
+  std::int64_t total_resends_ = 0;
   std::int64_t last_send_us_ = 0;
   std::int64_t all_stop_id_ = 0;
   std::int64_t switch_on_deadline_us_ = 0;

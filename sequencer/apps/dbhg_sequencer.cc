@@ -158,6 +158,9 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
     if (!options.lockstep) node.TickRealtime(MonotonicMicros());
   }
   std::cerr << "dbhg_sequencer: stopping";
+  if (node.executive() != nullptr) {
+    std::cerr << " (" << node.executive()->total_resends() << " hierarchy resends)";
+  }
   if (lockstep) {
     std::cerr << " after " << lockstep->frames_acted() << " lockstep frames (first hierarchy id "
               << node.first_hierarchy_id() << ")";
