@@ -3,6 +3,7 @@
 add_library(dbhg_core STATIC
   arbiters/arbiters.cc
   hierarchy.cc
+  hierarchy_description.cc
   node.cc
   reject.cc)
 add_library(dbhg::core ALIAS dbhg_core)

@@ -1,12 +1,11 @@
 #include "core/hierarchy.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <new>
 
-#include "core/arbiters/highest_activation.h"
-#include "core/arbiters/monte_carlo.h"
-#include "core/arbiters/priority.h"
-#include "core/arbiters/utility_fusion.h"
+#include "core/arbiters/arbiters.h"
 #include "core/assert.h"
 #include "core/composite.h"
 
@@ -46,17 +45,8 @@ std::uint64_t MixSeed(std::uint64_t seed, int index) {
 }
 
 Arbiter* CreateArbiter(ArbiterKind kind, std::uint64_t seed, Arena* arena) {
-  switch (kind) {
-    case ArbiterKind::kHighestActivation:
-      return arena->Create<HighestActivationArbiter>();
-    case ArbiterKind::kUtilityFusion:
-      return arena->Create<UtilityFusionArbiter>();
-    case ArbiterKind::kPriority:
-      return arena->Create<PriorityArbiter>();
-    case ArbiterKind::kMonteCarlo:
-      return arena->Create<MonteCarloArbiter>(seed);
-  }
-  return nullptr;
+  void* memory = arena->Allocate(kArbiterBytes, kArbiterAlign);
+  return memory == nullptr ? nullptr : ConstructArbiter(kind, seed, memory);
 }
 
 }  // namespace
@@ -211,11 +201,17 @@ bool HierarchyBuilder::Check(const HierarchyDescription& desc, BuildError* error
     const NodeDescription& node = desc.nodes[static_cast<std::size_t>(i)];
     if (node.kind == NodeKind::kArbiter) {
       if (!ParseArbiter(node.type.view())) {
-        return error->Set(
-            RejectReason::kUnknownArbiter,
-            "node %d: arbiter '%s' (known: highest_activation utility_fusion priority "
-            "monte_carlo)",
-            i, node.type.c_str());
+        // The known names, from core/arbiter.h's one table.
+        char known[96] = "";
+        std::size_t used = 0;
+        for (const std::string_view name : kArbiterNames) {
+          const int n = std::snprintf(known + used, sizeof(known) - used, "%s%.*s",
+                                      used == 0 ? "" : " ", static_cast<int>(name.size()),
+                                      name.data());
+          if (n > 0) used = std::min(sizeof(known) - 1, used + static_cast<std::size_t>(n));
+        }
+        return error->Set(RejectReason::kUnknownArbiter, "node %d: arbiter '%s' (known: %s)", i,
+                          node.type.c_str(), known);
       }
     } else if (registry_->behaviors.Find(node.type.view()) == nullptr) {
       return error->Set(RejectReason::kUnknownBehavior,
@@ -230,12 +226,10 @@ bool HierarchyBuilder::Check(const HierarchyDescription& desc, BuildError* error
       return error->Set(RejectReason::kUnknownPredicate, "condition %d: no predicate for '%s'", i,
                         c.name.c_str());
     }
-    if (predicate->check != nullptr) {
-      const char* why = predicate->check(c.params);
-      if (why != nullptr) {
-        return error->Set(RejectReason::kParameter, "condition %d (%s): %s", i, c.name.c_str(),
-                          why);
-      }
+    PredicateArgs scratch;
+    const char* why = predicate->configure(c.params, &scratch);
+    if (why != nullptr) {
+      return error->Set(RejectReason::kParameter, "condition %d (%s): %s", i, c.name.c_str(), why);
     }
   }
   return true;
@@ -268,9 +262,8 @@ bool HierarchyBuilder::BuildChecked(const HierarchyDescription& desc, Hierarchy*
   for (const ConditionDescription& c : desc.conditions) {
     const PredicateType* predicate = registry_->predicates.Find(c.name.view());
     DBHG_ASSERT(predicate != nullptr, "checked: every condition has a predicate");
-    if (!out->conditions_.Add(c.name.view(), c.params, predicate->evaluate)) {
-      return error->Set(RejectReason::kCapacity, "more than %d conditions",
-                        ConditionSet::kCapacity);
+    if (const char* why = out->conditions_.Add(c.name.view(), *predicate, c.params)) {
+      return error->Set(RejectReason::kCapacity, "condition %s: %s", c.name.c_str(), why);
     }
   }
   out->id_ = desc.id;
@@ -328,7 +321,7 @@ bool HierarchyBuilder::BuildChecked(const HierarchyDescription& desc, Hierarchy*
     for (const GateTerm& g : d.gates) {
       if (!node.AddGate(g)) {
         return error->Set(RejectReason::kCapacity, "node %d: more than %d gate terms", i,
-                          kMaxGateTerms);
+                          kMaxNodeGates);
       }
     }
     if (i > 0) {

@@ -1,13 +1,14 @@
 #pragma once
 
-// HierarchyDescription: an arbitrated behavior hierarchy as plain fixed-capacity data, the form
-// the controller checks and builds (core/controller/ converts UBF_HIERARCHY into it; tests and
-// the sequencer may fill it directly). Same meaning as docs/CONTRACTS.md gives the message:
-// node 0 is the root, every other node names an earlier node as parent, child order is array
-// order, gates index into `conditions`.
+// HierarchyDescription: an arbitrated behavior hierarchy as plain fixed-capacity data: the one
+// model of a hierarchy. The sequencer's planner builds it, lcmtypes/bus/hierarchy_codec.h
+// encodes it as UBF_HIERARCHY and decodes it back in the controller, which checks and builds it.
+// Same meaning as docs/CONTRACTS.md gives the message: node 0 is the root, every other node names
+// an earlier node as parent, child order is array order, gates index into `conditions`.
 
 #include <cstdint>
 
+#include "core/capacities.h"
 #include "core/fixed_string.h"
 #include "core/fixed_vector.h"
 #include "core/node.h"
@@ -15,9 +16,6 @@
 #include "core/vocabulary.h"
 
 namespace dbhg::core {
-
-inline constexpr int kMaxNodes = 32;
-inline constexpr int kMaxConditions = 32;
 
 struct NodeDescription {
   NodeKind kind = NodeKind::kBehavior;
@@ -30,7 +28,7 @@ struct NodeDescription {
   double vote_max = 1.0;
   int controls = kAllControls;  ///< Control bits; checked to be within the vocabulary
   Params params;
-  FixedVector<GateTerm, kMaxGateTerms> gates;
+  FixedVector<GateTerm, kMaxNodeGates> gates;
 };
 
 struct ConditionDescription {
@@ -55,6 +53,20 @@ struct HierarchyDescription {
     conditions.clear();
   }
 };
+
+/// The same parameter: name, kind and value (numbers bit for bit, so NaN and -0 round-trip).
+bool SameParam(const Param& a, const Param& b) noexcept;
+
+/// What the encoded message sums over the hierarchy.
+struct WireTotals {
+  int distinct_params = 0;  ///< distinct (name, value) pairs over nodes and conditions
+  int param_refs = 0;       ///< parameters summed over nodes and conditions
+  int gates = 0;            ///< gate terms summed over nodes
+};
+WireTotals CountWireTotals(const HierarchyDescription& desc) noexcept;
+/// nullptr when the totals fit UBF_HIERARCHY (kMaxDistinctParams, kMaxParamRefs, kMaxGates),
+/// otherwise a static reason.
+const char* CheckWireTotals(const HierarchyDescription& desc) noexcept;
 
 inline constexpr DataMask kAllData = (DataMask{1} << kDataSourceCount) - 1U;
 

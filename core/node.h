@@ -11,6 +11,7 @@
 
 #include "core/action.h"
 #include "core/behavior.h"
+#include "core/capacities.h"
 #include "core/condition_set.h"
 #include "core/fixed_vector.h"
 #include "core/state.h"
@@ -23,10 +24,9 @@ enum class NodeKind : std::uint8_t { kArbiter = 0, kBehavior = 1 };
 
 /// One term of enable_when: condition `condition` of the hierarchy must have value `value`.
 struct GateTerm {
-  int condition = 0;
+  std::int16_t condition = 0;  ///< index into the hierarchy's conditions (< kMaxConditions)
   bool value = true;
 };
-inline constexpr int kMaxGateTerms = 8;
 
 inline constexpr ControlMask kAllControls = static_cast<ControlMask>((1U << kControlCount) - 1U);
 
@@ -82,7 +82,7 @@ class Node {
   Config config_;
   Behavior* behavior_ = nullptr;
   CompositeBehavior* composite_ = nullptr;
-  FixedVector<GateTerm, kMaxGateTerms> gates_;
+  FixedVector<GateTerm, kMaxNodeGates> gates_;
   const ConditionSet* conditions_ = nullptr;
 
   bool gate_open_ = true;

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string_view>
 
+#include "core/capacities.h"
 #include "core/fixed_string.h"
 
 namespace dbhg::core {
@@ -22,7 +23,7 @@ struct Param {
 
 class Params {
  public:
-  static constexpr int kCapacity = 8;
+  static constexpr int kCapacity = kMaxNodeParams;
 
   void Clear() noexcept { size_ = 0; }
   /// @return false when full, the name is too long, or the name is already present.

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <new>
 #include <string_view>
+#include <type_traits>
 
 #include "core/behavior.h"
 #include "core/params.h"
@@ -31,16 +32,36 @@ struct BehaviorType {
   BehaviorFactory create = nullptr;
 };
 
-/// Evaluates a condition from the state and the OP parameters of the hierarchy.
-using PredicateFn = ConditionValue (*)(const State& state, const Params& params) noexcept;
-/// Checks a condition's parameters when a hierarchy arrives; nullptr or a static reason.
-using PredicateCheckFn = const char* (*)(const Params& params) noexcept;
+/// A monitored condition's parameters as its predicate parsed them: the predicate's own typed
+/// struct (trivially copyable, at most kBytes), stored inline with the condition.
+struct alignas(8) PredicateArgs {
+  static constexpr std::size_t kBytes = 64;
+  unsigned char bytes[kBytes];
+};
+
+/// Evaluates a condition from the state and its parsed parameters: every tick, no lookups.
+using PredicateFn = ConditionValue (*)(const State& state, const PredicateArgs& args) noexcept;
+/// Parses a condition's OP parameters into `*args`, once when a hierarchy is built.
+/// @return nullptr, or a static reason for refusing them (the hierarchy is rejected).
+using PredicateConfigureFn = const char* (*)(const Params& params, PredicateArgs* args) noexcept;
 
 struct PredicateType {
   std::string_view condition;  ///< kebab-case condition name
   PredicateFn evaluate = nullptr;
-  PredicateCheckFn check = nullptr;  ///< optional
+  PredicateConfigureFn configure = nullptr;
 };
+
+/// A predicate that reads no parameters takes these.
+struct NoArgs {};
+
+namespace internal {
+template <class F>
+struct PredicateArgsOf;
+template <class A>
+struct PredicateArgsOf<ConditionValue (*)(const State&, const A&) noexcept> {
+  using type = A;
+};
+}  // namespace internal
 
 template <class T, int N>
 class FixedTable {
@@ -90,11 +111,35 @@ class BehaviorRegistry {
 
 class PredicateRegistry {
  public:
-  static constexpr int kCapacity = 64;
+  static constexpr int kCapacity = 256;  // a hierarchy may monitor kMaxConditions
 
-  bool Add(std::string_view condition, PredicateFn evaluate, PredicateCheckFn check = nullptr) noexcept {
-    if (evaluate == nullptr || Find(condition) != nullptr) return false;
-    return types_.Add(PredicateType{condition, evaluate, check});
+  /// Registers condition `condition` (a string literal), evaluated by
+  /// `ConditionValue Evaluate(const State&, const Args&) noexcept` from the `Args` that
+  /// `const char* Configure(const Params&, Args*) noexcept` parsed (Args value-initialized first;
+  /// no Configure: the predicate reads no parameters). @return false when full or taken.
+  template <auto Evaluate, auto Configure = nullptr>
+  bool Add(std::string_view condition) noexcept {
+    using Args = typename internal::PredicateArgsOf<decltype(Evaluate)>::type;
+    static_assert(std::is_trivially_copyable_v<Args> && sizeof(Args) <= PredicateArgs::kBytes &&
+                      alignof(Args) <= alignof(PredicateArgs),
+                  "a predicate's Args must be trivially copyable and fit PredicateArgs");
+    PredicateType t;
+    t.condition = condition;
+    t.evaluate = [](const State& state, const PredicateArgs& args) noexcept {
+      return Evaluate(state, *std::launder(reinterpret_cast<const Args*>(args.bytes)));
+    };
+    t.configure = [](const Params& params, PredicateArgs* args) noexcept -> const char* {
+      Args* typed = ::new (static_cast<void*>(args->bytes)) Args{};
+      if constexpr (std::is_same_v<decltype(Configure), std::nullptr_t>) {
+        (void)params;
+        (void)typed;
+        return nullptr;
+      } else {
+        return Configure(params, typed);
+      }
+    };
+    if (Find(condition) != nullptr) return false;
+    return types_.Add(t);
   }
   const PredicateType* Find(std::string_view condition) const noexcept {
     for (const auto& t : types_) {

@@ -9,7 +9,7 @@ add_library(dbhg_sequencer_lib STATIC
   validation.cc)
 add_library(dbhg::sequencer ALIAS dbhg_sequencer_lib)
 target_include_directories(dbhg_sequencer_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dbhg_sequencer_lib PUBLIC dbhg::core yaml-cpp)
+target_link_libraries(dbhg_sequencer_lib PUBLIC dbhg::core dbhg::objectives yaml-cpp)
 dbhg_target_warnings(dbhg_sequencer_lib)
 
 add_executable(dbhg_plan apps/dbhg_plan.cc)
@@ -24,7 +24,7 @@ target_sources(dbhg_sequencer_lib PRIVATE
   resource_manager.cc
   robot_clock.cc
   script.cc)
-target_link_libraries(dbhg_sequencer_lib PUBLIC dbhg::bus)
+target_link_libraries(dbhg_sequencer_lib PUBLIC dbhg::bus dbhg::hierarchy_codec)
 
 add_executable(dbhg_sequencer apps/dbhg_sequencer.cc)
 target_link_libraries(dbhg_sequencer PRIVATE dbhg::sequencer dbhg::bus)

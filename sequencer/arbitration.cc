@@ -19,35 +19,39 @@ bool ChildBefore(const PlannedBehavior& a, const PlannedBehavior& b) {
   return a.order_key < b.order_key;
 }
 
-int ConditionIndex(const std::string& name, const ParamMap& params, Hierarchy* hierarchy) {
-  for (std::size_t i = 0; i < hierarchy->conditions.size(); ++i) {
-    if (hierarchy->conditions[i].name == name) return static_cast<int>(i);
-  }
-  hierarchy->conditions.push_back(MonitoredCondition{name, params});
-  return static_cast<int>(hierarchy->conditions.size()) - 1;
+bool Assign(core::ShortName* out, const std::string& text, const std::string& what,
+            std::string* error) {
+  if (text.find('\0') == std::string::npos && out->Assign(text)) return true;
+  *error = what + " '" + text + "' does not fit a 31-byte name";
+  return false;
 }
 
-HierarchyNode ArbiterNode(const std::string& type, const std::string& label, int parent,
-                          const std::vector<PlannedBehavior>& behaviors,
-                          const std::vector<int>& members) {
-  HierarchyNode node;
-  node.kind = HierarchyNode::Kind::kArbiter;
-  node.parent = parent;
-  node.type = type;
-  node.name = label;
-  node.rank = behaviors[members.front()].rank;
-  node.seq = behaviors[members.front()].seq;
-  node.vote_min = behaviors[members.front()].desc->vote_min;
-  node.vote_max = behaviors[members.front()].desc->vote_max;
+bool ArbiterNode(std::string_view type, const std::string& label, int parent,
+                 const std::vector<PlannedBehavior>& behaviors, const std::vector<int>& members,
+                 core::HierarchyDescription* hierarchy, std::string* error) {
+  core::NodeDescription* node = hierarchy->nodes.emplace();
+  if (node == nullptr) {
+    *error = "more than " + std::to_string(core::kMaxNodes) + " nodes";
+    return false;
+  }
+  node->kind = core::NodeKind::kArbiter;
+  node->parent = parent;
+  node->type.Assign(type);
+  node->name.Assign(label);
+  node->rank = behaviors[members.front()].rank;
+  node->seq = behaviors[members.front()].seq;
+  node->vote_min = behaviors[members.front()].desc->vote_min;
+  node->vote_max = behaviors[members.front()].desc->vote_max;
+  node->controls = 0;
   for (int m : members) {
     const auto& b = behaviors[m];
-    node.rank = std::max(node.rank, b.rank);
-    node.seq = std::min(node.seq, b.seq);
-    node.vote_min = std::min(node.vote_min, b.desc->vote_min);
-    node.vote_max = std::max(node.vote_max, b.desc->vote_max);
-    node.controls = static_cast<core::ControlMask>(node.controls | MaskOf(*b.desc));
+    node->rank = std::max(node->rank, b.rank);
+    node->seq = std::min(node->seq, b.seq);
+    node->vote_min = std::min(node->vote_min, b.desc->vote_min);
+    node->vote_max = std::max(node->vote_max, b.desc->vote_max);
+    node->controls |= MaskOf(*b.desc);
   }
-  return node;
+  return true;
 }
 
 }  // namespace
@@ -85,9 +89,58 @@ std::vector<std::vector<int>> ControlGroups(const std::vector<PlannedBehavior>& 
   return groups;
 }
 
+bool ToCoreParams(const ParamMap& params, const std::string& owner, core::Params* out,
+                  std::string* error) {
+  out->Clear();
+  if (params.size() > static_cast<std::size_t>(core::Params::kCapacity)) {
+    *error = owner + " has " + std::to_string(params.size()) + " parameters; at most " +
+             std::to_string(core::Params::kCapacity) + " fit";
+    return false;
+  }
+  for (const auto& [name, value] : params) {
+    const bool added = name.size() <= core::ShortName::kMaxLength &&
+                       name.find('\0') == std::string::npos &&
+                       (value.is_text ? value.text.size() <= core::ShortName::kMaxLength &&
+                                            value.text.find('\0') == std::string::npos &&
+                                            out->AddText(name, value.text)
+                                      : out->AddNumber(name, value.number));
+    if (!added) {
+      *error = owner + " parameter '" + name + "' (or its text) does not fit a 31-byte name";
+      return false;
+    }
+  }
+  return true;
+}
+
+int MonitorCondition(const std::string& name, const ParamMap& params,
+                     core::HierarchyDescription* hierarchy, std::string* error) {
+  for (std::size_t i = 0; i < hierarchy->conditions.size(); ++i) {
+    if (hierarchy->conditions[i].name == name) return static_cast<int>(i);
+  }
+  core::ConditionDescription* c = hierarchy->conditions.emplace();
+  if (c == nullptr) {
+    *error = "more than " + std::to_string(core::kMaxConditions) + " monitored conditions";
+    return -1;
+  }
+  if (!Assign(&c->name, name, "condition", error) ||
+      !ToCoreParams(params, "condition " + name, &c->params, error)) {
+    hierarchy->conditions.pop();
+    return -1;
+  }
+  return static_cast<int>(hierarchy->conditions.size()) - 1;
+}
+
+bool FitsWireTotals(const core::HierarchyDescription& hierarchy, std::string* error) {
+  const char* why = core::CheckWireTotals(hierarchy);
+  if (why == nullptr) return true;
+  *error = why;
+  return false;
+}
+
 std::string BuildHierarchy(const std::vector<PlannedBehavior>& behaviors,
                            const std::vector<std::string>& extra_conditions,
-                           const ParamMap& condition_params, Hierarchy* hierarchy) {
+                           const ParamMap& condition_params, core::HierarchyDescription* hierarchy,
+                           std::string* error) {
   hierarchy->nodes.clear();
   hierarchy->conditions.clear();
   hierarchy->data_mask = 0;
@@ -96,46 +149,66 @@ std::string BuildHierarchy(const std::vector<PlannedBehavior>& behaviors,
 
   auto add_behavior = [&](int index, int parent) {
     const auto& b = behaviors[index];
-    HierarchyNode node;
-    node.kind = HierarchyNode::Kind::kBehavior;
-    node.parent = parent;
-    node.type = b.desc->implementation;
-    node.name = b.desc->name;
-    node.rank = b.rank;
-    node.seq = b.seq;
-    node.vote_min = b.desc->vote_min;
-    node.vote_max = b.desc->vote_max;
-    node.controls = MaskOf(*b.desc);
-    node.params = b.params;
+    core::NodeDescription* node = hierarchy->nodes.emplace();
+    if (node == nullptr) {
+      *error = "more than " + std::to_string(core::kMaxNodes) + " nodes";
+      return false;
+    }
+    node->kind = core::NodeKind::kBehavior;
+    node->parent = parent;
+    if (!Assign(&node->type, b.desc->implementation, "implementation", error) ||
+        !Assign(&node->name, b.desc->name, "behavior name", error) ||
+        !ToCoreParams(b.params, b.desc->name, &node->params, error)) {
+      return false;
+    }
+    node->rank = b.rank;
+    node->seq = b.seq;
+    node->vote_min = b.desc->vote_min;
+    node->vote_max = b.desc->vote_max;
+    node->controls = MaskOf(*b.desc);
     for (const auto& [condition, value] : b.gates) {
-      node.gates.emplace_back(ConditionIndex(condition, condition_params, hierarchy), value);
+      const int c = MonitorCondition(condition, condition_params, hierarchy, error);
+      if (c < 0) return false;
+      if (!node->gates.push(core::GateTerm{static_cast<std::int16_t>(c), value})) {
+        *error = b.desc->name + " has more than " + std::to_string(core::kMaxNodeGates) +
+                 " gate terms";
+        return false;
+      }
     }
     for (auto d : b.desc->data) hierarchy->data_mask |= core::Bit(d);
-    hierarchy->nodes.push_back(std::move(node));
+    return true;
   };
 
   std::string root_type;
   if (groups.size() >= 2) {
-    root_type = kUtilityFusion;
+    root_type = std::string(kUtilityFusion);
     std::vector<int> all(behaviors.size());
     std::iota(all.begin(), all.end(), 0);
-    hierarchy->nodes.push_back(ArbiterNode(root_type, "root", -1, behaviors, all));
+    if (!ArbiterNode(root_type, "root", -1, behaviors, all, hierarchy, error)) return "";
     for (std::size_t g = 0; g < groups.size(); ++g) {
       if (groups[g].size() == 1) {
-        add_behavior(groups[g].front(), 0);
+        if (!add_behavior(groups[g].front(), 0)) return "";
         continue;
       }
       const int arbiter = static_cast<int>(hierarchy->nodes.size());
-      hierarchy->nodes.push_back(ArbiterNode(kHighestActivation, "group-" + std::to_string(g + 1),
-                                             0, behaviors, groups[g]));
-      for (int m : groups[g]) add_behavior(m, arbiter);
+      if (!ArbiterNode(kHighestActivation, "group-" + std::to_string(g + 1), 0, behaviors,
+                       groups[g], hierarchy, error)) {
+        return "";
+      }
+      for (int m : groups[g]) {
+        if (!add_behavior(m, arbiter)) return "";
+      }
     }
   } else {
-    root_type = kHighestActivation;
-    hierarchy->nodes.push_back(ArbiterNode(root_type, "root", -1, behaviors, groups.front()));
-    for (int m : groups.front()) add_behavior(m, 0);
+    root_type = std::string(kHighestActivation);
+    if (!ArbiterNode(root_type, "root", -1, behaviors, groups.front(), hierarchy, error)) return "";
+    for (int m : groups.front()) {
+      if (!add_behavior(m, 0)) return "";
+    }
   }
-  for (const auto& c : extra_conditions) ConditionIndex(c, condition_params, hierarchy);
+  for (const auto& c : extra_conditions) {
+    if (MonitorCondition(c, condition_params, hierarchy, error) < 0) return "";
+  }
   return root_type;
 }
 

@@ -4,6 +4,7 @@
 #include <exception>
 #include <utility>
 
+#include "sequencer/arbitration.h"
 #include "sequencer/hierarchy_msg.h"
 
 namespace dbhg::sequencer {
@@ -14,20 +15,25 @@ constexpr std::size_t kSentKept = 8;
 // Consecutive AllStop statuses while running before the hierarchy counts as lost.
 constexpr int kLostAfterStatuses = 3;
 
-bool SameParams(const ParamMap& a, const ParamMap& b) {
+bool SameParams(const core::Params& a, const core::Params& b) {
   if (a.size() != b.size()) return false;
-  auto j = b.begin();
-  for (auto i = a.begin(); i != a.end(); ++i, ++j) {
-    if (i->first != j->first || i->second.is_text != j->second.is_text ||
-        i->second.number != j->second.number || i->second.text != j->second.text) {
-      return false;
-    }
+  for (int i = 0; i < a.size(); ++i) {
+    if (!core::SameParam(a[i], b[i])) return false;
+  }
+  return true;
+}
+
+bool SameGates(const core::IFixedVector<core::GateTerm>& a,
+               const core::IFixedVector<core::GateTerm>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].condition != b[i].condition || a[i].value != b[i].value) return false;
   }
   return true;
 }
 
 // Structural equality: a replan that yields this needs no new dispatch.
-bool SameHierarchy(const Hierarchy& a, const Hierarchy& b) {
+bool SameHierarchy(const core::HierarchyDescription& a, const core::HierarchyDescription& b) {
   if (a.data_mask != b.data_mask || a.nodes.size() != b.nodes.size() ||
       a.conditions.size() != b.conditions.size()) {
     return false;
@@ -35,15 +41,15 @@ bool SameHierarchy(const Hierarchy& a, const Hierarchy& b) {
   for (std::size_t i = 0; i < a.nodes.size(); ++i) {
     const auto& x = a.nodes[i];
     const auto& y = b.nodes[i];
-    if (x.kind != y.kind || x.parent != y.parent || x.type != y.type || x.name != y.name ||
+    if (x.kind != y.kind || x.parent != y.parent || x.type.view() != y.type.view() || x.name.view() != y.name.view() ||
         x.rank != y.rank || x.seq != y.seq || x.vote_min != y.vote_min ||
-        x.vote_max != y.vote_max || x.controls != y.controls || x.gates != y.gates ||
+        x.vote_max != y.vote_max || x.controls != y.controls || !SameGates(x.gates, y.gates) ||
         !SameParams(x.params, y.params)) {
       return false;
     }
   }
   for (std::size_t i = 0; i < a.conditions.size(); ++i) {
-    if (a.conditions[i].name != b.conditions[i].name ||
+    if (a.conditions[i].name.view() != b.conditions[i].name.view() ||
         !SameParams(a.conditions[i].params, b.conditions[i].params)) {
       return false;
     }
@@ -66,44 +72,6 @@ bool Live(ItemStatus s) {
 
 }  // namespace
 
-std::string ItemStatusName(ItemStatus status) {
-  switch (status) {
-    case ItemStatus::kQueued:
-      return "QUEUED";
-    case ItemStatus::kPlanned:
-      return "PLANNED";
-    case ItemStatus::kPlanFailed:
-      return "PLAN_FAILED";
-    case ItemStatus::kDispatched:
-      return "DISPATCHED";
-    case ItemStatus::kRunning:
-      return "RUNNING";
-    case ItemStatus::kComplete:
-      return "COMPLETE";
-    case ItemStatus::kFailed:
-      return "FAILED";
-    case ItemStatus::kCancelled:
-      return "CANCELLED";
-  }
-  return "QUEUED";
-}
-
-std::string ExecStateName(ExecState state) {
-  switch (state) {
-    case ExecState::kIdle:
-      return "IDLE";
-    case ExecState::kSwitchingOn:
-      return "SWITCHING_ON";
-    case ExecState::kDispatching:
-      return "DISPATCHING";
-    case ExecState::kRunning:
-      return "RUNNING";
-    case ExecState::kAllStop:
-      return "ALL_STOP";
-  }
-  return "IDLE";
-}
-
 Executive::Executive(const Library* library, PlanFunction planner, ExecutiveOutput* output,
                      const ExecutiveOptions& options)
     : library_(library),
@@ -121,7 +89,7 @@ const Item* Executive::current() const {
   return &queue_.front();
 }
 
-const Hierarchy* Executive::SentHierarchy(std::int64_t hierarchy_id) const {
+const core::HierarchyDescription* Executive::SentHierarchy(std::int64_t hierarchy_id) const {
   const auto it = sent_.find(hierarchy_id);
   return it == sent_.end() ? nullptr : &it->second;
 }
@@ -193,19 +161,14 @@ void Executive::PlanItem(Item* item, const std::set<std::string>& state) {
     // Completion is judged on the controller's report of the composite's net adds and deletes,
     // so each must be monitored, with the OP's parameters.
     const ParamMap params = MergedTaskParams(item->op);
-    auto monitored = [&plan](const std::string& name) {
-      for (const auto& c : plan.hierarchy.conditions) {
-        if (c.name == name) return true;
-      }
-      return false;
-    };
+    std::string error;
+    bool fits = true;
     for (const auto* list : {&plan.composite.adds, &plan.composite.deletes}) {
       for (const auto& name : *list) {
-        if (!monitored(name)) plan.hierarchy.conditions.push_back({name, params});
+        fits = fits && MonitorCondition(name, params, &plan.hierarchy, &error) >= 0;
       }
     }
-    std::string error;
-    if (!CheckFits(plan.hierarchy, item->op.name, &error)) {
+    if (!fits || !CheckFits(plan.hierarchy, item->op.name, &error)) {
       plan.status = PlanStatus::kFailed;
       plan.explanation.push_back("the hierarchy does not fit UBF_HIERARCHY: " + error);
     }
@@ -337,7 +300,7 @@ void Executive::OnResourceChange(std::int64_t now_us) {
         Log(now_us, "replan_failed", &head, head.explanation);
       }
     } else {
-      const Hierarchy before = head.plan.hierarchy;
+      const core::HierarchyDescription before = head.plan.hierarchy;
       PlanItem(&head, state);
       if (head.plan.status != PlanStatus::kOk) {
         FailHead(now_us, "failed", head.explanation);
@@ -405,7 +368,7 @@ void Executive::OnStatus(std::int64_t now_us, const ControllerStatus& status) {
     }
     return;
   }
-  const Hierarchy& running = Head().plan.hierarchy;
+  const core::HierarchyDescription& running = Head().plan.hierarchy;
   if (status.condition_values.size() != running.conditions.size()) {
     if (last_stale_logged_ != -2) {
       last_stale_logged_ = -2;
@@ -418,9 +381,9 @@ void Executive::OnStatus(std::int64_t now_us, const ControllerStatus& status) {
   for (std::size_t i = 0; i < running.conditions.size(); ++i) {
     const std::int8_t v = status.condition_values[i];
     if (v == kCondUnknown) {
-      belief_.erase(running.conditions[i].name);
+      belief_.erase(std::string(running.conditions[i].name.view()));
     } else {
-      belief_[running.conditions[i].name] = (v == kCondTrue);
+      belief_[std::string(running.conditions[i].name.view())] = (v == kCondTrue);
     }
   }
   if (CompletionHolds(status)) CompleteHead(now_us);
@@ -428,7 +391,7 @@ void Executive::OnStatus(std::int64_t now_us, const ControllerStatus& status) {
 
 bool Executive::CompletionHolds(const ControllerStatus& status) const {
   const Item& head = queue_.front();
-  const Hierarchy& h = head.plan.hierarchy;
+  const core::HierarchyDescription& h = head.plan.hierarchy;
   auto value = [&](const std::string& name) -> std::int8_t {
     for (std::size_t i = 0; i < h.conditions.size(); ++i) {
       if (h.conditions[i].name == name) return status.condition_values[i];

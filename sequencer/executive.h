@@ -34,28 +34,11 @@
 
 namespace dbhg::sequencer {
 
-/// The same values as dbhg::dbhg_item_t.
-enum class ItemStatus : std::uint8_t {
-  kQueued = 0,
-  kPlanned = 1,
-  kPlanFailed = 2,
-  kDispatched = 3,
-  kRunning = 4,
-  kComplete = 5,
-  kFailed = 6,
-  kCancelled = 7,
-};
-std::string ItemStatusName(ItemStatus status);
-
-/// The same values as dbhg::dbhg_status_t EXEC_*.
-enum class ExecState : std::uint8_t {
-  kIdle = 0,
-  kSwitchingOn = 1,
-  kDispatching = 2,
-  kRunning = 3,
-  kAllStop = 4,
-};
-std::string ExecStateName(ExecState state);
+// The OP item status and the executive state are the deliberator's too (objectives/).
+using objectives::ExecState;
+using objectives::ExecStateName;
+using objectives::ItemStatus;
+using objectives::ItemStatusName;
 
 enum class OpCommand : std::uint8_t { kEnqueue = 0, kReset = 1 };
 
@@ -78,7 +61,7 @@ struct HierarchyDispatch {
   std::int64_t hierarchy_id = 0;
   bool clear = false;
   std::string name;  ///< the OP's name, "AllStop" for a clear
-  Hierarchy hierarchy;
+  core::HierarchyDescription hierarchy;
 };
 
 /// A P2AT_DEVICE_CMD.
@@ -156,7 +139,7 @@ class Executive {
   /// The hierarchy id last dispatched (0 when none or when AllStop was the last).
   std::int64_t dispatched_id() const { return dispatched_id_; }
   /// The hierarchy last dispatched with this id, or nullptr (kept for the last few ids).
-  const Hierarchy* SentHierarchy(std::int64_t hierarchy_id) const;
+  const core::HierarchyDescription* SentHierarchy(std::int64_t hierarchy_id) const;
   std::int64_t last_completed_op_id() const { return last_completed_op_id_; }
   std::int64_t last_failed_op_id() const { return last_failed_op_id_; }
   /// What the executive believes about conditions, from the controller's reports.
@@ -215,7 +198,7 @@ class Executive {
   int device_repeats_ = 0;
   std::int64_t last_stale_logged_ = -1;
   int all_stop_statuses_ = 0;
-  std::map<std::int64_t, Hierarchy> sent_;  // last few dispatched hierarchies by id
+  std::map<std::int64_t, core::HierarchyDescription> sent_;  // last few dispatched hierarchies by id
   std::map<std::string, bool> belief_;
   std::int64_t last_completed_op_id_ = -1;
   std::int64_t last_failed_op_id_ = -1;

@@ -3,9 +3,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 
 #include "dbhg/device_t.hpp"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/hierarchy_codec.h"
 
 namespace dbhg::sequencer {
 
@@ -21,11 +23,6 @@ static_assert(static_cast<int>(Device::kEncoders) == dbhg::device_t::ENCODERS &&
                   static_cast<int>(Device::kControllerPc) == dbhg::device_t::CONTROLLER_PC &&
                   kDeviceCount == dbhg::device_t::COUNT,
               "Device must match device_t");
-static_assert(static_cast<int>(ItemStatus::kCancelled) == dbhg::dbhg_item_t::CANCELLED &&
-                  static_cast<int>(ItemStatus::kRunning) == dbhg::dbhg_item_t::RUNNING,
-              "ItemStatus must match dbhg_item_t");
-static_assert(static_cast<int>(ExecState::kAllStop) == dbhg::dbhg_status_t::EXEC_ALL_STOP,
-              "ExecState must match dbhg_status_t");
 static_assert(core::Bit(core::DataSource::kLaser) == dbhg::ubf_hierarchy_t::DATA_LASER &&
                   core::Bit(core::DataSource::kBumpers) == dbhg::ubf_hierarchy_t::DATA_BUMPERS,
               "data bits must match ubf_hierarchy_t");
@@ -48,72 +45,30 @@ bool NameFits(const std::string& what, const std::string& name, std::string* err
   return true;
 }
 
-bool ParamsFit(const std::string& owner, const ParamMap& params, std::string* error) {
-  if (params.size() > static_cast<std::size_t>(dbhg::ubf_node_t::MAX_PARAMS)) {
-    *error = owner + " has " + std::to_string(params.size()) + " parameters; at most 8 fit";
-    return false;
-  }
-  for (const auto& [name, value] : params) {
-    if (!NameFits(owner + " parameter name", name, error)) return false;
-    if (value.is_text) {
-      if (!NameFits(owner + " parameter " + name + " text", value.text, error)) return false;
-    } else if (!std::isfinite(value.number)) {
-      *error = owner + " parameter " + name + " is not finite";
-      return false;
-    }
-  }
-  return true;
-}
-
-void FillParams(const ParamMap& params, std::int8_t* count, dbhg::ubf_param_t* out) {
-  int i = 0;
-  for (const auto& [name, value] : params) {
-    dbhg::ubf_param_t& p = out[i++];
-    bus::SetName(p.name, name.c_str());
-    p.is_text = value.is_text;
-    p.value = value.is_text ? 0.0 : value.number;
-    bus::SetName(p.text, value.is_text ? value.text.c_str() : "");
-  }
-  for (int j = i; j < dbhg::ubf_node_t::MAX_PARAMS; ++j) out[j] = dbhg::ubf_param_t{};
-  *count = static_cast<std::int8_t>(i);
-}
-
 }  // namespace
 
-bool CheckFits(const Hierarchy& h, const std::string& name, std::string* error) {
+bool CheckFits(const core::HierarchyDescription& h, const std::string& name, std::string* error) {
   if (!NameFits("OP name", name, error)) return false;
   if (h.nodes.empty()) {
     *error = "the hierarchy has no nodes";
     return false;
   }
-  if (h.nodes.size() > static_cast<std::size_t>(dbhg::ubf_hierarchy_t::MAX_NODES)) {
-    *error = std::to_string(h.nodes.size()) + " nodes; at most 32 fit";
-    return false;
-  }
-  if (h.conditions.size() > static_cast<std::size_t>(dbhg::ubf_hierarchy_t::MAX_CONDITIONS)) {
-    *error = std::to_string(h.conditions.size()) + " monitored conditions; at most 32 fit";
+  if (const char* why = core::CheckWireTotals(h)) {
+    *error = why;
     return false;
   }
   for (std::size_t i = 0; i < h.nodes.size(); ++i) {
-    const HierarchyNode& n = h.nodes[i];
-    const std::string owner = "node " + std::to_string(i) + " (" + n.name + ")";
-    if (!NameFits(owner + " type", n.type, error) || !NameFits(owner + " name", n.name, error) ||
-        !ParamsFit(owner, n.params, error)) {
-      return false;
-    }
+    const core::NodeDescription& n = h.nodes[i];
+    const std::string owner = "node " + std::to_string(i) + " (" + n.name.c_str() + ")";
     if ((i == 0) != (n.parent == -1) ||
         (i > 0 && (n.parent < 0 || n.parent >= static_cast<int>(i)))) {
       *error = owner + " has parent " + std::to_string(n.parent) +
                "; node 0 is the root (parent -1), others name an earlier node";
       return false;
     }
-    if (n.gates.size() > static_cast<std::size_t>(dbhg::ubf_node_t::MAX_GATES)) {
-      *error = owner + " has " + std::to_string(n.gates.size()) + " gate terms; at most 8 fit";
-      return false;
-    }
     for (const auto& gate : n.gates) {
-      if (gate.first < 0 || gate.first >= static_cast<int>(h.conditions.size())) {
-        *error = owner + " gates on condition " + std::to_string(gate.first) + " of " +
+      if (gate.condition < 0 || gate.condition >= static_cast<int>(h.conditions.size())) {
+        *error = owner + " gates on condition " + std::to_string(gate.condition) + " of " +
                  std::to_string(h.conditions.size());
         return false;
       }
@@ -123,65 +78,41 @@ bool CheckFits(const Hierarchy& h, const std::string& name, std::string* error) 
       *error = owner + " sequence step " + std::to_string(n.seq) + " does not fit int16";
       return false;
     }
-    if (!std::isfinite(n.vote_min) || !std::isfinite(n.vote_max)) {
-      *error = owner + " vote range is not finite";
+    if (!std::isfinite(n.vote_min) || !std::isfinite(n.vote_max) || !n.params.AllFinite()) {
+      *error = owner + " vote range or a parameter is not finite";
       return false;
     }
   }
   for (const auto& c : h.conditions) {
-    if (!NameFits("condition", c.name, error) ||
-        !ParamsFit("condition " + c.name, c.params, error)) {
+    if (!c.params.AllFinite()) {
+      *error = std::string("condition ") + c.name.c_str() + " has a parameter that is not finite";
       return false;
     }
   }
   return true;
 }
 
-bool ToMessage(const HierarchyDispatch& d, std::int64_t utime, std::int64_t seq,
-               dbhg::ubf_hierarchy_t* msg, std::string* error) {
-  *msg = dbhg::ubf_hierarchy_t{};
-  msg->header.utime = utime;
-  msg->header.seq = seq;
-  msg->header.frame = 0;
-  msg->hierarchy_id = d.hierarchy_id;
-  msg->clear = d.clear;
-  msg->seed = d.hierarchy_id;
+bool EncodeDispatch(const HierarchyDispatch& d, std::int64_t utime, std::int64_t seq,
+                    std::vector<std::uint8_t>* bytes, std::string* error) {
+  bus::HierarchyEnvelope envelope;
+  envelope.utime = utime;
+  envelope.seq = seq;
+  envelope.frame = 0;
+  envelope.clear = d.clear;
+  // The description travels as planned, with the dispatch's id, name and seed.
+  auto desc = std::make_unique<core::HierarchyDescription>();
   if (d.clear) {
-    bus::SetName(msg->name, "AllStop");
-    return true;
+    desc->Clear();
+    desc->name.Assign("AllStop");
+  } else {
+    if (!CheckFits(d.hierarchy, d.name, error)) return false;
+    *desc = d.hierarchy;
+    desc->name.Assign(d.name);
   }
-  if (!CheckFits(d.hierarchy, d.name, error)) return false;
-  bus::SetName(msg->name, d.name.c_str());
-  msg->data_mask = static_cast<std::int32_t>(d.hierarchy.data_mask);
-  msg->node_count = static_cast<std::int16_t>(d.hierarchy.nodes.size());
-  for (std::size_t i = 0; i < d.hierarchy.nodes.size(); ++i) {
-    const HierarchyNode& n = d.hierarchy.nodes[i];
-    dbhg::ubf_node_t& out = msg->nodes[i];
-    out.kind = n.kind == HierarchyNode::Kind::kArbiter ? dbhg::ubf_node_t::KIND_ARBITER
-                                                       : dbhg::ubf_node_t::KIND_BEHAVIOR;
-    out.parent = static_cast<std::int16_t>(n.parent);
-    bus::SetName(out.type, n.type.c_str());
-    bus::SetName(out.name, n.name.c_str());
-    out.rank = n.rank;
-    out.seq = static_cast<std::int16_t>(n.seq);
-    out.vote_min = static_cast<float>(n.vote_min);
-    out.vote_max = static_cast<float>(n.vote_max);
-    out.controls = static_cast<std::int8_t>(n.controls);
-    FillParams(n.params, &out.param_count, out.params);
-    out.gate_count = static_cast<std::int8_t>(n.gates.size());
-    for (std::size_t g = 0; g < n.gates.size(); ++g) {
-      out.gates[g].condition = static_cast<std::int8_t>(n.gates[g].first);
-      out.gates[g].value = n.gates[g].second;
-    }
-  }
-  msg->condition_count = static_cast<std::int8_t>(d.hierarchy.conditions.size());
-  for (std::size_t i = 0; i < d.hierarchy.conditions.size(); ++i) {
-    const MonitoredCondition& c = d.hierarchy.conditions[i];
-    dbhg::ubf_condition_t& out = msg->conditions[i];
-    bus::SetName(out.name, c.name.c_str());
-    FillParams(c.params, &out.param_count, out.params);
-  }
-  return true;
+  desc->id = d.hierarchy_id;
+  desc->seed = static_cast<std::uint64_t>(d.hierarchy_id);
+  *bytes = bus::EncodeHierarchy(envelope, *desc, error);
+  return !bytes->empty();
 }
 
 bool FromMessage(const dbhg::op_t& m, Op* op, OpCommand* command, std::string* error) {

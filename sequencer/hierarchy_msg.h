@@ -1,32 +1,34 @@
 #pragma once
 
 // Conversions between the executive's plain data and the LCM messages of docs/CONTRACTS.md:
-// model::Hierarchy -> UBF_HIERARCHY (capacities and 31-byte names checked), DBHG_OP -> Op,
+// a dispatch -> UBF_HIERARCHY bytes (through lcmtypes/bus/hierarchy_codec.h), DBHG_OP -> Op,
 // P2AT_POWER -> PowerReport, UBF_STATUS -> ControllerStatus, DeviceCommand -> P2AT_DEVICE_CMD,
 // and the executive's queue -> DBHG_STATUS. No bus: the adapters publish what these fill.
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "dbhg/dbhg_status_t.hpp"
 #include "dbhg/device_cmd_t.hpp"
 #include "dbhg/op_t.hpp"
 #include "dbhg/power_t.hpp"
-#include "dbhg/ubf_hierarchy_t.hpp"
 #include "dbhg/ubf_status_t.hpp"
 #include "sequencer/executive.h"
 #include "sequencer/model.h"
 
 namespace dbhg::sequencer {
 
-/// Whether `hierarchy` (named `name`) fits UBF_HIERARCHY: node, condition, parameter and gate
-/// counts within capacity, every name at most 31 bytes, parents before children, gates naming a
-/// monitored condition. @return false with the first problem in `*error`.
-bool CheckFits(const Hierarchy& hierarchy, const std::string& name, std::string* error);
+/// Whether `hierarchy` (named `name`) fits UBF_HIERARCHY: the wire's totals, a name of at most
+/// 31 bytes, parents before children, gates naming a monitored condition, sequence steps within
+/// int16, finite votes. @return false with the first problem in `*error`.
+bool CheckFits(const core::HierarchyDescription& hierarchy, const std::string& name,
+               std::string* error);
 
-/// Fills `*msg` (every field, stamped `utime`). @return false with `*error` when it does not fit.
-bool ToMessage(const HierarchyDispatch& dispatch, std::int64_t utime, std::int64_t seq,
-               dbhg::ubf_hierarchy_t* msg, std::string* error);
+/// The UBF_HIERARCHY datagram of `dispatch` (stamped `utime`, seed = its id).
+/// @return false with `*error` when it does not fit.
+bool EncodeDispatch(const HierarchyDispatch& dispatch, std::int64_t utime, std::int64_t seq,
+                    std::vector<std::uint8_t>* bytes, std::string* error);
 
 /// Reads a DBHG_OP (already through bus::Check). @return false with `*error` for names outside
 /// the vocabulary, an unknown policy or command, or an enqueue without tasks.

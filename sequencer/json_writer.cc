@@ -61,4 +61,14 @@ std::string Params(const ParamMap& params) {
   return out + "}";
 }
 
+std::string Params(const core::Params& params) {
+  std::string out = "{";
+  for (int i = 0; i < params.size(); ++i) {
+    const core::Param& p = params[i];
+    if (i > 0) out += ",";
+    out += Quote(p.name.view()) + ":" + (p.is_text ? Quote(p.text.view()) : Number(p.value));
+  }
+  return out + "}";
+}
+
 }  // namespace dbhg::sequencer::json

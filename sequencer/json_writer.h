@@ -22,5 +22,6 @@ std::string StringArray(const std::vector<std::string>& items);
 
 /// {"key":value,...} from a parameter map: numbers as numbers, symbols as strings.
 std::string Params(const ParamMap& params);
+std::string Params(const core::Params& params);
 
 }  // namespace dbhg::sequencer::json

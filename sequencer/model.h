@@ -1,8 +1,9 @@
 #pragma once
 
 // The representation model of the sequencer (paper section 3.1): behavior descriptions
-// {I, P, D, G, C, v}, objectives plans (Table 5), and the hierarchy a plan becomes. Plain data,
-// shared by the library loader, the planner, the executive and dbhg_plan.
+// {I, P, D, G, C, v}, objectives plans (Table 5), and what planning produced. Plain data,
+// shared by the library loader, the planner, the executive and dbhg_plan. The hierarchy a plan
+// becomes is core::HierarchyDescription, the model the controller builds from.
 
 #include <cstdint>
 #include <map>
@@ -11,7 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "core/hierarchy_description.h"
 #include "core/vocabulary.h"
+#include "objectives/objectives.h"
 
 namespace dbhg::sequencer {
 
@@ -67,7 +70,7 @@ struct Task {
   ParamMap params;
 };
 
-enum class PowerPolicy : std::uint8_t { kNone = 0, kStrict = 1, kLenient = 2 };
+using objectives::PowerPolicy;
 
 struct Op {
   std::string name;
@@ -77,27 +80,6 @@ struct Op {
   std::int64_t op_id = 0;
   PowerPolicy policy = PowerPolicy::kNone;
   std::optional<std::set<core::DataSource>> allowed;  ///< nullopt: every data source allowed
-};
-
-/// A node of the hierarchy to dispatch: node 0 is the root, parents come before children.
-struct HierarchyNode {
-  enum class Kind : std::uint8_t { kArbiter = 0, kBehavior = 1 };
-  Kind kind = Kind::kBehavior;
-  int parent = -1;
-  std::string type;  ///< arbiter name, or the behavior's implementation
-  std::string name;  ///< the behavior's library name, or an arbiter label
-  int rank = 0;
-  int seq = 1;
-  double vote_min = 0.0;
-  double vote_max = 0.0;
-  core::ControlMask controls = 0;
-  ParamMap params;                          ///< library params merged with the task's
-  std::vector<std::pair<int, bool>> gates;  ///< enable_when: (index into conditions, value)
-};
-
-struct MonitoredCondition {
-  std::string name;
-  ParamMap params;
 };
 
 /// The composite behavior's own description (paper 3.3.2).
@@ -111,12 +93,6 @@ struct CompositeDesc {
   std::vector<core::Control> controls;
   double vote_min = 0.0;
   double vote_max = 0.0;
-};
-
-struct Hierarchy {
-  std::vector<HierarchyNode> nodes;
-  std::vector<MonitoredCondition> conditions;
-  core::DataMask data_mask = 0;
 };
 
 enum class PlanStatus : std::uint8_t { kOk = 0, kFailed = 1 };
@@ -155,7 +131,8 @@ struct PlanResult {
   std::vector<std::pair<std::string, std::string>> ordering;  ///< (a, b): a's adds before b acts
   std::vector<std::string> explanation;                    ///< why it failed, what was left out
   CompositeDesc composite;
-  Hierarchy hierarchy;
+  /// What is dispatched: the core's one hierarchy model (DESIGN.md section 3).
+  core::HierarchyDescription hierarchy;
   std::vector<CausalLink> links;  ///< the plan's causal links, deterministic order
   std::vector<LeftOut> left_out;  ///< behaviors of the OP's goals (or links) left out
   ValidationReport validation;

@@ -558,13 +558,20 @@ PlanResult Planner::Run() {
   // Arbitration and the hierarchy; monitored conditions: gates, then completion.
   std::vector<std::string> extra(composite.adds.begin(), composite.adds.end());
   extra.insert(extra.end(), composite.deletes.begin(), composite.deletes.end());
-  result.arbiter = BuildHierarchy(planned, extra, op_params, &result.hierarchy);
+  std::string capacity;
+  result.arbiter = BuildHierarchy(planned, extra, op_params, &result.hierarchy, &capacity);
+  if (result.arbiter.empty() || !FitsWireTotals(result.hierarchy, &capacity)) {
+    explanation.push_back("the hierarchy exceeds UBF_HIERARCHY's capacity: " + capacity);
+    result.arbiter.clear();
+    return result;
+  }
   std::map<std::string, int> node_of;
   for (std::size_t i = 0; i < result.hierarchy.nodes.size(); ++i) {
     const auto& node = result.hierarchy.nodes[i];
-    if (node.kind == HierarchyNode::Kind::kBehavior) {
-      result.behaviors.push_back(node.name);
-      node_of[node.name] = static_cast<int>(i);
+    if (node.kind == core::NodeKind::kBehavior) {
+      const std::string name(node.name.view());
+      result.behaviors.push_back(name);
+      node_of[name] = static_cast<int>(i);
     }
   }
   auto node_order = [&](int viable_index) { return node_of.at(viable_[viable_index]->name); };
@@ -619,41 +626,11 @@ PlanResult Planner::Run() {
   result.validation = Validate(problem, &explanation);
   if (!result.validation.passed) return result;
 
-  // The message's capacities (UBF_HIERARCHY).
-  std::vector<std::string> capacity;
-  const auto& h = result.hierarchy;
-  if (static_cast<int>(h.nodes.size()) > options_.max_nodes) {
-    capacity.push_back(std::to_string(h.nodes.size()) + " nodes > " +
-                       std::to_string(options_.max_nodes));
-  }
-  if (static_cast<int>(h.conditions.size()) > options_.max_conditions) {
-    capacity.push_back(std::to_string(h.conditions.size()) + " conditions > " +
-                       std::to_string(options_.max_conditions));
-  }
-  if (static_cast<int>(op_params.size()) > options_.max_params) {
-    capacity.push_back(std::to_string(op_params.size()) + " condition params > " +
-                       std::to_string(options_.max_params));
-  }
-  for (const auto& node : h.nodes) {
-    if (static_cast<int>(node.gates.size()) > options_.max_gates) {
-      capacity.push_back(node.name + " has " + std::to_string(node.gates.size()) + " gates > " +
-                         std::to_string(options_.max_gates));
-    }
-    if (static_cast<int>(node.params.size()) > options_.max_params) {
-      capacity.push_back(node.name + " has " + std::to_string(node.params.size()) +
-                         " params > " + std::to_string(options_.max_params));
-    }
-  }
-  if (!capacity.empty()) {
-    explanation.push_back("the hierarchy exceeds UBF_HIERARCHY's capacity: " +
-                          JoinNames(capacity, "; "));
-    return result;
-  }
   result.status = PlanStatus::kOk;
   return result;
 }
 
-std::string NodeJson(const Hierarchy& h, const HierarchyNode& node) {
+std::string NodeJson(const core::HierarchyDescription& h, const core::NodeDescription& node) {
   std::vector<std::string> controls;
   for (int c = 0; c < core::kControlCount; ++c) {
     if ((node.controls & (1U << c)) != 0) {
@@ -661,20 +638,20 @@ std::string NodeJson(const Hierarchy& h, const HierarchyNode& node) {
     }
   }
   std::string out = "{\"kind\":";
-  out += node.kind == HierarchyNode::Kind::kArbiter ? "\"arbiter\"" : "\"behavior\"";
+  out += node.kind == core::NodeKind::kArbiter ? "\"arbiter\"" : "\"behavior\"";
   out += ",\"parent\":" + std::to_string(node.parent);
-  out += ",\"type\":" + json::Quote(node.type) + ",\"name\":" + json::Quote(node.name);
+  out += ",\"type\":" + json::Quote(node.type.view()) + ",\"name\":" + json::Quote(node.name.view());
   out += ",\"rank\":" + std::to_string(node.rank) + ",\"seq\":" + std::to_string(node.seq);
   out += ",\"vote\":{\"min\":" + json::Number(node.vote_min) +
          ",\"max\":" + json::Number(node.vote_max) + "}";
   out += ",\"controls\":" + json::StringArray(controls);
-  if (node.kind == HierarchyNode::Kind::kBehavior) {
+  if (node.kind == core::NodeKind::kBehavior) {
     out += ",\"params\":" + json::Params(node.params);
     out += ",\"enable_when\":[";
     for (std::size_t i = 0; i < node.gates.size(); ++i) {
       out += (i > 0 ? "," : "") + std::string("{\"condition\":") +
-             json::Quote(h.conditions[node.gates[i].first].name) +
-             ",\"value\":" + (node.gates[i].second ? "true" : "false") + "}";
+             json::Quote(h.conditions[static_cast<std::size_t>(node.gates[i].condition)].name.view()) +
+             ",\"value\":" + (node.gates[i].value ? "true" : "false") + "}";
     }
     out += "]";
   }
@@ -741,7 +718,7 @@ std::string PlanResultToJson(const PlanResult& r) {
   out += "],\"conditions\":[";
   for (std::size_t i = 0; i < r.hierarchy.conditions.size(); ++i) {
     const auto& c = r.hierarchy.conditions[i];
-    out += (i > 0 ? "," : "") + std::string("{\"name\":") + json::Quote(c.name) +
+    out += (i > 0 ? "," : "") + std::string("{\"name\":") + json::Quote(c.name.view()) +
            ",\"params\":" + json::Params(c.params) + "}";
   }
   std::vector<core::DataSource> data;
@@ -821,15 +798,16 @@ std::string PlanResultsToDot(const std::vector<PlanResult>& results) {
       for (std::size_t i = 0; i < h.nodes.size(); ++i) {
         const auto& n = h.nodes[i];
         std::string label;
-        if (n.kind == HierarchyNode::Kind::kArbiter) {
-          label = n.type;
+        if (n.kind == core::NodeKind::kArbiter) {
+          label = n.type.c_str();
           out << "    " << prefix << i << " [shape=box, style=rounded, label="
               << DotQuote(label) << "];\n";
         } else {
-          label = n.name + "\n(" + n.type + ", rank " + std::to_string(n.rank) + ", seq " +
+          label = std::string(n.name.view()) + "\n(" + n.type.c_str() + ", rank " + std::to_string(n.rank) + ", seq " +
                   std::to_string(n.seq) + ")";
           for (const auto& [c, v] : n.gates) {
-            label += "\nwhen " + std::string(v ? "" : "not ") + h.conditions[c].name;
+            label += "\nwhen " + std::string(v ? "" : "not ") +
+                     h.conditions[static_cast<std::size_t>(c)].name.c_str();
           }
           out << "    " << prefix << i << " [shape=ellipse, label=" << DotQuote(label)
               << "];\n";
@@ -838,7 +816,7 @@ std::string PlanResultsToDot(const std::vector<PlanResult>& results) {
       }
       std::map<std::string, std::size_t> index;
       for (std::size_t i = 0; i < h.nodes.size(); ++i) {
-        if (h.nodes[i].kind == HierarchyNode::Kind::kBehavior) index[h.nodes[i].name] = i;
+        if (h.nodes[i].kind == core::NodeKind::kBehavior) index[h.nodes[i].name.c_str()] = i;
       }
       for (const auto& [a, b] : r.ordering) {
         out << "    " << prefix << index[a] << " -> " << prefix << index[b]

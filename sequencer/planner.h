@@ -19,12 +19,9 @@
 
 namespace dbhg::sequencer {
 
-/// Limits of one planning call. The defaults are UBF_HIERARCHY's capacities.
+/// Limits of one planning call. The hierarchy's capacities are core::HierarchyDescription's
+/// (core/capacities.h), which UBF_HIERARCHY carries.
 struct PlanOptions {
-  int max_nodes = 32;          ///< ubf_hierarchy_t::MAX_NODES
-  int max_conditions = 32;     ///< ubf_hierarchy_t::MAX_CONDITIONS
-  int max_gates = 8;           ///< ubf_node_t::MAX_GATES
-  int max_params = 8;          ///< ubf_node_t::MAX_PARAMS, ubf_condition_t params
   int max_free_bits = 16;      ///< validation enumerates at most 2^max_free_bits assignments
   long max_search_nodes = 200000;  ///< planner search budget; exhausting it fails the OP
 };

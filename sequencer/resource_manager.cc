@@ -47,25 +47,6 @@ std::string DeviceStateName(DeviceState state) {
   return "unknown";
 }
 
-std::string PolicyName(PowerPolicy policy) {
-  switch (policy) {
-    case PowerPolicy::kNone:
-      return "none";
-    case PowerPolicy::kStrict:
-      return "strict";
-    case PowerPolicy::kLenient:
-      return "lenient";
-  }
-  return "none";
-}
-
-std::optional<PowerPolicy> ParsePolicy(const std::string& name) {
-  if (name == "none") return PowerPolicy::kNone;
-  if (name == "strict") return PowerPolicy::kStrict;
-  if (name == "lenient") return PowerPolicy::kLenient;
-  return std::nullopt;
-}
-
 Device DeviceFor(core::DataSource data) {
   switch (data) {
     case core::DataSource::kPosition:

@@ -49,8 +49,8 @@ enum class DeviceState : std::uint8_t {
 std::string DeviceName(Device device);
 std::optional<Device> ParseDevice(const std::string& name);
 std::string DeviceStateName(DeviceState state);
-std::string PolicyName(PowerPolicy policy);
-std::optional<PowerPolicy> ParsePolicy(const std::string& name);
+using objectives::ParsePolicy;
+using objectives::PolicyName;
 
 /// The device that supplies a data source (DESIGN.md section 12).
 Device DeviceFor(core::DataSource data);

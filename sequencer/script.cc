@@ -514,7 +514,7 @@ class ScriptedRobot : public ExecutiveOutput {
       } else if (h.hierarchy_id != running_id_) {
         running_id_ = h.hierarchy_id;
         running_conditions_.clear();
-        for (const auto& c : h.hierarchy.conditions) running_conditions_.push_back(c.name);
+        for (const auto& c : h.hierarchy.conditions) running_conditions_.emplace_back(c.name.view());
       }
     }
   }
@@ -584,10 +584,10 @@ class ScriptedRobot : public ExecutiveOutput {
         ControllerStatus status = BaseStatus();
         status.hierarchy_id = id;
         status.condition_values.clear();
-        const Hierarchy* h = executive->SentHierarchy(current_id_);
+        const core::HierarchyDescription* h = executive->SentHierarchy(current_id_);
         if (h != nullptr) {
           for (const auto& c : h->conditions) {
-            const auto it = e.conditions.find(c.name);
+            const auto it = e.conditions.find(std::string(c.name.view()));
             status.condition_values.push_back(it == e.conditions.end() ? kCondUnknown
                                               : it->second             ? kCondTrue
                                                                        : kCondFalse);

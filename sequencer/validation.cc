@@ -4,8 +4,10 @@
 #include <array>
 #include <map>
 #include <set>
+#include <memory>
 #include <sstream>
 
+#include "core/arbiters/arbiters.h"
 #include "sequencer/arbitration.h"
 #include "sequencer/json_writer.h"
 
@@ -68,12 +70,25 @@ bool AllTrue(const std::vector<int>& ids, const State& state) {
 class Player {
  public:
   Player(const ValidationProblem& problem, Model* model) : problem_(problem), model_(*model) {
-    const Hierarchy& h = *problem.hierarchy;
+    const core::HierarchyDescription& h = *problem.hierarchy;
     nodes_.resize(h.nodes.size());
     for (std::size_t i = 0; i < h.nodes.size(); ++i) {
       if (h.nodes[i].parent >= 0) nodes_[h.nodes[i].parent].children.push_back(static_cast<int>(i));
       for (const auto& [index, value] : h.nodes[i].gates) {
-        nodes_[i].gates.emplace_back(model->Id(h.conditions[index].name), value);
+        nodes_[i].gates.emplace_back(
+            model->Id(std::string(h.conditions[static_cast<std::size_t>(index)].name.view())), value);
+      }
+    }
+    arbiters_.resize(h.nodes.size());
+    candidates_.resize(h.nodes.size());
+    for (std::size_t i = 0; i < h.nodes.size(); ++i) {
+      candidates_[i].resize(nodes_[i].children.size());
+      if (h.nodes[i].kind == core::NodeKind::kArbiter) {
+        // The planner emits only known arbiters; an unknown one plays as highest_activation
+        // (the controller refuses it anyway).
+        const auto kind = core::ParseArbiter(h.nodes[i].type.view());
+        arbiters_[i] = std::make_unique<core::OwnedArbiter>(
+            kind.value_or(core::ArbiterKind::kHighestActivation), h.seed);
       }
     }
     for (const auto& b : problem.behaviors) {
@@ -127,6 +142,7 @@ class Player {
     Eval out;
     out.winner.fill(-1);
     out.rank = hn.rank;
+    if (!nodes_[node].is_behavior && !GateOk(node, s)) return out;
     if (nodes_[node].is_behavior) {
       out.vote = Vote(node, s);
       if (out.vote > 0.0) {
@@ -136,37 +152,25 @@ class Player {
       }
       return out;
     }
+    // The runtime's own arbiter (core/arbiters/) decides over the children's candidates, as
+    // core::CompositeBehavior builds them: rank, vote, the controls the child's action sets.
     std::vector<Eval> children;
     for (int child : nodes_[node].children) children.push_back(Evaluate(child, s));
-    if (hn.type == kUtilityFusion) {
-      // As core/arbiters/utility_fusion.h: per control the highest vote (earlier on a tie); the
-      // composite votes the largest vote among the children it took something from.
-      std::array<double, core::kControlCount> best{};
-      for (const auto& e : children) {
-        for (int c = 0; c < core::kControlCount; ++c) {
-          if (e.winner[c] >= 0 && e.vote > best[c]) {
-            best[c] = e.vote;
-            out.winner[c] = e.winner[c];
-          }
-        }
-      }
+    std::vector<core::Candidate>& storage = candidates_[static_cast<std::size_t>(node)];
+    core::FixedVectorRef<core::Candidate> candidates(storage.data(), storage.size());
+    for (const Eval& e : children) {
+      core::ControlMask set = 0;
       for (int c = 0; c < core::kControlCount; ++c) {
-        if (out.winner[c] >= 0) out.vote = std::max(out.vote, best[c]);
+        if (e.winner[c] >= 0) set |= core::Bit(static_cast<core::Control>(c));
       }
-      return out;
+      candidates.push(core::Candidate{e.rank, e.vote, set});
     }
-    // highest_activation (and any other arbiter, conservatively): largest (rank, vote) above 0.
-    const Eval* chosen = nullptr;
-    for (const auto& e : children) {
-      if (e.vote <= 0.0) continue;
-      if (chosen == nullptr || e.rank > chosen->rank ||
-          (e.rank == chosen->rank && e.vote > chosen->vote)) {
-        chosen = &e;
-      }
-    }
-    if (chosen != nullptr) {
-      out.vote = chosen->vote;
-      out.winner = chosen->winner;
+    core::Selection selection;
+    arbiters_[static_cast<std::size_t>(node)]->get()->Arbitrate(candidates, &selection);
+    out.vote = selection.vote;
+    for (int c = 0; c < core::kControlCount; ++c) {
+      const int i = selection.child[c];
+      out.winner[c] = i < 0 ? -1 : children[static_cast<std::size_t>(i)].winner[c];
     }
     return out;
   }
@@ -248,7 +252,7 @@ class Player {
   std::string Why(int achiever, const State& s) const {
     const auto& hn = problem_.hierarchy->nodes;
     const auto& n = nodes_[achiever];
-    const std::string& name = hn[achiever].name;
+    const std::string name(hn[achiever].name.view());
     if (!GateOk(achiever, s)) {
       std::string terms;
       for (const auto& [id, value] : n.gates) {
@@ -271,7 +275,7 @@ class Player {
       if ((hn[achiever].controls & (1U << c)) == 0) continue;
       const int w = e.winner[c];
       if (w >= 0 && w != achiever) {
-        return hn[w].name + " wins " + std::string(core::Name(static_cast<core::Control>(c))) +
+        return std::string(hn[w].name.view()) + " wins " + std::string(core::Name(static_cast<core::Control>(c))) +
                " (rank " + std::to_string(hn[w].rank) + ", vote " + json::Number(Vote(w, s)) +
                (InContext(w, s) ? "" : ", out of context") + ") where " + name +
                " (rank " + std::to_string(hn[achiever].rank) + ", vote " +
@@ -285,6 +289,8 @@ class Player {
   const ValidationProblem& problem_;
   const Model& model_;
   std::vector<NodeModel> nodes_;
+  std::vector<std::unique_ptr<core::OwnedArbiter>> arbiters_;  // per arbiter node, the runtime's
+  mutable std::vector<std::vector<core::Candidate>> candidates_;  // per node, its children's
   std::vector<Terms> step_terms_;
   Terms completion_;
   std::vector<char> produced_;
@@ -292,6 +298,18 @@ class Player {
 };
 
 }  // namespace
+
+std::array<int, core::kControlCount> AbstractWinners(const ValidationProblem& problem,
+                                                     const std::set<std::string>& true_conditions) {
+  Model model;
+  const Player player(problem, &model);
+  State s(model.names.size(), 0);
+  for (const auto& name : true_conditions) {
+    const auto it = model.ids.find(name);
+    if (it != model.ids.end()) s[static_cast<std::size_t>(it->second)] = 1;
+  }
+  return player.Evaluate(0, s).winner;
+}
 
 ValidationReport Validate(const ValidationProblem& problem, std::vector<std::string>* explanation) {
   ValidationReport report;

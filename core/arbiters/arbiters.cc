@@ -1,7 +1,6 @@
-#include "core/arbiters/highest_activation.h"
-#include "core/arbiters/monte_carlo.h"
-#include "core/arbiters/priority.h"
-#include "core/arbiters/utility_fusion.h"
+#include "core/arbiters/arbiters.h"
+
+#include <new>
 
 namespace dbhg::core {
 namespace {
@@ -91,6 +90,20 @@ void MonteCarloArbiter::DoArbitrate(const IFixedVector<Candidate>& candidates,
   }
   selection->TakeAll(chosen, candidates[chosen]);
   selection->vote = candidates[chosen].vote;
+}
+
+Arbiter* ConstructArbiter(ArbiterKind kind, std::uint64_t seed, void* memory) noexcept {
+  switch (kind) {
+    case ArbiterKind::kHighestActivation:
+      return ::new (memory) HighestActivationArbiter();
+    case ArbiterKind::kUtilityFusion:
+      return ::new (memory) UtilityFusionArbiter();
+    case ArbiterKind::kPriority:
+      return ::new (memory) PriorityArbiter();
+    case ArbiterKind::kMonteCarlo:
+      return ::new (memory) MonteCarloArbiter(seed);
+  }
+  return ::new (memory) HighestActivationArbiter();
 }
 
 }  // namespace dbhg::core

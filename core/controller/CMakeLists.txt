@@ -7,7 +7,7 @@ add_library(dbhg_controller STATIC
   frontier.cc
   laser_odometry.cc)
 add_library(dbhg::controller ALIAS dbhg_controller)
-target_link_libraries(dbhg_controller PUBLIC dbhg::core dbhg::bus)
+target_link_libraries(dbhg_controller PUBLIC dbhg::core dbhg::bus dbhg::hierarchy_codec)
 dbhg_target_warnings(dbhg_controller)
 
 add_executable(ubf_controller main.cc)

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "core/controller/convert.h"
+#include "lcmtypes/bus/hierarchy_codec.h"
 #include "lcmtypes/bus/bus.h"
 
 namespace dbhg::controller {
@@ -120,31 +121,27 @@ void Controller::Reject(std::int64_t id, core::RejectReason reason, const char* 
   ++rejected_;
 }
 
-void Controller::OnHierarchy(const dbhg::ubf_hierarchy_t& m) noexcept {
-  if (m.clear) {
+void Controller::OnHierarchy(const bus::HierarchyEnvelope& envelope,
+                             const core::HierarchyDescription& desc) noexcept {
+  if (envelope.clear) {
     runner_.StageClear();
     return;
   }
   core::BuildError error;
-  if (!ToDescription(m, &description_, &error)) {
-    Reject(m.hierarchy_id, error.reason, error.detail.c_str());
-    return;
-  }
-  switch (runner_.Stage(description_, &error)) {
+  switch (runner_.Stage(desc, &error)) {
     case core::HierarchyRunner::StageStatus::kStaged:
       ++accepted_;
       break;
     case core::HierarchyRunner::StageStatus::kIgnored:
       break;
     case core::HierarchyRunner::StageStatus::kRejected:
-      Reject(m.hierarchy_id, error.reason, error.detail.c_str());
+      Reject(desc.id, error.reason, error.detail.c_str());
       break;
   }
 }
 
-void Controller::OnInvalidHierarchy(const dbhg::ubf_hierarchy_t& m, const char* reason) noexcept {
-  const bool name = reason != nullptr && std::strstr(reason, "NUL") != nullptr;
-  Reject(m.hierarchy_id, name ? core::RejectReason::kName : core::RejectReason::kCapacity, reason);
+void Controller::OnInvalidHierarchy(std::int64_t id, const core::BuildError& error) noexcept {
+  Reject(id, error.reason, error.detail.c_str());
 }
 
 void Controller::SetMessageCounters(std::uint64_t undecodable, std::uint64_t rejected) noexcept {
@@ -244,7 +241,7 @@ void Controller::FillStatus(std::int64_t header_utime, std::int64_t frame, std::
   s->hierarchies_rejected = rejected_;
   const int nodes = h == nullptr ? 0 : h->node_count();
   s->node_count = static_cast<std::int16_t>(nodes);
-  for (int i = 0; i < dbhg::ubf_hierarchy_t::MAX_NODES; ++i) {
+  for (int i = 0; i < core::kMaxNodes; ++i) {
     s->node_vote[i] = i < nodes ? static_cast<float>(h->node(i).vote()) : 0.0F;
     s->node_gate[i] = i < nodes ? h->node(i).gate_open() : false;
   }
@@ -252,8 +249,8 @@ void Controller::FillStatus(std::int64_t header_utime, std::int64_t frame, std::
     s->winner[c] = nodes > 0 ? h->winners()[c] : std::int16_t{-1};
   }
   const int conditions = h == nullptr ? 0 : h->conditions().size();
-  s->condition_count = static_cast<std::int8_t>(conditions);
-  for (int i = 0; i < dbhg::ubf_hierarchy_t::MAX_CONDITIONS; ++i) {
+  s->condition_count = static_cast<std::int16_t>(conditions);
+  for (int i = 0; i < core::kMaxConditions; ++i) {
     s->condition_value[i] = static_cast<std::int8_t>(
         i < conditions ? h->conditions().value(i) : core::ConditionValue::kUnknown);
   }

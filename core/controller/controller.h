@@ -23,8 +23,8 @@
 #include "dbhg/odometry_t.hpp"
 #include "dbhg/power_t.hpp"
 #include "dbhg/sonar_t.hpp"
-#include "dbhg/ubf_hierarchy_t.hpp"
 #include "dbhg/ubf_status_t.hpp"
+#include "lcmtypes/bus/hierarchy_codec.h"
 
 namespace dbhg::controller {
 
@@ -59,11 +59,12 @@ class Controller {
   void OnBumpers(const dbhg::bumpers_t& m, std::int64_t receive_us) noexcept;
   void OnPower(const dbhg::power_t& m) noexcept;
 
-  /// A decoded, count-checked UBF_HIERARCHY: checked, built into the inactive arena, swapped in
-  /// at the next Tick(); or rejected, with the reason in the next status.
-  void OnHierarchy(const dbhg::ubf_hierarchy_t& m) noexcept;
-  /// A UBF_HIERARCHY that failed bus::Check (`reason` is its static string).
-  void OnInvalidHierarchy(const dbhg::ubf_hierarchy_t& m, const char* reason) noexcept;
+  /// A decoded UBF_HIERARCHY (bus::DecodeHierarchy): checked, built into the inactive arena,
+  /// swapped in at the next Tick(); or rejected, with the reason in the next status.
+  void OnHierarchy(const bus::HierarchyEnvelope& envelope,
+                   const core::HierarchyDescription& desc) noexcept;
+  /// A UBF_HIERARCHY the decoder refused (a count, name or index beyond the capacities).
+  void OnInvalidHierarchy(std::int64_t id, const core::BuildError& error) noexcept;
   /// Bus-level counters for the status (summed over the subscribers).
   void SetMessageCounters(std::uint64_t undecodable, std::uint64_t rejected) noexcept;
   void CountDeadlineMiss() noexcept { ++deadline_misses_; }
@@ -94,7 +95,6 @@ class Controller {
 
   ControllerConfig config_;
   core::HierarchyRunner runner_;
-  core::HierarchyDescription description_;  // scratch for conversion
   core::State state_;
   LaserOdometry laser_odometry_;
   FrontierScratch frontier_scratch_;

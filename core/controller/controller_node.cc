@@ -28,7 +28,7 @@ struct ControllerNode::Subscriptions {
   bus::Subscriber<dbhg::bumpers_t> bumpers;
   bus::Subscriber<dbhg::power_t> power;
   bus::Subscriber<dbhg::frame_t> frame;
-  bus::Subscriber<dbhg::ubf_hierarchy_t> hierarchy;
+  bus::HierarchySubscriber hierarchy;
 
   Subscriptions(bus::Bus* b, ControllerNode* n)
       : odometry(b, bus::kChannelOdometry,
@@ -47,9 +47,11 @@ struct ControllerNode::Subscriptions {
         frame(b, bus::kChannelFrame, [n](const dbhg::frame_t& m) { n->OnFrame(m); }),
         hierarchy(
             b, bus::kChannelHierarchy,
-            [n](const dbhg::ubf_hierarchy_t& m) { n->controller_->OnHierarchy(m); },
-            [n](const dbhg::ubf_hierarchy_t& m, const char* reason) {
-              n->controller_->OnInvalidHierarchy(m, reason);
+            [n](const bus::HierarchyEnvelope& e, const core::HierarchyDescription& d) {
+              n->controller_->OnHierarchy(e, d);
+            },
+            [n](std::int64_t id, const core::BuildError& error) {
+              n->controller_->OnInvalidHierarchy(id, error);
             }) {}
 
   template <class F>

@@ -8,6 +8,7 @@
 #include "core/condition_set.h"
 #include "core/node.h"
 #include "core/registry.h"
+#include "core/reject.h"
 #include "core/vocabulary.h"
 #include "dbhg/cmd_t.hpp"
 #include "dbhg/ubf_status_t.hpp"
@@ -16,33 +17,17 @@
 namespace dbhg::controller {
 namespace {
 
-using core::BuildError;
 using core::RejectReason;
-using H = dbhg::ubf_hierarchy_t;
 using S = dbhg::ubf_status_t;
 
-// The vocabulary's bit positions are the message's constants (docs/CONTRACTS.md).
-static_assert(core::Bit(core::DataSource::kPosition) == H::DATA_POSITION);
-static_assert(core::Bit(core::DataSource::kOdometry) == H::DATA_ODOMETRY);
-static_assert(core::Bit(core::DataSource::kSonar) == H::DATA_SONAR);
-static_assert(core::Bit(core::DataSource::kLaser) == H::DATA_LASER);
-static_assert(core::Bit(core::DataSource::kBlobfinder) == H::DATA_BLOBFINDER);
-static_assert(core::Bit(core::DataSource::kGripper) == H::DATA_GRIPPER);
-static_assert(core::Bit(core::DataSource::kBumpers) == H::DATA_BUMPERS);
-static_assert(core::kDataSourceCount == 7, "a new data source needs its DATA_* constant");
-static_assert(core::Bit(core::Control::kVelocity) == H::CONTROL_VELOCITY);
-static_assert(core::Bit(core::Control::kRotationVelocity) == H::CONTROL_ROTATION_VELOCITY);
-static_assert(core::Bit(core::Control::kGripper) == H::CONTROL_GRIPPER);
-static_assert(core::Bit(core::Control::kCamera) == H::CONTROL_CAMERA);
-static_assert(core::kControlCount == 4, "a new control needs its CONTROL_* constant");
+// The core's enumerations are the messages' constants (docs/CONTRACTS.md); the hierarchy's
+// bits and capacities are checked next to its codec (lcmtypes/bus/hierarchy_codec.cc).
 static_assert(static_cast<int>(core::GripperCommand::kNone) == dbhg::cmd_t::GRIPPER_NONE);
 static_assert(static_cast<int>(core::GripperCommand::kOpen) == dbhg::cmd_t::GRIPPER_OPEN);
 static_assert(static_cast<int>(core::GripperCommand::kClose) == dbhg::cmd_t::GRIPPER_CLOSE);
 static_assert(static_cast<int>(core::GripperCommand::kLiftUp) == dbhg::cmd_t::GRIPPER_LIFT_UP);
 static_assert(static_cast<int>(core::GripperCommand::kLiftDown) == dbhg::cmd_t::GRIPPER_LIFT_DOWN);
 static_assert(static_cast<int>(core::GripperCommand::kStop) == dbhg::cmd_t::GRIPPER_STOP);
-static_assert(static_cast<int>(core::NodeKind::kArbiter) == dbhg::ubf_node_t::KIND_ARBITER);
-static_assert(static_cast<int>(core::NodeKind::kBehavior) == dbhg::ubf_node_t::KIND_BEHAVIOR);
 static_assert(static_cast<int>(core::ConditionValue::kUnknown) == S::COND_UNKNOWN);
 static_assert(static_cast<int>(core::ConditionValue::kFalse) == S::COND_FALSE);
 static_assert(static_cast<int>(core::ConditionValue::kTrue) == S::COND_TRUE);
@@ -63,162 +48,16 @@ static_assert(static_cast<int>(core::Lift::kDown) == dbhg::gripper_t::LIFT_DOWN 
               static_cast<int>(core::Lift::kUp) == dbhg::gripper_t::LIFT_UP &&
               static_cast<int>(core::Lift::kMoving) == dbhg::gripper_t::LIFT_MOVING);
 // Capacities: the core holds whatever the messages can carry.
-static_assert(core::kMaxNodes == H::MAX_NODES && core::kMaxConditions == H::MAX_CONDITIONS);
-static_assert(core::kMaxGateTerms == dbhg::ubf_node_t::MAX_GATES);
-static_assert(core::Params::kCapacity == dbhg::ubf_node_t::MAX_PARAMS);
-static_assert(core::ConditionSet::kCapacity >= H::MAX_CONDITIONS);
+static_assert(core::ConditionSet::kCapacity >= core::kMaxConditions);
+static_assert(core::kMaxNodes <= static_cast<int>(sizeof(S{}.node_vote) / sizeof(float)) &&
+              core::kMaxConditions <= static_cast<int>(sizeof(S{}.condition_value)));
 static_assert(core::LaserData::kCapacity == dbhg::laser_t::MAX_RANGES);
 static_assert(core::SonarData::kCapacity == dbhg::sonar_t::MAX_SONARS);
 static_assert(core::BlobData::kCapacity == dbhg::blobs_t::MAX_BLOBS);
 static_assert(core::BumperData::kCapacity == dbhg::bumpers_t::MAX_BUMPERS);
 static_assert(core::BuildError::kDetailBytes == sizeof(S{}.reject_detail));
 
-template <std::size_t N>
-bool Name(const std::int8_t (&field)[N], core::ShortName* out) {
-  // GetName is empty both for "" and for a missing terminator; tell them apart.
-  const bool terminated = std::find(field, field + N, std::int8_t{0}) != field + N;
-  if (!terminated) return false;
-  return out->Assign(bus::GetName(field));
-}
-
-bool ToParams(const std::int8_t count, const dbhg::ubf_param_t* params, const char* where,
-              int index, core::Params* out, BuildError* error) {
-  out->Clear();
-  if (count < 0 || count > core::Params::kCapacity) {
-    return error->Set(RejectReason::kCapacity, "%s %d: param_count %d outside 0..%d", where, index,
-                      count, core::Params::kCapacity);
-  }
-  for (int i = 0; i < count; ++i) {
-    const dbhg::ubf_param_t& p = params[i];
-    core::ShortName name;
-    core::ShortName text;
-    if (!Name(p.name, &name) || !Name(p.text, &text)) {
-      return error->Set(RejectReason::kName, "%s %d: parameter %d name or text has no NUL", where,
-                        index, i);
-    }
-    if (name.empty()) {
-      return error->Set(RejectReason::kName, "%s %d: parameter %d has no name", where, index, i);
-    }
-    const bool added =
-        p.is_text ? out->AddText(name.view(), text.view()) : out->AddNumber(name.view(), p.value);
-    if (!added) {
-      return error->Set(RejectReason::kParameter, "%s %d: parameter '%s' given twice", where, index,
-                        name.c_str());
-    }
-  }
-  return true;
-}
-
 }  // namespace
-
-bool ToDescription(const dbhg::ubf_hierarchy_t& msg, core::HierarchyDescription* desc,
-                   BuildError* error) noexcept {
-  error->Clear();
-  desc->Clear();
-  desc->id = msg.hierarchy_id;
-  desc->data_mask = msg.data_mask;
-  desc->seed = static_cast<std::uint64_t>(msg.seed);
-  if (!Name(msg.name, &desc->name)) {
-    return error->Set(RejectReason::kName, "hierarchy name has no NUL");
-  }
-  if (msg.node_count < 0 || msg.node_count > H::MAX_NODES) {
-    return error->Set(RejectReason::kCapacity, "node_count %d outside 0..%d", msg.node_count,
-                      H::MAX_NODES);
-  }
-  if (msg.condition_count < 0 || msg.condition_count > H::MAX_CONDITIONS) {
-    return error->Set(RejectReason::kCapacity, "condition_count %d outside 0..%d",
-                      msg.condition_count, H::MAX_CONDITIONS);
-  }
-  for (int i = 0; i < msg.node_count; ++i) {
-    const dbhg::ubf_node_t& n = msg.nodes[i];
-    core::NodeDescription* d = desc->nodes.emplace();
-    if (d == nullptr) {
-      return error->Set(RejectReason::kCapacity, "more than %d nodes", core::kMaxNodes);
-    }
-    if (n.kind != dbhg::ubf_node_t::KIND_ARBITER && n.kind != dbhg::ubf_node_t::KIND_BEHAVIOR) {
-      return error->Set(RejectReason::kShape,
-                        "node %d: kind %d is neither arbiter (0) nor behavior (1)", i, n.kind);
-    }
-    d->kind = static_cast<core::NodeKind>(n.kind);
-    d->parent = n.parent;
-    if (!Name(n.type, &d->type) || !Name(n.name, &d->name)) {
-      return error->Set(RejectReason::kName, "node %d: type or name has no NUL within 32 bytes", i);
-    }
-    d->rank = n.rank;
-    d->seq = n.seq;
-    d->vote_min = static_cast<double>(n.vote_min);
-    d->vote_max = static_cast<double>(n.vote_max);
-    d->controls = static_cast<std::uint8_t>(n.controls);
-    if (!ToParams(n.param_count, n.params, "node", i, &d->params, error)) return false;
-    if (n.gate_count < 0 || n.gate_count > dbhg::ubf_node_t::MAX_GATES) {
-      return error->Set(RejectReason::kCapacity, "node %d: gate_count %d outside 0..%d", i,
-                        n.gate_count, dbhg::ubf_node_t::MAX_GATES);
-    }
-    for (int g = 0; g < n.gate_count; ++g) {
-      d->gates.push(core::GateTerm{n.gates[g].condition, n.gates[g].value != 0});
-    }
-  }
-  for (int i = 0; i < msg.condition_count; ++i) {
-    const dbhg::ubf_condition_t& c = msg.conditions[i];
-    core::ConditionDescription* d = desc->conditions.emplace();
-    if (d == nullptr) {
-      return error->Set(RejectReason::kCapacity, "more than %d conditions", core::kMaxConditions);
-    }
-    if (!Name(c.name, &d->name)) {
-      return error->Set(RejectReason::kName, "condition %d: name has no NUL", i);
-    }
-    if (!ToParams(c.param_count, c.params, "condition", i, &d->params, error)) return false;
-  }
-  return true;
-}
-
-namespace {
-void ToMessageParams(const core::Params& params, std::int8_t* count, dbhg::ubf_param_t* out) {
-  *count = static_cast<std::int8_t>(params.size());
-  for (int i = 0; i < params.size(); ++i) {
-    const core::Param& p = params[i];
-    bus::SetName(out[i].name, p.name.c_str());
-    out[i].is_text = p.is_text;
-    out[i].value = p.value;
-    bus::SetName(out[i].text, p.is_text ? p.text.c_str() : "");
-  }
-}
-}  // namespace
-
-void ToMessage(const core::HierarchyDescription& desc, dbhg::ubf_hierarchy_t* msg) noexcept {
-  *msg = dbhg::ubf_hierarchy_t{};
-  msg->hierarchy_id = desc.id;
-  msg->clear = false;
-  bus::SetName(msg->name, desc.name.c_str());
-  msg->data_mask = static_cast<std::int32_t>(desc.data_mask);
-  msg->seed = static_cast<std::int64_t>(desc.seed);
-  msg->node_count = static_cast<std::int16_t>(desc.nodes.size());
-  for (std::size_t i = 0; i < desc.nodes.size(); ++i) {
-    const core::NodeDescription& d = desc.nodes[i];
-    dbhg::ubf_node_t& n = msg->nodes[i];
-    n.kind = static_cast<std::int8_t>(d.kind);
-    n.parent = static_cast<std::int16_t>(d.parent);
-    bus::SetName(n.type, d.type.c_str());
-    bus::SetName(n.name, d.name.c_str());
-    n.rank = d.rank;
-    n.seq = static_cast<std::int16_t>(d.seq);
-    n.vote_min = static_cast<float>(d.vote_min);
-    n.vote_max = static_cast<float>(d.vote_max);
-    n.controls = static_cast<std::int8_t>(d.controls);
-    ToMessageParams(d.params, &n.param_count, n.params);
-    n.gate_count = static_cast<std::int8_t>(d.gates.size());
-    for (std::size_t g = 0; g < d.gates.size(); ++g) {
-      n.gates[g].condition = static_cast<std::int8_t>(d.gates[g].condition);
-      n.gates[g].value = d.gates[g].value;
-    }
-  }
-  msg->condition_count = static_cast<std::int8_t>(desc.conditions.size());
-  for (std::size_t i = 0; i < desc.conditions.size(); ++i) {
-    bus::SetName(msg->conditions[i].name, desc.conditions[i].name.c_str());
-    ToMessageParams(desc.conditions[i].params, &msg->conditions[i].param_count,
-                    msg->conditions[i].params);
-  }
-}
 
 void Fill(const dbhg::odometry_t& m, std::int64_t stamp_us, core::State* state) noexcept {
   core::OdometryData& o = state->odometry;

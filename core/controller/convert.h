@@ -1,12 +1,10 @@
 #pragma once
 
-// The LCM side of core: UBF_HIERARCHY into the core description (the only place that reads
-// ubf_hierarchy_t), and sensor messages into core::State. Allocation free.
+// The LCM side of core: sensor messages into core::State. Allocation free. (UBF_HIERARCHY has
+// its own codec next to the bus: lcmtypes/bus/hierarchy_codec.h.)
 
 #include <cstdint>
 
-#include "core/hierarchy_description.h"
-#include "core/reject.h"
 #include "core/state.h"
 #include "dbhg/blobs_t.hpp"
 #include "dbhg/bumpers_t.hpp"
@@ -14,19 +12,8 @@
 #include "dbhg/laser_t.hpp"
 #include "dbhg/odometry_t.hpp"
 #include "dbhg/sonar_t.hpp"
-#include "dbhg/ubf_hierarchy_t.hpp"
 
 namespace dbhg::controller {
-
-/// Converts `msg` (already through bus::Check) into `*desc`. Rejects names without NUL,
-/// unknown node kinds, counts above capacity and malformed parameters; the tree itself is
-/// checked by core::HierarchyBuilder.
-bool ToDescription(const dbhg::ubf_hierarchy_t& msg, core::HierarchyDescription* desc,
-                   core::BuildError* error) noexcept;
-
-/// The inverse: writes `desc` as a UBF_HIERARCHY message (clear = false). For tests, tools and
-/// benchmarks that describe hierarchies in core terms.
-void ToMessage(const core::HierarchyDescription& desc, dbhg::ubf_hierarchy_t* msg) noexcept;
 
 /// Copies sensor messages into the state, stamping them with `stamp_us` (header.utime in
 /// lockstep, the controller's clock at reception in real time). Odometry also marks the pose in

@@ -175,12 +175,22 @@ class Subscriber {
   const char* last_reason_ = nullptr;
 };
 
+/// Publishes bytes encoded elsewhere (UBF_HIERARCHY's codec). @return false when LCM refused.
+inline bool PublishRaw(Bus* bus, const char* channel, const void* data, std::size_t size) noexcept {
+  return lcm_publish(bus->lcm(), channel, data, static_cast<unsigned>(size)) == 0;
+}
+
 /// Copies a NUL-terminated name into a fixed int8 array of LCM (truncating, always terminated).
 template <std::size_t N>
 void SetName(std::int8_t (&dst)[N], const char* src) noexcept {
   std::size_t i = 0;
   for (; src != nullptr && src[i] != '\0' && i + 1 < N; ++i) dst[i] = static_cast<std::int8_t>(src[i]);
   for (; i < N; ++i) dst[i] = 0;
+}
+
+/// The bytes of a variable-length LCM name (`int8_t name[name_size]`) as text.
+inline std::string_view GetName(const std::vector<std::int8_t>& src) noexcept {
+  return std::string_view(reinterpret_cast<const char*>(src.data()), src.size());
 }
 
 /// The name in a fixed int8 array, or an empty view when it has no NUL terminator.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 namespace dbhg::bus {
 namespace {
@@ -25,13 +26,21 @@ const char* CheckHeader(const dbhg::header_t& h) {
 
 bool ValidDevice(std::int8_t id) { return id >= 0 && id < dbhg::device_t::COUNT; }
 
-const char* CheckParams(std::int8_t count, const dbhg::ubf_param_t* params) {
-  if (count < 0 || count > dbhg::ubf_node_t::MAX_PARAMS) return "param_count outside 0..8";
-  for (int i = 0; i < count; ++i) {
-    if (!Terminated(params[i].name)) return "param name has no NUL within 32 bytes";
-    if (!Terminated(params[i].text)) return "param text has no NUL within 32 bytes";
+// A decoded variable-length name: its size as lcm-gen sized the vector, no NUL inside.
+bool ValidName(std::int8_t size, const std::vector<std::int8_t>& bytes) {
+  if (size < 0 || size > dbhg::ubf_hierarchy_t::MAX_NAME) return false;
+  for (std::int8_t c : bytes) {
+    if (c == 0) return false;
   }
-  return nullptr;
+  return true;
+}
+
+bool ValidRefs(const std::vector<std::int16_t>& refs, std::int16_t table_size) {
+  if (refs.size() > static_cast<std::size_t>(dbhg::ubf_hierarchy_t::MAX_NODE_PARAMS)) return false;
+  for (std::int16_t k : refs) {
+    if (k < 0 || k >= table_size) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -144,38 +153,54 @@ const char* Check(const dbhg::truth_t& m) noexcept {
   return nullptr;
 }
 
+// lcm-gen's decoder (the tools' and tests' readers; the controller decodes with
+// hierarchy_codec.h) sized every vector from its count; what remains is capacities and indexes.
 const char* Check(const dbhg::ubf_hierarchy_t& m) noexcept {
+  using H = dbhg::ubf_hierarchy_t;
   if (const char* e = CheckHeader(m.header)) return e;
-  if (m.node_count < 0 || m.node_count > dbhg::ubf_hierarchy_t::MAX_NODES) {
-    return "ubf_hierarchy_t.node_count outside 0..32";
+  if (m.param_count < 0 || m.param_count > H::MAX_PARAMS) {
+    return "ubf_hierarchy_t.param_count outside 0..128";
   }
-  if (m.condition_count < 0 || m.condition_count > dbhg::ubf_hierarchy_t::MAX_CONDITIONS) {
-    return "ubf_hierarchy_t.condition_count outside 0..32";
+  if (m.node_count < 0 || m.node_count > H::MAX_NODES) {
+    return "ubf_hierarchy_t.node_count outside 0..256";
   }
-  if (!Terminated(m.name)) return "ubf_hierarchy_t.name has no NUL within 32 bytes";
-  for (int i = 0; i < m.node_count; ++i) {
-    const auto& n = m.nodes[i];
-    if (!Terminated(n.type) || !Terminated(n.name)) return "ubf_node_t name has no NUL within 32 bytes";
-    if (const char* e = CheckParams(n.param_count, n.params)) return e;
-    if (n.gate_count < 0 || n.gate_count > dbhg::ubf_node_t::MAX_GATES) {
-      return "ubf_node_t.gate_count outside 0..8";
+  if (m.condition_count < 0 || m.condition_count > H::MAX_CONDITIONS) {
+    return "ubf_hierarchy_t.condition_count outside 0..256";
+  }
+  if (!ValidName(m.name_size, m.name)) return "ubf_hierarchy_t.name longer than 31 bytes or with a NUL";
+  for (const auto& p : m.params) {
+    if (!ValidName(p.name_size, p.name) || !ValidName(p.text_size, p.text)) {
+      return "ubf_param_t name or text longer than 31 bytes or with a NUL";
     }
   }
-  for (int i = 0; i < m.condition_count; ++i) {
-    const auto& c = m.conditions[i];
-    if (!Terminated(c.name)) return "ubf_condition_t.name has no NUL within 32 bytes";
-    if (const char* e = CheckParams(c.param_count, c.params)) return e;
+  int refs = 0;
+  int gates = 0;
+  for (const auto& n : m.nodes) {
+    if (!ValidName(n.type_size, n.type) || !ValidName(n.name_size, n.name)) {
+      return "ubf_node_t name longer than 31 bytes or with a NUL";
+    }
+    if (!ValidRefs(n.params, m.param_count)) return "ubf_node_t.params: too many or out of range";
+    if (n.gate_count < 0 || n.gate_count > H::MAX_NODE_GATES) return "ubf_node_t.gate_count outside 0..128";
+    refs += n.param_count;
+    gates += n.gate_count;
   }
+  for (const auto& c : m.conditions) {
+    if (!ValidName(c.name_size, c.name)) return "ubf_condition_t.name longer than 31 bytes or with a NUL";
+    if (!ValidRefs(c.params, m.param_count)) return "ubf_condition_t.params: too many or out of range";
+    refs += c.param_count;
+  }
+  if (refs > H::MAX_PARAM_REFS) return "ubf_hierarchy_t: more than 2048 parameter references";
+  if (gates > H::MAX_GATES) return "ubf_hierarchy_t: more than 6144 gate terms";
   return nullptr;
 }
 
 const char* Check(const dbhg::ubf_status_t& m) noexcept {
   if (const char* e = CheckHeader(m.header)) return e;
   if (m.node_count < 0 || m.node_count > dbhg::ubf_hierarchy_t::MAX_NODES) {
-    return "ubf_status_t.node_count outside 0..32";
+    return "ubf_status_t.node_count outside 0..256";
   }
   if (m.condition_count < 0 || m.condition_count > dbhg::ubf_hierarchy_t::MAX_CONDITIONS) {
-    return "ubf_status_t.condition_count outside 0..32";
+    return "ubf_status_t.condition_count outside 0..256";
   }
   if (!Terminated(m.hierarchy_name) || !Terminated(m.reject_detail)) {
     return "ubf_status_t text has no NUL terminator";

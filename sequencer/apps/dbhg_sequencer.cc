@@ -87,21 +87,20 @@ class BusOutput : public dbhg::sequencer::ExecutiveOutput {
  public:
   BusOutput(dbhg::bus::Bus* bus, const dbhg::sequencer::RobotClock* clock, bool quiet)
       : clock_(clock),
-        hierarchy_(bus, dbhg::bus::kChannelHierarchy),
+        bus_(bus),
         devices_(bus, dbhg::bus::kChannelDeviceCmd),
-        quiet_(quiet),
-        msg_(std::make_unique<dbhg::ubf_hierarchy_t>()) {}
+        quiet_(quiet) {}
 
   void SendHierarchy(const HierarchyDispatch& dispatch) override {
     std::string error;
-    if (!dbhg::sequencer::ToMessage(dispatch, clock_->stamp(), hierarchy_seq_++, msg_.get(),
-                                    &error)) {
+    if (!dbhg::sequencer::EncodeDispatch(dispatch, clock_->stamp(), hierarchy_seq_++, &bytes_,
+                                         &error)) {
       // CheckFits ran when the item was planned; reaching here is a programming error.
       std::cerr << "dbhg_sequencer: hierarchy " << dispatch.hierarchy_id << " not sent: " << error
                 << "\n";
       return;
     }
-    if (!hierarchy_.Publish(*msg_)) {
+    if (!dbhg::bus::PublishRaw(bus_, dbhg::bus::kChannelHierarchy, bytes_.data(), bytes_.size())) {
       std::cerr << "dbhg_sequencer: publishing UBF_HIERARCHY failed\n";
     }
   }
@@ -122,10 +121,10 @@ class BusOutput : public dbhg::sequencer::ExecutiveOutput {
 
  private:
   const dbhg::sequencer::RobotClock* clock_;
-  dbhg::bus::Publisher<dbhg::ubf_hierarchy_t> hierarchy_;
+  dbhg::bus::Bus* bus_;
   dbhg::bus::Publisher<dbhg::device_cmd_t> devices_;
   bool quiet_;
-  std::unique_ptr<dbhg::ubf_hierarchy_t> msg_;
+  std::vector<std::uint8_t> bytes_;
   std::int64_t hierarchy_seq_ = 0;
   std::int64_t devices_seq_ = 0;
 };

@@ -246,10 +246,13 @@ TEST_CASE("Every condition the library names has a predicate that accepts the OP
     INFO("condition " << c);
     const core::PredicateType* p = registry.predicates.Find(c);
     REQUIRE(p != nullptr);
-    if (p->check != nullptr) CHECK(p->check(op) == nullptr);
+    core::PredicateArgs args;
+    CHECK(p->configure(op, &args) == nullptr);
     // It is decided (true or false) in some situation of the battery.
     bool decided = false;
-    for (const core::State& s : battery) decided |= p->evaluate(s, op) != core::ConditionValue::kUnknown;
+    for (const core::State& s : battery) {
+      decided |= p->evaluate(s, args) != core::ConditionValue::kUnknown;
+    }
     CHECK(decided);
   }
   CHECK(named.count("threshold-min") == 1);

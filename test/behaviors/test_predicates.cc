@@ -23,8 +23,17 @@ const core::PredicateType& Pred(std::string_view name) {
   return *p;
 }
 
+// What a hierarchy build does (parse the parameters once), then what a tick does. Parameters the
+// predicate refuses leave the condition unknown here (the controller rejects the hierarchy).
 ConditionValue Eval(std::string_view name, const core::State& s, const core::Params& p = core::Params{}) {
-  return Pred(name).evaluate(s, p);
+  core::PredicateArgs args;
+  if (Pred(name).configure(p, &args) != nullptr) return ConditionValue::kUnknown;
+  return Pred(name).evaluate(s, args);
+}
+
+const char* Check(std::string_view name, const core::Params& p) {
+  core::PredicateArgs args;
+  return Pred(name).configure(p, &args);
 }
 
 TEST_CASE("not-carrying comes from the break beams and the paddles", "[predicates]") {
@@ -64,7 +73,7 @@ TEST_CASE("threshold-min flips at the threshold in the projected path", "[predic
   // No range sensor: unknown.
   core::State none;
   CHECK(Eval("threshold-min", none) == ConditionValue::kUnknown);
-  CHECK(Pred("threshold-min").check(P({{"threshold_m", -1.0}})) != nullptr);
+  CHECK(Check("threshold-min", P({{"threshold_m", -1.0}})) != nullptr);
   // Either sensor alone is enough.
   core::State sonar_only = near.Render(origin);
   sonar_only.laser = core::LaserData{};
@@ -100,8 +109,8 @@ TEST_CASE("desired-x-location and desired-y-location compare odometry with the O
   s.odometry.pose.theta_rad = 0.2;
   CHECK(Eval("desired-theta", s, goal) == ConditionValue::kFalse);
   // Without the parameter the check refuses it and evaluation is unknown.
-  CHECK(Pred("desired-x-location").check(P({{"y", 1.0}})) != nullptr);
-  CHECK(Pred("desired-x-location").check(goal) == nullptr);
+  CHECK(Check("desired-x-location", P({{"y", 1.0}})) != nullptr);
+  CHECK(Check("desired-x-location", goal) == nullptr);
   CHECK(Eval("desired-x-location", s, P({{"y", 1.0}})) == ConditionValue::kUnknown);
 }
 
@@ -123,8 +132,8 @@ TEST_CASE("target-visible matches the OP's colour", "[predicates]") {
   // Too small a blob is noise.
   s.blobs.blobs[1].area_px = 5;
   CHECK(Eval("target-visible", s, yellow) == ConditionValue::kFalse);
-  CHECK(Pred("target-visible").check(P({}, {{"color", "nope"}})) != nullptr);
-  CHECK(Pred("target-visible").check(yellow) == nullptr);
+  CHECK(Check("target-visible", P({}, {{"color", "nope"}})) != nullptr);
+  CHECK(Check("target-visible", yellow) == nullptr);
   // Inside the paddles the inner beam stands in for the camera.
   SetGripper(&s, core::Paddles::kOpen, core::Lift::kDown, true, true, false);
   CHECK(Eval("target-visible", s, yellow) == ConditionValue::kTrue);

@@ -1,7 +1,7 @@
 // The VFH add-on end to end, with no code change: the sequencer's own planner (sequencer/, as
 // dbhg_sequencer runs it) plans the OPs with behaviors/lib.yaml alone and with
 // behaviors/vfh.yaml added; the planned hierarchy goes through UBF_HIERARCHY (the sequencer's
-// ToMessage, the controller's ToDescription) into core::HierarchyBuilder with the behaviors/
+// EncodeDispatch, the controller's DecodeHierarchy) into core::HierarchyBuilder with the behaviors/
 // registry, and drives the ODE simulator in closed loop, one tick per 100 ms frame, until the
 // composite's completion (its net adds true, its net deletes false) holds, as the executive's
 // monitor reads it.
@@ -21,7 +21,7 @@
 #include "behaviors/registry.h"
 #include "core/controller/convert.h"
 #include "core/hierarchy.h"
-#include "dbhg/ubf_hierarchy_t.hpp"
+#include "lcmtypes/bus/hierarchy_codec.h"
 #include "sequencer/hierarchy_msg.h"
 #include "sequencer/library_loader.h"
 #include "sequencer/planner.h"
@@ -60,13 +60,15 @@ Planned PlanAndConvert(const std::vector<std::string>& libraries, const std::str
   dispatch.hierarchy_id = 7;
   dispatch.name = op_name;
   dispatch.hierarchy = p.result.hierarchy;
-  auto msg = std::make_unique<dbhg::ubf_hierarchy_t>();
+  std::vector<std::uint8_t> bytes;
   std::string error;
-  REQUIRE(sequencer::ToMessage(dispatch, 0, 1, msg.get(), &error));
+  REQUIRE(sequencer::EncodeDispatch(dispatch, 0, 1, &bytes, &error));
   core::BuildError build_error;
-  const bool converted = controller::ToDescription(*msg, &p.description, &build_error);
+  bus::HierarchyEnvelope envelope;
+  const bus::DecodeStatus decoded =
+      bus::DecodeHierarchy(bytes.data(), bytes.size(), &envelope, &p.description, &build_error);
   INFO(build_error.detail.c_str());
-  REQUIRE(converted);
+  REQUIRE(decoded == bus::DecodeStatus::kOk);
   return p;
 }
 
@@ -160,12 +162,12 @@ RunResult Run(const Planned& plan, const std::string& world, double x, double y,
   return out;
 }
 
-const sequencer::HierarchyNode& NodeNamed(const sequencer::PlanResult& r, const std::string& name) {
+const core::NodeDescription& NodeNamed(const sequencer::PlanResult& r, const std::string& name) {
   for (const auto& n : r.hierarchy.nodes) {
     if (n.name == name) return n;
   }
   FAIL("no node " << name);
-  return r.hierarchy.nodes.front();
+  return r.hierarchy.nodes[0];
 }
 
 TEST_CASE("Deliver with the VFH add-on: planned, accepted by the controller, reaches (5.5, -5.5, 0)", "[sim][vfh]") {

@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "core/controller/controller_node.h"
-#include "core/controller/convert.h"
 #include "lcmtypes/bus/bus.h"
+#include "test/common/hierarchy_wire.h"
 #include "test/common/alloc_counter.h"
 #include "test/core/bench_behaviors.h"
 #include "test/core/sensor_script.h"
@@ -38,7 +38,6 @@ struct Sim {
         bumpers(b, bus::kChannelBumpers),
         power(b, bus::kChannelPower),
         frame(b, bus::kChannelFrame),
-        hierarchy(b, bus::kChannelHierarchy),
         cmd(b, bus::kChannelCmd,
             [this](const dbhg::cmd_t& m) {
               last_cmd_frame = m.header.frame;
@@ -92,7 +91,6 @@ struct Sim {
   bus::Publisher<dbhg::bumpers_t> bumpers;
   bus::Publisher<dbhg::power_t> power;
   bus::Publisher<dbhg::frame_t> frame;
-  bus::Publisher<dbhg::ubf_hierarchy_t> hierarchy;
   bus::Subscriber<dbhg::cmd_t> cmd;
   bus::Subscriber<dbhg::ubf_status_t> status;
   std::int64_t last_cmd_frame = -1;
@@ -102,39 +100,40 @@ struct Sim {
   std::int8_t last_reject_reason = 0;
 };
 
-// The hierarchy traffic, prepared before counting: message j of the script.
+// The hierarchy traffic, prepared before counting: datagram j of the script.
 struct Script {
-  std::vector<std::unique_ptr<dbhg::ubf_hierarchy_t>> messages;
+  std::vector<std::vector<std::uint8_t>> messages;
   explicit Script(int count) {
     for (int j = 0; j < count; ++j) {
-      auto m = std::make_unique<dbhg::ubf_hierarchy_t>();
       switch (j % 5) {
         case 0:
-        case 2: {  // a new Find/Get: a swap
-          controller::ToMessage(bench::FindGet(1000 + j), m.get());
+        case 2:  // a new Find/Get: a swap
+          messages.push_back(Encode(bench::FindGet(1000 + j)));
           break;
-        }
         case 1: {  // unknown behavior: rejected, the running one stays
           core::HierarchyDescription d = bench::FindGet(5000 + j);
           d.nodes[3].type.Assign("no_such_behavior");
-          controller::ToMessage(d, m.get());
+          messages.push_back(Encode(d));
           break;
         }
         case 3: {  // a reused id (the first Find/Get's) or, every other round, over capacity
-          controller::ToMessage(bench::FindGet(1000), m.get());
           if ((j / 5) % 2 == 1) {
-            m->hierarchy_id = 7000 + j;
-            m->node_count = 40;
+            dbhg::ubf_hierarchy_t m = ToLcm(bench::FindGet(7000 + j));
+            m.node_count = core::kMaxNodes + 1;
+            m.nodes.resize(static_cast<std::size_t>(m.node_count), m.nodes.back());
+            messages.push_back(Encode(m));
+          } else {
+            messages.push_back(Encode(bench::FindGet(1000)));
           }
           break;
         }
         case 4: {  // clear: AllStop
-          m->hierarchy_id = 9000 + j;
-          m->clear = true;
+          core::HierarchyDescription none;
+          none.id = 9000 + j;
+          messages.push_back(Encode(none, /*clear=*/true));
           break;
         }
       }
-      messages.push_back(std::move(m));
     }
   }
 };
@@ -179,7 +178,8 @@ TEST_CASE("zero heap allocations after ready over 10,000 lockstep ticks with LCM
   int next_message = 0;
   auto step = [&](std::int64_t k) {
     if (k % kHierarchyEvery == 1 && next_message < hierarchy_messages) {
-      sim->hierarchy.Publish(*script.messages[static_cast<std::size_t>(next_message++)]);
+      const auto& bytes = script.messages[static_cast<std::size_t>(next_message++)];
+      bus::PublishRaw(sim_bus.get(), bus::kChannelHierarchy, bytes.data(), bytes.size());
     }
     if (!sim->Step(sim_bus.get(), k)) return false;
     if (k % 97 == 0) {

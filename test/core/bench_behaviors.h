@@ -193,19 +193,30 @@ class Trivial final : public core::Behavior {
   }
 };
 
-inline core::ConditionValue ThresholdMin(const core::State& s, const core::Params& p) noexcept {
+// The stand-in predicates read one distance each, parsed when the hierarchy is built.
+struct DistanceArgs {
+  float distance_m = 0.0F;
+};
+inline const char* ThresholdConfigure(const core::Params& p, DistanceArgs* a) noexcept {
+  a->distance_m = static_cast<float>(p.NumberOr("threshold_m", 0.6));
+  return nullptr;
+}
+inline const char* RangeConfigure(const core::Params& p, DistanceArgs* a) noexcept {
+  a->distance_m = static_cast<float>(p.NumberOr("range_m", 0.4));
+  return nullptr;
+}
+inline core::ConditionValue ThresholdMin(const core::State& s, const DistanceArgs& a) noexcept {
   if (s.laser.stamp_us == core::kNever) return core::ConditionValue::kUnknown;
-  const float t = static_cast<float>(p.NumberOr("threshold_m", 0.6));
   bool close = false;
-  for (int i = 0; i < s.laser.count; ++i) close = close || s.laser.range_m[i] < t;
+  for (int i = 0; i < s.laser.count; ++i) close = close || s.laser.range_m[i] < a.distance_m;
   return core::FromBool(close);
 }
-inline core::ConditionValue NearTarget(const core::State& s, const core::Params& p) noexcept {
+inline core::ConditionValue NearTarget(const core::State& s, const DistanceArgs& a) noexcept {
   const int i = FindBlob(s.blobs, 0xFFFF00U, 40);
   return core::FromBool(i >= 0 && s.blobs.blobs[i].range_m >= 0.0F &&
-                        s.blobs.blobs[i].range_m < static_cast<float>(p.NumberOr("range_m", 0.4)));
+                        s.blobs.blobs[i].range_m < a.distance_m);
 }
-inline core::ConditionValue Carrying(const core::State& s, const core::Params& /*p*/) noexcept {
+inline core::ConditionValue Carrying(const core::State& s, const core::NoArgs& /*a*/) noexcept {
   return core::FromBool(s.gripper.holding);
 }
 
@@ -218,9 +229,9 @@ inline void Register(core::Registry* r) {
   r->behaviors.Add<Grab>("bench_grab");
   r->behaviors.Add<GoToXY>("bench_go_to_xy");
   r->behaviors.Add<Trivial>("bench_trivial");
-  r->predicates.Add("threshold-min", &ThresholdMin);
-  r->predicates.Add("near-target", &NearTarget);
-  r->predicates.Add("carrying", &Carrying);
+  r->predicates.Add<ThresholdMin, ThresholdConfigure>("threshold-min");
+  r->predicates.Add<NearTarget, RangeConfigure>("near-target");
+  r->predicates.Add<Carrying>("carrying");
 }
 
 inline core::NodeDescription Node(core::NodeKind kind, int parent, const char* type, int rank,

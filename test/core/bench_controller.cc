@@ -61,10 +61,9 @@ Run Measure(const dbhg::core::Registry* registry, Make make, int ticks) {
   auto status = std::make_unique<dbhg::ubf_status_t>();
   constexpr int kSwapEvery = 1000;
   const int swaps = ticks / kSwapEvery + 2;
-  std::vector<std::unique_ptr<dbhg::ubf_hierarchy_t>> messages;
+  std::vector<std::unique_ptr<dbhg::core::HierarchyDescription>> messages;
   for (int i = 0; i < swaps; ++i) {
-    messages.push_back(std::make_unique<dbhg::ubf_hierarchy_t>());
-    dbhg::controller::ToMessage(make(100 + i), messages.back().get());
+    messages.push_back(std::make_unique<dbhg::core::HierarchyDescription>(make(100 + i)));
   }
   std::vector<double> tick_us(static_cast<std::size_t>(ticks));
   std::vector<double> sense_us(static_cast<std::size_t>(ticks));
@@ -79,7 +78,7 @@ Run Measure(const dbhg::core::Registry* registry, Make make, int ticks) {
     controller->OnPower(frame->power);
   };
   // Warm-up (not measured): caches, branch predictors, the first hierarchy.
-  controller->OnHierarchy(*messages[0]);
+  controller->OnHierarchy({}, *messages[0]);
   for (int k = 0; k < 2000; ++k) {
     feed(k);
     controller->Tick(k * 100'000, k * 100'000, k, cmd.get(), status.get());
@@ -96,7 +95,7 @@ Run Measure(const dbhg::core::Registry* registry, Make make, int ticks) {
   for (int i = 0; i < ticks; ++i) {
     const std::int64_t k = 2000 + i;
     if (i % kSwapEvery == 0) {
-      controller->OnHierarchy(*messages[static_cast<std::size_t>(1 + i / kSwapEvery)]);
+      controller->OnHierarchy({}, *messages[static_cast<std::size_t>(1 + i / kSwapEvery)]);
     }
     const Clock::time_point sensed = Clock::now();
     feed(k);

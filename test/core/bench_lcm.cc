@@ -18,6 +18,7 @@
 
 #include "core/controller/convert.h"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/hierarchy_codec.h"
 #include "test/core/child_process.h"
 #include "test/core/sensor_script.h"
 
@@ -88,7 +89,7 @@ int main(int argc, char** argv) {
   dbhg::bus::Publisher<dbhg::bumpers_t> bumpers(bus.get(), dbhg::bus::kChannelBumpers);
   dbhg::bus::Publisher<dbhg::power_t> power(bus.get(), dbhg::bus::kChannelPower);
   dbhg::bus::Publisher<dbhg::frame_t> frame_pub(bus.get(), dbhg::bus::kChannelFrame);
-  dbhg::bus::Publisher<dbhg::ubf_hierarchy_t> hierarchy(bus.get(), dbhg::bus::kChannelHierarchy);
+  dbhg::bus::HierarchyPublisher hierarchy(bus.get(), dbhg::bus::kChannelHierarchy);
   dbhg::bus::Subscriber<dbhg::cmd_t> cmd(bus.get(), dbhg::bus::kChannelCmd,
                                          [&](const dbhg::cmd_t& m) {
                                            answered = m.header.frame;
@@ -162,9 +163,7 @@ int main(int argc, char** argv) {
     leaf.vote_max = 10;
     leaf.controls = 3;
     d.nodes.push(leaf);
-    auto m = std::make_unique<dbhg::ubf_hierarchy_t>();
-    dbhg::controller::ToMessage(d, m.get());
-    hierarchy.Publish(*m);
+    hierarchy.Publish({}, d);
   }
   for (int i = 0; i < 200; ++i) {
     if (!step(k++, false)) return 1;

@@ -14,6 +14,7 @@
 
 #include "core/controller/convert.h"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/hierarchy_codec.h"
 #include "test/core/child_process.h"
 
 namespace dbhg::test {
@@ -56,7 +57,7 @@ struct Sim {
   std::unique_ptr<bus::Bus> b;
   std::unique_ptr<bus::Publisher<dbhg::frame_t>> frame;
   std::unique_ptr<bus::Publisher<dbhg::odometry_t>> odometry;
-  std::unique_ptr<bus::Publisher<dbhg::ubf_hierarchy_t>> hierarchy;
+  std::unique_ptr<bus::HierarchyPublisher> hierarchy;
   std::unique_ptr<bus::Subscriber<dbhg::cmd_t>> cmd;
   std::unique_ptr<bus::Subscriber<dbhg::ubf_status_t>> status;
   std::vector<dbhg::cmd_t> cmds;
@@ -68,8 +69,7 @@ struct Sim {
     REQUIRE(b != nullptr);
     frame = std::make_unique<bus::Publisher<dbhg::frame_t>>(b.get(), bus::kChannelFrame);
     odometry = std::make_unique<bus::Publisher<dbhg::odometry_t>>(b.get(), bus::kChannelOdometry);
-    hierarchy =
-        std::make_unique<bus::Publisher<dbhg::ubf_hierarchy_t>>(b.get(), bus::kChannelHierarchy);
+    hierarchy = std::make_unique<bus::HierarchyPublisher>(b.get(), bus::kChannelHierarchy);
     cmd = std::make_unique<bus::Subscriber<dbhg::cmd_t>>(
         b.get(), bus::kChannelCmd, [this](const dbhg::cmd_t& m) { cmds.push_back(m); });
     status = std::make_unique<bus::Subscriber<dbhg::ubf_status_t>>(
@@ -108,9 +108,10 @@ struct Sim {
   }
 };
 
-dbhg::ubf_hierarchy_t AllStopHierarchy(std::int64_t id, const char* behavior,
-                                       std::int32_t data_mask) {
-  core::HierarchyDescription d;
+std::unique_ptr<core::HierarchyDescription> AllStopHierarchy(std::int64_t id, const char* behavior,
+                                                             std::int32_t data_mask) {
+  auto p = std::make_unique<core::HierarchyDescription>();
+  core::HierarchyDescription& d = *p;
   d.id = id;
   d.name.Assign("ProcessTest");
   d.data_mask = data_mask;
@@ -126,9 +127,7 @@ dbhg::ubf_hierarchy_t AllStopHierarchy(std::int64_t id, const char* behavior,
   leaf.vote_max = 10;
   leaf.controls = 3;
   d.nodes.push(leaf);
-  dbhg::ubf_hierarchy_t m;
-  controller::ToMessage(d, &m);
-  return m;
+  return p;
 }
 
 TEST_CASE("ubf_controller: lockstep over UDP, hierarchies, watchdog, SIGTERM", "[controller]") {
@@ -155,7 +154,7 @@ TEST_CASE("ubf_controller: lockstep over UDP, hierarchies, watchdog, SIGTERM", "
   CHECK(sim.statuses.size() == statuses);
 
   // A hierarchy is echoed from the next tick on.
-  sim.hierarchy->Publish(AllStopHierarchy(41, "all_stop", dbhg::ubf_hierarchy_t::DATA_ODOMETRY));
+  sim.hierarchy->Publish({}, *AllStopHierarchy(41, "all_stop", dbhg::ubf_hierarchy_t::DATA_ODOMETRY));
   sim.Settle();
   REQUIRE(sim.Frame(1));
   sim.Settle();
@@ -168,7 +167,7 @@ TEST_CASE("ubf_controller: lockstep over UDP, hierarchies, watchdog, SIGTERM", "
   CHECK(sim.cmds.back().header.utime == 100'000);
 
   // An unknown behavior is rejected with its reason; 41 keeps running.
-  sim.hierarchy->Publish(AllStopHierarchy(42, "moonwalk", dbhg::ubf_hierarchy_t::DATA_ODOMETRY));
+  sim.hierarchy->Publish({}, *AllStopHierarchy(42, "moonwalk", dbhg::ubf_hierarchy_t::DATA_ODOMETRY));
   sim.Settle();
   REQUIRE(sim.Frame(2));
   sim.Settle();
@@ -178,7 +177,7 @@ TEST_CASE("ubf_controller: lockstep over UDP, hierarchies, watchdog, SIGTERM", "
   CHECK(bus::GetName(sim.statuses.back().reject_detail).find("moonwalk") != std::string_view::npos);
 
   // A hierarchy needing the laser, which never comes: stale stop once 0.5 s of sim time pass.
-  sim.hierarchy->Publish(AllStopHierarchy(43, "all_stop", dbhg::ubf_hierarchy_t::DATA_LASER));
+  sim.hierarchy->Publish({}, *AllStopHierarchy(43, "all_stop", dbhg::ubf_hierarchy_t::DATA_LASER));
   sim.Settle();
   REQUIRE(sim.Frame(3));
   sim.Settle();

@@ -12,6 +12,7 @@
 
 #include "core/controller/controller_node.h"
 #include "core/controller/convert.h"
+#include "test/common/hierarchy_wire.h"
 #include "lcmtypes/bus/bus.h"
 #include "test/core/describe.h"
 #include "test/core/fake_behaviors.h"
@@ -49,12 +50,6 @@ core::HierarchyDescription Desc(std::int64_t id) {
   return d;
 }
 
-dbhg::ubf_hierarchy_t Msg(const core::HierarchyDescription& d) {
-  dbhg::ubf_hierarchy_t m;
-  controller::ToMessage(d, &m);
-  return m;
-}
-
 dbhg::odometry_t Odometry(std::int64_t utime, double x) {
   dbhg::odometry_t m{};
   m.header.utime = utime;
@@ -67,39 +62,6 @@ struct Out {
   dbhg::cmd_t cmd{};
   dbhg::ubf_status_t status{};
 };
-
-TEST_CASE("convert: the message round-trips into the description", "[controller]") {
-  const core::HierarchyDescription d = Desc(77);
-  dbhg::ubf_hierarchy_t m = Msg(d);
-  REQUIRE(bus::Check(m) == nullptr);
-  core::HierarchyDescription back;
-  core::BuildError e;
-  REQUIRE(controller::ToDescription(m, &back, &e));
-  CHECK(back.id == 77);
-  CHECK(back.name == "Test/OP");
-  REQUIRE(back.nodes.size() == 3);
-  CHECK(back.nodes[2].type == "scripted");
-  CHECK(back.nodes[2].params.Number("v") == 0.6);
-  CHECK(back.nodes[2].gates.size() == 1);
-  CHECK(back.conditions[0].params.Number("x") == 1.0);
-
-  SECTION("unknown node kind") {
-    m.nodes[1].kind = 5;
-    CHECK_FALSE(controller::ToDescription(m, &back, &e));
-    CHECK(e.reason == core::RejectReason::kShape);
-  }
-  SECTION("a parameter given twice") {
-    m.nodes[1].params[1] = m.nodes[1].params[0];
-    CHECK_FALSE(controller::ToDescription(m, &back, &e));
-    CHECK(e.reason == core::RejectReason::kParameter);
-    CHECK(std::strstr(e.detail.c_str(), "given twice") != nullptr);
-  }
-  SECTION("a name without terminator") {
-    std::memset(m.nodes[1].type, 'a', sizeof(m.nodes[1].type));
-    CHECK_FALSE(controller::ToDescription(m, &back, &e));
-    CHECK(e.reason == core::RejectReason::kName);
-  }
-}
 
 TEST_CASE("convert: the laser scan carries cos/sin of every bearing, refreshed with the geometry",
           "[controller]") {
@@ -138,7 +100,7 @@ TEST_CASE("controller: AllStop until a hierarchy arrives, then the swap at the n
   CHECK(o.status.winner[0] == -1);
 
   c.OnOdometry(Odometry(100'000, 0.0), 0);
-  c.OnHierarchy(Msg(Desc(5)));
+  c.OnHierarchy({}, Desc(5));
   CHECK(c.running_id() == 0);  // staged, not yet running
   c.Tick(100'000, 100'000, 1, &o.cmd, &o.status);
   CHECK(o.status.state == S::STATE_RUNNING);
@@ -173,10 +135,11 @@ TEST_CASE("controller: AllStop until a hierarchy arrives, then the swap at the n
   CHECK(o.status.tick_us_max >= o.status.tick_us_p50);
 
   SECTION("clear returns to AllStop at the next tick") {
-    dbhg::ubf_hierarchy_t clear{};
+    bus::HierarchyEnvelope clear;
     clear.clear = true;
-    clear.hierarchy_id = 6;
-    c.OnHierarchy(clear);
+    core::HierarchyDescription none;
+    none.id = 6;
+    c.OnHierarchy(clear, none);
     c.Tick(300'000, 300'000, 3, &o.cmd, &o.status);
     CHECK(o.status.state == S::STATE_ALL_STOP);
     CHECK(o.cmd.velocity_m_s == 0.0);
@@ -189,50 +152,56 @@ TEST_CASE("controller: a rejected hierarchy leaves the running one, with its rea
   Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
   Out o;
   c.OnOdometry(Odometry(0, 0.0), 0);
-  c.OnHierarchy(Msg(Desc(5)));
+  c.OnHierarchy({}, Desc(5));
   c.Tick(0, 0, 0, &o.cmd, &o.status);
   REQUIRE(o.status.hierarchy_id == 5);
 
-  auto expect = [&](const dbhg::ubf_hierarchy_t& m, std::int8_t reason, const char* fragment) {
-    c.OnHierarchy(m);
+  auto expect = [&](const core::HierarchyDescription& m, std::int8_t reason,
+                    const char* fragment) {
+    c.OnHierarchy({}, m);
     c.Tick(0, 0, 0, &o.cmd, &o.status);
     CHECK(o.status.hierarchy_id == 5);
     CHECK(o.cmd.velocity_m_s == 0.3);
-    CHECK(o.status.last_rejected_id == m.hierarchy_id);
+    CHECK(o.status.last_rejected_id == m.id);
     CHECK(o.status.reject_reason == reason);
     INFO(bus::GetName(o.status.reject_detail));
     CHECK(bus::GetName(o.status.reject_detail).find(fragment) != std::string_view::npos);
   };
   core::HierarchyDescription d = Desc(8);
   d.nodes[1].type.Assign("moonwalk");
-  expect(Msg(d), S::REJECT_UNKNOWN_BEHAVIOR, "moonwalk");
+  expect(d, S::REJECT_UNKNOWN_BEHAVIOR, "moonwalk");
   d = Desc(9);
   d.conditions[0].name.Assign("target-visible");
-  expect(Msg(d), S::REJECT_UNKNOWN_PREDICATE, "target-visible");
+  expect(d, S::REJECT_UNKNOWN_PREDICATE, "target-visible");
   d = Desc(10);
   d.nodes[2].parent = 2;
-  expect(Msg(d), S::REJECT_SHAPE, "cycle");
+  expect(d, S::REJECT_SHAPE, "cycle");
   // An id used before (not the running one) is refused.
-  c.OnHierarchy(Msg(Desc(11)));
+  c.OnHierarchy({}, Desc(11));
   c.Tick(0, 0, 0, &o.cmd, &o.status);
   REQUIRE(o.status.hierarchy_id == 11);
-  c.OnHierarchy(Msg(Desc(5)));
+  c.OnHierarchy({}, Desc(5));
   c.Tick(0, 0, 0, &o.cmd, &o.status);
   CHECK(o.status.hierarchy_id == 11);
   CHECK(o.status.last_rejected_id == 5);
   CHECK(o.status.reject_reason == S::REJECT_DUPLICATE_ID);
   // The running id again is an idempotent resend: not a rejection.
   const std::int64_t rejected = o.status.hierarchies_rejected;
-  c.OnHierarchy(Msg(Desc(11)));
+  c.OnHierarchy({}, Desc(11));
   c.Tick(0, 0, 0, &o.cmd, &o.status);
   CHECK(o.status.hierarchies_rejected == rejected);
   CHECK(o.status.hierarchy_id == 11);
-  // Over capacity at the bus level (bus::Check) is reported as a capacity rejection.
-  dbhg::ubf_hierarchy_t big = Msg(Desc(12));
-  big.node_count = 40;
-  const char* why = bus::Check(big);
-  REQUIRE(why != nullptr);
-  c.OnInvalidHierarchy(big, why);
+  // Over capacity in the decoder is reported as a capacity rejection.
+  dbhg::ubf_hierarchy_t big = test::ToLcm(Desc(12));
+  big.node_count = core::kMaxNodes + 1;
+  big.nodes.resize(static_cast<std::size_t>(big.node_count), big.nodes.back());
+  const std::vector<std::uint8_t> bytes = test::Encode(big);
+  auto desc = std::make_unique<core::HierarchyDescription>();
+  bus::HierarchyEnvelope envelope;
+  core::BuildError why;
+  REQUIRE(bus::DecodeHierarchy(bytes.data(), bytes.size(), &envelope, desc.get(), &why) ==
+          bus::DecodeStatus::kRejected);
+  c.OnInvalidHierarchy(desc->id, why);
   c.Tick(0, 0, 0, &o.cmd, &o.status);
   CHECK(o.status.last_rejected_id == 12);
   CHECK(o.status.reject_reason == S::REJECT_CAPACITY);
@@ -245,7 +214,7 @@ TEST_CASE("controller: stale needed data stops the robot within 3 ticks, in sim 
   Out o;
   core::HierarchyDescription d = Desc(5);
   d.data_mask = core::Bit(core::DataSource::kOdometry) | core::Bit(core::DataSource::kLaser);
-  c.OnHierarchy(Msg(d));
+  c.OnHierarchy({}, d);
   dbhg::laser_t laser{};
   laser.count = 181;
   laser.header.utime = 0;
@@ -302,7 +271,7 @@ TEST_CASE("controller: stale needed data stops the robot within 3 ticks, in sim 
   }
   SECTION("data the hierarchy does not need is not watched") {
     core::HierarchyDescription other = Desc(6);  // odometry only
-    c.OnHierarchy(Msg(other));
+    c.OnHierarchy({}, other);
     c.OnOdometry(Odometry(1'300'000, 0.0), 0);
     c.Tick(1'300'000, 1'300'000, 13, &o.cmd, &o.status);
     CHECK(o.status.hierarchy_id == 6);
@@ -315,7 +284,8 @@ struct MemqRig {
   std::unique_ptr<controller::ControllerNode> node;
   std::unique_ptr<bus::Publisher<dbhg::frame_t>> frame_pub;
   std::unique_ptr<bus::Publisher<dbhg::odometry_t>> odom_pub;
-  std::unique_ptr<bus::Publisher<dbhg::ubf_hierarchy_t>> hier_pub;
+  std::unique_ptr<bus::HierarchyPublisher> hier_pub;
+  std::unique_ptr<bus::Publisher<dbhg::ubf_hierarchy_t>> raw_hier_pub;
   std::unique_ptr<bus::Subscriber<dbhg::cmd_t>> cmd_sub;
   std::unique_ptr<bus::Subscriber<dbhg::ubf_status_t>> status_sub;
   std::vector<dbhg::cmd_t> cmds;
@@ -329,7 +299,8 @@ struct MemqRig {
     bus::Bus* b = node->bus();
     frame_pub = std::make_unique<bus::Publisher<dbhg::frame_t>>(b, bus::kChannelFrame);
     odom_pub = std::make_unique<bus::Publisher<dbhg::odometry_t>>(b, bus::kChannelOdometry);
-    hier_pub = std::make_unique<bus::Publisher<dbhg::ubf_hierarchy_t>>(b, bus::kChannelHierarchy);
+    hier_pub = std::make_unique<bus::HierarchyPublisher>(b, bus::kChannelHierarchy);
+    raw_hier_pub = std::make_unique<bus::Publisher<dbhg::ubf_hierarchy_t>>(b, bus::kChannelHierarchy);
     cmd_sub = std::make_unique<bus::Subscriber<dbhg::cmd_t>>(
         b, bus::kChannelCmd, [this](const dbhg::cmd_t& m) { cmds.push_back(m); });
     status_sub = std::make_unique<bus::Subscriber<dbhg::ubf_status_t>>(
@@ -357,7 +328,7 @@ struct MemqRig {
 TEST_CASE("node: lockstep ticks once per frame; a repeated frame gets the same command",
           "[controller]") {
   MemqRig rig(Mode::kLockstep);
-  rig.hier_pub->Publish(Msg(Desc(21)));
+  rig.hier_pub->Publish({}, Desc(21));
   rig.Drain();
   rig.Frame(0);
   REQUIRE(rig.cmds.size() == 1);
@@ -388,9 +359,10 @@ TEST_CASE("node: lockstep ticks once per frame; a repeated frame gets the same c
 TEST_CASE("node: a hierarchy over capacity on the bus is rejected with its reason",
           "[controller]") {
   MemqRig rig(Mode::kLockstep);
-  dbhg::ubf_hierarchy_t big = Msg(Desc(31));
-  big.node_count = 33;
-  rig.hier_pub->Publish(big);
+  dbhg::ubf_hierarchy_t big = test::ToLcm(Desc(31));
+  big.node_count = core::kMaxNodes + 1;
+  big.nodes.resize(static_cast<std::size_t>(big.node_count), big.nodes.back());
+  rig.raw_hier_pub->Publish(big);
   rig.Drain();
   rig.Frame(0);
   REQUIRE(rig.statuses.size() == 1);
@@ -422,7 +394,7 @@ TEST_CASE("controller: where the robot has been outlives the hierarchy, and the 
           "[controller]") {
   Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
   Out o;
-  c.OnHierarchy(Msg(Desc(5)));
+  c.OnHierarchy({}, Desc(5));
   std::int64_t t = 100'000;
   double last_x = 0.0;
   for (int i = 0; i <= 30; ++i, t += 100'000) {
@@ -437,7 +409,7 @@ TEST_CASE("controller: where the robot has been outlives the hierarchy, and the 
   CHECK(visited >= 7 * 3);
   // The next OP's hierarchy, then the hierarchy cleared: the grid is the controller's, not the
   // hierarchy's.
-  c.OnHierarchy(Msg(Desc(6)));
+  c.OnHierarchy({}, Desc(6));
   c.Tick(t, t, t / 100'000, &o.cmd, &o.status);
   REQUIRE(c.running_id() == 6);
   CHECK(c.state().visits.VisitedCells() == visited);

@@ -84,23 +84,28 @@ class Huge final : public core::Behavior {
 };
 
 /// "x-above": odometry x > params.x (unknown while odometry was never received).
-inline core::ConditionValue XAbove(const core::State& s, const core::Params& p) noexcept {
+struct XAboveArgs {
+  double x = 0.0;
+};
+inline core::ConditionValue XAbove(const core::State& s, const XAboveArgs& a) noexcept {
   if (s.odometry.stamp_us == core::kNever) return core::ConditionValue::kUnknown;
-  return core::FromBool(s.odometry.pose.x_m > p.NumberOr("x", 0.0));
+  return core::FromBool(s.odometry.pose.x_m > a.x);
 }
-inline const char* XAboveCheck(const core::Params& p) noexcept {
-  return p.Number("x").has_value() ? nullptr : "needs a number 'x'";
+inline const char* XAboveConfigure(const core::Params& p, XAboveArgs* a) noexcept {
+  if (!p.Number("x").has_value()) return "needs a number 'x'";
+  a->x = *p.Number("x");
+  return nullptr;
 }
 /// "holding": the gripper holds something.
-inline core::ConditionValue Holding(const core::State& s, const core::Params& /*p*/) noexcept {
+inline core::ConditionValue Holding(const core::State& s, const core::NoArgs& /*a*/) noexcept {
   return core::FromBool(s.gripper.holding);
 }
 
 inline void RegisterFakes(core::Registry* r) {
   r->behaviors.Add<Scripted>("scripted");
   r->behaviors.Add<Huge>("huge");
-  r->predicates.Add("x-above", &XAbove, &XAboveCheck);
-  r->predicates.Add("holding", &Holding);
+  r->predicates.Add<XAbove, XAboveConfigure>("x-above");
+  r->predicates.Add<Holding>("holding");
 }
 
 }  // namespace dbhg::test

@@ -1,14 +1,14 @@
 # lcmtypes/ and the bus transport: round trips for every type, zero-allocation publish and
 # receive over UDP, lcm-spy and Java decoding of C++ traffic.
-add_executable(lcmtypes_tests test_lcmtypes.cc)
-target_link_libraries(lcmtypes_tests PRIVATE dbhg::bus dbhg_catch_main)
+add_executable(lcmtypes_tests test_lcmtypes.cc test_hierarchy_codec.cc)
+target_link_libraries(lcmtypes_tests PRIVATE dbhg::hierarchy_codec dbhg_catch_main)
 target_include_directories(lcmtypes_tests PRIVATE ${PROJECT_SOURCE_DIR})
 dbhg_target_warnings(lcmtypes_tests)
 catch_discover_tests(lcmtypes_tests PROPERTIES LABELS "lcmtypes")
 
 # The allocation counter replaces malloc: its own executable, left out of sanitizer runs.
 add_executable(lcmtypes_alloc_tests test_bus_alloc.cc)
-target_link_libraries(lcmtypes_alloc_tests PRIVATE dbhg::bus dbhg_catch_main)
+target_link_libraries(lcmtypes_alloc_tests PRIVATE dbhg::hierarchy_codec dbhg_catch_main)
 target_include_directories(lcmtypes_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR})
 dbhg_target_warnings(lcmtypes_alloc_tests)
 add_test(NAME lcmtypes.bus_zero_allocation COMMAND ${DBHG_NETNS_RUN} $<TARGET_FILE:lcmtypes_alloc_tests>)
@@ -16,7 +16,7 @@ set_tests_properties(lcmtypes.bus_zero_allocation PROPERTIES
   LABELS "lcmtypes;alloc;netns" ENVIRONMENT "G_SLICE=always-malloc" TIMEOUT 120)
 
 add_executable(dbhg_publish_samples publish_samples.cc)
-target_link_libraries(dbhg_publish_samples PRIVATE dbhg::bus)
+target_link_libraries(dbhg_publish_samples PRIVATE dbhg::hierarchy_codec)
 target_include_directories(dbhg_publish_samples PRIVATE ${PROJECT_SOURCE_DIR})
 dbhg_target_warnings(dbhg_publish_samples)
 

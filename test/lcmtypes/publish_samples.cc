@@ -7,6 +7,7 @@
 #include <cstring>
 #include <string>
 #include <thread>
+#include <type_traits>
 
 #include "lcmtypes/bus/bus.h"
 #include "test/lcmtypes/samples.h"
@@ -64,8 +65,16 @@ int main(int argc, char** argv) {
     dbhg::samples::ForEachChannel(
         [&](const char* channel, const auto& msg) {
           using T = std::decay_t<decltype(msg)>;
-          dbhg::bus::Publisher<T> pub(bus.get(), channel);
-          if (!pub.Publish(msg)) ++failures;
+          if constexpr (std::is_same_v<T, dbhg::ubf_hierarchy_t>) {
+            // UBF_HIERARCHY as the sequencer sends it: the codec's bytes, not lcm-gen's.
+            const auto bytes = dbhg::samples::HierarchyBytes(r);
+            if (bytes.empty() || !dbhg::bus::PublishRaw(bus.get(), channel, bytes.data(), bytes.size())) {
+              ++failures;
+            }
+          } else {
+            dbhg::bus::Publisher<T> pub(bus.get(), channel);
+            if (!pub.Publish(msg)) ++failures;
+          }
         },
         r);
     std::printf("round %d: published %d channels\n", r + 1, dbhg::samples::kChannelCount);

@@ -6,8 +6,11 @@
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <vector>
 
+#include "core/hierarchy_description.h"
 #include "dbhg/blobs_t.hpp"
 #include "dbhg/bumpers_t.hpp"
 #include "dbhg/cmd_t.hpp"
@@ -26,6 +29,7 @@
 #include "dbhg/ubf_status_t.hpp"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/channels.h"
+#include "lcmtypes/bus/hierarchy_codec.h"
 
 namespace dbhg::samples {
 
@@ -186,48 +190,68 @@ inline void Fill(dbhg::truth_t* m, std::int64_t seq = 7) {
   m->delivered = 2;
 }
 
-inline void FillParam(dbhg::ubf_param_t* p, int i) {
-  bus::SetName(p->name, ("param_" + std::to_string(i)).c_str());
-  p->is_text = (i % 2) == 1;
-  p->value = 0.5 * i;
-  bus::SetName(p->text, p->is_text ? "yellow" : "");
+// A 31-byte name: `stem` padded with its index.
+inline std::string Name31(const std::string& stem, int i) {
+  std::string n = stem + std::to_string(i);
+  n.resize(31, '_');
+  return n;
 }
 
-/// A full-capacity hierarchy: 32 nodes, 32 conditions, 8 params and 8 gates each.
-inline void Fill(dbhg::ubf_hierarchy_t* m, std::int64_t seq = 7) {
-  Fill(&m->header, seq);
-  m->hierarchy_id = 1'700'000'000'000LL + seq;
-  m->clear = false;
-  bus::SetName(m->name, "Find/Get");
-  m->data_mask = dbhg::ubf_hierarchy_t::DATA_LASER | dbhg::ubf_hierarchy_t::DATA_SONAR;
-  m->seed = 1234;
-  m->node_count = dbhg::ubf_hierarchy_t::MAX_NODES;
-  for (int i = 0; i < m->node_count; ++i) {
-    auto& n = m->nodes[i];
-    n.kind = i == 0 ? dbhg::ubf_node_t::KIND_ARBITER : dbhg::ubf_node_t::KIND_BEHAVIOR;
-    n.parent = static_cast<std::int16_t>(i == 0 ? -1 : 0);
-    bus::SetName(n.type, i == 0 ? "utility_fusion" : "around_obstacle");
-    bus::SetName(n.name, ("Behavior" + std::to_string(i)).c_str());
-    n.rank = i % 3;
-    n.seq = 1;
-    n.vote_min = 0.0F;
-    n.vote_max = 7.0F;
-    n.controls = dbhg::ubf_hierarchy_t::CONTROL_VELOCITY | dbhg::ubf_hierarchy_t::CONTROL_ROTATION_VELOCITY;
-    n.param_count = dbhg::ubf_node_t::MAX_PARAMS;
-    for (int p = 0; p < n.param_count; ++p) FillParam(&n.params[p], p);
-    n.gate_count = dbhg::ubf_node_t::MAX_GATES;
-    for (int g = 0; g < n.gate_count; ++g) {
-      n.gates[g].condition = static_cast<std::int8_t>(g);
-      n.gates[g].value = true;
+/// A full-capacity hierarchy: 256 nodes, 256 conditions, 128 distinct text parameters, 2048
+/// parameter references and 6144 gate terms, every name and text 31 bytes: the largest
+/// UBF_HIERARCHY (bus::kMaxHierarchyBytes).
+inline std::unique_ptr<core::HierarchyDescription> FullHierarchy(std::int64_t seq = 7) {
+  auto p = std::make_unique<core::HierarchyDescription>();
+  core::HierarchyDescription& d = *p;
+  d.id = 1'700'000'000'000LL + seq;
+  d.name.Assign(Name31("Find/Get", 0));
+  d.data_mask = dbhg::ubf_hierarchy_t::DATA_LASER | dbhg::ubf_hierarchy_t::DATA_SONAR;
+  d.seed = 1234;
+  const int refs_each = core::kMaxParamRefs / (core::kMaxNodes + core::kMaxConditions);
+  const int gates_each = core::kMaxGates / core::kMaxNodes;
+  auto param = [](int k, core::Params* out) {
+    k %= core::kMaxDistinctParams;
+    out->AddText(Name31("param_", k), Name31("yellow_", k));
+  };
+  for (int i = 0; i < core::kMaxNodes; ++i) {
+    core::NodeDescription* n = d.nodes.emplace();
+    n->kind = i == 0 ? core::NodeKind::kArbiter : core::NodeKind::kBehavior;
+    n->parent = i == 0 ? -1 : 0;
+    n->type.Assign(Name31(i == 0 ? "utility_fusion" : "around_obstacle", i));
+    n->name.Assign(Name31("Behavior", i));
+    n->rank = i % 3;
+    n->seq = 1;
+    n->vote_min = 0.0;
+    n->vote_max = 7.0;
+    n->controls = dbhg::ubf_hierarchy_t::CONTROL_VELOCITY |
+                  dbhg::ubf_hierarchy_t::CONTROL_ROTATION_VELOCITY;
+    for (int k = 0; k < refs_each; ++k) param(i * refs_each + k, &n->params);
+    for (int g = 0; g < gates_each; ++g) {
+      n->gates.push(core::GateTerm{static_cast<std::int16_t>((i + g * 32) % core::kMaxConditions), g % 2 == 0});
     }
   }
-  m->condition_count = dbhg::ubf_hierarchy_t::MAX_CONDITIONS;
-  for (int i = 0; i < m->condition_count; ++i) {
-    auto& c = m->conditions[i];
-    bus::SetName(c.name, ("condition-" + std::to_string(i)).c_str());
-    c.param_count = dbhg::ubf_node_t::MAX_PARAMS;
-    for (int p = 0; p < c.param_count; ++p) FillParam(&c.params[p], p);
+  for (int i = 0; i < core::kMaxConditions; ++i) {
+    core::ConditionDescription* c = d.conditions.emplace();
+    c->name.Assign(Name31("condition-", i));
+    for (int k = 0; k < refs_each; ++k) param(i * refs_each + k + 1, &c->params);
   }
+  return p;
+}
+
+/// FullHierarchy's datagram, as the codec writes it.
+inline std::vector<std::uint8_t> HierarchyBytes(std::int64_t seq = 7) {
+  bus::HierarchyEnvelope envelope;
+  envelope.utime = 1'000'000 + seq * 100'000;
+  envelope.seq = seq;
+  envelope.frame = seq;
+  std::string error;
+  return bus::EncodeHierarchy(envelope, *FullHierarchy(seq), &error);
+}
+
+/// The same read by lcm-gen's decoder (what lcm-spy's C++ and Java peers read).
+inline void Fill(dbhg::ubf_hierarchy_t* m, std::int64_t seq = 7) {
+  const std::vector<std::uint8_t> bytes = HierarchyBytes(seq);
+  m->decode(bytes.data(), 0, static_cast<int>(bytes.size()));
 }
 
 inline void Fill(dbhg::ubf_status_t* m, std::int64_t seq = 7) {

@@ -40,6 +40,30 @@ bool RoundTrip(dbhg::bus::Bus* bus, Loop<T>* loop, Counts* counts) {
   return counts->received == before + 1;
 }
 
+// UBF_HIERARCHY through its own codec: the full-capacity hierarchy, encoded from a preallocated
+// buffer and decoded into a preallocated description.
+struct HierarchyLoop {
+  HierarchyLoop(dbhg::bus::Bus* bus, const char* channel, Counts* counts)
+      : pub(bus, channel),
+        sub(bus, channel,
+            [counts](const dbhg::bus::HierarchyEnvelope&, const dbhg::core::HierarchyDescription&) {
+              ++counts->received;
+            }),
+        desc(dbhg::samples::FullHierarchy()) {}
+  dbhg::bus::HierarchyPublisher pub;
+  dbhg::bus::HierarchySubscriber sub;
+  std::unique_ptr<dbhg::core::HierarchyDescription> desc;
+  dbhg::bus::HierarchyEnvelope envelope;
+};
+
+bool RoundTrip(dbhg::bus::Bus* bus, HierarchyLoop* loop, Counts* counts) {
+  const int before = counts->received;
+  ++loop->envelope.seq;
+  if (!loop->pub.Publish(loop->envelope, *loop->desc)) return false;
+  for (int tries = 0; tries < 100 && counts->received == before; ++tries) bus->Handle(50);
+  return counts->received == before + 1;
+}
+
 }  // namespace
 
 TEST_CASE("publish and receive of the fixed-array types do not allocate", "[lcmtypes][alloc]") {
@@ -57,7 +81,7 @@ TEST_CASE("publish and receive of the fixed-array types do not allocate", "[lcmt
   Loop<dbhg::frame_t> frame(bus.get(), dbhg::bus::kChannelFrame, &counts);
   Loop<dbhg::power_t> power(bus.get(), dbhg::bus::kChannelPower, &counts);
   Loop<dbhg::cmd_t> cmd(bus.get(), dbhg::bus::kChannelCmd, &counts);
-  Loop<dbhg::ubf_hierarchy_t> hierarchy(bus.get(), dbhg::bus::kChannelHierarchy, &counts);
+  HierarchyLoop hierarchy(bus.get(), dbhg::bus::kChannelHierarchy, &counts);
   Loop<dbhg::ubf_status_t> status(bus.get(), dbhg::bus::kChannelUbfStatus, &counts);
 
   auto round = [&]() {

@@ -36,7 +36,10 @@ void Corrupt(dbhg::cmd_t* m) { m->gripper = 9; }
 void Corrupt(dbhg::device_cmd_t* m) { m->count = dbhg::device_t::COUNT + 1; }
 void Corrupt(dbhg::power_t* m) { m->count = dbhg::device_t::COUNT + 1; }
 void Corrupt(dbhg::truth_t* m) { m->target_count = 17; }
-void Corrupt(dbhg::ubf_hierarchy_t* m) { m->node_count = dbhg::ubf_hierarchy_t::MAX_NODES + 1; }
+void Corrupt(dbhg::ubf_hierarchy_t* m) {
+  m->node_count = dbhg::ubf_hierarchy_t::MAX_NODES + 1;
+  m->nodes.resize(static_cast<std::size_t>(m->node_count), m->nodes.back());
+}
 void Corrupt(dbhg::ubf_status_t* m) { m->condition_count = dbhg::ubf_hierarchy_t::MAX_CONDITIONS + 1; }
 void Corrupt(dbhg::op_t* m) { m->policy = 9; }
 void Corrupt(dbhg::dbhg_status_t* m) { m->items.at(0).status = 99; }
@@ -48,7 +51,11 @@ bool CorruptNegative(dbhg::sonar_t* m) { m->count = -1; return true; }
 bool CorruptNegative(dbhg::laser_t* m) { m->count = -1; return true; }
 bool CorruptNegative(dbhg::blobs_t* m) { m->count = -1; return true; }
 bool CorruptNegative(dbhg::bumpers_t* m) { m->count = -1; return true; }
-bool CorruptNegative(dbhg::ubf_hierarchy_t* m) { m->condition_count = -1; return true; }
+bool CorruptNegative(dbhg::ubf_hierarchy_t* m) {
+  m->condition_count = -1;
+  m->conditions.clear();
+  return true;
+}
 
 std::unique_ptr<dbhg::bus::Bus> MemqBus() {
   std::string error;

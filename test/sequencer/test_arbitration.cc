@@ -35,10 +35,19 @@ seq::PlannedBehavior Planned(const seq::BehaviorDesc& d, int rank, int seq_step,
   return p;
 }
 
-std::vector<std::string> Names(const seq::Hierarchy& h) {
+std::vector<std::string> Names(const dbhg::core::HierarchyDescription& h) {
   std::vector<std::string> out;
-  for (const auto& n : h.nodes) out.push_back(n.name);
+  for (const auto& n : h.nodes) out.emplace_back(n.name.view());
   return out;
+}
+
+std::string Build(const std::vector<seq::PlannedBehavior>& plan,
+                  const std::vector<std::string>& extra, dbhg::core::HierarchyDescription* h) {
+  std::string error;
+  const std::string root = seq::BuildHierarchy(plan, extra, {}, h, &error);
+  INFO(error);
+  CHECK(error.empty());
+  return root;
 }
 
 }  // namespace
@@ -49,12 +58,12 @@ TEST_CASE("behaviors sharing a control form one highest_activation group", "[arb
   const auto sao = Desc("SonarAroundObstacle", {Control::kVelocity, Control::kRotationVelocity}, 4);
   const std::vector<seq::PlannedBehavior> plan = {Planned(go, 1, 1, 0), Planned(lao, 2, 1, 1),
                                                   Planned(sao, 2, 1, 2)};
-  seq::Hierarchy h;
-  CHECK(seq::BuildHierarchy(plan, {}, {}, &h) == "highest_activation");
+  dbhg::core::HierarchyDescription h;
+  CHECK(Build(plan, {}, &h) == "highest_activation");
   // Rank first (larger first), then the maximum vote.
   CHECK(Names(h) == std::vector<std::string>{"root", "LaserAroundObstacle",
                                              "SonarAroundObstacle", "GoToXY"});
-  CHECK(h.nodes[0].kind == seq::HierarchyNode::Kind::kArbiter);
+  CHECK(h.nodes[0].kind == dbhg::core::NodeKind::kArbiter);
   CHECK(h.nodes[0].rank == 2);
   CHECK(h.nodes[0].vote_max == 7);
   for (std::size_t i = 1; i < h.nodes.size(); ++i) CHECK(h.nodes[i].parent == 0);
@@ -72,8 +81,8 @@ TEST_CASE("disjoint controls: utility_fusion over groups, lone members sit under
       Planned(grab, 1, 2, 3), Planned(release, 1, 2, 4)};
   const auto groups = seq::ControlGroups(plan);
   REQUIRE(groups.size() == 3);
-  seq::Hierarchy h;
-  CHECK(seq::BuildHierarchy(plan, {}, {}, &h) == "utility_fusion");
+  dbhg::core::HierarchyDescription h;
+  CHECK(Build(plan, {}, &h) == "utility_fusion");
   // Child order: rank, vote, seq, description order. LocateTarget (vote 5, seq 1) leads.
   CHECK(Names(h) == std::vector<std::string>{"root", "LocateTarget", "group-2", "ApproachTarget",
                                              "WallFollow", "group-3", "Grab", "Release"});
@@ -99,16 +108,16 @@ TEST_CASE("control sharing is transitive", "[arbitration]") {
   const std::vector<seq::PlannedBehavior> plan = {Planned(a, 1, 1, 0), Planned(b, 1, 1, 1),
                                                   Planned(c, 1, 1, 2)};
   CHECK(seq::ControlGroups(plan).size() == 1);
-  seq::Hierarchy h;
-  CHECK(seq::BuildHierarchy(plan, {}, {}, &h) == "highest_activation");
+  dbhg::core::HierarchyDescription h;
+  CHECK(Build(plan, {}, &h) == "highest_activation");
 }
 
 TEST_CASE("a lone behavior sits under highest_activation (Table 6c)", "[arbitration]") {
   const auto r = Desc("Release", {Control::kGripper}, 5, {dbhg::core::DataSource::kGripper});
   seq::PlannedBehavior p = Planned(r, 1, 1, 0);
   p.gates = {{"carrying", true}};
-  seq::Hierarchy h;
-  CHECK(seq::BuildHierarchy({p}, {"gripper-open", "carrying"}, {}, &h) == "highest_activation");
+  dbhg::core::HierarchyDescription h;
+  CHECK(Build({p}, {"gripper-open", "carrying"}, &h) == "highest_activation");
   REQUIRE(h.nodes.size() == 2);
   CHECK(h.nodes[1].name == "Release");
   CHECK(h.nodes[1].type == "impl_Release");
@@ -116,16 +125,18 @@ TEST_CASE("a lone behavior sits under highest_activation (Table 6c)", "[arbitrat
   REQUIRE(h.conditions.size() == 2);
   CHECK(h.conditions[0].name == "carrying");
   CHECK(h.conditions[1].name == "gripper-open");
-  CHECK(h.nodes[1].gates == std::vector<std::pair<int, bool>>{{0, true}});
+  REQUIRE(h.nodes[1].gates.size() == 1);
+  CHECK(h.nodes[1].gates[0].condition == 0);
+  CHECK(h.nodes[1].gates[0].value);
   CHECK(h.data_mask == dbhg::core::Bit(dbhg::core::DataSource::kGripper));
 }
 
 TEST_CASE("a full tie is broken by the planner's description order", "[arbitration]") {
   const auto x = Desc("X", {Control::kVelocity}, 3);
   const auto y = Desc("Y", {Control::kVelocity}, 3);
-  seq::Hierarchy h1, h2;
-  seq::BuildHierarchy({Planned(x, 1, 1, 1), Planned(y, 1, 1, 0)}, {}, {}, &h1);
-  seq::BuildHierarchy({Planned(y, 1, 1, 0), Planned(x, 1, 1, 1)}, {}, {}, &h2);
+  dbhg::core::HierarchyDescription h1, h2;
+  Build({Planned(x, 1, 1, 1), Planned(y, 1, 1, 0)}, {}, &h1);
+  Build({Planned(y, 1, 1, 0), Planned(x, 1, 1, 1)}, {}, &h2);
   CHECK(Names(h1) == std::vector<std::string>{"root", "Y", "X"});
   CHECK(Names(h1) == Names(h2));
 }

@@ -324,7 +324,7 @@ TEST_CASE("executive: resends on its clock, duplicate OPs ignored, DBHG_STATUS c
   CHECK(out.hierarchies[2].hierarchy_id == 77);
 
   // Echo: running. Conditions by index in the hierarchy's monitored order.
-  const Hierarchy* sent = exec.SentHierarchy(77);
+  const dbhg::core::HierarchyDescription* sent = exec.SentHierarchy(77);
   REQUIRE(sent != nullptr);
   ControllerStatus status;
   status.hierarchy_id = 77;
@@ -367,7 +367,7 @@ TEST_CASE("executive: UNKNOWN never completes, and a reset cancels the queue", "
   exec.OnOp(0, DropOp(1), OpCommand::kEnqueue);
   exec.OnOp(0, DropOp(2), OpCommand::kEnqueue);
   const std::int64_t id = exec.dispatched_id();
-  const Hierarchy* sent = exec.SentHierarchy(id);
+  const dbhg::core::HierarchyDescription* sent = exec.SentHierarchy(id);
   REQUIRE(sent != nullptr);
   ControllerStatus status;
   status.hierarchy_id = id;
@@ -499,7 +499,7 @@ TEST_CASE("executive: a resent OP (reset or enqueue, running or finished) is not
   exec.OnPower(0, AllPublishing());
   exec.OnOp(0, DropOp(5), OpCommand::kReset);
   const std::int64_t id = exec.dispatched_id();
-  const Hierarchy* sent = exec.SentHierarchy(id);
+  const dbhg::core::HierarchyDescription* sent = exec.SentHierarchy(id);
   REQUIRE(sent != nullptr);
   ControllerStatus status;
   status.hierarchy_id = id;

@@ -1,142 +1,158 @@
 // The executive's LCM conversions: hierarchies checked against UBF_HIERARCHY's capacities and
-// 31-byte names, DBHG_OP read into an Op, P2AT_POWER and UBF_STATUS read, P2AT_DEVICE_CMD filled.
+// encoded (read back with lcm-gen's decoder), DBHG_OP read into an Op, P2AT_POWER and UBF_STATUS read, P2AT_DEVICE_CMD filled.
 
 #include <catch2/catch.hpp>
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "lcmtypes/bus/bus.h"
+#include "sequencer/arbitration.h"
 #include "sequencer/hierarchy_msg.h"
 #include "sequencer/robot_clock.h"
 
 namespace dbhg::sequencer {
 namespace {
 
-Hierarchy TwoBehaviors() {
-  Hierarchy h;
-  HierarchyNode root;
-  root.kind = HierarchyNode::Kind::kArbiter;
+std::unique_ptr<core::HierarchyDescription> TwoBehaviors() {
+  auto p = std::make_unique<core::HierarchyDescription>();
+  core::HierarchyDescription& h = *p;
+  core::NodeDescription root;
+  root.kind = core::NodeKind::kArbiter;
   root.parent = -1;
-  root.type = "highest_activation";
-  root.name = "root";
+  root.type.Assign("highest_activation");
+  root.name.Assign("root");
   root.rank = 2;
-  h.nodes.push_back(root);
-  HierarchyNode a;
+  h.nodes.push(root);
+  core::NodeDescription a;
   a.parent = 0;
-  a.type = "around_obstacle";
-  a.name = "SonarAroundObstacle";
+  a.type.Assign("around_obstacle");
+  a.name.Assign("SonarAroundObstacle");
   a.rank = 2;
   a.vote_max = 7;
   a.controls = core::Bit(core::Control::kVelocity) | core::Bit(core::Control::kRotationVelocity);
-  a.params["sensor"] = ParamValue{true, 0.0, "sonar"};
-  a.params["threshold_m"] = ParamValue{false, 0.6, ""};
-  a.gates.push_back({0, true});
-  h.nodes.push_back(a);
-  HierarchyNode b = a;
-  b.type = "goto_xyt";
-  b.name = "GoToXYT";
+  a.params.AddText("sensor", "sonar");
+  a.params.AddNumber("threshold_m", 0.6);
+  a.gates.push({0, true});
+  h.nodes.push(a);
+  core::NodeDescription b = a;
+  b.type.Assign("goto_xyt");
+  b.name.Assign("GoToXYT");
   b.rank = 1;
-  b.params.clear();
+  b.params.Clear();
   b.gates.clear();
-  h.nodes.push_back(b);
-  h.conditions.push_back({"not-carrying", {}});
-  h.conditions.push_back({"desired-x-location", {{"x", ParamValue{false, 5.5, ""}}}});
+  h.nodes.push(b);
+  h.conditions.emplace()->name.Assign("not-carrying");
+  core::ConditionDescription* x = h.conditions.emplace();
+  x->name.Assign("desired-x-location");
+  x->params.AddNumber("x", 5.5);
   h.data_mask = core::Bit(core::DataSource::kSonar) | core::Bit(core::DataSource::kPosition);
-  return h;
+  return p;
 }
 
-TEST_CASE("a hierarchy converts to UBF_HIERARCHY field by field", "[executive_msg]") {
+// What lcm-gen's own C++ decoder (the tools' readers, the recorder) reads from the bytes.
+dbhg::ubf_hierarchy_t Decoded(const std::vector<std::uint8_t>& bytes) {
+  dbhg::ubf_hierarchy_t m;
+  REQUIRE(m.decode(bytes.data(), 0, static_cast<int>(bytes.size())) ==
+          static_cast<int>(bytes.size()));
+  return m;
+}
+
+
+TEST_CASE("a hierarchy travels as UBF_HIERARCHY field by field", "[executive_msg]") {
   HierarchyDispatch d;
   d.hierarchy_id = 123456789012345;
   d.name = "Deliver";
-  d.hierarchy = TwoBehaviors();
-  auto msg = std::make_unique<dbhg::ubf_hierarchy_t>();
+  d.hierarchy = *TwoBehaviors();
+  std::vector<std::uint8_t> bytes;
   std::string error;
-  REQUIRE(ToMessage(d, 5, 6, msg.get(), &error));
-  CHECK(bus::Check(*msg) == nullptr);
-  CHECK(msg->hierarchy_id == 123456789012345);
-  CHECK_FALSE(msg->clear);
-  CHECK(bus::GetName(msg->name) == "Deliver");
-  CHECK(msg->node_count == 3);
-  CHECK(msg->nodes[0].kind == dbhg::ubf_node_t::KIND_ARBITER);
-  CHECK(msg->nodes[0].parent == -1);
-  CHECK(bus::GetName(msg->nodes[0].type) == "highest_activation");
-  CHECK(msg->nodes[1].kind == dbhg::ubf_node_t::KIND_BEHAVIOR);
-  CHECK(bus::GetName(msg->nodes[1].name) == "SonarAroundObstacle");
-  CHECK(msg->nodes[1].controls == (dbhg::ubf_hierarchy_t::CONTROL_VELOCITY |
-                                   dbhg::ubf_hierarchy_t::CONTROL_ROTATION_VELOCITY));
-  CHECK(msg->nodes[1].vote_max == Approx(7.0));
-  REQUIRE(msg->nodes[1].param_count == 2);
-  CHECK(bus::GetName(msg->nodes[1].params[0].name) == "sensor");
-  CHECK(msg->nodes[1].params[0].is_text);
-  CHECK(bus::GetName(msg->nodes[1].params[0].text) == "sonar");
-  CHECK(msg->nodes[1].params[1].value == Approx(0.6));
-  REQUIRE(msg->nodes[1].gate_count == 1);
-  CHECK(msg->nodes[1].gates[0].condition == 0);
-  CHECK(msg->nodes[1].gates[0].value);
-  CHECK(msg->condition_count == 2);
-  CHECK(bus::GetName(msg->conditions[1].name) == "desired-x-location");
-  CHECK(msg->conditions[1].params[0].value == Approx(5.5));
-  CHECK(msg->data_mask ==
+  REQUIRE(EncodeDispatch(d, 5, 6, &bytes, &error));
+  const dbhg::ubf_hierarchy_t msg = Decoded(bytes);
+  CHECK(bus::Check(msg) == nullptr);
+  CHECK(msg.header.utime == 5);
+  CHECK(msg.header.seq == 6);
+  CHECK(msg.hierarchy_id == 123456789012345);
+  CHECK(msg.seed == 123456789012345);
+  CHECK_FALSE(msg.clear);
+  CHECK(bus::GetName(msg.name) == "Deliver");
+  CHECK(msg.node_count == 3);
+  CHECK(msg.nodes[0].kind == dbhg::ubf_node_t::KIND_ARBITER);
+  CHECK(msg.nodes[0].parent == -1);
+  CHECK(bus::GetName(msg.nodes[0].type) == "highest_activation");
+  CHECK(msg.nodes[1].kind == dbhg::ubf_node_t::KIND_BEHAVIOR);
+  CHECK(bus::GetName(msg.nodes[1].name) == "SonarAroundObstacle");
+  CHECK(msg.nodes[1].controls == (dbhg::ubf_hierarchy_t::CONTROL_VELOCITY |
+                                  dbhg::ubf_hierarchy_t::CONTROL_ROTATION_VELOCITY));
+  CHECK(msg.nodes[1].vote_max == Approx(7.0));
+  // Parameters are one table of distinct entries that nodes and conditions index.
+  REQUIRE(msg.param_count == 3);
+  REQUIRE(msg.nodes[1].param_count == 2);
+  const auto& sensor = msg.params[static_cast<std::size_t>(msg.nodes[1].params[0])];
+  CHECK(bus::GetName(sensor.name) == "sensor");
+  CHECK(sensor.is_text);
+  CHECK(bus::GetName(sensor.text) == "sonar");
+  CHECK(msg.params[static_cast<std::size_t>(msg.nodes[1].params[1])].value == Approx(0.6));
+  REQUIRE(msg.nodes[1].gate_count == 1);
+  CHECK(msg.nodes[1].gates[0].condition == 0);
+  CHECK(msg.nodes[1].gates[0].value);
+  CHECK(msg.condition_count == 2);
+  CHECK(bus::GetName(msg.conditions[1].name) == "desired-x-location");
+  REQUIRE(msg.conditions[1].param_count == 1);
+  CHECK(msg.params[static_cast<std::size_t>(msg.conditions[1].params[0])].value == Approx(5.5));
+  CHECK(msg.data_mask ==
         (dbhg::ubf_hierarchy_t::DATA_SONAR | dbhg::ubf_hierarchy_t::DATA_POSITION));
-  // Encoded size stays under one UDP datagram at full capacity (DESIGN.md section 12).
-  dbhg::ubf_hierarchy_t full{};
-  full.node_count = 32;
-  full.condition_count = 32;
-  CHECK(full.getEncodedSize() < 65499);
+  // Only what is used travels: lcm-gen re-encodes the same bytes.
+  CHECK(static_cast<std::size_t>(msg.getEncodedSize()) == bytes.size());
+  CHECK(bytes.size() < 400);
 
   HierarchyDispatch clear;
   clear.hierarchy_id = 9;
   clear.clear = true;
-  REQUIRE(ToMessage(clear, 0, 0, msg.get(), &error));
-  CHECK(msg->clear);
-  CHECK(msg->node_count == 0);
-  CHECK(msg->hierarchy_id == 9);
+  REQUIRE(EncodeDispatch(clear, 0, 0, &bytes, &error));
+  const dbhg::ubf_hierarchy_t cleared = Decoded(bytes);
+  CHECK(cleared.clear);
+  CHECK(cleared.node_count == 0);
+  CHECK(cleared.hierarchy_id == 9);
 }
 
 TEST_CASE("names must fit 31 bytes, capacities and shape are checked", "[executive_msg]") {
   std::string error;
-  Hierarchy h = TwoBehaviors();
-  h.nodes[1].name = std::string(31, 'n');
-  CHECK(CheckFits(h, "Deliver", &error));
-  h.nodes[1].name = std::string(32, 'n');
-  CHECK_FALSE(CheckFits(h, "Deliver", &error));
-  CHECK(error.find("32 bytes") != std::string::npos);
-
-  h = TwoBehaviors();
-  CHECK_FALSE(CheckFits(h, std::string(40, 'o'), &error));
+  auto h = TwoBehaviors();
+  CHECK(CheckFits(*h, "Deliver", &error));
+  CHECK_FALSE(CheckFits(*h, std::string(40, 'o'), &error));
   CHECK(error.find("OP name") != std::string::npos);
 
+  // Names and texts are checked when the planner's strings enter the description.
+  ParamMap params;
+  params["s"] = ParamValue{true, 0, std::string(33, 't')};
+  core::Params out;
+  CHECK_FALSE(ToCoreParams(params, "node", &out, &error));
+  CHECK(MonitorCondition(std::string(32, 'c'), {}, h.get(), &error) < 0);
+  params.clear();
+  for (int i = 0; i <= core::kMaxNodeParams; ++i) params["p" + std::to_string(i)] = ParamValue{};
+  CHECK_FALSE(ToCoreParams(params, "node", &out, &error));
+  CHECK(error.find("at most 16") != std::string::npos);
+
+  // The wire's totals: distinct parameters.
   h = TwoBehaviors();
-  h.conditions[0].name = std::string(32, 'c');
-  CHECK_FALSE(CheckFits(h, "Deliver", &error));
+  for (int i = 0; !h->conditions.full(); ++i) {
+    core::ConditionDescription* c = h->conditions.emplace();
+    c->name.Assign("c" + std::to_string(i));
+    c->params.AddNumber("x", i);
+    c->params.AddNumber("y", i);
+  }
+  CHECK_FALSE(CheckFits(*h, "Deliver", &error));
+  CHECK(error.find("distinct parameters") != std::string::npos);
 
   h = TwoBehaviors();
-  h.nodes[1].params["s"] = ParamValue{true, 0, std::string(33, 't')};
-  CHECK_FALSE(CheckFits(h, "Deliver", &error));
+  h->nodes[1].gates[0].condition = 2;  // only 2 conditions
+  CHECK_FALSE(CheckFits(*h, "Deliver", &error));
 
   h = TwoBehaviors();
-  while (h.nodes.size() < 33) h.nodes.push_back(h.nodes[2]);
-  CHECK_FALSE(CheckFits(h, "Deliver", &error));
-  CHECK(error.find("at most 32") != std::string::npos);
-
-  h = TwoBehaviors();
-  for (int i = 0; i < 9; ++i) h.nodes[1].gates.push_back({0, true});
-  CHECK_FALSE(CheckFits(h, "Deliver", &error));
-
-  h = TwoBehaviors();
-  h.nodes[1].gates[0].first = 2;  // only 2 conditions
-  CHECK_FALSE(CheckFits(h, "Deliver", &error));
-
-  h = TwoBehaviors();
-  h.nodes[2].parent = 2;  // not an earlier node
-  CHECK_FALSE(CheckFits(h, "Deliver", &error));
+  h->nodes[2].parent = 2;  // not an earlier node
+  CHECK_FALSE(CheckFits(*h, "Deliver", &error));
   CHECK(error.find("parent") != std::string::npos);
-
-  h = TwoBehaviors();
-  for (int i = 0; i < 9; ++i) h.nodes[2].params["p" + std::to_string(i)] = ParamValue{false, 1, ""};
-  CHECK_FALSE(CheckFits(h, "Deliver", &error));
 }
 
 dbhg::op_t Deliver() {

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -79,18 +81,20 @@ std::string AllExplanation(const seq::PlanResult& r) {
   return out;
 }
 
-const seq::HierarchyNode& Node(const seq::PlanResult& r, const std::string& name) {
+const dbhg::core::NodeDescription& Node(const seq::PlanResult& r, const std::string& name) {
   for (const auto& n : r.hierarchy.nodes) {
     if (n.name == name) return n;
   }
   FAIL("no node " << name);
-  return r.hierarchy.nodes.front();
+  return r.hierarchy.nodes[0];
 }
 
 bool HasGate(const seq::PlanResult& r, const std::string& node, const std::string& condition,
              bool value) {
   for (const auto& [index, v] : Node(r, node).gates) {
-    if (r.hierarchy.conditions[index].name == condition && v == value) return true;
+    if (r.hierarchy.conditions[static_cast<std::size_t>(index)].name == condition && v == value) {
+      return true;
+    }
   }
   return false;
 }
@@ -128,7 +132,7 @@ TEST_CASE("Find/Get: causal links from the active conditions, one achiever each"
   CHECK(r.composite.goals ==
         std::vector<std::string>{"EXPLORE", "VISUAL_TRACK_OBJECT", "GRAB_OBJECT"});
   // Parameters of the task reach the node and the monitored conditions.
-  CHECK(Node(r, "LocateTarget").params.at("color").text == "yellow");
+  CHECK(Node(r, "LocateTarget").params.Text("color") == std::optional<std::string_view>("yellow"));
 }
 
 TEST_CASE("resources choose the achiever: sonar only links SonarApproachTarget", "[planner]") {
@@ -338,14 +342,14 @@ TEST_CASE("a behavior serving several tasks gets all their params over its libra
   REQUIRE(r.status == seq::PlanStatus::kOk);
   const auto& both = Node(r, "Both");
   CHECK(both.rank == 2);
-  CHECK(both.params.at("x").number == 5.5);  // the task's x over the library's
-  CHECK(both.params.at("y").number == -5.5);
-  CHECK(both.params.at("theta").number == 0.0);
-  CHECK(both.params.at("threshold_m").number == 0.6);
-  CHECK(both.params.at("speed").number == 0.5);
+  CHECK(both.params.Number("x") == 5.5);  // the task's x over the library's
+  CHECK(both.params.Number("y") == -5.5);
+  CHECK(both.params.Number("theta") == 0.0);
+  CHECK(both.params.Number("threshold_m") == 0.6);
+  CHECK(both.params.Number("speed") == 0.5);
   // A behavior gets only the params of the tasks it serves.
-  CHECK(Node(r, "Driver").params.at("x").number == 5.5);
-  CHECK(Node(r, "Driver").params.count("threshold_m") == 0);
+  CHECK(Node(r, "Driver").params.Number("x") == 5.5);
+  CHECK(Node(r, "Driver").params.Find("threshold_m") == nullptr);
 }
 
 TEST_CASE("two tasks giving one parameter different values fail the OP, naming both", "[planner]") {
@@ -367,12 +371,13 @@ TEST_CASE("two tasks giving one parameter different values fail the OP, naming b
 
 TEST_CASE("a hierarchy beyond UBF_HIERARCHY's capacity fails with the figures", "[planner]") {
   std::string lib;
-  for (int i = 0; i < 33; ++i) {
+  // 256 achievers and the root: one node more than the controller holds.
+  for (int i = 0; i < dbhg::core::kMaxNodes; ++i) {
     lib += B("B" + std::to_string(i), "[]", "[]", "[g]", "[]", "[]", "[GOAL]");
   }
   const auto r = PlanText(lib, "ops:\n  - name: T\n    tasks: [{goal: GOAL}]\n");
   REQUIRE(r.status == seq::PlanStatus::kFailed);
-  CHECK_THAT(AllExplanation(r), Contains("exceeds UBF_HIERARCHY's capacity: 34 nodes > 32"));
+  CHECK_THAT(AllExplanation(r), Contains("exceeds UBF_HIERARCHY's capacity: more than 256 nodes"));
 }
 
 TEST_CASE("backtracking is exhaustive but bounded by the search budget", "[planner]") {

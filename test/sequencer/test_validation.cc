@@ -137,26 +137,26 @@ TEST_CASE("enumeration is bounded at 2^16 and the truncation is stated", "[valid
 TEST_CASE("Validate on a hand-built problem: sequence order is required", "[validation]") {
   // Two behaviors in separate groups; Late's step (seq 2) is reached before Early's (seq 1)
   // because nothing gates Late.
-  seq::Hierarchy h;
-  seq::HierarchyNode root;
-  root.kind = seq::HierarchyNode::Kind::kArbiter;
-  root.type = "utility_fusion";
-  root.name = "root";
-  h.nodes.push_back(root);
-  seq::HierarchyNode early;
+  dbhg::core::HierarchyDescription h;
+  dbhg::core::NodeDescription root;
+  root.kind = dbhg::core::NodeKind::kArbiter;
+  root.type.Assign("utility_fusion");
+  root.name.Assign("root");
+  h.nodes.push(root);
+  dbhg::core::NodeDescription early;
   early.parent = 0;
-  early.name = "Early";
+  early.name.Assign("Early");
   early.vote_max = 1;
   early.rank = 1;
   early.controls = dbhg::core::Bit(dbhg::core::Control::kCamera);
-  h.conditions.push_back({"ready", {}});
-  early.gates = {{0, true}};  // waits for `ready`, which Late adds
-  h.nodes.push_back(early);
-  seq::HierarchyNode late = early;
-  late.name = "Late";
+  h.conditions.emplace()->name.Assign("ready");
+  early.gates.push({0, true});  // waits for `ready`, which Late adds
+  h.nodes.push(early);
+  dbhg::core::NodeDescription late = early;
+  late.name.Assign("Late");
   late.gates.clear();
   late.controls = dbhg::core::Bit(dbhg::core::Control::kVelocity);
-  h.nodes.push_back(late);
+  h.nodes.push(late);
   seq::ValidationProblem p;
   p.hierarchy = &h;
   p.behaviors = {{1, {}, {"early-done"}, {}, false}, {2, {}, {"late-done", "ready"}, {}, false}};
@@ -169,8 +169,9 @@ TEST_CASE("Validate on a hand-built problem: sequence order is required", "[vali
   CHECK_THAT(explanation[0], Contains("goal LATE (seq 2) is reached at round 1, before an earlier "
                                       "sequence step"));
   // Gating Late on Early's completion fixes it.
-  h.conditions.push_back({"early-done", {}});
-  h.nodes[2].gates = {{1, true}};
+  h.conditions.emplace()->name.Assign("early-done");
+  h.nodes[2].gates.clear();
+  h.nodes[2].gates.push({1, true});
   p.behaviors[1].adds = {"late-done"};
   p.behaviors[0].adds = {"early-done", "ready"};
   h.nodes[1].gates.clear();

@@ -8,7 +8,7 @@ add_library(dbhg_deliberator_lib STATIC
   report.cc)
 add_library(dbhg::deliberator ALIAS dbhg_deliberator_lib)
 target_include_directories(dbhg_deliberator_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dbhg_deliberator_lib PUBLIC yaml-cpp)
+target_link_libraries(dbhg_deliberator_lib PUBLIC dbhg::objectives yaml-cpp)
 dbhg_target_warnings(dbhg_deliberator_lib)
 
 add_executable(dbhg_deliberator main.cc)

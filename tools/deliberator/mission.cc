@@ -1,6 +1,7 @@
 #include "tools/deliberator/mission.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 
@@ -22,26 +23,11 @@ std::string Join(const std::vector<std::string>& items, const char* sep) {
   return out;
 }
 
-const char* ItemStatusName(ItemStatus s) {
-  switch (s) {
-    case ItemStatus::kQueued:
-      return "queued";
-    case ItemStatus::kPlanned:
-      return "planned";
-    case ItemStatus::kPlanFailed:
-      return "plan_failed";
-    case ItemStatus::kDispatched:
-      return "dispatched";
-    case ItemStatus::kRunning:
-      return "running";
-    case ItemStatus::kComplete:
-      return "complete";
-    case ItemStatus::kFailed:
-      return "failed";
-    case ItemStatus::kCancelled:
-      return "cancelled";
-  }
-  return "?";
+// The summary's spelling of a status: the constant's name in lower case ("plan_failed").
+std::string StatusSpelling(ItemStatus s) {
+  std::string name = objectives::ItemStatusName(s);
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return name;
 }
 
 }  // namespace
@@ -151,7 +137,7 @@ void Mission::OnStatus(const StatusView& status, double wall_s) {
       Emit("item",
            {{"op_id", std::to_string(rec.op_id)},
             {"op", rec.name},
-            {"status", ItemStatusName(item->status)},
+            {"status", StatusSpelling(item->status)},
             {"hierarchy_id", std::to_string(item->hierarchy_id)},
             {"arbiter", item->arbiter},
             {"behaviors", Join(item->behaviors, ",")}},

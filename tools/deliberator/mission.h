@@ -32,26 +32,9 @@
 
 namespace dbhg::deliberator {
 
-/// dbhg_item_t status values.
-enum class ItemStatus : std::int8_t {
-  kQueued = 0,
-  kPlanned = 1,
-  kPlanFailed = 2,
-  kDispatched = 3,
-  kRunning = 4,
-  kComplete = 5,
-  kFailed = 6,
-  kCancelled = 7,
-};
-
-/// dbhg_status_t EXEC_* values.
-enum class ExecutiveState : std::int8_t {
-  kIdle = 0,
-  kSwitchingOn = 1,
-  kDispatching = 2,
-  kRunning = 3,
-  kAllStop = 4,
-};
+/// dbhg_item_t status values and dbhg_status_t EXEC_* (objectives/, shared with the sequencer).
+using objectives::ItemStatus;
+using ExecutiveState = objectives::ExecState;
 
 struct ItemView {
   std::int64_t op_id = 0;

@@ -137,9 +137,7 @@ class Reader {
 
 PowerPolicy ParsePolicyName(const Reader& r, const YAML::Node& node, const std::string& field) {
   const std::string name = r.String(node, field);
-  if (name == "none") return PowerPolicy::kNone;
-  if (name == "strict") return PowerPolicy::kStrict;
-  if (name == "lenient") return PowerPolicy::kLenient;
+  if (const auto policy = objectives::ParsePolicy(name)) return *policy;
   r.Fail(node, field, "unknown power policy '" + name + "'; valid: none, strict, lenient");
 }
 
@@ -453,18 +451,6 @@ StrategyKind ParseStrategy(const std::string& name) {
   }
   throw PlanError("--strategy: unknown strategy '" + name +
                   "'; valid: none, strict, lenient, predictive");
-}
-
-const char* PolicyName(PowerPolicy policy) {
-  switch (policy) {
-    case PowerPolicy::kNone:
-      return "none";
-    case PowerPolicy::kStrict:
-      return "strict";
-    case PowerPolicy::kLenient:
-      return "lenient";
-  }
-  return "?";
 }
 
 const char* ObjectiveName(Objective objective) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/vocabulary.h"
+#include "objectives/objectives.h"
 
 namespace dbhg::deliberator {
 
@@ -44,8 +45,9 @@ struct OpSpec {
   double timeout_s = 0.0;          ///< sim time after which the OP counts as stuck
 };
 
-/// The op_t POLICY_* values.
-enum class PowerPolicy : std::int8_t { kNone = 0, kStrict = 1, kLenient = 2 };
+/// The op_t POLICY_* values (objectives/, shared with the sequencer).
+using objectives::PowerPolicy;
+using objectives::PolicyName;
 
 enum class StrategyKind : std::uint8_t { kNone = 0, kStrict, kLenient, kPredictive };
 
@@ -114,7 +116,6 @@ Plan ParsePlan(const std::string& text, const std::string& path);
 const char* StrategyName(StrategyKind kind);
 /// @throws PlanError for anything but none, strict, lenient, predictive.
 StrategyKind ParseStrategy(const std::string& name);
-const char* PolicyName(PowerPolicy policy);
 const char* ObjectiveName(Objective objective);
 
 /// The OP of `op` for `target`: task params with the target's overrides applied.

@@ -1,0 +1,121 @@
+// A large plan end to end: a generated 2,000-behavior library planned by the sequencer,
+// encoded as UBF_HIERARCHY, decoded and accepted by the controller (controller::Controller with
+// a registry that knows the generated implementation and every condition the plan monitors).
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/controller/controller.h"
+#include "core/registry.h"
+#include "lcmtypes/bus/hierarchy_codec.h"
+#include "sequencer/hierarchy_msg.h"
+#include "sequencer/planner.h"
+#include "test/sequencer/generated_library.h"
+
+namespace {
+
+namespace seq = dbhg::sequencer;
+namespace core = dbhg::core;
+
+struct Stats {
+  int nodes = 0;
+  int conditions = 0;
+  int max_gates = 0;
+};
+
+Stats StatsOf(const core::HierarchyDescription& h) {
+  Stats s;
+  s.nodes = static_cast<int>(h.nodes.size());
+  s.conditions = static_cast<int>(h.conditions.size());
+  for (const auto& n : h.nodes) s.max_gates = std::max(s.max_gates, static_cast<int>(n.gates.size()));
+  return s;
+}
+
+TEST_CASE("large plans: node and gate counts of generated libraries", "[.probe]") {
+  for (int goals = 10; goals <= 80; goals += 5) {
+    const auto gen = dbhg::test::GenerateLibrary(2000, goals, 20110701U + 2000U);
+    const auto r = seq::PlanOp(gen.library, gen.op, seq::OfflineContext(gen.op, {}));
+    const Stats s = StatsOf(r.hierarchy);
+    const auto t = core::CountWireTotals(r.hierarchy);
+    std::printf("goals %d: %s nodes %d conditions %d max_gates %d gates %d\n", goals,
+                r.status == seq::PlanStatus::kOk ? "ok" : "failed", s.nodes, s.conditions,
+                s.max_gates, t.gates);
+    if (r.status != seq::PlanStatus::kOk && !r.explanation.empty()) {
+      std::printf("  %s\n", r.explanation.back().substr(0, 200).c_str());
+    }
+  }
+}
+
+// The generated library's implementation: votes its maximum and drives.
+class Generated final : public core::Behavior {
+ protected:
+  double DoTick(const core::State& /*s*/, core::Action* a) noexcept override {
+    a->SetVelocity(0.1);
+    return 1.0;
+  }
+};
+
+core::ConditionValue Unknown(const core::State& /*s*/, const core::NoArgs& /*a*/) noexcept {
+  return core::ConditionValue::kUnknown;
+}
+
+TEST_CASE("a 2,000-behavior library's plan is planned, sent and accepted by the controller",
+          "[planner][codec]") {
+  const auto gen = dbhg::test::GenerateLibrary(2000, 50, 20110701U + 2000U);
+  REQUIRE(gen.library.behaviors.size() == 2000);
+  const auto plan = seq::PlanOp(gen.library, gen.op, seq::OfflineContext(gen.op, {}));
+  INFO((plan.explanation.empty() ? std::string() : plan.explanation.back()));
+  REQUIRE(plan.status == seq::PlanStatus::kOk);
+  const Stats stats = StatsOf(plan.hierarchy);
+  // Far beyond the 32 nodes, 32 conditions and 8 gates a node the message used to hold.
+  CHECK(stats.nodes == 159);
+  CHECK(stats.conditions == 117);
+  CHECK(stats.max_gates == 43);
+  CHECK(core::CountWireTotals(plan.hierarchy).gates == 3170);
+
+  seq::HierarchyDispatch dispatch;
+  dispatch.hierarchy_id = 4242;
+  dispatch.name = "Generated";
+  dispatch.hierarchy = plan.hierarchy;
+  std::vector<std::uint8_t> bytes;
+  std::string error;
+  REQUIRE(seq::EncodeDispatch(dispatch, 0, 1, &bytes, &error));
+  std::printf("2,000-behavior plan: %d nodes, %d conditions, %d gates at most on a node, "
+              "UBF_HIERARCHY %zu bytes\n",
+              stats.nodes, stats.conditions, stats.max_gates, bytes.size());
+  CHECK(bytes.size() <= dbhg::bus::kMaxHierarchyBytes);
+
+  // The controller: the generated implementation and a predicate for every monitored condition.
+  auto registry = std::make_unique<core::Registry>();
+  REQUIRE(registry->behaviors.Add<Generated>("generated"));
+  std::vector<std::string> names;
+  names.reserve(plan.hierarchy.conditions.size());
+  for (const auto& c : plan.hierarchy.conditions) {
+    names.emplace_back(c.name.view());
+    REQUIRE(registry->predicates.Add<Unknown>(names.back()));
+  }
+  auto controller = std::make_unique<dbhg::controller::Controller>(
+      registry.get(), dbhg::controller::ControllerConfig{dbhg::controller::Mode::kLockstep,
+                                                         100'000, 500'000, {}});
+  auto desc = std::make_unique<core::HierarchyDescription>();
+  dbhg::bus::HierarchyEnvelope envelope;
+  core::BuildError build_error;
+  REQUIRE(dbhg::bus::DecodeHierarchy(bytes.data(), bytes.size(), &envelope, desc.get(),
+                                     &build_error) == dbhg::bus::DecodeStatus::kOk);
+  controller->OnHierarchy(envelope, *desc);
+  auto cmd = std::make_unique<dbhg::cmd_t>();
+  auto status = std::make_unique<dbhg::ubf_status_t>();
+  controller->Tick(0, 0, 0, cmd.get(), status.get());
+  INFO(dbhg::bus::GetName(status->reject_detail));
+  CHECK(status->last_rejected_id == 0);
+  CHECK(status->hierarchy_id == 4242);
+  CHECK(status->node_count == stats.nodes);
+  CHECK(status->condition_count == stats.conditions);
+}
+
+}  // namespace
