@@ -92,8 +92,10 @@ ConditionValue TargetVisible(const State& s, const TargetArgs& a) noexcept {
 
 ConditionValue TargetCentered(const State& s, const TargetArgs& a) noexcept {
   if (!Fresh(s, DataSource::kBlobfinder)) return kUnknown;
-  const core::Blob* b = FindBlob(s.blobs, a.color_rgb, kDefaultColorTolerance, kDefaultMinBlobAreaPx);
-  return FromBool(b != nullptr && std::abs(static_cast<double>(b->bearing_rad)) <= a.bearing_tolerance_rad);
+  const core::Blob* b =
+      FindBlob(s.blobs, a.color_rgb, kDefaultColorTolerance, kDefaultMinBlobAreaPx);
+  return FromBool(b != nullptr &&
+                  std::abs(static_cast<double>(b->bearing_rad)) <= a.bearing_tolerance_rad);
 }
 
 ConditionValue CameraCentered(const State& s, const NoArgs& /*a*/) noexcept {

@@ -9,7 +9,7 @@ namespace dbhg::core {
 inline constexpr int kMaxNodes = 256;       ///< nodes of one hierarchy
 inline constexpr int kMaxConditions = 256;  ///< monitored conditions of one hierarchy
 inline constexpr int kMaxNodeParams = 16;   ///< parameters of one node or one condition
-inline constexpr int kMaxNodeGates = 128;  ///< gate terms of one node
+inline constexpr int kMaxNodeGates = 128;   ///< gate terms of one node
 /// Distinct parameters, parameter references and gate terms summed over a hierarchy: what
 /// bounds the encoded size (the per-node limits above do not bind before these). Gates get the
 /// largest share: a plan's later sequence steps are gated on every earlier step's completion,

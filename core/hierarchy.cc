@@ -205,9 +205,9 @@ bool HierarchyBuilder::Check(const HierarchyDescription& desc, BuildError* error
         char known[96] = "";
         std::size_t used = 0;
         for (const std::string_view name : kArbiterNames) {
-          const int n = std::snprintf(known + used, sizeof(known) - used, "%s%.*s",
-                                      used == 0 ? "" : " ", static_cast<int>(name.size()),
-                                      name.data());
+          const int n =
+              std::snprintf(known + used, sizeof(known) - used, "%s%.*s", used == 0 ? "" : " ",
+                            static_cast<int>(name.size()), name.data());
           if (n > 0) used = std::min(sizeof(known) - 1, used + static_cast<std::size_t>(n));
         }
         return error->Set(RejectReason::kUnknownArbiter, "node %d: arbiter '%s' (known: %s)", i,

@@ -19,7 +19,8 @@ WireTotals CountWireTotals(const HierarchyDescription& desc) noexcept {
     for (int i = 0; i < params.size(); ++i) {
       bool known = false;
       const int n = t.distinct_params < kMaxDistinctParams ? t.distinct_params : kMaxDistinctParams;
-      for (int k = 0; k < n && !known; ++k) known = SameParam(*seen[static_cast<std::size_t>(k)], params[i]);
+      for (int k = 0; k < n && !known; ++k)
+        known = SameParam(*seen[static_cast<std::size_t>(k)], params[i]);
       if (known) continue;
       if (t.distinct_params < kMaxDistinctParams) {
         seen[static_cast<std::size_t>(t.distinct_params)] = &params[i];

@@ -20,8 +20,10 @@ static_assert(static_cast<int>(ItemStatus::kQueued) == dbhg::dbhg_item_t::QUEUED
                   static_cast<int>(ItemStatus::kCancelled) == dbhg::dbhg_item_t::CANCELLED,
               "ItemStatus must match dbhg_item_t");
 static_assert(static_cast<int>(ExecState::kIdle) == dbhg::dbhg_status_t::EXEC_IDLE &&
-                  static_cast<int>(ExecState::kSwitchingOn) == dbhg::dbhg_status_t::EXEC_SWITCHING_ON &&
-                  static_cast<int>(ExecState::kDispatching) == dbhg::dbhg_status_t::EXEC_DISPATCHING &&
+                  static_cast<int>(ExecState::kSwitchingOn) ==
+                      dbhg::dbhg_status_t::EXEC_SWITCHING_ON &&
+                  static_cast<int>(ExecState::kDispatching) ==
+                      dbhg::dbhg_status_t::EXEC_DISPATCHING &&
                   static_cast<int>(ExecState::kRunning) == dbhg::dbhg_status_t::EXEC_RUNNING &&
                   static_cast<int>(ExecState::kAllStop) == dbhg::dbhg_status_t::EXEC_ALL_STOP,
               "ExecState must match dbhg_status_t EXEC_*");

@@ -170,8 +170,8 @@ std::string BuildHierarchy(const std::vector<PlannedBehavior>& behaviors,
       const int c = MonitorCondition(condition, condition_params, hierarchy, error);
       if (c < 0) return false;
       if (!node->gates.push(core::GateTerm{static_cast<std::int16_t>(c), value})) {
-        *error = b.desc->name + " has more than " + std::to_string(core::kMaxNodeGates) +
-                 " gate terms";
+        *error =
+            b.desc->name + " has more than " + std::to_string(core::kMaxNodeGates) + " gate terms";
         return false;
       }
     }

@@ -41,10 +41,10 @@ bool SameHierarchy(const core::HierarchyDescription& a, const core::HierarchyDes
   for (std::size_t i = 0; i < a.nodes.size(); ++i) {
     const auto& x = a.nodes[i];
     const auto& y = b.nodes[i];
-    if (x.kind != y.kind || x.parent != y.parent || x.type.view() != y.type.view() || x.name.view() != y.name.view() ||
-        x.rank != y.rank || x.seq != y.seq || x.vote_min != y.vote_min ||
-        x.vote_max != y.vote_max || x.controls != y.controls || !SameGates(x.gates, y.gates) ||
-        !SameParams(x.params, y.params)) {
+    if (x.kind != y.kind || x.parent != y.parent || x.type.view() != y.type.view() ||
+        x.name.view() != y.name.view() || x.rank != y.rank || x.seq != y.seq ||
+        x.vote_min != y.vote_min || x.vote_max != y.vote_max || x.controls != y.controls ||
+        !SameGates(x.gates, y.gates) || !SameParams(x.params, y.params)) {
       return false;
     }
   }

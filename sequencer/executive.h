@@ -198,7 +198,8 @@ class Executive {
   int device_repeats_ = 0;
   std::int64_t last_stale_logged_ = -1;
   int all_stop_statuses_ = 0;
-  std::map<std::int64_t, core::HierarchyDescription> sent_;  // last few dispatched hierarchies by id
+  std::map<std::int64_t, core::HierarchyDescription>
+      sent_;  // last few dispatched hierarchies by id
   std::map<std::string, bool> belief_;
   std::int64_t last_completed_op_id_ = -1;
   std::int64_t last_failed_op_id_ = -1;

@@ -640,7 +640,8 @@ std::string NodeJson(const core::HierarchyDescription& h, const core::NodeDescri
   std::string out = "{\"kind\":";
   out += node.kind == core::NodeKind::kArbiter ? "\"arbiter\"" : "\"behavior\"";
   out += ",\"parent\":" + std::to_string(node.parent);
-  out += ",\"type\":" + json::Quote(node.type.view()) + ",\"name\":" + json::Quote(node.name.view());
+  out +=
+      ",\"type\":" + json::Quote(node.type.view()) + ",\"name\":" + json::Quote(node.name.view());
   out += ",\"rank\":" + std::to_string(node.rank) + ",\"seq\":" + std::to_string(node.seq);
   out += ",\"vote\":{\"min\":" + json::Number(node.vote_min) +
          ",\"max\":" + json::Number(node.vote_max) + "}";
@@ -649,9 +650,10 @@ std::string NodeJson(const core::HierarchyDescription& h, const core::NodeDescri
     out += ",\"params\":" + json::Params(node.params);
     out += ",\"enable_when\":[";
     for (std::size_t i = 0; i < node.gates.size(); ++i) {
-      out += (i > 0 ? "," : "") + std::string("{\"condition\":") +
-             json::Quote(h.conditions[static_cast<std::size_t>(node.gates[i].condition)].name.view()) +
-             ",\"value\":" + (node.gates[i].value ? "true" : "false") + "}";
+      out +=
+          (i > 0 ? "," : "") + std::string("{\"condition\":") +
+          json::Quote(h.conditions[static_cast<std::size_t>(node.gates[i].condition)].name.view()) +
+          ",\"value\":" + (node.gates[i].value ? "true" : "false") + "}";
     }
     out += "]";
   }
@@ -803,8 +805,8 @@ std::string PlanResultsToDot(const std::vector<PlanResult>& results) {
           out << "    " << prefix << i << " [shape=box, style=rounded, label="
               << DotQuote(label) << "];\n";
         } else {
-          label = std::string(n.name.view()) + "\n(" + n.type.c_str() + ", rank " + std::to_string(n.rank) + ", seq " +
-                  std::to_string(n.seq) + ")";
+          label = std::string(n.name.view()) + "\n(" + n.type.c_str() + ", rank " +
+                  std::to_string(n.rank) + ", seq " + std::to_string(n.seq) + ")";
           for (const auto& [c, v] : n.gates) {
             label += "\nwhen " + std::string(v ? "" : "not ") +
                      h.conditions[static_cast<std::size_t>(c)].name.c_str();

@@ -514,7 +514,8 @@ class ScriptedRobot : public ExecutiveOutput {
       } else if (h.hierarchy_id != running_id_) {
         running_id_ = h.hierarchy_id;
         running_conditions_.clear();
-        for (const auto& c : h.hierarchy.conditions) running_conditions_.emplace_back(c.name.view());
+        for (const auto& c : h.hierarchy.conditions)
+          running_conditions_.emplace_back(c.name.view());
       }
     }
   }

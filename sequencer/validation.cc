@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <map>
-#include <set>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include "core/arbiters/arbiters.h"
@@ -76,7 +76,8 @@ class Player {
       if (h.nodes[i].parent >= 0) nodes_[h.nodes[i].parent].children.push_back(static_cast<int>(i));
       for (const auto& [index, value] : h.nodes[i].gates) {
         nodes_[i].gates.emplace_back(
-            model->Id(std::string(h.conditions[static_cast<std::size_t>(index)].name.view())), value);
+            model->Id(std::string(h.conditions[static_cast<std::size_t>(index)].name.view())),
+            value);
       }
     }
     arbiters_.resize(h.nodes.size());
@@ -275,11 +276,12 @@ class Player {
       if ((hn[achiever].controls & (1U << c)) == 0) continue;
       const int w = e.winner[c];
       if (w >= 0 && w != achiever) {
-        return std::string(hn[w].name.view()) + " wins " + std::string(core::Name(static_cast<core::Control>(c))) +
-               " (rank " + std::to_string(hn[w].rank) + ", vote " + json::Number(Vote(w, s)) +
-               (InContext(w, s) ? "" : ", out of context") + ") where " + name +
-               " (rank " + std::to_string(hn[achiever].rank) + ", vote " +
-               json::Number(Vote(achiever, s)) + ") must act";
+        return std::string(hn[w].name.view()) + " wins " +
+               std::string(core::Name(static_cast<core::Control>(c))) + " (rank " +
+               std::to_string(hn[w].rank) + ", vote " + json::Number(Vote(w, s)) +
+               (InContext(w, s) ? "" : ", out of context") + ") where " + name + " (rank " +
+               std::to_string(hn[achiever].rank) + ", vote " + json::Number(Vote(achiever, s)) +
+               ") must act";
       }
     }
     return name + " is in context but its action is never selected";
@@ -289,7 +291,7 @@ class Player {
   const ValidationProblem& problem_;
   const Model& model_;
   std::vector<NodeModel> nodes_;
-  std::vector<std::unique_ptr<core::OwnedArbiter>> arbiters_;  // per arbiter node, the runtime's
+  std::vector<std::unique_ptr<core::OwnedArbiter>> arbiters_;     // per arbiter node, the runtime's
   mutable std::vector<std::vector<core::Candidate>> candidates_;  // per node, its children's
   std::vector<Terms> step_terms_;
   Terms completion_;

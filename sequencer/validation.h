@@ -10,13 +10,11 @@
 //   core::CompositeBehavior feeds them; a winner in context applies its adds and deletes.
 // - At most 2^max_free_bits assignments, all-false first; a truncation is stated.
 
-#include <string>
-#include <utility>
-#include <vector>
-
 #include <array>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sequencer/model.h"
 

@@ -6,8 +6,8 @@
 #include <cstring>
 
 #include "core/controller/convert.h"
-#include "lcmtypes/bus/hierarchy_codec.h"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/hierarchy_codec.h"
 
 namespace dbhg::controller {
 namespace {

@@ -16,9 +16,10 @@ using H = dbhg::ubf_hierarchy_t;
 
 // The message's constants are the core's capacities and vocabulary bits.
 static_assert(core::kMaxNodes == H::MAX_NODES && core::kMaxConditions == H::MAX_CONDITIONS);
-static_assert(core::kMaxDistinctParams == H::MAX_PARAMS && core::kMaxParamRefs == H::MAX_PARAM_REFS &&
-              core::kMaxGates == H::MAX_GATES);
-static_assert(core::kMaxNodeParams == H::MAX_NODE_PARAMS && core::kMaxNodeGates == H::MAX_NODE_GATES);
+static_assert(core::kMaxDistinctParams == H::MAX_PARAMS &&
+              core::kMaxParamRefs == H::MAX_PARAM_REFS && core::kMaxGates == H::MAX_GATES);
+static_assert(core::kMaxNodeParams == H::MAX_NODE_PARAMS &&
+              core::kMaxNodeGates == H::MAX_NODE_GATES);
 static_assert(core::ShortName::kMaxLength == static_cast<std::size_t>(H::MAX_NAME));
 static_assert(core::Bit(core::DataSource::kPosition) == H::DATA_POSITION);
 static_assert(core::Bit(core::DataSource::kOdometry) == H::DATA_ODOMETRY);
@@ -42,7 +43,9 @@ class Writer {
  public:
   Writer(std::uint8_t* buffer, std::size_t capacity) : p_(buffer), end_(buffer + capacity) {}
   bool ok() const { return ok_; }
-  std::size_t written(const std::uint8_t* start) const { return static_cast<std::size_t>(p_ - start); }
+  std::size_t written(const std::uint8_t* start) const {
+    return static_cast<std::size_t>(p_ - start);
+  }
 
   void U(std::uint64_t v, int bytes) {
     if (!ok_ || end_ - p_ < bytes) {
@@ -110,7 +113,8 @@ void WriteRefs(const core::Params& params, ParamTable* table, Writer* w) {
 }  // namespace
 
 std::size_t EncodeHierarchy(const HierarchyEnvelope& envelope, const core::HierarchyDescription& d,
-                            std::uint8_t* buffer, std::size_t capacity, const char** error) noexcept {
+                            std::uint8_t* buffer, std::size_t capacity,
+                            const char** error) noexcept {
   // Totals first: they bound the size (kMaxHierarchyBytes), the per-node limits do not.
   if (const char* why = core::CheckWireTotals(d)) {
     *error = why;
@@ -292,8 +296,8 @@ Step ReadRefs(Reader* r, const std::array<core::Param, core::kMaxDistinctParams>
       return Step::kRejected;
     }
     const core::Param& p = table[static_cast<std::size_t>(k)];
-    const bool added =
-        p.is_text ? out->AddText(p.name.view(), p.text.view()) : out->AddNumber(p.name.view(), p.value);
+    const bool added = p.is_text ? out->AddText(p.name.view(), p.text.view())
+                                 : out->AddNumber(p.name.view(), p.value);
     if (!added) {
       error->Set(RejectReason::kParameter, "%s %d: parameter '%s' given twice", owner, index,
                  p.name.c_str());
@@ -332,8 +336,10 @@ Step Decode(Reader* r, HierarchyEnvelope* env, core::HierarchyDescription* d, Bu
     r->Name(&p.text, &bad_name);
     if (!r->ok()) return Step::kTruncated;
     if (bad_name || p.name.empty()) {
-      error->Set(RejectReason::kName, "parameter %d: name empty, or a name or text longer than "
-                 "31 bytes or with a NUL", i);
+      error->Set(RejectReason::kName,
+                 "parameter %d: name empty, or a name or text longer than "
+                 "31 bytes or with a NUL",
+                 i);
       return Step::kRejected;
     }
   }
@@ -356,7 +362,8 @@ Step Decode(Reader* r, HierarchyEnvelope* env, core::HierarchyDescription* d, Bu
     n->controls = static_cast<std::uint8_t>(r->I8());
     if (!r->ok()) return Step::kTruncated;
     if (bad_name) {
-      error->Set(RejectReason::kName, "node %d: type or name longer than 31 bytes or with a NUL", i);
+      error->Set(RejectReason::kName, "node %d: type or name longer than 31 bytes or with a NUL",
+                 i);
       return Step::kRejected;
     }
     if (kind != dbhg::ubf_node_t::KIND_ARBITER && kind != dbhg::ubf_node_t::KIND_BEHAVIOR) {
@@ -427,14 +434,16 @@ HierarchySubscriber::HierarchySubscriber(Bus* bus, const char* channel, OnMessag
       on_reject_(std::move(on_reject)),
       desc_(std::make_unique<core::HierarchyDescription>()) {
   subscription_ = lcm_subscribe(lcm_, channel, &HierarchySubscriber::Dispatch, this);
-  if (subscription_ == nullptr) throw std::runtime_error(std::string("cannot subscribe to ") + channel);
+  if (subscription_ == nullptr)
+    throw std::runtime_error(std::string("cannot subscribe to ") + channel);
 }
 
 HierarchySubscriber::~HierarchySubscriber() {
   if (subscription_ != nullptr) lcm_unsubscribe(lcm_, subscription_);
 }
 
-void HierarchySubscriber::Dispatch(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* self) {
+void HierarchySubscriber::Dispatch(const lcm_recv_buf_t* rbuf, const char* /*channel*/,
+                                   void* self) {
   static_cast<HierarchySubscriber*>(self)->Receive(rbuf->data, rbuf->data_size);
 }
 

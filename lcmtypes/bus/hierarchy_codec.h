@@ -58,8 +58,9 @@ static_assert(kMaxHierarchyBytes + sizeof(kChannelHierarchy) + 8 < 65499,
 /// @return the bytes written, or 0 with a static reason in `*error` when the description needs
 /// more than the wire's totals (distinct parameters, parameter references, gate terms) or
 /// `capacity` bytes.
-std::size_t EncodeHierarchy(const HierarchyEnvelope& envelope, const core::HierarchyDescription& desc,
-                            std::uint8_t* buffer, std::size_t capacity, const char** error) noexcept;
+std::size_t EncodeHierarchy(const HierarchyEnvelope& envelope,
+                            const core::HierarchyDescription& desc, std::uint8_t* buffer,
+                            std::size_t capacity, const char** error) noexcept;
 
 /// The same into a vector sized to fit (the sequencer, tools and tests). Empty on failure.
 std::vector<std::uint8_t> EncodeHierarchy(const HierarchyEnvelope& envelope,

@@ -167,7 +167,8 @@ const char* Check(const dbhg::ubf_hierarchy_t& m) noexcept {
   if (m.condition_count < 0 || m.condition_count > H::MAX_CONDITIONS) {
     return "ubf_hierarchy_t.condition_count outside 0..256";
   }
-  if (!ValidName(m.name_size, m.name)) return "ubf_hierarchy_t.name longer than 31 bytes or with a NUL";
+  if (!ValidName(m.name_size, m.name))
+    return "ubf_hierarchy_t.name longer than 31 bytes or with a NUL";
   for (const auto& p : m.params) {
     if (!ValidName(p.name_size, p.name) || !ValidName(p.text_size, p.text)) {
       return "ubf_param_t name or text longer than 31 bytes or with a NUL";
@@ -180,13 +181,16 @@ const char* Check(const dbhg::ubf_hierarchy_t& m) noexcept {
       return "ubf_node_t name longer than 31 bytes or with a NUL";
     }
     if (!ValidRefs(n.params, m.param_count)) return "ubf_node_t.params: too many or out of range";
-    if (n.gate_count < 0 || n.gate_count > H::MAX_NODE_GATES) return "ubf_node_t.gate_count outside 0..128";
+    if (n.gate_count < 0 || n.gate_count > H::MAX_NODE_GATES)
+      return "ubf_node_t.gate_count outside 0..128";
     refs += n.param_count;
     gates += n.gate_count;
   }
   for (const auto& c : m.conditions) {
-    if (!ValidName(c.name_size, c.name)) return "ubf_condition_t.name longer than 31 bytes or with a NUL";
-    if (!ValidRefs(c.params, m.param_count)) return "ubf_condition_t.params: too many or out of range";
+    if (!ValidName(c.name_size, c.name))
+      return "ubf_condition_t.name longer than 31 bytes or with a NUL";
+    if (!ValidRefs(c.params, m.param_count))
+      return "ubf_condition_t.params: too many or out of range";
     refs += c.param_count;
   }
   if (refs > H::MAX_PARAM_REFS) return "ubf_hierarchy_t: more than 2048 parameter references";

@@ -86,10 +86,7 @@ std::int64_t RealtimeMicros() {
 class BusOutput : public dbhg::sequencer::ExecutiveOutput {
  public:
   BusOutput(dbhg::bus::Bus* bus, const dbhg::sequencer::RobotClock* clock, bool quiet)
-      : clock_(clock),
-        bus_(bus),
-        devices_(bus, dbhg::bus::kChannelDeviceCmd),
-        quiet_(quiet) {}
+      : clock_(clock), bus_(bus), devices_(bus, dbhg::bus::kChannelDeviceCmd), quiet_(quiet) {}
 
   void SendHierarchy(const HierarchyDispatch& dispatch) override {
     std::string error;

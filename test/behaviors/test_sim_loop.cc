@@ -75,7 +75,8 @@ class Loop {
       nd.controls = n.controls;
       for (const auto& [k, v] : n.numbers) nd.params.AddNumber(k, v);
       for (const auto& [k, v] : n.texts) nd.params.AddText(k, v);
-      for (const auto& [c, v] : n.gates) REQUIRE(nd.gates.push(core::GateTerm{static_cast<std::int16_t>(c), v}));
+      for (const auto& [c, v] : n.gates)
+        REQUIRE(nd.gates.push(core::GateTerm{static_cast<std::int16_t>(c), v}));
       REQUIRE(d.nodes.push(nd));
     }
     for (const auto& [name, params] : conditions) {

@@ -10,8 +10,9 @@
 //   - Hallway (section 4.1, XY_LOCATION with AVOID_OBSTACLE_TARGET): the baseline GoToXY and the
 //     avoiders, then with VFH, as the hallway experiment runs them.
 
-#include <algorithm>
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>

@@ -15,8 +15,8 @@
 
 #include "core/controller/controller_node.h"
 #include "lcmtypes/bus/bus.h"
-#include "test/common/hierarchy_wire.h"
 #include "test/common/alloc_counter.h"
+#include "test/common/hierarchy_wire.h"
 #include "test/core/bench_behaviors.h"
 #include "test/core/sensor_script.h"
 

@@ -154,7 +154,8 @@ TEST_CASE("ubf_controller: lockstep over UDP, hierarchies, watchdog, SIGTERM", "
   CHECK(sim.statuses.size() == statuses);
 
   // A hierarchy is echoed from the next tick on.
-  sim.hierarchy->Publish({}, *AllStopHierarchy(41, "all_stop", dbhg::ubf_hierarchy_t::DATA_ODOMETRY));
+  sim.hierarchy->Publish({},
+                         *AllStopHierarchy(41, "all_stop", dbhg::ubf_hierarchy_t::DATA_ODOMETRY));
   sim.Settle();
   REQUIRE(sim.Frame(1));
   sim.Settle();
@@ -167,7 +168,8 @@ TEST_CASE("ubf_controller: lockstep over UDP, hierarchies, watchdog, SIGTERM", "
   CHECK(sim.cmds.back().header.utime == 100'000);
 
   // An unknown behavior is rejected with its reason; 41 keeps running.
-  sim.hierarchy->Publish({}, *AllStopHierarchy(42, "moonwalk", dbhg::ubf_hierarchy_t::DATA_ODOMETRY));
+  sim.hierarchy->Publish({},
+                         *AllStopHierarchy(42, "moonwalk", dbhg::ubf_hierarchy_t::DATA_ODOMETRY));
   sim.Settle();
   REQUIRE(sim.Frame(2));
   sim.Settle();

@@ -12,8 +12,8 @@
 
 #include "core/controller/controller_node.h"
 #include "core/controller/convert.h"
-#include "test/common/hierarchy_wire.h"
 #include "lcmtypes/bus/bus.h"
+#include "test/common/hierarchy_wire.h"
 #include "test/core/describe.h"
 #include "test/core/fake_behaviors.h"
 
@@ -156,8 +156,7 @@ TEST_CASE("controller: a rejected hierarchy leaves the running one, with its rea
   c.Tick(0, 0, 0, &o.cmd, &o.status);
   REQUIRE(o.status.hierarchy_id == 5);
 
-  auto expect = [&](const core::HierarchyDescription& m, std::int8_t reason,
-                    const char* fragment) {
+  auto expect = [&](const core::HierarchyDescription& m, std::int8_t reason, const char* fragment) {
     c.OnHierarchy({}, m);
     c.Tick(0, 0, 0, &o.cmd, &o.status);
     CHECK(o.status.hierarchy_id == 5);
@@ -300,7 +299,8 @@ struct MemqRig {
     frame_pub = std::make_unique<bus::Publisher<dbhg::frame_t>>(b, bus::kChannelFrame);
     odom_pub = std::make_unique<bus::Publisher<dbhg::odometry_t>>(b, bus::kChannelOdometry);
     hier_pub = std::make_unique<bus::HierarchyPublisher>(b, bus::kChannelHierarchy);
-    raw_hier_pub = std::make_unique<bus::Publisher<dbhg::ubf_hierarchy_t>>(b, bus::kChannelHierarchy);
+    raw_hier_pub =
+        std::make_unique<bus::Publisher<dbhg::ubf_hierarchy_t>>(b, bus::kChannelHierarchy);
     cmd_sub = std::make_unique<bus::Subscriber<dbhg::cmd_t>>(
         b, bus::kChannelCmd, [this](const dbhg::cmd_t& m) { cmds.push_back(m); });
     status_sub = std::make_unique<bus::Subscriber<dbhg::ubf_status_t>>(

@@ -7,6 +7,7 @@
 
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "core/arbiters/highest_activation.h"
@@ -142,6 +143,13 @@ HierarchyDescription TwoLeaves() {
   return d;
 }
 
+// A description is about 1 MB: many of them on one test's stack would overflow it.
+std::unique_ptr<HierarchyDescription> TwoLeavesOnHeap() {
+  auto d = std::make_unique<HierarchyDescription>();
+  *d = TwoLeaves();
+  return d;
+}
+
 TEST_CASE("gates: a closed gate votes 0 and acts on nothing, evaluated live every tick", "[core]") {
   core::Registry reg = FakeRegistry();
   core::HierarchyBuilder builder(&reg);
@@ -232,32 +240,38 @@ void ExpectReject(const HierarchyDescription& d, RejectReason reason, const char
 
 TEST_CASE("check: every rejection names its reason", "[core]") {
   SECTION("no nodes") {
-    HierarchyDescription d;
+    auto dp = std::make_unique<HierarchyDescription>();
+    HierarchyDescription& d = *dp;
     d.id = 1;
     ExpectReject(d, RejectReason::kShape, "no nodes");
   }
   SECTION("id not positive") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.id = 0;
     ExpectReject(d, RejectReason::kParameter, "hierarchy_id");
   }
   SECTION("root with a parent") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.nodes[0].parent = 1;
     ExpectReject(d, RejectReason::kShape, "node 0 is the root");
   }
   SECTION("parent out of range") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.nodes[2].parent = 7;
     ExpectReject(d, RejectReason::kShape, "parent 7 out of range 0..2");
   }
   SECTION("second root") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.nodes[2].parent = -1;
     ExpectReject(d, RejectReason::kShape, "second root");
   }
   SECTION("cycle") {
-    HierarchyDescription d;
+    auto dp = std::make_unique<HierarchyDescription>();
+    HierarchyDescription& d = *dp;
     d.id = 5;
     d.nodes.push(Arbiter("highest_activation", -1));
     d.nodes.push(Arbiter("highest_activation", 2));
@@ -266,7 +280,8 @@ TEST_CASE("check: every rejection names its reason", "[core]") {
     ExpectReject(d, RejectReason::kShape, "cycle");
   }
   SECTION("parent later in the array (not pre-order)") {
-    HierarchyDescription d;
+    auto dp = std::make_unique<HierarchyDescription>();
+    HierarchyDescription& d = *dp;
     d.id = 5;
     d.nodes.push(Arbiter("highest_activation", -1));
     d.nodes.push(Leaf(2, 0, {}));
@@ -274,73 +289,87 @@ TEST_CASE("check: every rejection names its reason", "[core]") {
     ExpectReject(d, RejectReason::kShape, "pre-order");
   }
   SECTION("arbiter without children") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.nodes.push(Arbiter("utility_fusion", 0));
     ExpectReject(d, RejectReason::kShape, "needs children");
   }
   SECTION("behavior with children") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.nodes.push(Leaf(1, 0, {}));
     ExpectReject(d, RejectReason::kShape, "cannot have children");
   }
   SECTION("unknown behavior") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.nodes[1].type.Assign("teleport");
     ExpectReject(d, RejectReason::kUnknownBehavior, "teleport");
   }
   SECTION("unknown arbiter") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.nodes[0].type.Assign("subsumption");
     ExpectReject(d, RejectReason::kUnknownArbiter, "subsumption");
   }
   SECTION("unknown predicate") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.conditions.push(Cond("target-visible"));
     ExpectReject(d, RejectReason::kUnknownPredicate, "target-visible");
   }
   SECTION("predicate refuses its parameters") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.conditions.push(Cond("x-above"));
     ExpectReject(d, RejectReason::kParameter, "needs a number 'x'");
   }
   SECTION("NaN parameter") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.nodes[1].params.AddNumber("gain", std::numeric_limits<double>::quiet_NaN());
     ExpectReject(d, RejectReason::kParameter, "'gain' is not finite");
   }
   SECTION("NaN condition parameter") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.conditions.push(Cond("x-above", {{"x", std::numeric_limits<double>::infinity()}}));
     ExpectReject(d, RejectReason::kParameter, "'x' is not finite");
   }
   SECTION("vote range") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.nodes[1].vote_min = 5.0;
     d.nodes[1].vote_max = 1.0;
     ExpectReject(d, RejectReason::kParameter, "vote range");
   }
   SECTION("controls outside the vocabulary") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.nodes[1].controls = 0x30;
     ExpectReject(d, RejectReason::kParameter, "controls");
   }
   SECTION("data mask outside the vocabulary") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.data_mask = 0x100;
     ExpectReject(d, RejectReason::kParameter, "data_mask");
   }
   SECTION("gate names a missing condition") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.nodes[1].gates.push({0, true});
     ExpectReject(d, RejectReason::kGate, "condition 0 of 0");
   }
   SECTION("behavior refuses its parameters") {
-    HierarchyDescription d = TwoLeaves();
+    auto dp = TwoLeavesOnHeap();
+    HierarchyDescription& d = *dp;
     d.nodes[2].params.AddNumber("fail", 1);
     ExpectReject(d, RejectReason::kParameter, "refused as scripted");
   }
   SECTION("over capacity: the arena cannot hold the behaviors") {
-    HierarchyDescription d;
+    auto dp = std::make_unique<HierarchyDescription>();
+    HierarchyDescription& d = *dp;
     d.id = 9;
     d.nodes.push(Arbiter("highest_activation", -1));
     d.nodes.push(Leaf(0, 0, {}, kV, "huge"));

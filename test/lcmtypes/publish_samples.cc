@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
           if constexpr (std::is_same_v<T, dbhg::ubf_hierarchy_t>) {
             // UBF_HIERARCHY as the sequencer sends it: the codec's bytes, not lcm-gen's.
             const auto bytes = dbhg::samples::HierarchyBytes(r);
-            if (bytes.empty() || !dbhg::bus::PublishRaw(bus.get(), channel, bytes.data(), bytes.size())) {
+            if (bytes.empty() ||
+                !dbhg::bus::PublishRaw(bus.get(), channel, bytes.data(), bytes.size())) {
               ++failures;
             }
           } else {

@@ -223,11 +223,12 @@ inline std::unique_ptr<core::HierarchyDescription> FullHierarchy(std::int64_t se
     n->seq = 1;
     n->vote_min = 0.0;
     n->vote_max = 7.0;
-    n->controls = dbhg::ubf_hierarchy_t::CONTROL_VELOCITY |
-                  dbhg::ubf_hierarchy_t::CONTROL_ROTATION_VELOCITY;
+    n->controls =
+        dbhg::ubf_hierarchy_t::CONTROL_VELOCITY | dbhg::ubf_hierarchy_t::CONTROL_ROTATION_VELOCITY;
     for (int k = 0; k < refs_each; ++k) param(i * refs_each + k, &n->params);
     for (int g = 0; g < gates_each; ++g) {
-      n->gates.push(core::GateTerm{static_cast<std::int16_t>((i + g * 32) % core::kMaxConditions), g % 2 == 0});
+      n->gates.push(core::GateTerm{static_cast<std::int16_t>((i + g * 32) % core::kMaxConditions),
+                                   g % 2 == 0});
     }
   }
   for (int i = 0; i < core::kMaxConditions; ++i) {

@@ -117,8 +117,7 @@ int main(int argc, char** argv) {
     const auto gen = dbhg::test::GenerateLibrary(n, goals, 20110701U + static_cast<unsigned>(n));
     const auto context = seq::OfflineContext(gen.op, {});
     seq::PlanResult last;
-    const double ms =
-        MedianMs([&] { last = seq::PlanOp(gen.library, gen.op, context); }, 5, 1.0);
+    const double ms = MedianMs([&] { last = seq::PlanOp(gen.library, gen.op, context); }, 5, 1.0);
     std::cerr << "bench_plan: " << n << " behaviors, " << goals << " goals: " << ms << " ms, "
               << (last.status == seq::PlanStatus::kOk ? "ok" : "failed") << ", "
               << last.behaviors.size() << " behaviors planned, " << last.links.size()

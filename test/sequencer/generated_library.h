@@ -84,7 +84,8 @@ inline GeneratedLibrary GenerateLibrary(int n_behaviors, int n_goals, unsigned s
     x.implementation = "generated";
     const int kind = pick(3);
     if (kind == 0) x.initial_active = {"never-" + std::to_string(pick(50))};  // dead end
-    if (kind == 1) x.initial_active = {chain_conditions[pick(static_cast<int>(chain_conditions.size()))]};
+    if (kind == 1)
+      x.initial_active = {chain_conditions[pick(static_cast<int>(chain_conditions.size()))]};
     x.adds = {pick(2) == 0 ? chain_conditions[pick(static_cast<int>(chain_conditions.size()))]
                            : "misc-" + std::to_string(pick(200))};
     x.data = {variants[pick(2)]};

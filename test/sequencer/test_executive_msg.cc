@@ -1,5 +1,6 @@
 // The executive's LCM conversions: hierarchies checked against UBF_HIERARCHY's capacities and
-// encoded (read back with lcm-gen's decoder), DBHG_OP read into an Op, P2AT_POWER and UBF_STATUS read, P2AT_DEVICE_CMD filled.
+// encoded (read back with lcm-gen's decoder), DBHG_OP read into an Op, P2AT_POWER and UBF_STATUS
+// read, P2AT_DEVICE_CMD filled.
 
 #include <catch2/catch.hpp>
 
@@ -58,7 +59,6 @@ dbhg::ubf_hierarchy_t Decoded(const std::vector<std::uint8_t>& bytes) {
           static_cast<int>(bytes.size()));
   return m;
 }
-
 
 TEST_CASE("a hierarchy travels as UBF_HIERARCHY field by field", "[executive_msg]") {
   HierarchyDispatch d;

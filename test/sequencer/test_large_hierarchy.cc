@@ -14,6 +14,7 @@
 #include "core/registry.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
 #include "sequencer/hierarchy_msg.h"
+#include "sequencer/library_loader.h"
 #include "sequencer/planner.h"
 #include "test/sequencer/generated_library.h"
 
@@ -32,7 +33,8 @@ Stats StatsOf(const core::HierarchyDescription& h) {
   Stats s;
   s.nodes = static_cast<int>(h.nodes.size());
   s.conditions = static_cast<int>(h.conditions.size());
-  for (const auto& n : h.nodes) s.max_gates = std::max(s.max_gates, static_cast<int>(n.gates.size()));
+  for (const auto& n : h.nodes)
+    s.max_gates = std::max(s.max_gates, static_cast<int>(n.gates.size()));
   return s;
 }
 
@@ -64,6 +66,31 @@ core::ConditionValue Unknown(const core::State& /*s*/, const core::NoArgs& /*a*/
   return core::ConditionValue::kUnknown;
 }
 
+TEST_CASE("Table 5's hierarchies are small datagrams", "[planner][codec]") {
+  const auto library = seq::LoadLibrary({DBHG_SHIPPED_LIBRARY});
+  const auto ops = seq::LoadOps(std::string(DBHG_SEQ_FIXTURES) + "/table5.yaml");
+  REQUIRE(ops.size() == 3);
+  for (const auto& op : ops) {
+    const auto plan = seq::PlanOp(library, op, seq::OfflineContext(op, {}));
+    REQUIRE(plan.status == seq::PlanStatus::kOk);
+    seq::HierarchyDispatch dispatch;
+    dispatch.hierarchy_id = 7;
+    dispatch.name = op.name;
+    dispatch.hierarchy = plan.hierarchy;
+    std::vector<std::uint8_t> bytes;
+    std::string error;
+    REQUIRE(seq::EncodeDispatch(dispatch, 0, 1, &bytes, &error));
+    const auto totals = core::CountWireTotals(plan.hierarchy);
+    std::printf(
+        "Table 5 %s: %zu nodes, %zu conditions, %d distinct params, UBF_HIERARCHY %zu "
+        "bytes\n",
+        op.name.c_str(), plan.hierarchy.nodes.size(), plan.hierarchy.conditions.size(),
+        totals.distinct_params, bytes.size());
+    // The fixed-array message was 41,720 bytes whatever it carried.
+    CHECK(bytes.size() < 2000);
+  }
+}
+
 TEST_CASE("a 2,000-behavior library's plan is planned, sent and accepted by the controller",
           "[planner][codec]") {
   const auto gen = dbhg::test::GenerateLibrary(2000, 50, 20110701U + 2000U);
@@ -85,9 +112,10 @@ TEST_CASE("a 2,000-behavior library's plan is planned, sent and accepted by the 
   std::vector<std::uint8_t> bytes;
   std::string error;
   REQUIRE(seq::EncodeDispatch(dispatch, 0, 1, &bytes, &error));
-  std::printf("2,000-behavior plan: %d nodes, %d conditions, %d gates at most on a node, "
-              "UBF_HIERARCHY %zu bytes\n",
-              stats.nodes, stats.conditions, stats.max_gates, bytes.size());
+  std::printf(
+      "2,000-behavior plan: %d nodes, %d conditions, %d gates at most on a node, "
+      "UBF_HIERARCHY %zu bytes\n",
+      stats.nodes, stats.conditions, stats.max_gates, bytes.size());
   CHECK(bytes.size() <= dbhg::bus::kMaxHierarchyBytes);
 
   // The controller: the generated implementation and a predicate for every monitored condition.
@@ -100,8 +128,8 @@ TEST_CASE("a 2,000-behavior library's plan is planned, sent and accepted by the 
     REQUIRE(registry->predicates.Add<Unknown>(names.back()));
   }
   auto controller = std::make_unique<dbhg::controller::Controller>(
-      registry.get(), dbhg::controller::ControllerConfig{dbhg::controller::Mode::kLockstep,
-                                                         100'000, 500'000, {}});
+      registry.get(),
+      dbhg::controller::ControllerConfig{dbhg::controller::Mode::kLockstep, 100'000, 500'000, {}});
   auto desc = std::make_unique<core::HierarchyDescription>();
   dbhg::bus::HierarchyEnvelope envelope;
   core::BuildError build_error;

@@ -1,15 +1,15 @@
 // Behavior Planner: causal links, backtracking, threats, passive conditions, failure reasons,
 // determinism and independence of the library's file order.
 
+#include <catch2/catch.hpp>
+
 #include <algorithm>
 #include <fstream>
-#include <sstream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <catch2/catch.hpp>
 
 #include "sequencer/library_loader.h"
 #include "sequencer/planner.h"

@@ -46,8 +46,8 @@ struct OpSpec {
 };
 
 /// The op_t POLICY_* values (objectives/, shared with the sequencer).
-using objectives::PowerPolicy;
 using objectives::PolicyName;
+using objectives::PowerPolicy;
 
 enum class StrategyKind : std::uint8_t { kNone = 0, kStrict, kLenient, kPredictive };
 
