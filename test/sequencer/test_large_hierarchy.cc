@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,6 +53,40 @@ TEST_CASE("large plans: node and gate counts of generated libraries", "[.probe]"
       std::printf("  %s\n", r.explanation.back().substr(0, 200).c_str());
     }
   }
+}
+
+std::string List(const std::vector<std::string>& items) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i > 0 ? ", " : "") + items[i];
+  return out + "]";
+}
+
+// Writes the 2,000-behavior library and its OP as DESIGN.md section 11's files, for running
+// dbhg_plan on them: DBHG_LARGE_PLAN_DIR=DIR sequencer_tests "[.yaml]".
+TEST_CASE("large plans: the generated library as files", "[.yaml]") {
+  const char* dir = std::getenv("DBHG_LARGE_PLAN_DIR");
+  REQUIRE(dir != nullptr);
+  const auto gen = dbhg::test::GenerateLibrary(2000, 50, 20110701U + 2000U);
+  std::ofstream lib(std::string(dir) + "/lib2000.yaml");
+  lib << "behaviors:\n";
+  for (const auto& b : gen.library.behaviors) {
+    std::vector<std::string> data, controls;
+    for (auto d : b.data) data.emplace_back(core::Name(d));
+    for (auto c : b.controls) controls.emplace_back(core::Name(c));
+    lib << "  - name: " << b.name << "\n    implementation: " << b.implementation
+        << "\n    initial: {active: " << List(b.initial_active)
+        << ", passive: " << List(b.initial_passive) << "}\n    post: {add: " << List(b.adds)
+        << ", delete: " << List(b.deletes) << "}\n    data: " << List(data)
+        << "\n    goals: " << List(b.goals) << "\n    controls: " << List(controls)
+        << "\n    vote: {min: " << b.vote_min << ", max: " << b.vote_max << "}\n";
+  }
+  std::ofstream op(std::string(dir) + "/op2000.yaml");
+  op << "ops:\n  - name: " << gen.op.name << "\n    tasks:\n";
+  for (const auto& t : gen.op.tasks) {
+    op << "      - {goal: " << t.goal << ", seq: " << t.seq << ", rank: " << t.rank << "}\n";
+  }
+  CHECK(lib.good());
+  CHECK(op.good());
 }
 
 // The generated library's implementation: votes its maximum and drives.
