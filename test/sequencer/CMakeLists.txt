@@ -7,7 +7,8 @@ add_executable(sequencer_tests
   test_validation.cc
   test_dbhg_plan.cc
   test_large_hierarchy.cc
-  test_validation_arbiters.cc)
+  test_validation_arbiters.cc
+  test_objectives.cc)
 # The controller library too: the large-hierarchy test hands the planner's result to it.
 target_link_libraries(sequencer_tests PRIVATE dbhg::sequencer dbhg::controller dbhg_catch_main)
 target_compile_definitions(sequencer_tests PRIVATE
