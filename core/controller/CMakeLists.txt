@@ -8,7 +8,7 @@ add_library(dbhg_controller STATIC
   laser_odometry.cc
   replay.cc)
 add_library(dbhg::controller ALIAS dbhg_controller)
-target_link_libraries(dbhg_controller PUBLIC dbhg::core dbhg::bus)
+target_link_libraries(dbhg_controller PUBLIC dbhg::core dbhg::bus dbhg::hierarchy_codec)
 dbhg_target_warnings(dbhg_controller)
 
 add_executable(ubf_controller main.cc)

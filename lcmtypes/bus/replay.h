@@ -55,16 +55,26 @@ class OutputCheck {
   void Check(const std::string& channel, const T& replayed) {
     std::vector<std::uint8_t> bytes(static_cast<std::size_t>(replayed.getEncodedSize()));
     replayed.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
-    const LogEvent* rec = Next(channel, replayed.header.frame);
+    CheckBytes<T>(channel, bytes);
+  }
+
+  /// The same for an output already encoded (a hierarchy from the codec); T names the fields.
+  template <class T>
+  void CheckBytes(const std::string& channel, const std::vector<std::uint8_t>& bytes) {
+    RawHeader h;
+    if (!ReadHeader(bytes, &h)) return;
+    const LogEvent* rec = Next(channel, h.frame);
     if (rec == nullptr) return;
     if (rec->data == bytes) {
       ++reproduced_;
       return;
     }
     T recorded;
+    T replayed;
+    replayed.decode(bytes.data(), 0, static_cast<int>(bytes.size()));
     Divergence d;
     d.channel = channel;
-    d.frame = replayed.header.frame;
+    d.frame = h.frame;
     d.index = static_cast<std::int64_t>(cursor_[channel] - 1);
     if (recorded.decode(rec->data.data(), 0, static_cast<int>(rec->data.size())) < 0) {
       d.field = "(the recorded message does not decode)";

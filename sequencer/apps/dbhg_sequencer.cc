@@ -93,11 +93,12 @@ std::int64_t MonotonicMicros() {
 class BusOutputs : public dbhg::sequencer::NodeOutputs {
  public:
   explicit BusOutputs(dbhg::bus::Bus* bus)
-      : hierarchy_(bus, dbhg::bus::kChannelHierarchy),
+      : bus_(bus),
         devices_(bus, dbhg::bus::kChannelDeviceCmd),
         status_(bus, dbhg::bus::kChannelDbhgStatus) {}
-  void Hierarchy(const dbhg::ubf_hierarchy_t& msg) override {
-    Count(hierarchy_.Publish(msg), "UBF_HIERARCHY");
+  void Hierarchy(const std::vector<std::uint8_t>& bytes) override {
+    Count(dbhg::bus::PublishRaw(bus_, dbhg::bus::kChannelHierarchy, bytes.data(), bytes.size()),
+          "UBF_HIERARCHY");
   }
   void Devices(const dbhg::device_cmd_t& msg) override {
     Count(devices_.Publish(msg), "P2AT_DEVICE_CMD");
@@ -119,7 +120,7 @@ class BusOutputs : public dbhg::sequencer::NodeOutputs {
       std::cerr << "dbhg_sequencer: publishing " << channel << " failed\n";
     }
   }
-  dbhg::bus::Publisher<dbhg::ubf_hierarchy_t> hierarchy_;
+  dbhg::bus::Bus* bus_;
   dbhg::bus::Publisher<dbhg::device_cmd_t> devices_;
   dbhg::bus::Publisher<dbhg::dbhg_status_t> status_;
   int published_ = 0;
@@ -173,8 +174,8 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
 class ReplayOutputs : public dbhg::sequencer::NodeOutputs {
  public:
   explicit ReplayOutputs(dbhg::bus::OutputCheck* check) : check_(check) {}
-  void Hierarchy(const dbhg::ubf_hierarchy_t& msg) override {
-    check_->Check(dbhg::bus::kChannelHierarchy, msg);
+  void Hierarchy(const std::vector<std::uint8_t>& bytes) override {
+    check_->CheckBytes<dbhg::ubf_hierarchy_t>(dbhg::bus::kChannelHierarchy, bytes);
   }
   void Devices(const dbhg::device_cmd_t& msg) override {
     check_->Check(dbhg::bus::kChannelDeviceCmd, msg);

@@ -37,7 +37,6 @@ SequencerNode::SequencerNode(const Library* library, const NodeOptions& options,
       options_(options),
       outputs_(outputs),
       log_(log),
-      hierarchy_msg_(std::make_unique<dbhg::ubf_hierarchy_t>()),
       status_msg_(std::make_unique<dbhg::dbhg_status_t>()) {
   if (!options_.monotonic_us) options_.monotonic_us = MonotonicMicros;
   // Real time: ids unique across restarts from the start time in microseconds (a run sends far
@@ -153,14 +152,13 @@ void SequencerNode::PublishStatus() {
 
 void SequencerNode::SendHierarchy(const HierarchyDispatch& dispatch) {
   std::string error;
-  if (!ToMessage(dispatch, stamp_, hierarchy_seq_++, hierarchy_msg_.get(), &error)) {
+  if (!EncodeDispatch(dispatch, stamp_, hierarchy_seq_++, &hierarchy_bytes_, &error, frame_)) {
     // CheckFits ran when the item was planned; reaching here is a programming error.
     std::cerr << "dbhg_sequencer: hierarchy " << dispatch.hierarchy_id << " not sent: " << error
               << "\n";
     return;
   }
-  hierarchy_msg_->header.frame = frame_;
-  outputs_->Hierarchy(*hierarchy_msg_);
+  outputs_->Hierarchy(hierarchy_bytes_);
 }
 
 void SequencerNode::SendDevices(const DeviceCommand& command) {

@@ -36,7 +36,8 @@ namespace dbhg::sequencer {
 class NodeOutputs {
  public:
   virtual ~NodeOutputs() = default;
-  virtual void Hierarchy(const dbhg::ubf_hierarchy_t& msg) = 0;
+  /// An encoded UBF_HIERARCHY (the codec of lcmtypes/bus/hierarchy_codec.h).
+  virtual void Hierarchy(const std::vector<std::uint8_t>& bytes) = 0;
   virtual void Devices(const dbhg::device_cmd_t& msg) = 0;
   virtual void Status(const dbhg::dbhg_status_t& msg) = 0;
 };
@@ -93,7 +94,7 @@ class SequencerNode : public ExecutiveOutput {
   std::int64_t hierarchy_seq_ = 0;
   std::int64_t devices_seq_ = 0;
   std::int64_t status_seq_ = 0;
-  std::unique_ptr<dbhg::ubf_hierarchy_t> hierarchy_msg_;
+  std::vector<std::uint8_t> hierarchy_bytes_;
   std::unique_ptr<dbhg::dbhg_status_t> status_msg_;
   // Lockstep: what arrived since the last frame.
   struct PendingOp {

@@ -229,12 +229,12 @@ public class HierarchyModelTest {
     assertEquals(8, m.node("B255").depth);  // a binary tree of 256 nodes
     assertTrue(m.warnings.isEmpty());
 
-    // A declared count beyond the arrays is clamped to them, and said so.
+    // A declared count beyond the arrays (no decoded message has one: the arrays hold exactly
+    // their counts) is clamped to them.
     ubf_hierarchy_t small = Messages.findGet(5);
     small.node_count = (short) (small.nodes.length + 10);
     HierarchyModel clamped = HierarchyModel.of(small, Messages.findGetStatus(small, 1));
     assertEquals(small.nodes.length, clamped.nodes.size());
-    assertThat(clamped.warnings.get(0), containsString("the status reports 8 nodes"));
   }
 
   @Test

@@ -10,7 +10,11 @@ import dbhg.ubf_node_t;
 import dbhg.ubf_param_t;
 import dbhg.ubf_status_t;
 import java.nio.charset.StandardCharsets;
+import java.util.ArrayList;
 import java.util.Arrays;
+import java.util.IdentityHashMap;
+import java.util.List;
+import java.util.Map;
 
 /** Messages as the sequencer and the controller fill them, built in Java for the model tests. */
 final class Messages {
@@ -25,20 +29,30 @@ final class Messages {
     return Arrays.copyOf(s.getBytes(StandardCharsets.UTF_8), size);
   }
 
+  /** A variable-length name (UBF_HIERARCHY's names carry their size). */
+  static byte[] text(String s) {
+    return s.getBytes(StandardCharsets.UTF_8);
+  }
+
   static ubf_param_t param(String name, double value) {
     ubf_param_t p = new ubf_param_t();
-    p.name = name(name, 32);
+    p.name = text(name);
+    p.name_size = (byte) p.name.length;
     p.value = value;
-    p.text = new byte[32];
+    p.text = new byte[0];
     return p;
   }
 
   static ubf_param_t param(String name, String text) {
     ubf_param_t p = param(name, 0.0);
     p.is_text = true;
-    p.text = name(text, 32);
+    p.text = text(text);
+    p.text_size = (byte) p.text.length;
     return p;
   }
+
+  // The parameters of each node and condition until hierarchy() puts them in the table.
+  private static final Map<Object, ubf_param_t[]> PENDING = new IdentityHashMap<>();
 
   /** gateConditions: condition indices that must be true; a negative -i asks index i false. */
   static ubf_node_t node(boolean arbiter, int parent, String type, String name, int rank,
@@ -46,57 +60,69 @@ final class Messages {
     ubf_node_t n = new ubf_node_t();
     n.kind = arbiter ? ubf_node_t.KIND_ARBITER : ubf_node_t.KIND_BEHAVIOR;
     n.parent = (short) parent;
-    n.type = name(type, 32);
-    n.name = name(name, 32);
+    n.type = text(type);
+    n.type_size = (byte) n.type.length;
+    n.name = text(name);
+    n.name_size = (byte) n.name.length;
     n.rank = rank;
     n.seq = 1;
     n.vote_min = min;
     n.vote_max = max;
     n.controls = (byte) controls;
-    n.param_count = (byte) params.length;
-    n.params = new ubf_param_t[ubf_node_t.MAX_PARAMS];
-    for (int i = 0; i < n.params.length; i++) {
-      n.params[i] = i < params.length ? params[i] : param("", 0);
-    }
-    n.gate_count = (byte) gateConditions.length;
-    n.gates = new ubf_gate_t[ubf_node_t.MAX_GATES];
+    n.params = new short[0];
+    PENDING.put(n, params);
+    n.gate_count = (short) gateConditions.length;
+    n.gates = new ubf_gate_t[gateConditions.length];
     for (int i = 0; i < n.gates.length; i++) {
       n.gates[i] = new ubf_gate_t();
-      if (i < gateConditions.length) {
-        n.gates[i].condition = (byte) Math.abs(gateConditions[i]);
-        n.gates[i].value = gateConditions[i] >= 0;  // a negative index asks for false
-      }
+      n.gates[i].condition = (short) Math.abs(gateConditions[i]);
+      n.gates[i].value = gateConditions[i] >= 0;  // a negative index asks for false
     }
     return n;
   }
 
   static ubf_condition_t condition(String name, ubf_param_t... params) {
     ubf_condition_t c = new ubf_condition_t();
-    c.name = name(name, 32);
-    c.param_count = (byte) params.length;
-    c.params = new ubf_param_t[ubf_node_t.MAX_PARAMS];
-    for (int i = 0; i < c.params.length; i++) {
-      c.params[i] = i < params.length ? params[i] : param("", 0);
-    }
+    c.name = text(name);
+    c.name_size = (byte) c.name.length;
+    c.params = new short[0];
+    PENDING.put(c, params);
     return c;
   }
 
+  /** Indexes of `params` in `table`, appending those not there yet. */
+  private static short[] index(ubf_param_t[] params, List<ubf_param_t> table) {
+    short[] out = new short[params == null ? 0 : params.length];
+    for (int i = 0; i < out.length; i++) {
+      table.add(params[i]);
+      out[i] = (short) (table.size() - 1);
+    }
+    return out;
+  }
+
+  /** `capacity` is kept for the callers: the arrays now hold exactly their counts. */
   static ubf_hierarchy_t hierarchy(long id, String name, ubf_node_t[] nodes,
       ubf_condition_t[] conditions, int capacity) {
     ubf_hierarchy_t h = new ubf_hierarchy_t();
     h.header = new header_t();
     h.hierarchy_id = id;
-    h.name = name(name, 32);
+    h.name = text(name);
+    h.name_size = (byte) h.name.length;
+    List<ubf_param_t> table = new ArrayList<>();
+    for (ubf_node_t n : nodes) {
+      n.params = index(PENDING.remove(n), table);
+      n.param_count = (short) n.params.length;
+    }
+    for (ubf_condition_t c : conditions) {
+      c.params = index(PENDING.remove(c), table);
+      c.param_count = (short) c.params.length;
+    }
+    h.params = table.toArray(new ubf_param_t[0]);
+    h.param_count = (short) h.params.length;
     h.node_count = (short) nodes.length;
-    h.nodes = new ubf_node_t[capacity];
-    for (int i = 0; i < capacity; i++) {
-      h.nodes[i] = i < nodes.length ? nodes[i] : node(false, -1, "", "", 0, 0, 0, 0, new int[0]);
-    }
-    h.condition_count = (byte) conditions.length;
-    h.conditions = new ubf_condition_t[Math.max(capacity, conditions.length)];
-    for (int i = 0; i < h.conditions.length; i++) {
-      h.conditions[i] = i < conditions.length ? conditions[i] : condition("");
-    }
+    h.nodes = nodes;
+    h.condition_count = (short) conditions.length;
+    h.conditions = conditions;
     return h;
   }
 
@@ -142,7 +168,8 @@ final class Messages {
   /** A status of `h` as the controller fills it: arrays of the capacity, counts of `h`. */
   static ubf_status_t status(ubf_hierarchy_t h, long tick, float[] votes, boolean[] gates,
       int[] winners, int[] conditions) {
-    int capacity = h == null ? ubf_hierarchy_t.MAX_NODES : h.nodes.length;
+    // UBF_STATUS keeps fixed arrays of the controller's capacity.
+    int capacity = ubf_hierarchy_t.MAX_NODES;
     ubf_status_t s = new ubf_status_t();
     s.header = new header_t();
     s.header.utime = tick * 100_000L;
@@ -159,7 +186,7 @@ final class Messages {
     s.winner = new short[4];
     for (int c = 0; c < 4; c++) s.winner[c] = (short) winners[c];
     s.condition_count = (byte) conditions.length;
-    s.condition_value = new byte[Math.max(capacity, conditions.length)];
+    s.condition_value = new byte[ubf_hierarchy_t.MAX_CONDITIONS];
     Arrays.fill(s.condition_value, ubf_status_t.COND_UNKNOWN);
     for (int i = 0; i < conditions.length; i++) s.condition_value[i] = (byte) conditions[i];
     return s;

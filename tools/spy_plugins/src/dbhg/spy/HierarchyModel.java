@@ -96,8 +96,8 @@ public final class HierarchyModel {
     boolean lastSibling = true;
     boolean onWinningPath;
 
-    Node(int index, int parent, int depth, ubf_node_t msg, List<Gate> gates, float vote,
-        Boolean gateOpen, boolean[] continues) {
+    Node(int index, int parent, int depth, ubf_node_t msg, ubf_hierarchy_t h, List<Gate> gates,
+        float vote, Boolean gateOpen, boolean[] continues) {
       this.described = msg != null;
       if (msg == null) msg = anonymous(index);
       this.index = index;
@@ -114,7 +114,7 @@ public final class HierarchyModel {
       this.gateOpen = gateOpen;
       this.controls = Vocabulary.bits(msg.controls & 0xff, Vocabulary.CONTROLS);
       this.gates = gates;
-      this.params = params(msg.params, msg.param_count);
+      this.params = h == null ? Collections.emptyList() : params(msg.params, msg.param_count, h);
       this.continues = continues;
     }
 
@@ -201,7 +201,7 @@ public final class HierarchyModel {
       for (int i = 0; i < hc; i++) {
         ubf_condition_t c = h.conditions[i];
         Truth v = i < statusConditions ? Truth.of(s.condition_value[i]) : Truth.UNKNOWN;
-        conds.add(new Condition(Vocabulary.text(c.name), v, params(c.params, c.param_count)));
+        conds.add(new Condition(Vocabulary.text(c.name), v, params(c.params, c.param_count, h)));
       }
       if (statusConditions != hc) {
         warn.add("the status reports " + statusConditions + " conditions, the hierarchy has " + hc);
@@ -215,7 +215,7 @@ public final class HierarchyModel {
       warn.add("UBF_HIERARCHY " + s.hierarchy_id + " was not seen since lcm-spy started: nodes "
           + "are shown by index until the next hierarchy is dispatched");
       for (int i = 0; i < statusNodes; i++) {
-        drawn.add(new Node(i, -1, 0, null, Collections.emptyList(), s.node_vote[i],
+        drawn.add(new Node(i, -1, 0, null, null, Collections.emptyList(), s.node_vote[i],
             s.node_gate[i], new boolean[0]));
       }
       for (int i = 0; i < statusConditions; i++) {
@@ -317,8 +317,8 @@ public final class HierarchyModel {
     }
     float vote = i < statusNodes ? s.node_vote[i] : Float.NaN;
     Boolean gate = i < statusNodes ? Boolean.valueOf(s.node_gate[i]) : null;
-    Node node = new Node(i, parent, depth, msg, Collections.unmodifiableList(gates), vote, gate,
-        continues);
+    Node node = new Node(i, parent, depth, msg, h, Collections.unmodifiableList(gates), vote,
+        gate, continues);
     node.lastSibling = last;
     out.add(node);
     List<Integer> kids = children.get(i);
@@ -392,7 +392,9 @@ public final class HierarchyModel {
     n.kind = ubf_node_t.KIND_BEHAVIOR;
     n.name = ("node " + index).getBytes(java.nio.charset.StandardCharsets.UTF_8);
     n.type = new byte[0];
-    n.params = new ubf_param_t[0];
+    n.name_size = (byte) n.name.length;
+    n.params = new short[0];
+    n.gates = new dbhg.ubf_gate_t[0];
     n.vote_min = Float.NaN;
     n.vote_max = Float.NaN;
     return n;
@@ -410,11 +412,18 @@ public final class HierarchyModel {
     return Float.isNaN(v) ? "?" : String.format(Locale.ROOT, "%.2f", v);
   }
 
-  static List<String> params(ubf_param_t[] params, int declared) {
+  /** The parameters a node or condition names by index into the hierarchy's table. */
+  static List<String> params(short[] indexes, int declared, ubf_hierarchy_t h) {
     List<String> out = new ArrayList<>();
-    int n = count(declared, length(params));
+    int n = count(declared, indexes == null ? 0 : indexes.length);
+    int table = count(h.param_count, length(h.params));
     for (int i = 0; i < n; i++) {
-      ubf_param_t p = params[i];
+      int k = indexes[i];
+      if (k < 0 || k >= table) {
+        out.add("parameter #" + k + " (not in the hierarchy's table)");
+        continue;
+      }
+      ubf_param_t p = h.params[k];
       String value = p.is_text ? Vocabulary.text(p.text) : number(p.value);
       out.add(Vocabulary.text(p.name) + "=" + value);
     }
