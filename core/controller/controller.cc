@@ -7,6 +7,7 @@
 
 #include "core/controller/convert.h"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/limits.h"
 
 namespace dbhg::controller {
 namespace {
@@ -20,6 +21,9 @@ void Copy(std::int8_t (&dst)[N], const char* src) noexcept {
 }
 
 double FiniteOrZero(double v) { return std::isfinite(v) ? v : 0.0; }
+/// Finite and within +-max: the command never leaves what the robot can do (bus/limits.h), so the
+/// robot's own input check never drops it.
+double Bounded(double v, double max) { return std::clamp(FiniteOrZero(v), -max, max); }
 
 }  // namespace
 
@@ -195,10 +199,13 @@ void Controller::Tick(std::int64_t now_us, std::int64_t header_utime, std::int64
   cmd->stale_stop = stale != 0;
   if (stale == 0) {
     cmd->velocity_m_s =
-        action.Has(core::Control::kVelocity) ? FiniteOrZero(action.velocity_m_s()) : 0.0;
-    cmd->rotation_velocity_rad_s = action.Has(core::Control::kRotationVelocity)
-                                       ? FiniteOrZero(action.rotation_velocity_rad_s())
-                                       : 0.0;
+        action.Has(core::Control::kVelocity)
+            ? Bounded(action.velocity_m_s(), bus::limits::kMaxVelocityMS)
+            : 0.0;
+    cmd->rotation_velocity_rad_s =
+        action.Has(core::Control::kRotationVelocity)
+            ? Bounded(action.rotation_velocity_rad_s(), bus::limits::kMaxRotVelocityRadS)
+            : 0.0;
   }
   cmd->gripper_set = action.Has(core::Control::kGripper);
   cmd->gripper =
@@ -206,8 +213,8 @@ void Controller::Tick(std::int64_t now_us, std::int64_t header_utime, std::int64
   cmd->camera_set = action.Has(core::Control::kCamera);
   if (cmd->camera_set) {
     const core::CameraCommand c = action.camera();
-    cmd->camera_pan_rad = std::isfinite(c.pan_rad) ? c.pan_rad : 0.0F;
-    cmd->camera_tilt_rad = std::isfinite(c.tilt_rad) ? c.tilt_rad : 0.0F;
+    cmd->camera_pan_rad = static_cast<float>(Bounded(c.pan_rad, bus::limits::kMaxPanRad));
+    cmd->camera_tilt_rad = static_cast<float>(Bounded(c.tilt_rad, bus::limits::kMaxTiltRad));
   }
 
   FillStatus(header_utime, frame, run_state, needed, stale, off, status);

@@ -64,6 +64,12 @@ struct ControllerNode::Subscriptions {
     f(frame.counters());
     f(hierarchy.counters());
   }
+  void FillInputRejects(dbhg::ubf_status_t* s) const noexcept {
+    bus::FillInputRejects({&odometry.rejects(), &sonar.rejects(), &laser.rejects(), &blobs.rejects(),
+                           &gripper.rejects(), &bumpers.rejects(), &power.rejects(),
+                           &frame.rejects(), &hierarchy.rejects()},
+                          s);
+  }
 };
 
 std::unique_ptr<ControllerNode> ControllerNode::Create(const std::string& lcm_url,
@@ -99,6 +105,7 @@ void ControllerNode::UpdateCounters() noexcept {
 }
 
 void ControllerNode::Publish() noexcept {
+  subs_->FillInputRejects(status_.get());
   cmd_pub_.Publish(*cmd_);
   status_pub_.Publish(*status_);
 }

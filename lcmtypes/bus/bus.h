@@ -2,8 +2,9 @@
 
 // A small transport layer for real-time processes over LCM's C API.
 //  - Publisher<T>: encodes into a buffer preallocated at construction and publishes raw.
-//  - Subscriber<T>: raw handler that decodes into a preallocated message, validates counts
-//    (validate.h), catches everything, and counts what it rejects.
+//  - Subscriber<T>: raw handler that decodes into a preallocated message, checks what every field
+//    means (validate.h) and the stamp rule (input_guard.h), catches everything, drops a failing
+//    message whole, and counts and logs what it drops per reason (docs/RELIABILITY.md).
 // Construction is configure time (may allocate, may throw); Publish() and message handling are
 // noexcept and, for the fixed-array types, allocation free.
 
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "lcmtypes/bus/channels.h"
+#include "lcmtypes/bus/input_guard.h"
 #include "lcmtypes/bus/validate.h"
 
 namespace dbhg::bus {
@@ -51,7 +53,7 @@ struct SubscriberCounters {
   std::uint64_t received = 0;     ///< datagrams handed to the handler
   std::uint64_t accepted = 0;     ///< decoded, valid, delivered
   std::uint64_t undecodable = 0;  ///< wrong fingerprint, truncated, or trailing bytes
-  std::uint64_t rejected = 0;     ///< decoded but failed validation (counts above capacity, ...)
+  std::uint64_t rejected = 0;     ///< decoded but failed the meaning check or the stamp rule
   std::uint64_t errors = 0;       ///< an exception was caught in decoding or in the callback
 };
 
@@ -120,7 +122,8 @@ class Subscriber {
         channel_(channel),
         on_message_(std::move(on_message)),
         on_reject_(std::move(on_reject)),
-        msg_(std::make_unique<T>()) {
+        msg_(std::make_unique<T>()),
+        rejects_(channel) {
     subscription_ = lcm_subscribe(lcm_, channel_, &Subscriber::Dispatch, this);
     if (subscription_ == nullptr) throw std::runtime_error(std::string("cannot subscribe to ") + channel);
   }
@@ -135,6 +138,11 @@ class Subscriber {
   const char* channel() const { return channel_; }
   /// The reason the last rejected message was rejected (a static string), or nullptr.
   const char* last_reject_reason() const { return last_reason_; }
+  /// Drops per reason (undecodable, exceptions, meaning checks, stamps).
+  const RejectTable& rejects() const { return rejects_; }
+  const StampGuard& stamps() const { return stamps_; }
+  /// Replaces the clocks the stamp rule and the log read (tests).
+  void SetClocks(InputClocks clocks) noexcept { clocks_ = clocks; }
 
   /// Decodes and delivers one datagram; what the LCM handler does. Public for tests.
   void Receive(const void* data, std::size_t size) noexcept {
@@ -144,12 +152,15 @@ class Subscriber {
       const int used = msg_->decode(data, 0, max);
       if (used < 0 || used != max) {
         ++counters_.undecodable;
+        rejects_.Count(kReasonUndecodable, clocks_.monotonic_us());
         return;
       }
       const char* reason = Check(*msg_);
+      if (reason == nullptr) reason = stamps_.Admit(msg_->header.utime, clocks_.realtime_us());
       if (reason != nullptr) {
         ++counters_.rejected;
         last_reason_ = reason;
+        rejects_.Count(reason, clocks_.monotonic_us());
         if (on_reject_) on_reject_(*msg_, reason);
         return;
       }
@@ -157,6 +168,7 @@ class Subscriber {
       if (on_message_) on_message_(*msg_);
     } catch (...) {
       ++counters_.errors;
+      rejects_.Count(kReasonException, clocks_.monotonic_us());
     }
   }
 
@@ -173,6 +185,9 @@ class Subscriber {
   lcm_subscription_t* subscription_ = nullptr;
   SubscriberCounters counters_;
   const char* last_reason_ = nullptr;
+  RejectTable rejects_;
+  StampGuard stamps_;
+  InputClocks clocks_ = SystemInputClocks();
 };
 
 /// Copies a NUL-terminated name into a fixed int8 array of LCM (truncating, always terminated).
