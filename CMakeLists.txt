@@ -16,6 +16,7 @@ option(DBHG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(DBHG_TSAN "Build with ThreadSanitizer" OFF)
 option(DBHG_WERROR "Treat warnings as errors" OFF)
 option(DBHG_BUILD_TESTS "Build the tests" ON)
+option(DBHG_FUZZ "Build the libFuzzer binaries of test/fuzz (clang; see tools/fuzz)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
@@ -30,6 +31,15 @@ if(DBHG_SANITIZE AND DBHG_TSAN)
 endif()
 if(DBHG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(DBHG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR DBHG_SANITIZE OR DBHG_TSAN)
+    message(FATAL_ERROR "DBHG_FUZZ needs clang (CXX=clang++-14) and no other sanitizer option")
+  endif()
+  # Coverage for libFuzzer in every library; ASan and UBSan turn a bad access into a crash.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(DBHG_TSAN)

@@ -119,6 +119,9 @@ struct Robot {
     dbhg::power_t p{};
     p.header.seq = seq;
     p.charge_pct = 80;
+    p.capacity_wh = 100;
+    p.energy_wh = 80;
+    p.voltage_v = 12.7;
     p.last_request_id = last_request_id;
     p.count = 8;
     for (int i = 0; i < 8; ++i) {
@@ -132,6 +135,7 @@ struct Robot {
     dbhg::ubf_status_t s{};
     s.header.seq = seq;
     s.tick = seq;
+    for (auto& w : s.winner) w = -1;  // no node wins: the status has no nodes
     s.hierarchy_id = running_id;
     s.state =
         running_id == 0 ? dbhg::ubf_status_t::STATE_ALL_STOP : dbhg::ubf_status_t::STATE_RUNNING;
@@ -190,6 +194,7 @@ struct World {
   std::unique_ptr<dbhg::bus::Bus> bus;
   Robot robot;
   std::map<std::int64_t, dbhg::dbhg_item_t> items;  // latest DBHG_STATUS item per op id
+  dbhg::dbhg_status_t last_status;
   int status_count = 0;
   std::int64_t seq = 0;
   double last_report = 0;
@@ -257,6 +262,7 @@ int main(int argc, char** argv) {
   dbhg::bus::Subscriber<dbhg::dbhg_status_t> dbhg_status(w.bus.get(), dbhg::bus::kChannelDbhgStatus,
                                                          [&](const dbhg::dbhg_status_t& s) {
                                                            ++w.status_count;
+                                                           w.last_status = s;
                                                            for (const auto& item : s.items) {
                                                              w.items[item.op_id] = item;
                                                            }
@@ -326,6 +332,33 @@ int main(int argc, char** argv) {
              !w.items[12].explanation.empty() &&
              w.items[12].explanation[0].find("lidar") != std::string::npos,
          "a bad OP is FAILED, naming the bad field");
+
+  // 4b. Issue 14's flood: a P2AT_POWER with 54,861 % charge stamped -4.8e12 s was taken (the
+  // executive logged charge_restored, then low_charge, and its clock moved to the stamp). Now it
+  // is dropped whole, and DBHG_STATUS counts it per channel and reason.
+  dbhg::power_t flood = w.robot.Power(w.seq);
+  flood.charge_pct = 54861.0;
+  flood.header.utime = -4'800'000'000'000'000'000LL;
+  power.Publish(flood);
+  auto dropped = [&](const std::string& key) {
+    for (int i = 0; i < w.last_status.input_reject_count; ++i) {
+      if (w.last_status.input_reject_key[static_cast<std::size_t>(i)] == key) {
+        return w.last_status.input_reject_total[static_cast<std::size_t>(i)];
+      }
+    }
+    return std::int64_t{0};
+  };
+  Expect(w.RunUntil([&] { return dropped("P2AT_POWER: header.utime < 0") == 1; }, 5, &power,
+                    &status),
+         "DBHG_STATUS counts the dropped P2AT_POWER under its channel and reason");
+  Expect(w.last_status.charge_pct == 80.0 && w.last_status.header.utime >= 0,
+         "the sequencer kept the charge and the clock of the valid reports");
+  flood.header.utime = 0;
+  power.Publish(flood);
+  Expect(w.RunUntil([&] { return dropped("P2AT_POWER: power_t.charge_pct outside 0..100") == 1; }, 5,
+                    &power, &status) &&
+             w.last_status.charge_pct == 80.0,
+         "a charge of 54,861 % is dropped and counted; the charge stays 80 %");
 
   // 5. Restart: ids stay unique.
   std::int64_t max_id = 0;

@@ -10,6 +10,7 @@ DBHG_PACKAGES=(
   libeigen3-dev libode-dev libyaml-cpp-dev catch2
   openjdk-17-jdk-headless libjchart2d-java xvfb
   iproute2 util-linux procps
+  clang-14 libfuzzer-14-dev
   python3 python3-matplotlib python3-numpy python3-yaml graphviz
 )
 

@@ -1,0 +1,306 @@
+// LCM targets: the bytes go through bus::Subscriber<T>::Receive exactly as a datagram from the
+// bus would (decode, meaning check, stamp rule, drop counters); what it delivers must survive an
+// encode/decode round trip unchanged and still pass its check, and is then handed to the process
+// that receives it in the stack: the controller (sensors, frames, hierarchies), the simulator
+// (commands), the sequencer's executive (OPs, power, controller status). SIM_TRUTH and
+// DBHG_STATUS are read by tools only: decode and check.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "behaviors/registry.h"
+#include "core/controller/controller.h"
+#include "lcmtypes/bus/bus.h"
+#include "sequencer/executive.h"
+#include "sequencer/hierarchy_msg.h"
+#include "sequencer/library_loader.h"
+#include "sequencer/planner.h"
+#include "sim_ode/simulator.h"
+#include "sim_ode/world.h"
+#include "test/fuzz/targets.h"
+
+namespace dbhg::fuzz {
+namespace {
+
+void Quiet(const char*) noexcept {}
+
+bus::Bus* FuzzBus() {
+  static std::unique_ptr<bus::Bus> b = [] {
+    bus::SetRejectLogSink(&Quiet);  // a million drops would be a million lines
+    std::string error;
+    auto opened = bus::Bus::Open("memq://", &error);
+    if (!opened) Fail("memq:// refused");
+    return opened;
+  }();
+  return b.get();
+}
+
+template <class T>
+std::vector<std::uint8_t> Encode(const T& m) {
+  const int size = m.getEncodedSize();
+  if (size < 0) Fail("getEncodedSize < 0 for a decoded message");
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+  if (m.encode(bytes.data(), 0, size) != size) Fail("a decoded message does not encode");
+  return bytes;
+}
+
+/// A delivered message encodes, decodes to the same bytes, and still passes its check.
+template <class T>
+void RoundTrip(const T& m) {
+  const auto a = Encode(m);
+  auto again = std::make_unique<T>();
+  if (again->decode(a.data(), 0, static_cast<int>(a.size())) != static_cast<int>(a.size())) {
+    Fail("a delivered message does not decode after encoding");
+  }
+  if (bus::Check(*again) != nullptr) Fail("a delivered message fails its check after a round trip");
+  if (Encode(*again) != a) Fail("encode(decode(encode(m))) != encode(m)");
+}
+
+/// One subscriber per type; `consume` is the receiving process's handling.
+template <class T>
+class LcmTarget {
+ public:
+  using Consume = void (*)(const T&);
+  using Reject = void (*)(const T&, const char*);
+  explicit LcmTarget(Consume consume, Reject reject = nullptr)
+      : sub_(FuzzBus(), "FUZZ", [consume](const T& m) {
+          RoundTrip(m);
+          try {
+            if (consume != nullptr) consume(m);
+          } catch (const std::exception& e) {
+            std::fprintf(stderr, "consumer threw: %s\n", e.what());
+            Fail("the receiving process threw on a checked message");
+          }
+        }, [reject](const T& m, const char* reason) {
+          if (reason == nullptr) Fail("rejected without a reason");
+          if (reject != nullptr) reject(m, reason);
+        }) {}
+
+  int Run(const std::uint8_t* d, std::size_t n) {
+    sub_.Receive(d, n);
+    const auto& c = sub_.counters();
+    if (c.received != c.accepted + c.undecodable + c.rejected + c.errors) {
+      Fail("subscriber counters do not add up");
+    }
+    if (sub_.rejects().total() != c.undecodable + c.rejected + c.errors) {
+      Fail("reject table total differs from the counters");
+    }
+    return 0;
+  }
+
+ private:
+  bus::Subscriber<T> sub_;
+};
+
+// The controller, as ubf_controller runs it in lockstep (stamps are the messages').
+controller::Controller& TheController() {
+  static std::unique_ptr<core::Registry> registry = [] {
+    auto r = std::make_unique<core::Registry>();
+    if (!behaviors::RegisterAll(r.get())) Fail("behaviors::RegisterAll failed");
+    return r;
+  }();
+  static std::unique_ptr<controller::Controller> c = [] {
+    controller::ControllerConfig config;
+    config.mode = controller::Mode::kLockstep;
+    return std::make_unique<controller::Controller>(registry.get(), config);
+  }();
+  return *c;
+}
+
+void Tick(std::int64_t utime, std::int64_t frame) {
+  static dbhg::cmd_t cmd;
+  static dbhg::ubf_status_t status;
+  TheController().Tick(utime, utime, frame, &cmd, &status);
+  // What the controller publishes must pass the checks of those who receive it.
+  if (const char* e = bus::Check(cmd)) {
+    std::fprintf(stderr, "P2AT_CMD: %s\n", e);
+    Fail("the controller published a command its receiver drops");
+  }
+  if (const char* e = bus::Check(status)) {
+    std::fprintf(stderr, "UBF_STATUS: %s\n", e);
+    Fail("the controller published a status its receiver drops");
+  }
+}
+
+template <class T>
+void ToController(const T& m);
+template <>
+void ToController(const dbhg::odometry_t& m) {
+  TheController().OnOdometry(m, m.header.utime);
+}
+template <>
+void ToController(const dbhg::sonar_t& m) {
+  TheController().OnSonar(m, m.header.utime);
+}
+template <>
+void ToController(const dbhg::laser_t& m) {
+  TheController().OnLaser(m, m.header.utime);
+}
+template <>
+void ToController(const dbhg::blobs_t& m) {
+  TheController().OnBlobs(m, m.header.utime);
+}
+template <>
+void ToController(const dbhg::gripper_t& m) {
+  TheController().OnGripper(m, m.header.utime);
+}
+template <>
+void ToController(const dbhg::bumpers_t& m) {
+  TheController().OnBumpers(m, m.header.utime);
+}
+template <class T>
+void SensorThenTick(const T& m) {
+  ToController(m);
+  Tick(m.header.utime, m.header.frame);
+}
+
+// The simulator, as p2at_sim runs it: the command for the next step, device commands before it.
+sim::Simulator& TheSimulator() {
+  static std::unique_ptr<sim::Simulator> s = [] {
+    const sim::WorldSpec world = sim::LoadWorld(DBHG_SOURCE_DIR "/sim_ode/worlds/power.yaml");
+    return std::make_unique<sim::Simulator>(world, sim::SimOptions{});
+  }();
+  return *s;
+}
+void StepSimulator() {
+  static auto frame = std::make_unique<sim::FrameMessages>();
+  TheSimulator().Step();
+  TheSimulator().BuildFrame(true, frame.get());
+  // What the simulator publishes must pass its receivers' checks.
+  if (bus::Check(frame->odometry) || bus::Check(frame->power) || bus::Check(frame->frame)) {
+    Fail("the simulator published a message its receivers drop");
+  }
+}
+
+// The sequencer's executive, as dbhg_sequencer runs it (with the shipped library).
+class NullOutput : public sequencer::ExecutiveOutput {
+ public:
+  void SendHierarchy(const sequencer::HierarchyDispatch&) override {}
+  void SendDevices(const sequencer::DeviceCommand&) override {}
+  void Log(const sequencer::LogEntry&) override {}
+};
+sequencer::Executive& TheExecutive() {
+  static const sequencer::Library library =
+      sequencer::LoadLibrary({DBHG_SOURCE_DIR "/behaviors/lib.yaml"});
+  static NullOutput output;
+  static std::unique_ptr<sequencer::Executive> e;
+  static int uses = 0;
+  // A fresh executive now and then: the queue of a long run would only slow the fuzzer down.
+  if (e == nullptr || ++uses % 512 == 0) {
+    e = std::make_unique<sequencer::Executive>(
+        &library,
+        [](const sequencer::Library& lib, const sequencer::Op& op,
+           const sequencer::PlanContext& context) { return sequencer::PlanOp(lib, op, context); },
+        &output);
+  }
+  return *e;
+}
+std::int64_t g_executive_now_us = 0;
+std::int64_t ExecutiveNow() { return g_executive_now_us += 100'000; }
+
+}  // namespace
+
+int FuzzOdometry(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<dbhg::odometry_t> t(&SensorThenTick<dbhg::odometry_t>);
+  return t.Run(d, n);
+}
+int FuzzSonar(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<dbhg::sonar_t> t(&SensorThenTick<dbhg::sonar_t>);
+  return t.Run(d, n);
+}
+int FuzzLaser(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<dbhg::laser_t> t(&SensorThenTick<dbhg::laser_t>);
+  return t.Run(d, n);
+}
+int FuzzBlobs(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<dbhg::blobs_t> t(&SensorThenTick<dbhg::blobs_t>);
+  return t.Run(d, n);
+}
+int FuzzGripper(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<dbhg::gripper_t> t(&SensorThenTick<dbhg::gripper_t>);
+  return t.Run(d, n);
+}
+int FuzzBumpers(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<dbhg::bumpers_t> t(&SensorThenTick<dbhg::bumpers_t>);
+  return t.Run(d, n);
+}
+int FuzzFrame(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<dbhg::frame_t> t(
+      [](const dbhg::frame_t& m) { Tick(m.header.utime, m.header.frame); });
+  return t.Run(d, n);
+}
+int FuzzHierarchy(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<dbhg::ubf_hierarchy_t> t(
+      [](const dbhg::ubf_hierarchy_t& m) {
+        TheController().OnHierarchy(m);
+        Tick(m.header.utime, m.header.frame);  // a staged hierarchy is swapped in and ticked
+        Tick(m.header.utime, m.header.frame);
+      },
+      [](const dbhg::ubf_hierarchy_t& m, const char* reason) {
+        TheController().OnInvalidHierarchy(m, reason);
+      });
+  return t.Run(d, n);
+}
+int FuzzPower(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<dbhg::power_t> t([](const dbhg::power_t& m) {
+    TheController().OnPower(m);
+    Tick(m.header.utime, m.header.frame);
+    TheExecutive().OnPower(ExecutiveNow(), sequencer::FromMessage(m));
+  });
+  return t.Run(d, n);
+}
+int FuzzCmd(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<dbhg::cmd_t> t([](const dbhg::cmd_t& m) {
+    TheSimulator().SetCommand(m);
+    StepSimulator();
+  });
+  return t.Run(d, n);
+}
+int FuzzDeviceCmd(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<dbhg::device_cmd_t> t([](const dbhg::device_cmd_t& m) {
+    TheSimulator().ApplyDeviceCommand(m);
+    StepSimulator();
+  });
+  return t.Run(d, n);
+}
+int FuzzTruth(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<dbhg::truth_t> t(nullptr);
+  return t.Run(d, n);
+}
+int FuzzUbfStatus(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<dbhg::ubf_status_t> t([](const dbhg::ubf_status_t& m) {
+    auto& e = TheExecutive();
+    const std::int64_t now = ExecutiveNow();
+    e.OnStatus(now, sequencer::FromMessage(m));
+    e.Tick(now);
+  });
+  return t.Run(d, n);
+}
+int FuzzOp(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<dbhg::op_t> t(
+      [](const dbhg::op_t& m) {
+        sequencer::Op op;
+        sequencer::OpCommand command{};
+        std::string why;
+        auto& e = TheExecutive();
+        const std::int64_t now = ExecutiveNow();
+        if (sequencer::FromMessage(m, &op, &command, &why)) {
+          e.OnOp(now, op, command);
+        } else {
+          e.OnBadOp(now, m.op_id, m.name, why);
+        }
+        e.Tick(now);
+      },
+      [](const dbhg::op_t& m, const char* reason) {
+        TheExecutive().OnBadOp(ExecutiveNow(), m.op_id, m.name, reason);
+      });
+  return t.Run(d, n);
+}
+int FuzzDbhgStatus(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<dbhg::dbhg_status_t> t(nullptr);
+  return t.Run(d, n);
+}
+
+}  // namespace dbhg::fuzz
