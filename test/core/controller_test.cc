@@ -8,11 +8,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "core/controller/controller_node.h"
 #include "core/controller/convert.h"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/limits.h"
 #include "test/core/describe.h"
 #include "test/core/fake_behaviors.h"
 
@@ -399,6 +401,55 @@ TEST_CASE("node: a hierarchy over capacity on the bus is rejected with its reaso
   CHECK(rig.statuses[0].reject_reason == S::REJECT_CAPACITY);
   CHECK(rig.statuses[0].rejected_messages == 1);
   CHECK(bus::GetName(rig.statuses[0].reject_detail).find("node_count") != std::string_view::npos);
+}
+
+TEST_CASE("node: a sensor message that means nothing possible is dropped and counted in UBF_STATUS",
+          "[controller]") {
+  MemqRig rig(Mode::kLockstep);
+  rig.odom_pub->Publish(Odometry(0, 1.5));
+  dbhg::odometry_t nan = Odometry(0, std::numeric_limits<double>::quiet_NaN());
+  dbhg::odometry_t fast = Odometry(0, 2.0);
+  fast.velocity_m_s = 20.0;  // the P2AT tops out at 1.2 m/s
+  for (int i = 0; i < 3; ++i) rig.odom_pub->Publish(nan);
+  rig.odom_pub->Publish(fast);
+  rig.Drain();
+  CHECK(rig.node->controller().state().odometry.pose.x_m == 1.5);  // the valid one only
+
+  dbhg::frame_t f{};
+  f.header.seq = 0;
+  f.period_us = 100'000;
+  f.lockstep = true;
+  rig.frame_pub->Publish(f);
+  rig.Drain();
+  REQUIRE(rig.statuses.size() == 1);
+  const dbhg::ubf_status_t& s = rig.statuses[0];
+  REQUIRE(s.input_reject_count == 2);
+  CHECK(bus::GetName(s.input_reject_key[0]) ==
+        "P2AT_ODOMETRY: odometry_t position not finite or beyond 1 km");
+  CHECK(s.input_reject_total[0] == 3);
+  CHECK(bus::GetName(s.input_reject_key[1]) ==
+        "P2AT_ODOMETRY: odometry_t velocity not finite or beyond 5.4 m/s");
+  CHECK(s.input_reject_total[1] == 1);
+  CHECK(s.input_reject_other == 0);
+  CHECK(s.rejected_messages == 4);
+}
+
+TEST_CASE("node: commands stay within the P2AT's maximum velocities", "[controller]") {
+  MemqRig rig(Mode::kLockstep);
+  core::HierarchyDescription d;
+  d.id = 22;
+  d.name.Assign("Test/Fast");
+  d.data_mask = core::Bit(core::DataSource::kOdometry);
+  d.nodes.push(Arbiter("highest_activation", -1));
+  d.nodes.push(Leaf(0, 1, {{"vote", 2}, {"v", 5.0}, {"w", -9.0}}, kV | kW));
+  rig.hier_pub->Publish(Msg(d));
+  rig.Drain();
+  rig.Frame(0);
+  REQUIRE(rig.cmds.size() == 1);
+  CHECK(rig.cmds[0].hierarchy_id == 22);
+  CHECK(rig.cmds[0].velocity_m_s == bus::limits::kMaxVelocityMS);
+  CHECK(rig.cmds[0].rotation_velocity_rad_s == -bus::limits::kMaxRotVelocityRadS);
+  CHECK(bus::Check(rig.cmds[0]) == nullptr);  // so the simulator's input check keeps it
 }
 
 TEST_CASE("node: real time ticks on absolute deadlines, ignoring frames", "[controller]") {

@@ -32,13 +32,14 @@ set(DBHG_FUZZ_SEED_FILES
   world=${src}/sim_ode/worlds/power.yaml
   world=${src}/sim_ode/worlds/hallway.yaml
   world=${src}/test/fixtures/integration/one_target.yaml)
-set(scripts allstop_then_op controller_restart device_loss failure_recovery ops plan_ahead
+set(scripts allstop_then_op controller_restart device_loss failure_recovery plan_ahead
             power_policy progress reject_resend stale)
+set(script_dir ${src}/test/fixtures/sequencer/scripts)
+list(APPEND DBHG_FUZZ_SEED_FILES library=${script_dir}/lib.yaml op_plan=${script_dir}/ops.yaml)
 set(traffic_args)
 foreach(s IN LISTS scripts)
-  list(APPEND DBHG_FUZZ_SEED_FILES script=${src}/test/fixtures/sequencer/scripts/${s}.yaml)
-  list(APPEND traffic_args --traffic ${src}/behaviors/lib.yaml
-       ${src}/test/fixtures/sequencer/scripts/${s}.yaml)
+  list(APPEND DBHG_FUZZ_SEED_FILES script=${script_dir}/${s}.yaml)
+  list(APPEND traffic_args --traffic ${script_dir}/lib.yaml ${script_dir}/${s}.yaml)
 endforeach()
 set(seed_files)
 foreach(spec IN LISTS DBHG_FUZZ_SEED_FILES)

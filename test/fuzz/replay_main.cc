@@ -2,11 +2,12 @@
 // corpora, kept crash inputs). Exit 0 when every input ran; a broken property aborts.
 //   fuzz_replay --list    names every target
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,9 @@ bool RunFile(const dbhg::fuzz::Target& t, const std::filesystem::path& p) {
     std::fprintf(stderr, "fuzz_replay: cannot read %s\n", p.c_str());
     return false;
   }
-  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string bytes = text.str();
   t.run(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
   return true;
 }

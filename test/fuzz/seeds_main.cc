@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -149,7 +150,9 @@ void Copy(const std::string& spec) {
   if (eq == std::string::npos) throw std::invalid_argument("expected TARGET=FILE, got '" + spec + "'");
   std::ifstream in(spec.substr(eq + 1), std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + spec.substr(eq + 1));
-  Write(spec.substr(0, eq), std::string(std::istreambuf_iterator<char>(in), {}));
+  std::ostringstream text;
+  text << in.rdbuf();
+  Write(spec.substr(0, eq), text.str());
 }
 
 }  // namespace

@@ -31,6 +31,12 @@ const sequencer::Library& ShippedLibrary() {
       sequencer::LoadLibrary({DBHG_SOURCE_DIR "/behaviors/lib.yaml"});
   return library;
 }
+// The library the tests' scripts are written against.
+const sequencer::Library& ScriptLibrary() {
+  static const sequencer::Library library =
+      sequencer::LoadLibrary({DBHG_SOURCE_DIR "/test/fixtures/sequencer/scripts/lib.yaml"});
+  return library;
+}
 const std::vector<sequencer::Op>& ShippedOps() {
   static const std::vector<sequencer::Op> ops =
       sequencer::LoadOps(DBHG_SOURCE_DIR "/tools/plans/collect.yaml");
@@ -114,7 +120,7 @@ int FuzzScript(const std::uint8_t* d, std::size_t n) {
   for (const auto& e : script.events) last = std::max(last, e.time_us);
   const std::int64_t end = script.end_us >= 0 ? script.end_us : last + 3'000'000;
   if (script.tick_us > 0 && end / script.tick_us <= 2'000) {
-    (void)sequencer::RunScript(ShippedLibrary(), script, &Plan, nullptr);
+    (void)sequencer::RunScript(ScriptLibrary(), script, &Plan, nullptr);
   }
   return 0;
 }
