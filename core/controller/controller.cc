@@ -213,8 +213,10 @@ void Controller::Tick(std::int64_t now_us, std::int64_t header_utime, std::int64
   cmd->camera_set = action.Has(core::Control::kCamera);
   if (cmd->camera_set) {
     const core::CameraCommand c = action.camera();
-    cmd->camera_pan_rad = static_cast<float>(Bounded(c.pan_rad, bus::limits::kMaxPanRad));
-    cmd->camera_tilt_rad = static_cast<float>(Bounded(c.tilt_rad, bus::limits::kMaxTiltRad));
+    const double pan = Bounded(static_cast<double>(c.pan_rad), bus::limits::kMaxPanRad);
+    const double tilt = Bounded(static_cast<double>(c.tilt_rad), bus::limits::kMaxTiltRad);
+    cmd->camera_pan_rad = static_cast<float>(pan);
+    cmd->camera_tilt_rad = static_cast<float>(tilt);
   }
 
   FillStatus(header_utime, frame, run_state, needed, stale, off, status);

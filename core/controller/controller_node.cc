@@ -65,9 +65,9 @@ struct ControllerNode::Subscriptions {
     f(hierarchy.counters());
   }
   void FillInputRejects(dbhg::ubf_status_t* s) const noexcept {
-    bus::FillInputRejects({&odometry.rejects(), &sonar.rejects(), &laser.rejects(), &blobs.rejects(),
-                           &gripper.rejects(), &bumpers.rejects(), &power.rejects(),
-                           &frame.rejects(), &hierarchy.rejects()},
+    bus::FillInputRejects({&odometry.rejects(), &sonar.rejects(), &laser.rejects(),
+                           &blobs.rejects(), &gripper.rejects(), &bumpers.rejects(),
+                           &power.rejects(), &frame.rejects(), &hierarchy.rejects()},
                           s);
   }
 };

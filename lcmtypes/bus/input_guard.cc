@@ -1,14 +1,14 @@
 #include "lcmtypes/bus/input_guard.h"
 
-#include <errno.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <string>
+
+#include <errno.h>
+#include <unistd.h>
 
 #include "lcmtypes/bus/limits.h"
 
@@ -96,8 +96,9 @@ void RejectTable::Count(const char* reason, std::int64_t monotonic_us) noexcept 
     ++other_;
     if (other_logged_us_ >= 0 && monotonic_us - other_logged_us_ < kLogIntervalUs) return;
     other_logged_us_ = monotonic_us;
-    std::snprintf(line, sizeof line, "%s: %s: dropped %llu messages for reasons beyond the first %d\n",
-                  Program(), channel_, static_cast<unsigned long long>(other_), kCapacity);
+    std::snprintf(line, sizeof line,
+                  "%s: %s: dropped %llu messages for reasons beyond the first %d\n", Program(),
+                  channel_, static_cast<unsigned long long>(other_), kCapacity);
     Emit(line);
     return;
   }

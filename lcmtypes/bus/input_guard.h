@@ -19,7 +19,8 @@
 namespace dbhg::bus {
 
 /// Reasons that are not a type's meaning check.
-inline constexpr char kReasonUndecodable[] = "undecodable (fingerprint, truncated or trailing bytes)";
+inline constexpr char kReasonUndecodable[] =
+    "undecodable (fingerprint, truncated or trailing bytes)";
 inline constexpr char kReasonException[] = "exception while decoding or handling";
 inline constexpr char kReasonStampStale[] = "header.utime older than the last accepted by > 0.5 s";
 inline constexpr char kReasonStampFuture[] = "header.utime ahead of this host's clock by > 1 s";
@@ -94,6 +95,7 @@ class RejectTable {
 void FillInputRejects(std::initializer_list<const RejectTable*> tables,
                       dbhg::ubf_status_t* status) noexcept;
 /// Copies the tables' entries into DBHG_STATUS's input_reject_* fields.
-void FillInputRejects(std::initializer_list<const RejectTable*> tables, dbhg::dbhg_status_t* status);
+void FillInputRejects(std::initializer_list<const RejectTable*> tables,
+                      dbhg::dbhg_status_t* status);
 
 }  // namespace dbhg::bus

@@ -13,13 +13,33 @@ namespace {
 
 namespace L = limits;
 
-bool Finite(double v) { return std::isfinite(v); }
+// Templates so that float fields are widened explicitly (no implicit promotion).
+template <class F>
+bool Finite(F v) {
+  return std::isfinite(static_cast<double>(v));
+}
 /// Finite and within [lo, hi] (NaN and infinities fail).
-bool Within(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
-bool Abs(double v, double max) { return Within(v, -max, max); }
-bool Coordinate(double v) { return Abs(v, L::kMaxWorldM); }
-bool Heading(double v) { return Abs(v, L::kMaxHeadingRad); }
-bool Mount(double v) { return Abs(v, L::kMaxMountM); }
+template <class F>
+bool Within(F v, double lo, double hi) {
+  const double d = static_cast<double>(v);
+  return std::isfinite(d) && d >= lo && d <= hi;
+}
+template <class F>
+bool Abs(F v, double max) {
+  return Within(v, -max, max);
+}
+template <class F>
+bool Coordinate(F v) {
+  return Abs(v, L::kMaxWorldM);
+}
+template <class F>
+bool Heading(F v) {
+  return Abs(v, L::kMaxHeadingRad);
+}
+template <class F>
+bool Mount(F v) {
+  return Abs(v, L::kMaxMountM);
+}
 
 template <std::size_t N>
 bool Terminated(const std::int8_t (&name)[N]) {
@@ -29,7 +49,9 @@ bool Terminated(const std::int8_t (&name)[N]) {
   return false;
 }
 
-bool ShortText(const std::string& s) { return s.size() <= static_cast<std::size_t>(L::kMaxTextLength); }
+bool ShortText(const std::string& s) {
+  return s.size() <= static_cast<std::size_t>(L::kMaxTextLength);
+}
 bool ShortTexts(const std::vector<std::string>& v) {
   for (const auto& s : v) {
     if (!ShortText(s)) return false;
@@ -72,7 +94,8 @@ const char* CheckParams(std::int8_t count, const dbhg::ubf_param_t* params) {
 
 const char* Check(const dbhg::odometry_t& m) noexcept {
   if (const char* e = CheckHeader(m.header)) return e;
-  if (!Coordinate(m.x_m) || !Coordinate(m.y_m)) return "odometry_t position not finite or beyond 1 km";
+  if (!Coordinate(m.x_m) || !Coordinate(m.y_m))
+    return "odometry_t position not finite or beyond 1 km";
   if (!Heading(m.theta_rad)) return "odometry_t.theta_rad not finite or beyond 2 pi";
   if (!Abs(m.velocity_m_s, L::kMaxMeasuredVelocityMS) ||
       !Abs(m.left_wheel_m_s, L::kMaxMeasuredVelocityMS) ||
@@ -91,10 +114,12 @@ const char* Check(const dbhg::sonar_t& m) noexcept {
   if (!Within(m.max_range_m, 0.0, L::kSonarMaxRangeCeilingM)) {
     return "sonar_t.max_range_m outside 0..5 m";
   }
-  if (!Within(m.min_range_m, 0.0, m.max_range_m)) return "sonar_t.min_range_m outside 0..max_range_m";
+  if (!Within(m.min_range_m, 0.0, static_cast<double>(m.max_range_m)))
+    return "sonar_t.min_range_m outside 0..max_range_m";
   if (!Within(m.cone_rad, 0.0, L::kSonarMaxConeRad)) return "sonar_t.cone_rad outside 0..pi/2";
   for (int i = 0; i < m.count; ++i) {
-    if (!Within(m.range_m[i], 0.0, m.max_range_m)) return "sonar_t.range_m outside 0..max_range_m";
+    if (!Within(m.range_m[i], 0.0, static_cast<double>(m.max_range_m)))
+      return "sonar_t.range_m outside 0..max_range_m";
     if (!Mount(m.pose_x_m[i]) || !Mount(m.pose_y_m[i]) || !Heading(m.pose_yaw_rad[i])) {
       return "sonar_t transducer pose outside the robot";
     }
@@ -120,7 +145,8 @@ const char* Check(const dbhg::laser_t& m) noexcept {
     return "laser_t mount outside the robot";
   }
   for (int i = 0; i < m.count; ++i) {
-    if (!Within(m.range_m[i], 0.0, m.range_max_m)) return "laser_t.range_m outside 0..range_max_m";
+    if (!Within(m.range_m[i], 0.0, static_cast<double>(m.range_max_m)))
+      return "laser_t.range_m outside 0..range_max_m";
   }
   return nullptr;
 }
@@ -164,9 +190,11 @@ const char* Check(const dbhg::blobs_t& m) noexcept {
 
 const char* Check(const dbhg::gripper_t& m) noexcept {
   if (const char* e = CheckHeader(m.header)) return e;
-  if (m.paddles < 0 || m.paddles > dbhg::gripper_t::PADDLES_MOVING) return "gripper_t.paddles unknown";
+  if (m.paddles < 0 || m.paddles > dbhg::gripper_t::PADDLES_MOVING)
+    return "gripper_t.paddles unknown";
   if (m.lift < 0 || m.lift > dbhg::gripper_t::LIFT_MOVING) return "gripper_t.lift unknown";
-  if (!Within(m.paddle_gap_m, 0.0, L::kMaxPaddleGapM)) return "gripper_t.paddle_gap_m outside 0..0.3 m";
+  if (!Within(m.paddle_gap_m, 0.0, L::kMaxPaddleGapM))
+    return "gripper_t.paddle_gap_m outside 0..0.3 m";
   if (!Within(m.lift_height_m, 0.0, L::kMaxLiftHeightM)) {
     return "gripper_t.lift_height_m outside 0..0.15 m";
   }
@@ -197,7 +225,8 @@ const char* Check(const dbhg::frame_t& m) noexcept {
 const char* Check(const dbhg::cmd_t& m) noexcept {
   if (const char* e = CheckHeader(m.header)) return e;
   if (m.hierarchy_id < 0) return "cmd_t.hierarchy_id < 0";
-  if (!Abs(m.velocity_m_s, L::kMaxVelocityMS)) return "cmd_t.velocity_m_s not finite or beyond 1.2 m/s";
+  if (!Abs(m.velocity_m_s, L::kMaxVelocityMS))
+    return "cmd_t.velocity_m_s not finite or beyond 1.2 m/s";
   if (!Abs(m.rotation_velocity_rad_s, L::kMaxRotVelocityRadS)) {
     return "cmd_t.rotation_velocity_rad_s not finite or beyond 300 deg/s";
   }
@@ -236,7 +265,8 @@ const char* Check(const dbhg::power_t& m) noexcept {
     if (m.state[i] < dbhg::device_t::STATE_OFF || m.state[i] > dbhg::device_t::STATE_FAILED) {
       return "power_t.state unknown";
     }
-    if (!Within(m.device_draw_w[i], 0.0, L::kMaxDrawW)) return "power_t.device_draw_w outside 0..1000 W";
+    if (!Within(m.device_draw_w[i], 0.0, L::kMaxDrawW))
+      return "power_t.device_draw_w outside 0..1000 W";
   }
   return nullptr;
 }
@@ -265,7 +295,8 @@ const char* Check(const dbhg::truth_t& m) noexcept {
       return "truth_t.target_state unknown";
     }
   }
-  if (m.delivered < 0 || m.delivered > m.target_count) return "truth_t.delivered outside 0..target_count";
+  if (m.delivered < 0 || m.delivered > m.target_count)
+    return "truth_t.delivered outside 0..target_count";
   return nullptr;
 }
 
@@ -286,7 +317,8 @@ const char* Check(const dbhg::ubf_hierarchy_t& m) noexcept {
   if ((m.data_mask & ~L::kDataMaskBits) != 0) return "ubf_hierarchy_t.data_mask has unknown bits";
   for (int i = 0; i < m.node_count; ++i) {
     const auto& n = m.nodes[i];
-    if (!Terminated(n.type) || !Terminated(n.name)) return "ubf_node_t name has no NUL within 32 bytes";
+    if (!Terminated(n.type) || !Terminated(n.name))
+      return "ubf_node_t name has no NUL within 32 bytes";
     if (const char* e = CheckParams(n.param_count, n.params)) return e;
     if (n.gate_count < 0 || n.gate_count > dbhg::ubf_node_t::MAX_GATES) {
       return "ubf_node_t.gate_count outside 0..8";
@@ -309,14 +341,15 @@ const char* Check(const dbhg::ubf_status_t& m) noexcept {
   if (const char* e = CheckHeader(m.header)) return e;
   if (m.tick < 0) return "ubf_status_t.tick < 0";
   if (m.mode != S::MODE_REALTIME && m.mode != S::MODE_LOCKSTEP) return "ubf_status_t.mode unknown";
-  if (m.state < S::STATE_ALL_STOP || m.state > S::STATE_STALE_STOP) return "ubf_status_t.state unknown";
+  if (m.state < S::STATE_ALL_STOP || m.state > S::STATE_STALE_STOP)
+    return "ubf_status_t.state unknown";
   if (m.hierarchy_id < 0 || m.last_rejected_id < 0) return "ubf_status_t hierarchy id < 0";
   if (m.reject_reason < S::REJECT_NONE || m.reject_reason > S::REJECT_NAME) {
     return "ubf_status_t.reject_reason unknown";
   }
   if (m.hierarchies_accepted < 0 || m.hierarchies_rejected < 0 || m.undecodable_messages < 0 ||
-      m.rejected_messages < 0 || m.deadline_misses < 0 || m.scan_matches < 0 || m.scan_rejects < 0 ||
-      m.votes_clamped < 0) {
+      m.rejected_messages < 0 || m.deadline_misses < 0 || m.scan_matches < 0 ||
+      m.scan_rejects < 0 || m.votes_clamped < 0) {
     return "ubf_status_t counter < 0";
   }
   if (m.node_count < 0 || m.node_count > dbhg::ubf_hierarchy_t::MAX_NODES) {
@@ -369,7 +402,8 @@ const char* Check(const dbhg::op_t& m) noexcept {
   if (m.command < dbhg::op_t::COMMAND_ENQUEUE || m.command > dbhg::op_t::COMMAND_RESET) {
     return "op_t.command unknown";
   }
-  if (m.policy < dbhg::op_t::POLICY_NONE || m.policy > dbhg::op_t::POLICY_LENIENT) return "op_t.policy unknown";
+  if (m.policy < dbhg::op_t::POLICY_NONE || m.policy > dbhg::op_t::POLICY_LENIENT)
+    return "op_t.policy unknown";
   if (!ShortText(m.name) || !ShortTexts(m.allowed_data) || !ShortTexts(m.state)) {
     return "op_t text longer than 256 characters";
   }
@@ -382,7 +416,8 @@ const char* Check(const dbhg::op_t& m) noexcept {
     if (t.seq < 0 || t.rank < 0) return "op_task_t seq or rank < 0";
     if (t.param_count > L::kMaxOpParams) return "op_task_t.param_count beyond 32";
     for (const auto& p : t.params) {
-      if (!ShortText(p.name) || !ShortText(p.text)) return "op_param_t text longer than 256 characters";
+      if (!ShortText(p.name) || !ShortText(p.text))
+        return "op_param_t text longer than 256 characters";
       if (!p.is_text && !Finite(p.value)) return "op_param_t.value not finite";
     }
   }
@@ -402,7 +437,8 @@ const char* Check(const dbhg::dbhg_status_t& m) noexcept {
   if (m.policy < dbhg::op_t::POLICY_NONE || m.policy > dbhg::op_t::POLICY_LENIENT) {
     return "dbhg_status_t.policy unknown";
   }
-  if (!Within(m.charge_pct, 0.0, L::kMaxChargePct)) return "dbhg_status_t.charge_pct outside 0..100";
+  if (!Within(m.charge_pct, 0.0, L::kMaxChargePct))
+    return "dbhg_status_t.charge_pct outside 0..100";
   if (m.item_count > L::kMaxStatusItems || m.available_count > L::kMaxOpStrings) {
     return "dbhg_status_t item or data count beyond its limit";
   }

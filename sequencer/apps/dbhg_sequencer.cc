@@ -196,7 +196,8 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
     const std::int64_t wall_us = MonotonicMicros();
     if (executive.TakeChanged() || wall_us - last_status_us >= status_period_us) {
       dbhg::sequencer::ToStatusMessage(executive, clock.stamp(), status_seq++, &status_msg);
-      dbhg::bus::FillInputRejects({&ops.rejects(), &power.rejects(), &status.rejects()}, &status_msg);
+      dbhg::bus::FillInputRejects({&ops.rejects(), &power.rejects(), &status.rejects()},
+                                  &status_msg);
       status_out.Publish(status_msg);
       last_status_us = wall_us;
     }

@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (argc == 2 && std::strcmp(argv[1], "--list") == 0) {
-    for (const auto* t = dbhg::fuzz::Targets(); t->name != nullptr; ++t) std::printf("%s\n", t->name);
+    for (const auto* t = dbhg::fuzz::Targets(); t->name != nullptr; ++t)
+      std::printf("%s\n", t->name);
     return 0;
   }
   if (argc < 3) return Usage();

@@ -29,13 +29,20 @@ namespace {
 
 // The fuzz target of each channel's type (test/fuzz/targets.cc).
 const std::map<std::string, std::string> kTargetOfChannel = {
-    {dbhg::bus::kChannelOdometry, "lcm_odometry_t"}, {dbhg::bus::kChannelSonar, "lcm_sonar_t"},
-    {dbhg::bus::kChannelLaser, "lcm_laser_t"},       {dbhg::bus::kChannelBlobs, "lcm_blobs_t"},
-    {dbhg::bus::kChannelGripper, "lcm_gripper_t"},   {dbhg::bus::kChannelBumpers, "lcm_bumpers_t"},
-    {dbhg::bus::kChannelFrame, "lcm_frame_t"},       {dbhg::bus::kChannelCmd, "lcm_cmd_t"},
-    {dbhg::bus::kChannelDeviceCmd, "lcm_device_cmd_t"}, {dbhg::bus::kChannelPower, "lcm_power_t"},
-    {dbhg::bus::kChannelTruth, "lcm_truth_t"},       {dbhg::bus::kChannelHierarchy, "lcm_ubf_hierarchy_t"},
-    {dbhg::bus::kChannelUbfStatus, "lcm_ubf_status_t"}, {dbhg::bus::kChannelOp, "lcm_op_t"},
+    {dbhg::bus::kChannelOdometry, "lcm_odometry_t"},
+    {dbhg::bus::kChannelSonar, "lcm_sonar_t"},
+    {dbhg::bus::kChannelLaser, "lcm_laser_t"},
+    {dbhg::bus::kChannelBlobs, "lcm_blobs_t"},
+    {dbhg::bus::kChannelGripper, "lcm_gripper_t"},
+    {dbhg::bus::kChannelBumpers, "lcm_bumpers_t"},
+    {dbhg::bus::kChannelFrame, "lcm_frame_t"},
+    {dbhg::bus::kChannelCmd, "lcm_cmd_t"},
+    {dbhg::bus::kChannelDeviceCmd, "lcm_device_cmd_t"},
+    {dbhg::bus::kChannelPower, "lcm_power_t"},
+    {dbhg::bus::kChannelTruth, "lcm_truth_t"},
+    {dbhg::bus::kChannelHierarchy, "lcm_ubf_hierarchy_t"},
+    {dbhg::bus::kChannelUbfStatus, "lcm_ubf_status_t"},
+    {dbhg::bus::kChannelOp, "lcm_op_t"},
     {dbhg::bus::kChannelDbhgStatus, "lcm_dbhg_status_t"},
 };
 
@@ -64,12 +71,18 @@ void WriteMessage(const std::string& target, const T& m) {
 template <class T>
 void Shrink(T*) {}
 void Shrink(dbhg::sonar_t* m) { m->count = 0; }
-void Shrink(dbhg::laser_t* m) { m->count = 181; m->angle_increment_rad = 0.0174533F; }
+void Shrink(dbhg::laser_t* m) {
+  m->count = 181;
+  m->angle_increment_rad = 0.0174533F;
+}
 void Shrink(dbhg::blobs_t* m) { m->count = 1; }
 void Shrink(dbhg::bumpers_t* m) { m->count = 0; }
 void Shrink(dbhg::device_cmd_t* m) { m->count = 1; }
 void Shrink(dbhg::power_t* m) { m->count = 0; }
-void Shrink(dbhg::truth_t* m) { m->target_count = 0; m->delivered = 0; }
+void Shrink(dbhg::truth_t* m) {
+  m->target_count = 0;
+  m->delivered = 0;
+}
 void Shrink(dbhg::ubf_hierarchy_t* m) {
   m->node_count = 1;
   m->condition_count = 0;
@@ -106,8 +119,10 @@ void SimulatorFrames(const std::string& world_path) {
     WriteMessage("lcm_power_t", frame->power);
     WriteMessage("lcm_truth_t", frame->truth);
     WriteMessage("lcm_frame_t", frame->frame);
-    if ((frame->channels & dbhg::frame_t::HAS_LASER) != 0) WriteMessage("lcm_laser_t", frame->laser);
-    if ((frame->channels & dbhg::frame_t::HAS_BLOBS) != 0) WriteMessage("lcm_blobs_t", frame->blobs);
+    if ((frame->channels & dbhg::frame_t::HAS_LASER) != 0)
+      WriteMessage("lcm_laser_t", frame->laser);
+    if ((frame->channels & dbhg::frame_t::HAS_BLOBS) != 0)
+      WriteMessage("lcm_blobs_t", frame->blobs);
     if ((frame->channels & dbhg::frame_t::HAS_GRIPPER) != 0) {
       WriteMessage("lcm_gripper_t", frame->gripper);
     }
@@ -147,7 +162,8 @@ void ExecutiveTraffic(const std::string& library_path, const std::string& script
 
 void Copy(const std::string& spec) {
   const auto eq = spec.find('=');
-  if (eq == std::string::npos) throw std::invalid_argument("expected TARGET=FILE, got '" + spec + "'");
+  if (eq == std::string::npos)
+    throw std::invalid_argument("expected TARGET=FILE, got '" + spec + "'");
   std::ifstream in(spec.substr(eq + 1), std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + spec.substr(eq + 1));
   std::ostringstream text;
@@ -183,6 +199,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fuzz_seeds: %s\n", e.what());
     return 2;
   }
-  for (const auto& [target, n] : g_count) std::printf("fuzz_seeds: %s: %d seeds\n", target.c_str(), n);
+  for (const auto& [target, n] : g_count)
+    std::printf("fuzz_seeds: %s: %d seeds\n", target.c_str(), n);
   return 0;
 }

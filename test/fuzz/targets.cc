@@ -8,16 +8,26 @@ namespace dbhg::fuzz {
 
 const Target* Targets() noexcept {
   static const Target kTargets[] = {
-      {"lcm_odometry_t", &FuzzOdometry},   {"lcm_sonar_t", &FuzzSonar},
-      {"lcm_laser_t", &FuzzLaser},         {"lcm_blobs_t", &FuzzBlobs},
-      {"lcm_gripper_t", &FuzzGripper},     {"lcm_bumpers_t", &FuzzBumpers},
-      {"lcm_frame_t", &FuzzFrame},         {"lcm_cmd_t", &FuzzCmd},
-      {"lcm_device_cmd_t", &FuzzDeviceCmd}, {"lcm_power_t", &FuzzPower},
-      {"lcm_truth_t", &FuzzTruth},         {"lcm_ubf_hierarchy_t", &FuzzHierarchy},
-      {"lcm_ubf_status_t", &FuzzUbfStatus}, {"lcm_op_t", &FuzzOp},
-      {"lcm_dbhg_status_t", &FuzzDbhgStatus}, {"library", &FuzzLibrary},
-      {"op_plan", &FuzzOpPlan},            {"world", &FuzzWorld},
-      {"script", &FuzzScript},             {nullptr, nullptr},
+      {"lcm_odometry_t", &FuzzOdometry},
+      {"lcm_sonar_t", &FuzzSonar},
+      {"lcm_laser_t", &FuzzLaser},
+      {"lcm_blobs_t", &FuzzBlobs},
+      {"lcm_gripper_t", &FuzzGripper},
+      {"lcm_bumpers_t", &FuzzBumpers},
+      {"lcm_frame_t", &FuzzFrame},
+      {"lcm_cmd_t", &FuzzCmd},
+      {"lcm_device_cmd_t", &FuzzDeviceCmd},
+      {"lcm_power_t", &FuzzPower},
+      {"lcm_truth_t", &FuzzTruth},
+      {"lcm_ubf_hierarchy_t", &FuzzHierarchy},
+      {"lcm_ubf_status_t", &FuzzUbfStatus},
+      {"lcm_op_t", &FuzzOp},
+      {"lcm_dbhg_status_t", &FuzzDbhgStatus},
+      {"library", &FuzzLibrary},
+      {"op_plan", &FuzzOpPlan},
+      {"world", &FuzzWorld},
+      {"script", &FuzzScript},
+      {nullptr, nullptr},
   };
   return kTargets;
 }

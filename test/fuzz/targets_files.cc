@@ -78,7 +78,8 @@ int FuzzOpPlan(const std::uint8_t* d, std::size_t n) {
   try {
     const deliberator::Plan plan = deliberator::ParsePlan(text, "fuzz_plan.yaml");
     for (const auto& op : plan.ops) {
-      for (const auto& target : plan.deliberator.targets) (void)deliberator::OpForTarget(op, target);
+      for (const auto& target : plan.deliberator.targets)
+        (void)deliberator::OpForTarget(op, target);
     }
   } catch (const deliberator::PlanError&) {
   } catch (const std::exception& e) {

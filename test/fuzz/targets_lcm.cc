@@ -65,18 +65,21 @@ class LcmTarget {
   using Consume = void (*)(const T&);
   using Reject = void (*)(const T&, const char*);
   explicit LcmTarget(Consume consume, Reject reject = nullptr)
-      : sub_(FuzzBus(), "FUZZ", [consume](const T& m) {
-          RoundTrip(m);
-          try {
-            if (consume != nullptr) consume(m);
-          } catch (const std::exception& e) {
-            std::fprintf(stderr, "consumer threw: %s\n", e.what());
-            Fail("the receiving process threw on a checked message");
-          }
-        }, [reject](const T& m, const char* reason) {
-          if (reason == nullptr) Fail("rejected without a reason");
-          if (reject != nullptr) reject(m, reason);
-        }) {}
+      : sub_(
+            FuzzBus(), "FUZZ",
+            [consume](const T& m) {
+              RoundTrip(m);
+              try {
+                if (consume != nullptr) consume(m);
+              } catch (const std::exception& e) {
+                std::fprintf(stderr, "consumer threw: %s\n", e.what());
+                Fail("the receiving process threw on a checked message");
+              }
+            },
+            [reject](const T& m, const char* reason) {
+              if (reason == nullptr) Fail("rejected without a reason");
+              if (reject != nullptr) reject(m, reason);
+            }) {}
 
   int Run(const std::uint8_t* d, std::size_t n) {
     sub_.Receive(d, n);

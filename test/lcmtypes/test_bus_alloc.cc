@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <thread>
+#include <vector>
 
 #include "lcmtypes/bus/bus.h"
 #include "test/common/alloc_counter.h"
@@ -89,4 +90,66 @@ TEST_CASE("publish and receive of the fixed-array types do not allocate", "[lcmt
   CHECK(counts.received == warm + kRounds * 11);
   CHECK(allocations == 0);
   CHECK(hierarchy.sub.counters().undecodable == 0);
+}
+
+namespace {
+std::int64_t g_fake_mono_us = 0;
+std::int64_t FakeMono() noexcept { return g_fake_mono_us; }
+std::int64_t FakeWall() noexcept { return 1'800'000'000'000'000LL; }
+
+template <class T>
+std::vector<std::uint8_t> Bytes(const T& m) {
+  std::vector<std::uint8_t> b(static_cast<std::size_t>(m.getEncodedSize()));
+  m.encode(b.data(), 0, static_cast<int>(b.size()));
+  return b;
+}
+}  // namespace
+
+TEST_CASE("dropping, counting, logging and reporting bad input do not allocate",
+          "[lcmtypes][alloc]") {
+  std::string error;
+  auto bus = dbhg::bus::Bus::Open("udpm://239.255.76.67:7667?ttl=0", &error);
+  REQUIRE(bus != nullptr);
+  int delivered = 0;
+  dbhg::bus::Subscriber<dbhg::sonar_t> sonar(bus.get(), dbhg::bus::kChannelSonar,
+                                             [&](const dbhg::sonar_t&) { ++delivered; });
+  dbhg::bus::Subscriber<dbhg::power_t> power(bus.get(), dbhg::bus::kChannelPower,
+                                             [&](const dbhg::power_t&) { ++delivered; });
+  sonar.SetClocks({&FakeWall, &FakeMono});
+  power.SetClocks({&FakeWall, &FakeMono});
+  dbhg::sonar_t s{};
+  dbhg::samples::Fill(&s);
+  const auto good = Bytes(s);
+  s.range_m[3] = 99.0F;
+  const auto range = Bytes(s);
+  dbhg::samples::Fill(&s);
+  s.header.utime = FakeWall() + 10'000'000;
+  const auto future = Bytes(s);
+  s.header.utime = 0;
+  const auto stale = Bytes(s);
+  dbhg::power_t p{};
+  dbhg::samples::Fill(&p);
+  p.charge_pct = 54861.0;
+  const auto charge = Bytes(p);
+  auto status = std::make_unique<dbhg::ubf_status_t>();
+
+  auto round = [&](int i) {
+    g_fake_mono_us += 400'000;  // a log line per reason every few rounds
+    sonar.Receive(good.data(), good.size());
+    sonar.Receive(range.data(), range.size());
+    sonar.Receive(future.data(), future.size());
+    // A stale stamp between valid ones: never a restarted sender.
+    if (i % 2 == 0) sonar.Receive(stale.data(), stale.size());
+    sonar.Receive(good.data(), good.size() - 3);  // truncated
+    power.Receive(charge.data(), charge.size());
+    dbhg::bus::FillInputRejects({&sonar.rejects(), &power.rejects()}, status.get());
+  };
+  round(0);  // warm-up
+  dbhg::test::AllocationGuard guard;
+  for (int i = 1; i <= kRounds; ++i) round(i);
+  const std::uint64_t allocations = guard.total();
+  CHECK(allocations == 0);
+  CHECK(delivered == kRounds + 1);
+  CHECK(status->input_reject_count == 5);
+  CHECK(sonar.rejects().CountOf(dbhg::bus::kReasonStampFuture) == kRounds + 1);
 }

@@ -228,7 +228,8 @@ TEST_CASE("P2AT_POWER: charge 0..100 % and a consistent battery", "[lcmtypes][in
       {"count 9", [](T* m) { m->count = 9; }, "count"},
       {"device twice", [](T* m) { m->device[7] = 0; }, "twice"},
       {"state 4", [](T* m) { m->state[2] = 4; }, "state"},
-      {"device draw NaN", [](T* m) { m->device_draw_w[1] = static_cast<float>(kNaN); }, "device_draw"},
+      {"device draw NaN", [](T* m) { m->device_draw_w[1] = static_cast<float>(kNaN); },
+       "device_draw"},
   }));
 }
 
@@ -266,7 +267,8 @@ TEST_CASE("UBF_HIERARCHY: capacities, names and values", "[lcmtypes][input]") {
   }));
 }
 
-TEST_CASE("UBF_STATUS: the controller's report as the controller can make it", "[lcmtypes][input]") {
+TEST_CASE("UBF_STATUS: the controller's report as the controller can make it",
+          "[lcmtypes][input]") {
   using T = dbhg::ubf_status_t;
   ExpectChecks<T>(With<T>({
       {"tick -1", [](T* m) { m->tick = -1; }, "tick"},
@@ -283,10 +285,12 @@ TEST_CASE("UBF_STATUS: the controller's report as the controller can make it", "
       {"tick time NaN", [](T* m) { m->tick_us_p99 = static_cast<float>(kNaN); }, "tick durations"},
       {"pose infinite", [](T* m) { m->pose_y_m = kInf; }, "pose"},
       {"17 reject keys", [](T* m) { m->input_reject_count = 17; }, "input_reject_count"},
-      {"negative reject total", [](T* m) {
+      {"negative reject total",
+       [](T* m) {
          m->input_reject_count = 1;
          m->input_reject_total[0] = -1;
-       }, "input_reject_total"},
+       },
+       "input_reject_total"},
   }));
 }
 
@@ -299,10 +303,12 @@ TEST_CASE("DBHG_OP: enumerations, plausible sizes, finite parameters", "[lcmtype
       {"name of 1000 characters", [](T* m) { m->name.assign(1000, 'x'); }, "256 characters"},
       {"task seq -1", [](T* m) { m->tasks[0].seq = -1; }, "seq or rank"},
       {"param NaN", [](T* m) { m->tasks[1].params[0].value = kNaN; }, "value not finite"},
-      {"100 tasks", [](T* m) {
+      {"100 tasks",
+       [](T* m) {
          m->tasks.resize(100, m->tasks[0]);
          m->task_count = 100;
-       }, "task_count"},
+       },
+       "task_count"},
   }));
 }
 
@@ -315,11 +321,13 @@ TEST_CASE("DBHG_STATUS: the executive's report as the sequencer can make it", "[
       {"charge 54,861 %", [](T* m) { m->charge_pct = 54861.0; }, "charge_pct"},
       {"item status 99", [](T* m) { m->items.at(0).status = 99; }, "status unknown"},
       {"item op id -1", [](T* m) { m->items.at(0).op_id = -1; }, "dbhg_item_t id"},
-      {"negative reject total", [](T* m) {
+      {"negative reject total",
+       [](T* m) {
          m->input_reject_key = {"P2AT_POWER: x"};
          m->input_reject_total = {-3};
          m->input_reject_count = 1;
-       }, "input_reject_total"},
+       },
+       "input_reject_total"},
   }));
 }
 
@@ -461,7 +469,8 @@ TEST_CASE("drop counts reach UBF_STATUS and DBHG_STATUS per channel and reason",
   CHECK(dbhg::bus::GetName(u.input_reject_key[0]) ==
         "P2AT_SONAR: sonar_t.range_m outside 0..max_range_m");
   CHECK(u.input_reject_total[0] == 2);
-  CHECK(dbhg::bus::GetName(u.input_reject_key[1]) == "P2AT_POWER: power_t.charge_pct outside 0..100");
+  CHECK(dbhg::bus::GetName(u.input_reject_key[1]) ==
+        "P2AT_POWER: power_t.charge_pct outside 0..100");
   CHECK(u.input_reject_total[1] == 1);
   CHECK(u.input_reject_other == 0);
   CHECK(dbhg::bus::Check(u) == nullptr);
@@ -473,8 +482,9 @@ TEST_CASE("drop counts reach UBF_STATUS and DBHG_STATUS per channel and reason",
   CHECK(d.input_reject_total == std::vector<std::int64_t>{2, 1});
 
   SECTION("beyond 16 keys the rest is counted in input_reject_other") {
-    static const char* const kReasons[] = {"r0", "r1", "r2", "r3", "r4", "r5", "r6", "r7", "r8",
-                                           "r9", "r10", "r11", "r12", "r13", "r14", "r15", "r16"};
+    static const char* const kReasons[] = {"r0",  "r1",  "r2",  "r3",  "r4",  "r5",
+                                           "r6",  "r7",  "r8",  "r9",  "r10", "r11",
+                                           "r12", "r13", "r14", "r15", "r16"};
     for (const char* r : kReasons) power.Count(r, 5);  // the 17th does not fit in the table
     dbhg::bus::FillInputRejects({&sonar, &power}, &u);
     CHECK(u.input_reject_count == 16);

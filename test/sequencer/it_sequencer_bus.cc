@@ -355,8 +355,8 @@ int main(int argc, char** argv) {
          "the sequencer kept the charge and the clock of the valid reports");
   flood.header.utime = 0;
   power.Publish(flood);
-  Expect(w.RunUntil([&] { return dropped("P2AT_POWER: power_t.charge_pct outside 0..100") == 1; }, 5,
-                    &power, &status) &&
+  const std::string charge_key = "P2AT_POWER: power_t.charge_pct outside 0..100";
+  Expect(w.RunUntil([&] { return dropped(charge_key) == 1; }, 5, &power, &status) &&
              w.last_status.charge_pct == 80.0,
          "a charge of 54,861 % is dropped and counted; the charge stays 80 %");
 
