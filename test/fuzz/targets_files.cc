@@ -21,9 +21,19 @@ std::string Text(const std::uint8_t* d, std::size_t n) {
   return std::string(reinterpret_cast<const char*>(d), n);
 }
 
-[[noreturn]] void Untyped(const char* loader, const std::exception* e) {
-  std::fprintf(stderr, "%s threw an untyped error: %s\n", loader, e != nullptr ? e->what() : "?");
-  Fail("a loader threw something other than its typed error");
+/// Runs `load`: true when it returned, false when it threw its typed `Error`; any other
+/// exception is a finding.
+template <class Error, class F>
+bool Load(const char* loader, F load) {
+  try {
+    load();
+    return true;
+  } catch (const Error&) {
+    return false;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s threw an untyped error: %s\n", loader, e.what());
+    Fail("a loader threw something other than its typed error");
+  }
 }
 
 const sequencer::Library& ShippedLibrary() {
@@ -51,12 +61,10 @@ sequencer::PlanResult Plan(const sequencer::Library& lib, const sequencer::Op& o
 
 int FuzzLibrary(const std::uint8_t* d, std::size_t n) {
   sequencer::Library lib;
-  try {
-    lib = sequencer::LoadLibraryFromString(Text(d, n), "fuzz_lib.yaml");
-  } catch (const sequencer::LoadError&) {
+  if (!Load<sequencer::LoadError>("LoadLibraryFromString", [&] {
+        lib = sequencer::LoadLibraryFromString(Text(d, n), "fuzz_lib.yaml");
+      })) {
     return 0;
-  } catch (const std::exception& e) {
-    Untyped("LoadLibraryFromString", &e);
   }
   (void)sequencer::LibraryWarnings(lib);
   (void)sequencer::LibraryToJson(lib);
@@ -66,36 +74,28 @@ int FuzzLibrary(const std::uint8_t* d, std::size_t n) {
 
 int FuzzOpPlan(const std::uint8_t* d, std::size_t n) {
   const std::string text = Text(d, n);
-  try {
+  Load<sequencer::LoadError>("LoadOpsFromString", [&] {
     for (const auto& op : sequencer::LoadOpsFromString(text, "fuzz_ops.yaml")) {
       (void)Plan(ShippedLibrary(), op, sequencer::PlanContext{});
     }
-  } catch (const sequencer::LoadError&) {
-  } catch (const std::exception& e) {
-    Untyped("LoadOpsFromString", &e);
-  }
+  });
   // The deliberator reads the same file, with its own `deliberator:` section.
-  try {
+  Load<deliberator::PlanError>("deliberator::ParsePlan", [&] {
     const deliberator::Plan plan = deliberator::ParsePlan(text, "fuzz_plan.yaml");
     for (const auto& op : plan.ops) {
-      for (const auto& target : plan.deliberator.targets)
+      for (const auto& target : plan.deliberator.targets) {
         (void)deliberator::OpForTarget(op, target);
+      }
     }
-  } catch (const deliberator::PlanError&) {
-  } catch (const std::exception& e) {
-    Untyped("deliberator::ParsePlan", &e);
-  }
+  });
   return 0;
 }
 
 int FuzzWorld(const std::uint8_t* d, std::size_t n) {
   sim::WorldSpec world;
-  try {
-    world = sim::ParseWorld(Text(d, n), "fuzz_world.yaml");
-  } catch (const sim::WorldError&) {
+  if (!Load<sim::WorldError>("ParseWorld",
+                             [&] { world = sim::ParseWorld(Text(d, n), "fuzz_world.yaml"); })) {
     return 0;
-  } catch (const std::exception& e) {
-    Untyped("ParseWorld", &e);
   }
   // A world the loader accepts can be simulated: build it, step one frame, publish it.
   sim::Simulator simulator(world, sim::SimOptions{});
@@ -108,12 +108,10 @@ int FuzzWorld(const std::uint8_t* d, std::size_t n) {
 
 int FuzzScript(const std::uint8_t* d, std::size_t n) {
   sequencer::Script script;
-  try {
-    script = sequencer::LoadScriptFromString(Text(d, n), "fuzz_script.yaml");
-  } catch (const sequencer::LoadError&) {
+  if (!Load<sequencer::LoadError>("LoadScriptFromString", [&] {
+        script = sequencer::LoadScriptFromString(Text(d, n), "fuzz_script.yaml");
+      })) {
     return 0;
-  } catch (const std::exception& e) {
-    Untyped("LoadScriptFromString", &e);
   }
   // Run what is short enough to run within a fuzz iteration (a script may ask for up to 10^6 s
   // of executive time; see docs/RELIABILITY.md).

@@ -205,30 +205,20 @@ std::int64_t ExecutiveNow() { return g_executive_now_us += 100'000; }
 
 }  // namespace
 
+template <class T>
+int FuzzSensor(const std::uint8_t* d, std::size_t n) {
+  static LcmTarget<T> t(&SensorThenTick<T>);
+  return t.Run(d, n);
+}
+
 int FuzzOdometry(const std::uint8_t* d, std::size_t n) {
-  static LcmTarget<dbhg::odometry_t> t(&SensorThenTick<dbhg::odometry_t>);
-  return t.Run(d, n);
+  return FuzzSensor<dbhg::odometry_t>(d, n);
 }
-int FuzzSonar(const std::uint8_t* d, std::size_t n) {
-  static LcmTarget<dbhg::sonar_t> t(&SensorThenTick<dbhg::sonar_t>);
-  return t.Run(d, n);
-}
-int FuzzLaser(const std::uint8_t* d, std::size_t n) {
-  static LcmTarget<dbhg::laser_t> t(&SensorThenTick<dbhg::laser_t>);
-  return t.Run(d, n);
-}
-int FuzzBlobs(const std::uint8_t* d, std::size_t n) {
-  static LcmTarget<dbhg::blobs_t> t(&SensorThenTick<dbhg::blobs_t>);
-  return t.Run(d, n);
-}
-int FuzzGripper(const std::uint8_t* d, std::size_t n) {
-  static LcmTarget<dbhg::gripper_t> t(&SensorThenTick<dbhg::gripper_t>);
-  return t.Run(d, n);
-}
-int FuzzBumpers(const std::uint8_t* d, std::size_t n) {
-  static LcmTarget<dbhg::bumpers_t> t(&SensorThenTick<dbhg::bumpers_t>);
-  return t.Run(d, n);
-}
+int FuzzSonar(const std::uint8_t* d, std::size_t n) { return FuzzSensor<dbhg::sonar_t>(d, n); }
+int FuzzLaser(const std::uint8_t* d, std::size_t n) { return FuzzSensor<dbhg::laser_t>(d, n); }
+int FuzzBlobs(const std::uint8_t* d, std::size_t n) { return FuzzSensor<dbhg::blobs_t>(d, n); }
+int FuzzGripper(const std::uint8_t* d, std::size_t n) { return FuzzSensor<dbhg::gripper_t>(d, n); }
+int FuzzBumpers(const std::uint8_t* d, std::size_t n) { return FuzzSensor<dbhg::bumpers_t>(d, n); }
 int FuzzFrame(const std::uint8_t* d, std::size_t n) {
   static LcmTarget<dbhg::frame_t> t(
       [](const dbhg::frame_t& m) { Tick(m.header.utime, m.header.frame); });
