@@ -275,6 +275,11 @@ void Executive::OnOp(std::int64_t now_us, const Op& op, OpCommand command) {
     Retire(std::move(failed));
     state_ = ExecState::kIdle;
   }
+  if (queue_.size() >= static_cast<std::size_t>(std::max(options_.max_queue, 1))) {
+    OnBadOp(now_us, op.op_id, op.name,
+            "the queue is full (" + std::to_string(options_.max_queue) + " OPs)");
+    return;
+  }
   Item item;
   item.op = op;
   queue_.push_back(std::move(item));

@@ -116,6 +116,9 @@ struct ExecutiveOptions {
   std::int64_t first_hierarchy_id = 1;            ///< live: derived from the start time
   std::int64_t first_request_id = 1;
   int history = 16;  ///< finished items kept for DBHG_STATUS
+  /// OPs queued at most (the deliberator sends one at a time): an OP beyond is FAILED, so a flood
+  /// of OPs cannot grow the queue or DBHG_STATUS without bound (docs/RELIABILITY.md).
+  int max_queue = 64;
   /// Devices never switched off (say, a gripper that must keep holding); default none.
   std::set<Device> keep_on;
   ResourceOptions resources;

@@ -51,14 +51,16 @@ InputClocks SystemInputClocks() noexcept { return InputClocks{&RealtimeUs, &Mono
 
 const char* StampGuard::Admit(std::int64_t utime, std::int64_t realtime_now_us) noexcept {
   if (utime > realtime_now_us + limits::kStampFutureToleranceUs) return kReasonStampFuture;
-  if (!have_last_ || utime >= last_ - limits::kStampBackToleranceUs) {
+  const bool stale = have_last_ && utime < last_ - limits::kStampBackToleranceUs;
+  const bool leap = have_last_ && utime > last_ + limits::kStampLeapUs;
+  if (!stale && !leap) {
     have_last_ = true;
     last_ = std::max(last_, utime);
     run_ = 0;
     return nullptr;
   }
-  // Stale. A sender that restarted sends a run of stamps that do not decrease: believe it after
-  // kStampRestartRun of them (and so adopt its new timeline).
+  // Off the timeline. A sender that restarted (or came back after a long silence) sends a run of
+  // stamps that do not decrease: believe it after kStampRestartRun of them.
   if (run_ > 0 && utime >= run_last_) {
     ++run_;
   } else {
@@ -71,7 +73,7 @@ const char* StampGuard::Admit(std::int64_t utime, std::int64_t realtime_now_us) 
     ++restarts_;
     return nullptr;
   }
-  return kReasonStampStale;
+  return stale ? kReasonStampStale : kReasonStampLeap;
 }
 
 RejectLogSink SetRejectLogSink(RejectLogSink sink) noexcept {

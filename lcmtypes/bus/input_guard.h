@@ -3,9 +3,10 @@
 // What every subscriber does with a message after it decoded and passed its type's meaning check
 // (validate.h), and with what it drops (docs/RELIABILITY.md):
 //  - StampGuard: the stamp rule. A stamp older than the last accepted from the same sender by
-//    more than limits::kStampBackToleranceUs, or ahead of CLOCK_REALTIME by more than
-//    limits::kStampFutureToleranceUs, is dropped; a restarted sender is believed again after
-//    limits::kStampRestartRun consecutive stamps that do not decrease among themselves.
+//    more than limits::kStampBackToleranceUs, ahead of it by more than limits::kStampLeapUs, or
+//    ahead of CLOCK_REALTIME by more than limits::kStampFutureToleranceUs, is dropped; a
+//    restarted sender is believed again after limits::kStampRestartRun consecutive stamps that
+//    do not decrease among themselves.
 //  - RejectTable: drops counted per reason (one table per channel), and logged on stderr at most
 //    once per reason per second with the running count; a summary line per reason at exit.
 // Everything here is fixed-size and allocation free (the controller's receive path uses it).
@@ -23,7 +24,8 @@ inline constexpr char kReasonUndecodable[] =
     "undecodable (fingerprint, truncated or trailing bytes)";
 inline constexpr char kReasonException[] = "exception while decoding or handling";
 inline constexpr char kReasonStampStale[] = "header.utime older than the last accepted by > 0.5 s";
-inline constexpr char kReasonStampFuture[] = "header.utime ahead of this host's clock by > 1 s";
+inline constexpr char kReasonStampFuture[] = "header.utime ahead of this host's clock by > 0.25 s";
+inline constexpr char kReasonStampLeap[] = "header.utime ahead of the last accepted by > 1 h";
 
 /// The clocks the input checks read [us]; replaceable for tests.
 struct InputClocks {

@@ -13,12 +13,16 @@ namespace dbhg::bus::limits {
 inline constexpr double kPi = 3.14159265358979323846;
 
 // Time. A stamp may go back by at most kStampBackToleranceUs against the last one accepted from
-// the same sender (one channel has one sender), and may be at most kStampFutureToleranceUs ahead
-// of this host's CLOCK_REALTIME (sim time in lockstep starts at 0, so it is always behind).
-// A sender that restarted (its stamps start again from an earlier time) is believed after
-// kStampRestartRun consecutive messages whose stamps do not decrease among themselves.
+// the same sender (one channel has one sender), may leap ahead of it by at most kStampLeapUs,
+// and may be at most kStampFutureToleranceUs ahead of this host's CLOCK_REALTIME (sim time in
+// lockstep starts at 0, so it is always behind). The future tolerance is below the back
+// tolerance, so that a stamp accepted from the near future never makes the real sender's current
+// stamps look stale (with 0.25 s left for the age of the data). A sender that restarted, or came
+// back after a silence of more than the leap, is believed after kStampRestartRun consecutive
+// messages whose stamps do not decrease among themselves.
 inline constexpr std::int64_t kStampBackToleranceUs = 500'000;
-inline constexpr std::int64_t kStampFutureToleranceUs = 1'000'000;
+inline constexpr std::int64_t kStampFutureToleranceUs = 250'000;
+inline constexpr std::int64_t kStampLeapUs = 3'600'000'000LL;
 inline constexpr int kStampRestartRun = 5;
 
 // Space. Worlds are tens of metres; 1 km bounds any pose the robot can reach on a battery.

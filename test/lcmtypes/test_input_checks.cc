@@ -331,7 +331,7 @@ TEST_CASE("DBHG_STATUS: the executive's report as the sequencer can make it", "[
   }));
 }
 
-TEST_CASE("the stamp rule: not older than the last by more than 0.5 s, not ahead of the clock",
+TEST_CASE("the stamp rule: not older than the last by 0.5 s, no leap, not ahead of the clock",
           "[lcmtypes][input]") {
   const std::int64_t now = 1'800'000'000'000'000LL;  // CLOCK_REALTIME, 2027
   dbhg::bus::StampGuard g;
@@ -358,6 +358,18 @@ TEST_CASE("the stamp rule: not older than the last by more than 0.5 s, not ahead
     CHECK(g.restarts() == 1);
     CHECK(g.Admit(100'000 * L::kStampRestartRun, now) == nullptr);
     CHECK(g.Admit(10'000'000, now) == nullptr);  // the old timeline now is the future of the new
+  }
+  SECTION("a leap of more than an hour is dropped (a wall-clock stamp among sim-time ones)") {
+    CHECK(g.Admit(now - 1'000, now) == dbhg::bus::kReasonStampLeap);
+    CHECK(g.Admit(10'300'000, now) == nullptr);
+    CHECK(g.last() == 10'300'000);
+  }
+  SECTION("a sender back after more than an hour is believed after 5 stamps") {
+    const std::int64_t later = 10'100'000 + L::kStampLeapUs + 1;
+    for (int i = 0; i < L::kStampRestartRun - 1; ++i) {
+      CHECK(g.Admit(later + 100'000 * i, now) == dbhg::bus::kReasonStampLeap);
+    }
+    CHECK(g.Admit(later + 100'000 * L::kStampRestartRun, now) == nullptr);
   }
   SECTION("scattered old stamps never adopt a timeline") {
     for (int i = 0; i < 100; ++i) {

@@ -383,6 +383,20 @@ TEST_CASE("executive: UNKNOWN never completes, and a reset cancels the queue", "
   CHECK(out.hierarchies.back().clear);
 }
 
+TEST_CASE("executive: a flood of OPs cannot grow the queue beyond max_queue", "[executive]") {
+  Recorder out;
+  ExecutiveOptions options;
+  options.max_queue = 4;
+  Executive exec(&Lib(), Plan, &out, options);
+  for (int i = 1; i <= 10; ++i) exec.OnOp(0, DropOp(i), OpCommand::kEnqueue);
+  CHECK(exec.queue().size() == 4);
+  CHECK(exec.last_failed_op_id() == 10);
+  REQUIRE(!exec.history().empty());
+  CHECK(exec.history().back().status == ItemStatus::kFailed);
+  CHECK(exec.history().back().explanation.at(0) == "bad OP: the queue is full (4 OPs)");
+  CHECK(exec.history().size() <= static_cast<std::size_t>(options.history));
+}
+
 }  // namespace
 }  // namespace dbhg::sequencer
 
