@@ -290,9 +290,17 @@ void Executive::OnOp(std::int64_t now_us, const Op& op, OpCommand command) {
 
 void Executive::OnBadOp(std::int64_t now_us, std::int64_t op_id, const std::string& name,
                         const std::string& reason) {
+  // A rejected message's fields are not to be trusted, and what is kept here goes out in every
+  // DBHG_STATUS: the name is cut at a NUL and to 256 characters, and an op_id no OP can have
+  // (below 0) makes no item (the deliberator's check would drop every status that listed it).
+  const std::string safe_name = name.substr(0, std::min<std::size_t>(name.find('\0'), 256));
+  if (op_id < 0) {
+    Log(now_us, "bad_op", nullptr, {"bad OP '" + safe_name + "' with op_id < 0: " + reason});
+    return;
+  }
   Item item;
   item.op.op_id = op_id;
-  item.op.name = name;
+  item.op.name = safe_name;
   item.status = ItemStatus::kFailed;
   item.explanation = {"bad OP: " + reason};
   last_failed_op_id_ = op_id;

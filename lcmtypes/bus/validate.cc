@@ -49,8 +49,17 @@ bool Terminated(const std::int8_t (&name)[N]) {
   return false;
 }
 
+// LCM encodes a string up to its first NUL but decodes one with NULs inside: such a string does
+// not survive being sent on (fuzzing found it: the sequencer's DBHG_STATUS no longer encoded).
+bool Text(const std::string& s) { return s.find('\0') == std::string::npos; }
+bool Texts(const std::vector<std::string>& v) {
+  for (const auto& s : v) {
+    if (!Text(s)) return false;
+  }
+  return true;
+}
 bool ShortText(const std::string& s) {
-  return s.size() <= static_cast<std::size_t>(L::kMaxTextLength);
+  return Text(s) && s.size() <= static_cast<std::size_t>(L::kMaxTextLength);
 }
 bool ShortTexts(const std::vector<std::string>& v) {
   for (const auto& s : v) {
@@ -405,19 +414,19 @@ const char* Check(const dbhg::op_t& m) noexcept {
   if (m.policy < dbhg::op_t::POLICY_NONE || m.policy > dbhg::op_t::POLICY_LENIENT)
     return "op_t.policy unknown";
   if (!ShortText(m.name) || !ShortTexts(m.allowed_data) || !ShortTexts(m.state)) {
-    return "op_t text longer than 256 characters";
+    return "op_t text longer than 256 characters or with a NUL inside";
   }
   if (m.task_count > L::kMaxOpTasks) return "op_t.task_count beyond 64";
   if (m.allowed_count > L::kMaxOpStrings || m.state_count > L::kMaxOpStrings) {
     return "op_t allowed_data or state beyond 256 entries";
   }
   for (const auto& t : m.tasks) {
-    if (!ShortText(t.goal)) return "op_task_t.goal longer than 256 characters";
+    if (!ShortText(t.goal)) return "op_task_t.goal longer than 256 characters or with a NUL";
     if (t.seq < 0 || t.rank < 0) return "op_task_t seq or rank < 0";
     if (t.param_count > L::kMaxOpParams) return "op_task_t.param_count beyond 32";
     for (const auto& p : t.params) {
       if (!ShortText(p.name) || !ShortText(p.text))
-        return "op_param_t text longer than 256 characters";
+        return "op_param_t text longer than 256 characters or with a NUL";
       if (!p.is_text && !Finite(p.value)) return "op_param_t.value not finite";
     }
   }
@@ -442,12 +451,18 @@ const char* Check(const dbhg::dbhg_status_t& m) noexcept {
   if (m.item_count > L::kMaxStatusItems || m.available_count > L::kMaxOpStrings) {
     return "dbhg_status_t item or data count beyond its limit";
   }
-  if (!ShortTexts(m.available_data)) return "dbhg_status_t text longer than 256 characters";
+  if (!ShortTexts(m.available_data) || !Texts(m.input_reject_key)) {
+    return "dbhg_status_t text longer than 256 characters or with a NUL inside";
+  }
   for (const auto& item : m.items) {
     if (item.status < dbhg::dbhg_item_t::QUEUED || item.status > dbhg::dbhg_item_t::CANCELLED) {
       return "dbhg_item_t.status unknown";
     }
     if (item.op_id < 0 || item.hierarchy_id < 0) return "dbhg_item_t id < 0";
+    if (!ShortText(item.name) || !ShortText(item.arbiter) || !ShortTexts(item.behaviors) ||
+        !Texts(item.ordering) || !Texts(item.explanation)) {
+      return "dbhg_item_t text too long or with a NUL inside";
+    }
   }
   for (int i = 0; i < m.input_reject_count; ++i) {
     if (m.input_reject_total[i] < 0) return "dbhg_status_t.input_reject_total < 0";

@@ -6,6 +6,7 @@
 // DBHG_STATUS are read by tools only: decode and check.
 
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
@@ -203,6 +204,17 @@ sequencer::Executive& TheExecutive() {
 std::int64_t g_executive_now_us = 0;
 std::int64_t ExecutiveNow() { return g_executive_now_us += 100'000; }
 
+/// What the sequencer publishes next must encode and pass its receivers' checks.
+void CheckExecutiveStatus() {
+  static dbhg::dbhg_status_t msg;
+  sequencer::ToStatusMessage(TheExecutive(), g_executive_now_us, 0, &msg);
+  if (const char* e = bus::Check(msg)) {
+    std::fprintf(stderr, "DBHG_STATUS: %s\n", e);
+    Fail("the sequencer's DBHG_STATUS would be dropped by its receivers");
+  }
+  (void)Encode(msg);
+}
+
 }  // namespace
 
 template <class T>
@@ -241,6 +253,7 @@ int FuzzPower(const std::uint8_t* d, std::size_t n) {
     TheController().OnPower(m);
     Tick(m.header.utime, m.header.frame);
     TheExecutive().OnPower(ExecutiveNow(), sequencer::FromMessage(m));
+    CheckExecutiveStatus();
   });
   return t.Run(d, n);
 }
@@ -268,6 +281,7 @@ int FuzzUbfStatus(const std::uint8_t* d, std::size_t n) {
     const std::int64_t now = ExecutiveNow();
     e.OnStatus(now, sequencer::FromMessage(m));
     e.Tick(now);
+    CheckExecutiveStatus();
   });
   return t.Run(d, n);
 }
@@ -285,9 +299,11 @@ int FuzzOp(const std::uint8_t* d, std::size_t n) {
           e.OnBadOp(now, m.op_id, m.name, why);
         }
         e.Tick(now);
+        CheckExecutiveStatus();
       },
       [](const dbhg::op_t& m, const char* reason) {
         TheExecutive().OnBadOp(ExecutiveNow(), m.op_id, m.name, reason);
+        CheckExecutiveStatus();
       });
   return t.Run(d, n);
 }

@@ -301,6 +301,8 @@ TEST_CASE("DBHG_OP: enumerations, plausible sizes, finite parameters", "[lcmtype
       {"command 2", [](T* m) { m->command = 2; }, "command"},
       {"policy 9", [](T* m) { m->policy = 9; }, "policy"},
       {"name of 1000 characters", [](T* m) { m->name.assign(1000, 'x'); }, "256 characters"},
+      {"name with a NUL inside", [](T* m) { m->name = std::string("Del\0iver", 8); }, "NUL"},
+      {"goal with a NUL inside", [](T* m) { m->tasks[0].goal += std::string(1, '\0'); }, "NUL"},
       {"task seq -1", [](T* m) { m->tasks[0].seq = -1; }, "seq or rank"},
       {"param NaN", [](T* m) { m->tasks[1].params[0].value = kNaN; }, "value not finite"},
       {"100 tasks",
@@ -321,6 +323,7 @@ TEST_CASE("DBHG_STATUS: the executive's report as the sequencer can make it", "[
       {"charge 54,861 %", [](T* m) { m->charge_pct = 54861.0; }, "charge_pct"},
       {"item status 99", [](T* m) { m->items.at(0).status = 99; }, "status unknown"},
       {"item op id -1", [](T* m) { m->items.at(0).op_id = -1; }, "dbhg_item_t id"},
+      {"explanation with a NUL", [](T* m) { m->items.at(0).explanation[0] += '\0'; }, "NUL"},
       {"negative reject total",
        [](T* m) {
          m->input_reject_key = {"P2AT_POWER: x"};

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "lcmtypes/bus/validate.h"
 #include "sequencer/executive.h"
 #include "sequencer/hierarchy_msg.h"
 #include "sequencer/library_loader.h"
@@ -395,6 +396,19 @@ TEST_CASE("executive: a flood of OPs cannot grow the queue beyond max_queue", "[
   CHECK(exec.history().back().status == ItemStatus::kFailed);
   CHECK(exec.history().back().explanation.at(0) == "bad OP: the queue is full (4 OPs)");
   CHECK(exec.history().size() <= static_cast<std::size_t>(options.history));
+}
+
+TEST_CASE("executive: a rejected OP's fields never break DBHG_STATUS", "[executive]") {
+  Recorder out;
+  Executive exec(&Lib(), Plan, &out);
+  exec.OnBadOp(0, 7, std::string("Del\0iver", 8) + std::string(300, 'x'), "op_t.policy unknown");
+  exec.OnBadOp(0, -5, "Drop", "op_t.op_id < 0");  // no OP has a negative id: no item for it
+  REQUIRE(exec.history().size() == 1);
+  CHECK(exec.history()[0].op.name == "Del");
+  CHECK(exec.last_failed_op_id() == 7);
+  dbhg::dbhg_status_t msg;
+  ToStatusMessage(exec, 1, 0, &msg);
+  CHECK(bus::Check(msg) == nullptr);
 }
 
 }  // namespace
