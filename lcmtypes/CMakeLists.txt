@@ -21,11 +21,15 @@ foreach(type IN LISTS DBHG_LCM_TYPES)
   list(APPEND class_files ${class_dir}/dbhg/${type}.class)
 endforeach()
 
+list(JOIN DBHG_LCM_TYPES "," type_commas)
 add_custom_command(
   OUTPUT ${cpp_headers}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${cpp_dir}
   COMMAND ${LCM_GEN} --cpp --cpp-std=c++11 --cpp-hpath ${cpp_dir} ${lcm_files}
-  DEPENDS ${lcm_files}
+  # The decoders' string lengths are checked from below too (patch_decoders.cmake says why).
+  COMMAND ${CMAKE_COMMAND} -DDIR=${cpp_dir}/dbhg -DTYPES=${type_commas}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/patch_decoders.cmake
+  DEPENDS ${lcm_files} ${CMAKE_CURRENT_SOURCE_DIR}/patch_decoders.cmake
   COMMENT "lcm-gen: C++ headers for ${CMAKE_CURRENT_SOURCE_DIR}"
   VERBATIM)
 
