@@ -52,7 +52,9 @@ InputClocks SystemInputClocks() noexcept { return InputClocks{&RealtimeUs, &Mono
 const char* StampGuard::Admit(std::int64_t utime, std::int64_t realtime_now_us) noexcept {
   if (utime > realtime_now_us + limits::kStampFutureToleranceUs) return kReasonStampFuture;
   const bool stale = have_last_ && utime < last_ - limits::kStampBackToleranceUs;
-  const bool leap = have_last_ && utime > last_ + limits::kStampLeapUs;
+  // Stamps of 0 mean "no time yet" (the sequencer's before the robot spoke): the first real
+  // stamp after them is no leap.
+  const bool leap = have_last_ && last_ > 0 && utime > last_ + limits::kStampLeapUs;
   if (!stale && !leap) {
     have_last_ = true;
     last_ = std::max(last_, utime);

@@ -71,7 +71,8 @@ bool ShortTexts(const std::vector<std::string>& v) {
 const char* CheckHeader(const dbhg::header_t& h) {
   if (h.utime < 0) return "header.utime < 0";
   if (h.seq < 0) return "header.seq < 0";
-  if (h.frame < 0) return "header.frame < 0";
+  // -1: no frame yet (the controller's status before its first P2AT_FRAME).
+  if (h.frame < -1) return "header.frame < -1";
   return nullptr;
 }
 
@@ -186,7 +187,9 @@ const char* Check(const dbhg::blobs_t& m) noexcept {
         b.top_px > b.bottom_px || b.bottom_px >= m.image_height_px) {
       return "blobs_t.blobs bounding box outside the image or inverted";
     }
-    const double box = (b.right_px - b.left_px + 1.0) * (b.bottom_px - b.top_px + 1.0);
+    // The box's sides are rounded to whole pixels, the area is not: a pixel of slack per side
+    // (the simulator's blobs exceeded the rounded box by up to a row and a column).
+    const double box = (b.right_px - b.left_px + 2.0) * (b.bottom_px - b.top_px + 2.0);
     if (b.area_px < 0 || b.area_px > box) return "blobs_t.blobs.area_px outside 0..its box";
     // range_m < 0 means "unknown" (blob_t.lcm).
     if (std::isnan(b.range_m) || static_cast<double>(b.range_m) > L::kMaxBlobRangeM) {

@@ -54,7 +54,7 @@ std::vector<Mutation<T>> HeaderMutations() {
   return {
       {"negative stamp", [](T* m) { m->header.utime = -4'800'000'000'000'000LL; }, "utime < 0"},
       {"negative seq", [](T* m) { m->header.seq = -1; }, "seq < 0"},
-      {"negative frame", [](T* m) { m->header.frame = -3; }, "frame < 0"},
+      {"frame below -1", [](T* m) { m->header.frame = -3; }, "frame < -1"},
   };
 }
 
@@ -150,6 +150,13 @@ TEST_CASE("P2AT_BLOBS: blobs inside the image", "[lcmtypes][input]") {
       {"range 1 km", [](T* m) { m->blobs[4].range_m = 1000.0F; }, "range_m"},
       {"bearing 4 rad", [](T* m) { m->blobs[5].bearing_rad = 4.0F; }, "bearing_rad"},
   }));
+  // The box's sides are whole pixels, the area is not: a row and a column of slack.
+  T rounded{};
+  Fill(&rounded);
+  rounded.blobs[0].area_px = (9 + 1) * (21 + 1);  // its box is 9 x 21 px
+  CHECK(dbhg::bus::Check(rounded) == nullptr);
+  rounded.blobs[0].area_px = (9 + 1) * (21 + 1) + 1;
+  CHECK(dbhg::bus::Check(rounded) != nullptr);
   T unknown_range{};
   Fill(&unknown_range);
   unknown_range.blobs[0].range_m = -1.0F;  // "unknown" (blob_t.lcm)
@@ -373,6 +380,11 @@ TEST_CASE("the stamp rule: not older than the last by 0.5 s, no leap, not ahead 
       CHECK(g.Admit(later + 100'000 * i, now) == dbhg::bus::kReasonStampLeap);
     }
     CHECK(g.Admit(later + 100'000 * L::kStampRestartRun, now) == nullptr);
+  }
+  SECTION("after stamps of 0 (no time yet) the first real stamp is no leap") {
+    dbhg::bus::StampGuard fresh;
+    CHECK(fresh.Admit(0, now) == nullptr);
+    CHECK(fresh.Admit(now - 1'000, now) == nullptr);
   }
   SECTION("scattered old stamps never adopt a timeline") {
     for (int i = 0; i < 100; ++i) {

@@ -151,7 +151,7 @@ struct Robot {
 };
 
 dbhg::op_t MakeOp(std::int64_t id, const std::string& name) {
-  dbhg::op_t m;
+  dbhg::op_t m{};  // value-initialized: the stamp rule reads header.utime
   m.op_id = id;
   m.name = name;
   m.command = dbhg::op_t::COMMAND_ENQUEUE;
