@@ -1,4 +1,5 @@
-# Run after lcm-gen: cmake -DDIR=<dir of the generated .hpp> -DTYPES=a_t,b_t,... -P patch_decoders.cmake
+# Run after lcm-gen:
+#   cmake -DDIR=<dir of the generated .hpp> -DTYPES=a_t,b_t,... -P patch_decoders.cmake
 # LCM 1.3.1's C++ decoder checks a string's length only from above
 # (`if(__name_len__ > maxlen - pos) return -1;`), then copies `length - 1` bytes. A length of
 # 0x80000000 in a datagram overflows that subtraction to 2^31 - 1 and reads 2 GB past the buffer,

@@ -371,6 +371,10 @@ void ToStatusMessage(const Executive& e, std::int64_t utime, std::int64_t seq,
     FillItem(item, &msg->items.back());
   }
   msg->item_count = static_cast<std::int16_t>(msg->items.size());
+  // The process adds its input drop counts (bus::FillInputRejects); none here.
+  msg->input_reject_key.clear();
+  msg->input_reject_total.clear();
+  msg->input_reject_count = 0;
 }
 
 }  // namespace dbhg::sequencer

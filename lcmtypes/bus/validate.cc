@@ -467,8 +467,16 @@ const char* Check(const dbhg::dbhg_status_t& m) noexcept {
       return "dbhg_item_t text too long or with a NUL inside";
     }
   }
-  for (int i = 0; i < m.input_reject_count; ++i) {
-    if (m.input_reject_total[i] < 0) return "dbhg_status_t.input_reject_total < 0";
+  // Decoded messages have vectors of their counts' sizes; one built in the process may not.
+  const auto n = static_cast<std::size_t>(m.input_reject_count);
+  if (m.input_reject_count < 0 || m.input_reject_key.size() != n ||
+      m.input_reject_total.size() != n ||
+      m.available_data.size() != static_cast<std::size_t>(std::max<int>(m.available_count, 0)) ||
+      m.items.size() != static_cast<std::size_t>(std::max<int>(m.item_count, 0))) {
+    return "dbhg_status_t counts differ from their arrays";
+  }
+  for (const std::int64_t total : m.input_reject_total) {
+    if (total < 0) return "dbhg_status_t.input_reject_total < 0";
   }
   return nullptr;
 }

@@ -128,32 +128,13 @@ void Tick(std::int64_t utime, std::int64_t frame) {
   }
 }
 
-template <class T>
-void ToController(const T& m);
-template <>
-void ToController(const dbhg::odometry_t& m) {
-  TheController().OnOdometry(m, m.header.utime);
-}
-template <>
-void ToController(const dbhg::sonar_t& m) {
-  TheController().OnSonar(m, m.header.utime);
-}
-template <>
-void ToController(const dbhg::laser_t& m) {
-  TheController().OnLaser(m, m.header.utime);
-}
-template <>
-void ToController(const dbhg::blobs_t& m) {
-  TheController().OnBlobs(m, m.header.utime);
-}
-template <>
-void ToController(const dbhg::gripper_t& m) {
-  TheController().OnGripper(m, m.header.utime);
-}
-template <>
-void ToController(const dbhg::bumpers_t& m) {
-  TheController().OnBumpers(m, m.header.utime);
-}
+// Sensor input as the controller node hands it on (lockstep: stamped with the message's time).
+void ToController(const dbhg::odometry_t& m) { TheController().OnOdometry(m, m.header.utime); }
+void ToController(const dbhg::sonar_t& m) { TheController().OnSonar(m, m.header.utime); }
+void ToController(const dbhg::laser_t& m) { TheController().OnLaser(m, m.header.utime); }
+void ToController(const dbhg::blobs_t& m) { TheController().OnBlobs(m, m.header.utime); }
+void ToController(const dbhg::gripper_t& m) { TheController().OnGripper(m, m.header.utime); }
+void ToController(const dbhg::bumpers_t& m) { TheController().OnBumpers(m, m.header.utime); }
 template <class T>
 void SensorThenTick(const T& m) {
   ToController(m);

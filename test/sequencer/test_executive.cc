@@ -406,7 +406,7 @@ TEST_CASE("executive: a rejected OP's fields never break DBHG_STATUS", "[executi
   REQUIRE(exec.history().size() == 1);
   CHECK(exec.history()[0].op.name == "Del");
   CHECK(exec.last_failed_op_id() == 7);
-  dbhg::dbhg_status_t msg;
+  dbhg::dbhg_status_t msg;  // not value-initialized: ToStatusMessage fills every field
   ToStatusMessage(exec, 1, 0, &msg);
   CHECK(bus::Check(msg) == nullptr);
 }
