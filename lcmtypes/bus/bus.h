@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "lcmtypes/bus/channels.h"
@@ -108,6 +109,17 @@ class Publisher {
   std::uint64_t regrows_ = 0;
 };
 
+/// Types whose decoded message must be cleared before each decode: lcm-gen's decoder leaves a
+/// primitive variable-length array untouched when its count is 0, so a reused message would keep
+/// the previous datagram's entries (DBHG_STATUS.input_reject_total did). Only the string-bearing
+/// types, which never reach the controller, have such arrays.
+template <class T>
+struct ClearBeforeDecode : std::false_type {};
+template <>
+struct ClearBeforeDecode<dbhg::op_t> : std::true_type {};
+template <>
+struct ClearBeforeDecode<dbhg::dbhg_status_t> : std::true_type {};
+
 template <class T>
 class Subscriber {
  public:
@@ -149,6 +161,7 @@ class Subscriber {
     ++counters_.received;
     try {
       const int max = static_cast<int>(size);
+      if constexpr (ClearBeforeDecode<T>::value) *msg_ = T{};
       const int used = msg_->decode(data, 0, max);
       if (used < 0 || used != max) {
         ++counters_.undecodable;

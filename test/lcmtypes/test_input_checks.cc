@@ -481,6 +481,33 @@ TEST_CASE("a dropped message never reaches the handler, and is counted per reaso
   CHECK_THAT(g_lines[g_lines.size() - 4], Catch::Contains("P2AT_POWER: at exit"));
 }
 
+TEST_CASE("a DBHG_STATUS without drops after one with drops decodes without them",
+          "[lcmtypes][input]") {
+  // lcm-gen's decoder leaves a primitive array as it was when its count is 0: the subscriber
+  // clears its message first (a restarted sequencer's statuses were dropped before).
+  CaptureLog capture;
+  std::string error;
+  auto bus = dbhg::bus::Bus::Open("memq://", &error);
+  REQUIRE(bus != nullptr);
+  std::vector<std::size_t> totals;
+  dbhg::bus::Subscriber<dbhg::dbhg_status_t> sub(
+      bus.get(), dbhg::bus::kChannelDbhgStatus,
+      [&](const dbhg::dbhg_status_t& m) { totals.push_back(m.input_reject_total.size()); });
+  dbhg::dbhg_status_t with{};
+  Fill(&with);
+  with.input_reject_key = {"P2AT_POWER: x", "P2AT_POWER: y"};
+  with.input_reject_total = {4, 5};
+  with.input_reject_count = 2;
+  dbhg::dbhg_status_t without{};
+  Fill(&without);
+  const auto a = Encode(with);
+  const auto b = Encode(without);
+  sub.Receive(a.data(), a.size());
+  sub.Receive(b.data(), b.size());
+  CHECK(totals == std::vector<std::size_t>{2, 0});
+  CHECK(sub.counters().rejected == 0);
+}
+
 TEST_CASE("drop counts reach UBF_STATUS and DBHG_STATUS per channel and reason",
           "[lcmtypes][input]") {
   CaptureLog capture;
