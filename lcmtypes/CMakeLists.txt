@@ -18,11 +18,15 @@ foreach(type IN LISTS DBHG_LCM_TYPES)
   list(APPEND java_sources ${java_dir}/dbhg/${type}.java)
 endforeach()
 
+list(JOIN DBHG_LCM_TYPES "," type_commas)
 add_custom_command(
   OUTPUT ${cpp_headers}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${cpp_dir}
   COMMAND ${LCM_GEN} --cpp --cpp-std=c++11 --cpp-hpath ${cpp_dir} ${lcm_files}
-  DEPENDS ${lcm_files}
+  # The decoders' string lengths are checked from below too (patch_decoders.cmake says why).
+  COMMAND ${CMAKE_COMMAND} -DDIR=${cpp_dir}/dbhg -DTYPES=${type_commas}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/patch_decoders.cmake
+  DEPENDS ${lcm_files} ${CMAKE_CURRENT_SOURCE_DIR}/patch_decoders.cmake
   COMMENT "lcm-gen: C++ headers for ${CMAKE_CURRENT_SOURCE_DIR}"
   VERBATIM)
 
@@ -59,9 +63,11 @@ target_include_directories(dbhg_lcmtypes SYSTEM INTERFACE ${cpp_dir})
 target_link_libraries(dbhg_lcmtypes INTERFACE PkgConfig::LCM)
 target_compile_features(dbhg_lcmtypes INTERFACE cxx_std_17)
 
-# Real-time transport: preallocated encode/publish, raw subscribe/decode, count validation.
-add_library(dbhg_bus STATIC bus/bus.cc bus/validate.cc bus/lockstep.cc bus/lcm_log.cc
-  bus/replay.cc)
+# Real-time transport: preallocated encode/publish, raw subscribe/decode, meaning checks of
+# every field, the stamp rule, drop counters and rate-limited logs (docs/RELIABILITY.md), the
+# lockstep participant, LCM logs and replay checks (docs/CONTRACTS.md).
+add_library(dbhg_bus STATIC bus/bus.cc bus/validate.cc bus/input_guard.cc bus/lockstep.cc
+  bus/lcm_log.cc bus/replay.cc)
 add_library(dbhg::bus ALIAS dbhg_bus)
 target_include_directories(dbhg_bus PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dbhg_bus PUBLIC dbhg::lcmtypes Threads::Threads)

@@ -36,37 +36,44 @@ struct ControllerNode::Subscriptions {
                  [n](const dbhg::odometry_t& m) {
                    n->Seen(dbhg::frame_t::HAS_ODOMETRY, m.header);
                    n->controller_->OnOdometry(m, n->monotonic_());
-                 }),
+                 },
+                 [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_ODOMETRY, m.header); }),
         sonar(b, bus::kChannelSonar,
               [n](const dbhg::sonar_t& m) {
                 n->Seen(dbhg::frame_t::HAS_SONAR, m.header);
                 n->controller_->OnSonar(m, n->monotonic_());
-              }),
+              },
+                 [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_SONAR, m.header); }),
         laser(b, bus::kChannelLaser,
               [n](const dbhg::laser_t& m) {
                 n->Seen(dbhg::frame_t::HAS_LASER, m.header);
                 n->controller_->OnLaser(m, n->monotonic_());
-              }),
+              },
+                 [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_LASER, m.header); }),
         blobs(b, bus::kChannelBlobs,
               [n](const dbhg::blobs_t& m) {
                 n->Seen(dbhg::frame_t::HAS_BLOBS, m.header);
                 n->controller_->OnBlobs(m, n->monotonic_());
-              }),
+              },
+                 [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_BLOBS, m.header); }),
         gripper(b, bus::kChannelGripper,
                 [n](const dbhg::gripper_t& m) {
                   n->Seen(dbhg::frame_t::HAS_GRIPPER, m.header);
                   n->controller_->OnGripper(m, n->monotonic_());
-                }),
+                },
+                 [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_GRIPPER, m.header); }),
         bumpers(b, bus::kChannelBumpers,
                 [n](const dbhg::bumpers_t& m) {
                   n->Seen(dbhg::frame_t::HAS_BUMPERS, m.header);
                   n->controller_->OnBumpers(m, n->monotonic_());
-                }),
+                },
+                 [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_BUMPERS, m.header); }),
         power(b, bus::kChannelPower,
               [n](const dbhg::power_t& m) {
                 n->Seen(dbhg::frame_t::HAS_POWER, m.header);
                 n->controller_->OnPower(m);
-              }),
+              },
+              [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_POWER, m.header); }),
         frame(b, bus::kChannelFrame, [n](const dbhg::frame_t& m) { n->OnFrame(m); }),
         hierarchy(
             b, bus::kChannelHierarchy,
@@ -111,6 +118,14 @@ struct ControllerNode::Subscriptions {
     f(power.counters());
     f(frame.counters());
     f(hierarchy.counters());
+  }
+  void FillInputRejects(dbhg::ubf_status_t* s) const noexcept {
+    bus::FillInputRejects({&odometry.rejects(), &sonar.rejects(), &laser.rejects(),
+                           &blobs.rejects(), &gripper.rejects(), &bumpers.rejects(),
+                           &power.rejects(), &frame.rejects()},
+                          s);
+    // UBF_HIERARCHY's drops (the codec's decoder: counts, names, indexes) are in the status's
+    // undecodable and rejected counters; the codec has no per-reason table or stamp rule yet.
   }
 };
 
@@ -169,6 +184,7 @@ void ControllerNode::UpdateCounters() noexcept {
 }
 
 void ControllerNode::Publish() noexcept {
+  subs_->FillInputRejects(status_.get());
   if (controller_->config().mode == Mode::kLockstep) {
     // P2AT_CMD is the controller's acknowledgement of the frame: everything else it publishes
     // for the frame goes first, so it has reached every socket before the simulator steps.

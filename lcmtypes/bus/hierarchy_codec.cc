@@ -436,6 +436,7 @@ HierarchySubscriber::HierarchySubscriber(Bus* bus, const char* channel, OnMessag
   subscription_ = lcm_subscribe(lcm_, channel, &HierarchySubscriber::Dispatch, this);
   if (subscription_ == nullptr)
     throw std::runtime_error(std::string("cannot subscribe to ") + channel);
+  lcm_subscription_set_queue_capacity(subscription_, kQueueCapacity);  // as bus::Subscriber
 }
 
 HierarchySubscriber::~HierarchySubscriber() {

@@ -32,9 +32,7 @@ def parse(path):
         if not fm:
             raise SystemExit("%s: cannot read the field '%s'" % (path, decl))
         ftype, fname, dims = fm.group(1), fm.group(2), re.findall(r"\[\s*(\w+)\s*\]", fm.group(3))
-        if len(dims) > 1:
-            raise SystemExit("%s: multi-dimensional arrays are not supported (%s)" % (path, fname))
-        fields.append((ftype, fname, dims[0] if dims else None))
+        fields.append((ftype, fname, dims))
     return name, fields
 
 
@@ -48,11 +46,40 @@ def value_expr(ftype, expr):
     return "std::to_string(static_cast<long long>(%s))" % expr
 
 
+def count_expr(dim, container):
+    if dim.isdigit():
+        return dim
+    return ("std::min<long long>(static_cast<long long>(m.%s), static_cast<long long>(std::size(%s)))"
+            % (dim, container))
+
+
 def emit(name, fields, out):
     out.append("inline void Fields(const dbhg::%s& m, const std::string& path, FieldList* out) {" % name)
     out.append("  (void)m;")
-    for ftype, fname, dim in fields:
+    for ftype, fname, dims in fields:
         p = 'path + "%s"' % ("." + fname)
+        if len(dims) > 1:
+            # Outer dimensions as loops; an int8 innermost fixed dimension is a row of text.
+            text_rows = ftype in ("int8_t", "byte") and dims[-1].isdigit()
+            loops = dims[:-1] if text_rows else dims
+            expr, path_expr, indent = "m." + fname, p, "  "
+            for depth, d in enumerate(loops):
+                var = "i%d" % depth
+                out.append("%sfor (long long %s = 0; %s < %s; ++%s) {" % (indent, var, var, count_expr(d, expr), var))
+                expr = "%s[static_cast<std::size_t>(%s)]" % (expr, var)
+                path_expr = '%s + "[" + std::to_string(%s) + "]"' % (path_expr, var)
+                indent += "  "
+            if text_rows:
+                out.append("%sout->emplace_back(%s, Quote(FixedText(%s)));" % (indent, path_expr, expr))
+            elif ftype in PRIMITIVES:
+                out.append("%sout->emplace_back(%s, %s);" % (indent, path_expr, value_expr(ftype, expr)))
+            else:
+                out.append("%sFields(%s, %s, out);" % (indent, expr, path_expr))
+            for depth in range(len(loops)):
+                indent = indent[:-2]
+                out.append("%s}" % indent)
+            continue
+        dim = dims[0] if dims else None
         if dim is None:
             if ftype in PRIMITIVES:
                 out.append("  out->emplace_back(%s, %s);" % (p, value_expr(ftype, "m." + fname)))
@@ -66,7 +93,7 @@ def emit(name, fields, out):
                 continue
             count = dim
         else:
-            count = "std::min<long long>(static_cast<long long>(m.%s), static_cast<long long>(std::size(m.%s)))" % (dim, fname)
+            count = count_expr(dim, "m." + fname)
         out.append("  for (long long i = 0; i < %s; ++i) {" % count)
         ep = '%s + "[" + std::to_string(i) + "]"' % p
         el = "m.%s[static_cast<std::size_t>(i)]" % fname
@@ -91,7 +118,7 @@ def main():
         if n in done:
             return
         done.add(n)
-        for ftype, _, _ in dict(types)[n]:
+        for ftype, _, _dims in dict(types)[n]:
             if ftype in names:
                 visit(ftype)
         order.append(n)

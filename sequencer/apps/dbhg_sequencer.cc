@@ -145,6 +145,7 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
   }
   dbhg::sequencer::NodeSubscriptions subscriptions(bus.get(), &node, options.lockstep,
                                                    lockstep.get());
+  node.SetStatusFill([&](dbhg::dbhg_status_t* m) { subscriptions.FillInputRejects(m); });
 
   std::cerr << "dbhg_sequencer: " << library.behaviors.size() << " behaviors, on " << url << ", "
             << (options.lockstep ? "lockstep" : "real time");
@@ -247,6 +248,7 @@ int RunReplay(const dbhg::sequencer::Library& library, const std::string& path,
   dbhg::sequencer::SequencerNode node(&library, options, &outputs, nullptr);
   // The live process's subscriptions, handed the recorded datagrams.
   dbhg::sequencer::NodeSubscriptions subscriptions(bus.get(), &node, lockstep);
+  node.SetStatusFill([&](dbhg::dbhg_status_t* m) { subscriptions.FillInputRejects(m); });
   auto feed = [&](const dbhg::bus::LogEvent& e) {
     subscriptions.Inject(e.channel, e.data.data(), e.data.size());
   };

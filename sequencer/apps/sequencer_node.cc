@@ -147,6 +147,7 @@ void SequencerNode::PublishStatus() {
   status_sent_ = true;
   ToStatusMessage(*executive_, stamp_, status_seq_++, status_msg_.get());
   status_msg_->header.frame = frame_;
+  if (status_fill_) status_fill_(status_msg_.get());
   outputs_->Status(*status_msg_);
 }
 
@@ -189,6 +190,10 @@ NodeSubscriptions::NodeSubscriptions(bus::Bus* bus, SequencerNode* node, bool lo
       status_(bus, bus::kChannelUbfStatus,
               [node](const dbhg::ubf_status_t& msg) { node->OnStatus(msg); }) {
   if (lockstep) power_.DropRepeats();  // a republished frame repeats its P2AT_POWER
+}
+
+void NodeSubscriptions::FillInputRejects(dbhg::dbhg_status_t* msg) const {
+  bus::FillInputRejects({&ops_.rejects(), &power_.rejects(), &status_.rejects()}, msg);
 }
 
 void NodeSubscriptions::Inject(const std::string& channel, const void* data, std::size_t size) {

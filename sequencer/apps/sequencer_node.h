@@ -70,6 +70,10 @@ class SequencerNode : public ExecutiveOutput {
   void TickRealtime(std::int64_t monotonic_us);
 
   std::int64_t first_hierarchy_id() const { return first_id_; }
+  /// Called on every DBHG_STATUS before it goes out (the subscriptions' drop counts).
+  void SetStatusFill(std::function<void(dbhg::dbhg_status_t*)> fill) {
+    status_fill_ = std::move(fill);
+  }
   const Executive* executive() const { return executive_.get(); }
 
  private:
@@ -95,6 +99,7 @@ class SequencerNode : public ExecutiveOutput {
   std::int64_t devices_seq_ = 0;
   std::int64_t status_seq_ = 0;
   std::vector<std::uint8_t> hierarchy_bytes_;
+  std::function<void(dbhg::dbhg_status_t*)> status_fill_;
   std::unique_ptr<dbhg::dbhg_status_t> status_msg_;
   // Lockstep: what arrived since the last frame.
   struct PendingOp {
@@ -115,6 +120,8 @@ class NodeSubscriptions {
                     bus::LockstepParticipant* participant = nullptr);
   /// A datagram as if it had arrived on `channel`; other channels are ignored.
   void Inject(const std::string& channel, const void* data, std::size_t size);
+  /// The drops of the three subscriptions per reason, into a DBHG_STATUS.
+  void FillInputRejects(dbhg::dbhg_status_t* msg) const;
 
  private:
   bus::Subscriber<dbhg::op_t> ops_;

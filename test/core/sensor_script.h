@@ -101,6 +101,9 @@ struct SensorFrame {
 
     header(&power.header);
     power.charge_pct = 90.0;
+    power.capacity_wh = 259.2;
+    power.energy_wh = 233.28;
+    power.voltage_v = 12.8;
     power.count = dbhg::device_t::COUNT;
     for (int i = 0; i < power.count; ++i) {
       power.device[i] = static_cast<std::int8_t>(i);

@@ -188,7 +188,12 @@ TEST_CASE("codec: random hierarchies round-trip, and lcm-gen reads the same mess
     dbhg::ubf_hierarchy_t m;
     REQUIRE(m.decode(bytes.data(), 0, static_cast<int>(bytes.size())) ==
             static_cast<int>(bytes.size()));
-    CHECK(dbhg::bus::Check(m) == nullptr);
+    // Its shape passes the bus's check; the random values may not (NaN parameters, inverted vote
+    // ranges: the codec carries any value, the meaning check and the controller judge them).
+    const char* why = dbhg::bus::Check(m);
+    INFO((why == nullptr ? "accepted" : why));
+    CHECK((why == nullptr || std::string(why).find("not finite") != std::string::npos ||
+           std::string(why).find("vote range") != std::string::npos));
     CHECK(m.node_count == static_cast<int>(d->nodes.size()));
     CHECK(LcmEncode(m) == bytes);
   }

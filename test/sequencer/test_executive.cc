@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "lcmtypes/bus/validate.h"
 #include "sequencer/executive.h"
 #include "sequencer/hierarchy_msg.h"
 #include "sequencer/library_loader.h"
@@ -381,6 +382,33 @@ TEST_CASE("executive: UNKNOWN never completes, and a reset cancels the queue", "
   CHECK(exec.history()[0].status == ItemStatus::kCancelled);
   CHECK(exec.history()[1].status == ItemStatus::kCancelled);
   CHECK(out.hierarchies.back().clear);
+}
+
+TEST_CASE("executive: a flood of OPs cannot grow the queue beyond max_queue", "[executive]") {
+  Recorder out;
+  ExecutiveOptions options;
+  options.max_queue = 4;
+  Executive exec(&Lib(), Plan, &out, options);
+  for (int i = 1; i <= 10; ++i) exec.OnOp(0, DropOp(i), OpCommand::kEnqueue);
+  CHECK(exec.queue().size() == 4);
+  CHECK(exec.last_failed_op_id() == 10);
+  REQUIRE(!exec.history().empty());
+  CHECK(exec.history().back().status == ItemStatus::kFailed);
+  CHECK(exec.history().back().explanation.at(0) == "bad OP: the queue is full (4 OPs)");
+  CHECK(exec.history().size() <= static_cast<std::size_t>(options.history));
+}
+
+TEST_CASE("executive: a rejected OP's fields never break DBHG_STATUS", "[executive]") {
+  Recorder out;
+  Executive exec(&Lib(), Plan, &out);
+  exec.OnBadOp(0, 7, std::string("Del\0iver", 8) + std::string(300, 'x'), "op_t.policy unknown");
+  exec.OnBadOp(0, -5, "Drop", "op_t.op_id < 0");  // no OP has a negative id: no item for it
+  REQUIRE(exec.history().size() == 1);
+  CHECK(exec.history()[0].op.name == "Del");
+  CHECK(exec.last_failed_op_id() == 7);
+  dbhg::dbhg_status_t msg;  // not value-initialized: ToStatusMessage fills every field
+  ToStatusMessage(exec, 1, 0, &msg);
+  CHECK(bus::Check(msg) == nullptr);
 }
 
 }  // namespace
