@@ -186,6 +186,10 @@ NodeSubscriptions::NodeSubscriptions(bus::Bus* bus, SequencerNode* node, bool lo
              [node, participant](const dbhg::power_t& msg) {
                if (participant != nullptr) participant->Seen(dbhg::frame_t::HAS_POWER, msg.header);
                node->OnPower(msg);
+             },
+             // A rejected report still completes its frame (dropped, counted, not acted on).
+             [participant](const dbhg::power_t& msg, const char*) {
+               if (participant != nullptr) participant->Seen(dbhg::frame_t::HAS_POWER, msg.header);
              }),
       status_(bus, bus::kChannelUbfStatus,
               [node](const dbhg::ubf_status_t& msg) { node->OnStatus(msg); }) {

@@ -314,6 +314,10 @@ int Run(const Options& o) {
     } else {
       mission->OnPower(ToView(m), WallNow());
     }
+  },
+  // A rejected report still completes its frame (dropped, counted, not acted on).
+  [&](const power_t& m, const char*) {
+    if (lockstep) lockstep->Seen(frame_t::HAS_POWER, m.header);
   });
 
   std::signal(SIGINT, OnSignal);

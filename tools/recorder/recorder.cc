@@ -109,16 +109,19 @@ class Recorder {
         truth_(bus, dbhg::bus::kChannelTruth, [this](const dbhg::truth_t& m) {
           Seen(dbhg::frame_t::HAS_TRUTH, m.header);
           OnTruth(m);
-        }),
+        },
+        [this](const auto& m, const char*) { Seen(dbhg::frame_t::HAS_TRUTH, m.header); }),
         odom_(bus, dbhg::bus::kChannelOdometry, [this](const dbhg::odometry_t& m) {
           Seen(dbhg::frame_t::HAS_ODOMETRY, m.header);
           odom_last_ = m;
           have_odom_ = true;
-        }),
+        },
+        [this](const auto& m, const char*) { Seen(dbhg::frame_t::HAS_ODOMETRY, m.header); }),
         power_(bus, dbhg::bus::kChannelPower, [this](const dbhg::power_t& m) {
           Seen(dbhg::frame_t::HAS_POWER, m.header);
           OnPower(m);
-        }),
+        },
+        [this](const auto& m, const char*) { Seen(dbhg::frame_t::HAS_POWER, m.header); }),
         hierarchy_(bus, dbhg::bus::kChannelHierarchy, [this](const dbhg::ubf_hierarchy_t& m) { OnHierarchy(m); }),
         status_(bus, dbhg::bus::kChannelUbfStatus, [this](const dbhg::ubf_status_t& m) { OnStatus(m); }),
         dbhg_(bus, dbhg::bus::kChannelDbhgStatus, [this](const dbhg::dbhg_status_t& m) { OnDbhg(m); }) {
