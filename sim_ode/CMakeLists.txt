@@ -14,6 +14,7 @@ add_library(dbhg_sim STATIC
   battery.cc
   gripper.cc
   physics.cc
+  sensor_faults.cc
   simulator.cc
   wire_devices.cc
   world.cc)

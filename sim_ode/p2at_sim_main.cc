@@ -24,6 +24,7 @@
 #include "lcmtypes/bus/lockstep.h"
 #include "sim_ode/cli.h"
 #include "lcmtypes/bus/lcm_log.h"
+#include "sim_ode/sensor_faults.h"
 #include "sim_ode/serial_pty_mode.h"
 #include "sim_ode/simulator.h"
 #include "sim_ode/wall_clock.h"
@@ -43,6 +44,7 @@ constexpr char kUsage[] =
     "Usage: p2at_sim --world WORLD.yaml [--lockstep|--realtime] [--lockstep-with NAMES]\n"
     "                [--seed N] [--duration S]\n"
     "                [--lcm-url URL] [--fail DEVICE@T[:UNTIL]]... [--noise KEY=V[,KEY=V]]\n"
+    "                [--stall DEV@T[:U]]... [--repeat DEV@T[:U]]... [--odometry-jump M@T]...\n"
     "                [--laser-readings 181|361] [--battery-capacity-wh WH]\n"
     "                [--battery-initial-pct PCT] [--devices-off DEV[,DEV]] [--log FILE] [--quiet]\n"
     "\n"
@@ -61,6 +63,10 @@ constexpr char kUsage[] =
     "  --lcm-url URL       default udpm://239.255.76.67:7667?ttl=0\n"
     "  --fail DEV@T[:U]    device fails at T s (until U s); DEV: encoders sonar laser camera\n"
     "                      gripper bumpers motors. Adds to the world file's faults\n"
+    "  --stall DEV@T[:U]   sensor DEV reports publishing but its channel is silent from T (to U)\n"
+    "  --repeat DEV@T[:U]  sensor DEV repeats its data of T (fresh headers) from T (to U)\n"
+    "  --odometry-jump M@T odometry's pose jumps M metres along its heading at T s, and stays\n"
+    "                      displaced (sim_ode/sensor_faults.h)\n"
     "  --noise K=V,...     noise levels: sonar_m laser_m odometry_scale odometry_slip blob_px\n"
     "                      blob_range_frac power_scale battery_pct (0 switches one off)\n"
     "  --laser-readings N  181 (1 deg, 10 Hz) or 361 (0.5 deg, 5 Hz)\n"
@@ -89,6 +95,7 @@ struct Args {
   double duration_s = -1.0;
   std::string lcm_url = dbhg::bus::kDefaultLcmUrl;
   std::vector<std::string> faults;
+  std::vector<dbhg::sim::SensorFaultSpec> sensor_faults;
   std::string noise;
   int laser_readings = 0;
   double capacity_wh = -1.0;
@@ -134,6 +141,16 @@ Args ParseArgs(int argc, char** argv) {
       a.lcm_url = value();
     } else if (flag == "--fail") {
       a.faults.push_back(value());
+    } else if (flag == "--stall" || flag == "--repeat" || flag == "--odometry-jump") {
+      using K = dbhg::sim::SensorFaultSpec::Kind;
+      const K kind = flag == "--stall"    ? K::kStall
+                     : flag == "--repeat" ? K::kRepeat
+                                          : K::kOdometryJump;
+      try {
+        a.sensor_faults.push_back(dbhg::sim::ParseSensorFault(kind, value()));
+      } catch (const dbhg::sim::WorldError& e) {
+        BadInput(e.what());
+      }
     } else if (flag == "--noise") {
       a.noise += (a.noise.empty() ? "" : ",") + value();
     } else if (flag == "--laser-readings") {
@@ -289,6 +306,7 @@ int main(int argc, char** argv) {
     return dbhg::sim::RunSerialPty(&sim, bus.get(), {args.duration_s, args.quiet}, g_stop);
   }
   auto msgs = std::make_unique<FrameMessages>();
+  dbhg::sim::SensorFaults sensor_faults(args.sensor_faults);
   FramePublisher publisher(bus.get(), log.is_open() ? &log : nullptr);
 
   // Commands: in lockstep only the answer to the current frame counts; device commands are
@@ -369,6 +387,7 @@ int main(int argc, char** argv) {
 
   if (args.lockstep) {
     sim.BuildFrame(true, msgs.get());
+    sensor_faults.Apply(sim.now_s(), msgs.get());
     frame_utime = msgs->frame.header.utime;
     publisher.Publish(*msgs, true);
     std::int64_t published_at = MonotonicUs();
@@ -413,6 +432,7 @@ int main(int argc, char** argv) {
         answered = false;
         waiting.insert(participants.begin(), participants.end());
         sim.BuildFrame(true, msgs.get());
+    sensor_faults.Apply(sim.now_s(), msgs.get());
         frame_utime = msgs->frame.header.utime;
         publisher.Publish(*msgs, true);
         published_at = MonotonicUs();
@@ -428,6 +448,7 @@ int main(int argc, char** argv) {
   } else {
     std::int64_t next = MonotonicUs();
     sim.BuildFrame(false, msgs.get());
+    sensor_faults.Apply(sim.now_s(), msgs.get());
     StampRealtime(RealtimeUs(), msgs.get());
     publisher.Publish(*msgs, true);
     while (!done()) {
@@ -452,6 +473,7 @@ int main(int argc, char** argv) {
       if (g_stop.load()) break;
       sim.Step();
       sim.BuildFrame(false, msgs.get());
+    sensor_faults.Apply(sim.now_s(), msgs.get());
       StampRealtime(RealtimeUs(), msgs.get());
       publisher.Publish(*msgs, true);
       // More than a period late (a stalled machine): start the schedule again rather than

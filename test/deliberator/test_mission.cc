@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <functional>
 #include <map>
+#include <memory>
 
 #include "tools/deliberator/mission.h"
+#include "tools/deliberator/progress.h"
 #include "tools/deliberator/report.h"
 #include "tools/deliberator/strategy.h"
 
@@ -77,6 +79,13 @@ class ScriptedSequencer {
     s.last_failed_op_id = last_failed_;
     s.available = available;
     return s;
+  }
+
+  /// A crash and restart: the new sequencer holds no OP and remembers nothing.
+  void Restart() {
+    items_.clear();
+    last_completed_ = 0;
+    last_failed_ = 0;
   }
 
   std::vector<OpMessage> received;
@@ -508,5 +517,108 @@ TEST_CASE("progress lines are key=value with quoted free text", "[report]") {
   CHECK(JsonString("a\"b\\c\n") == "\"a\\\"b\\\\c\\n\"");
 }
 
+
+TEST_CASE("a restarted sequencer gets the OP in flight again, with its op_id, as a reset",
+          "[mission][recovery]") {
+  const Plan plan = CollectPlan();
+  auto strategy = MakeStrategy(StrategyKind::kNone, plan);
+  Mission mission(plan, strategy.get(), 1, 0.0);
+  bool restarted = false;
+  // The first Deliver (op_id 2) runs until the sequencer has been restarted, then completes.
+  ScriptedSequencer seq([&](const OpMessage& m) {
+    return m.op_id == 2 && !restarted ? ScriptedSequencer::Verdict::kRun
+                                      : ScriptedSequencer::Verdict::kComplete;
+  });
+  RunMission(&mission, &seq, 20);
+  REQUIRE(mission.records().size() == 2);
+  REQUIRE(mission.records()[1].acknowledged);
+  const std::size_t before = seq.received.size();
+  seq.Restart();
+  restarted = true;
+  RunMission(&mission, &seq, 300);
+  REQUIRE(mission.phase() == Mission::Phase::kComplete);
+  CHECK(mission.targets_completed() == 2);
+  // Resent once (not a new OP): same op_id, as a reset, and nothing else in between.
+  REQUIRE(seq.received.size() > before);
+  CHECK(seq.received[before].op_id == 2);
+  CHECK(seq.received[before].command == OpMessage::Command::kReset);
+  CHECK(mission.records()[1].lost == 1);
+  CHECK(mission.records()[1].outcome == Outcome::kComplete);
+  CHECK(mission.records().size() == 6);  // no OP repeated under a new op_id
+}
+
+TEST_CASE("an OP shown once is not resent while the sequencer shows it", "[mission][recovery]") {
+  const Plan plan = CollectPlan();
+  auto strategy = MakeStrategy(StrategyKind::kNone, plan);
+  Mission mission(plan, strategy.get(), 1, 0.0);
+  ScriptedSequencer seq([](const OpMessage&) { return ScriptedSequencer::Verdict::kComplete; });
+  RunMission(&mission, &seq, 300);
+  REQUIRE(mission.phase() == Mission::Phase::kComplete);
+  for (const auto& r : mission.records()) CHECK(r.lost == 0);
+  CHECK(seq.received.size() == 6);
+}
+
+TEST_CASE("a deliberator restarted from its state file repeats no delivered target",
+          "[mission][recovery]") {
+  const Plan plan = CollectPlan();
+  auto strategy = MakeStrategy(StrategyKind::kNone, plan);
+  auto first = std::make_unique<Mission>(plan, strategy.get(), 1, 0.0);
+  // The second target's Find/Get (op_id 4) runs while the first deliberator is "killed".
+  bool killed = false;
+  ScriptedSequencer seq([&](const OpMessage& m) {
+    return m.op_id == 4 && !killed ? ScriptedSequencer::Verdict::kRun
+                                   : ScriptedSequencer::Verdict::kComplete;
+  });
+  RunMission(first.get(), &seq, 40);
+  REQUIRE(first->targets_completed() == 1);
+  REQUIRE(first->records().back().op_id == 4);
+  const std::string saved = FormatProgress(first->progress());
+  first.reset();
+  killed = true;
+
+  std::string error;
+  const auto progress = ParseProgress(saved, &error);
+  REQUIRE(progress.has_value());
+  CHECK(progress->op_id == 4);
+  CHECK(progress->target == 1);
+  Mission second(plan, strategy.get(), 1000, 0.0);
+  second.Resume(*progress);
+  const std::size_t before = seq.received.size();
+  RunMission(&second, &seq, 300);
+  REQUIRE(second.phase() == Mission::Phase::kComplete);
+  CHECK(second.targets_completed() == 2);
+  // It took up op 4 where it stood (no resend: the sequencer still held it), then sent only
+  // the second target's Deliver and Drop.
+  REQUIRE(seq.received.size() == before + 2);
+  for (std::size_t i = before; i < seq.received.size(); ++i) {
+    CHECK(seq.received[i].op.name != "Find/Get");
+    CHECK(seq.received[i].op_id >= 1000);
+  }
+  CHECK(second.records()[0].op_id == 4);
+  CHECK(second.records()[0].lost == 0);
+}
+
+TEST_CASE("state files: what is written reads back; anything else is refused", "[recovery]") {
+  Progress p;
+  p.target = 1;
+  p.op_index = 2;
+  p.targets_completed = 1;
+  p.failures_at_target = 1;
+  p.op_id = 2000275002;
+  p.command = OpMessage::Command::kEnqueue;
+  p.option.name = "laser";
+  p.option.policy = PowerPolicy::kLenient;
+  p.option.allowed = {core::DataSource::kPosition, core::DataSource::kLaser};
+  std::string error;
+  const auto back = ParseProgress(FormatProgress(p), &error);
+  REQUIRE(back.has_value());
+  CHECK(FormatProgress(*back) == FormatProgress(p));
+  CHECK(back->option.allowed == p.option.allowed);
+  for (const char* bad : {"target=x\n", "garbage", "target=1\nop_index=0\n"}) {
+    error.clear();
+    CHECK_FALSE(ParseProgress(bad, &error).has_value());
+    CHECK_FALSE(error.empty());
+  }
+}
 }  // namespace
 }  // namespace dbhg::deliberator

@@ -5,6 +5,7 @@ add_library(dbhg_deliberator_lib STATIC
   power_mdp.cc
   strategy.cc
   mission.cc
+  progress.cc
   report.cc)
 add_library(dbhg::deliberator ALIAS dbhg_deliberator_lib)
 target_include_directories(dbhg_deliberator_lib PUBLIC ${PROJECT_SOURCE_DIR})

@@ -24,6 +24,7 @@
 #include "tools/deliberator/mission.h"
 #include "tools/deliberator/plan.h"
 #include "tools/deliberator/power_mdp.h"
+#include "tools/deliberator/progress.h"
 #include "tools/deliberator/report.h"
 #include "tools/deliberator/strategy.h"
 
@@ -36,7 +37,7 @@ void OnSignal(int sig) { g_signal = sig; }
 constexpr char kUsage[] =
     "usage: dbhg_deliberator --plan PLAN.yaml --strategy none|strict|lenient|predictive\n"
     "                        [--lcm-url URL] [--json-summary PATH] [--op-id-base N]\n"
-    "                        [--max-wall-s S] [--lockstep]\n"
+    "                        [--max-wall-s S] [--lockstep] [--state-file PATH]\n"
     "       dbhg_deliberator --plan PLAN.yaml --print-policy [--capacity-wh WH]\n"
     "                        [--objective charge|spudd_costs] [--json]\n"
     "\n"
@@ -58,6 +59,9 @@ constexpr char kUsage[] =
     "  --lockstep           take part in the simulator's lockstep as `deliberator`: act once\n"
     "                       per P2AT_FRAME, timers on sim time, acknowledge on LOCKSTEP_ACK\n"
     "  --max-wall-s S       give up after S seconds of wall time (default: no limit)\n"
+    "  --state-file PATH    keep where the mission stands in PATH (rewritten as it changes); a\n"
+    "                       deliberator started with an existing PATH takes the mission up\n"
+    "                       there (after a crash: no delivered target is repeated)\n"
     "  --print-policy       solve the predictive MDP offline, print its policy, exit (no bus)\n"
     "  --capacity-wh WH     battery capacity for --print-policy (default: the plan's)\n"
     "  --objective NAME     objective for --print-policy (default: the plan's)\n"
@@ -83,6 +87,7 @@ struct Options {
   std::string strategy;
   std::string lcm_url = bus::kDefaultLcmUrl;
   std::string json_summary;
+  std::string state_file;
   std::optional<std::int64_t> op_id_base;
   double max_wall_s = 0.0;
   bool lockstep = false;
@@ -118,6 +123,8 @@ Options ParseArgs(int argc, char** argv) {
     } else if (arg == "--max-wall-s") {
       o.max_wall_s = ParseNumber(arg, value());
       if (o.max_wall_s < 0) BadInput("--max-wall-s: must be >= 0");
+    } else if (arg == "--state-file") {
+      o.state_file = value();
     } else if (arg == "--lockstep") {
       o.lockstep = true;
     } else if (arg == "--print-policy") {
@@ -282,10 +289,28 @@ int Run(const Options& o) {
   // Real time: op_ids unique across restarts from the wall clock. Lockstep: from the run (the
   // base and the first frame acted on), so that two runs of one seed send the same OPs.
   std::unique_ptr<Mission> mission;
+  std::optional<Progress> resumed;
+  if (!o.state_file.empty()) {
+    std::string state_error;
+    resumed = ReadProgressFile(o.state_file, &state_error);
+    if (!state_error.empty()) BadInput("--state-file: " + state_error);
+  }
+  std::string progress_written;  // what the state file holds
   auto start_mission = [&](std::int64_t first_op_id, double start_clock_s) {
     mission = std::make_unique<Mission>(plan, strategy.get(), first_op_id, start_clock_s,
                                         o.lockstep ? std::function<double()>(WallNow)
                                                    : std::function<double()>());
+    if (resumed) mission->Resume(*resumed);
+  };
+  auto save_progress = [&]() {
+    if (o.state_file.empty() || mission->records().empty()) return;
+    const Progress p = mission->progress();
+    const std::string text = FormatProgress(p);
+    if (text == progress_written) return;
+    if (!WriteProgressFile(o.state_file, p)) {
+      std::cerr << "dbhg_deliberator: cannot write --state-file " << o.state_file << "\n";
+    }
+    progress_written = text;
   };
   if (!o.lockstep) {
     start_mission(o.op_id_base.value_or(std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -343,6 +368,7 @@ int Run(const Options& o) {
     }
   };
   auto flush_events = [&]() {
+    save_progress();  // before anything is published
     for (const auto& e : mission->TakeEvents()) std::cout << FormatEvent(e) << "\n";
     std::cout.flush();
   };
@@ -359,7 +385,11 @@ int Run(const Options& o) {
           for (const auto& st : statuses) mission->OnStatus(ToView(st), clock_s);
           powers.clear();
           statuses.clear();
-          if (!mission->done()) publish(mission->Step(clock_s));
+          if (!mission->done()) {
+            const auto out = mission->Step(clock_s);
+            save_progress();  // before the OPs go out: a kill between leaves no OP unrecorded
+            publish(out);
+          }
           flush_events();
           lockstep->CountPublished(published);
           if (mission->done()) lockstep->Leave();  // this frame's acknowledgement says so
@@ -382,7 +412,9 @@ int Run(const Options& o) {
       break;
     }
     if (!o.lockstep) {
-      publish(mission->Step(now));
+      const auto out = mission->Step(now);
+      save_progress();
+      publish(out);
       flush_events();
     }
   }

@@ -141,6 +141,7 @@ void Mission::OnStatus(const StatusView& status, double wall_s) {
   const bool acked = item != nullptr || status.current_op_id == rec.op_id ||
                      status.last_completed_op_id == rec.op_id ||
                      status.last_failed_op_id == rec.op_id;
+  CheckLost(acked, wall_s);
   if (acked && !rec.acknowledged) {
     rec.acknowledged = true;
     phase_ = Phase::kRunning;
@@ -255,7 +256,7 @@ std::vector<OpMessage> Mission::Step(double wall_s) {
               {"resends", std::to_string(rec.resends)}},
              wall_s);
       }
-      if (now_s_ - rec.sent_time_s > timeout_s) {
+      if (now_s_ - std::max(rec.sent_time_s, rec.timeout_from_s) > timeout_s) {
         AttemptFailed(Outcome::kTimeout,
                       "not complete within " + Num(timeout_s, 1) + " s of sim time (stuck)",
                       wall_s);
@@ -386,6 +387,97 @@ void Mission::Send(OpMessage::Command command, double wall_s, std::vector<OpMess
         {"allowed", JoinData(option_.allowed)},
         {"charge_pct", charge_pct_ ? Num(*charge_pct_, 1) : "unknown"}},
        wall_s);
+}
+
+void Mission::CheckLost(bool shown, double wall_s) {
+  OpRecord& rec = current();
+  if (shown || !rec.acknowledged || phase_ != Phase::kRunning) {
+    lost_since_s_.reset();
+    return;
+  }
+  if (!lost_since_s_) {
+    lost_since_s_ = wall_s;
+    return;
+  }
+  if (wall_s - *lost_since_s_ < plan_.deliberator.ack_timeout_s) return;
+  // The sequencer that acknowledged the OP is gone (a restarted one reports no such item, and
+  // neither current, last completed nor last failed): send it again with its op_id, as a RESET
+  // (the new sequencer's queue is empty), resent like a new OP until shown. Its timeout counts
+  // from now: the new sequencer starts the OP from its beginning with a new hierarchy id.
+  lost_since_s_.reset();
+  ++rec.lost;
+  rec.acknowledged = false;
+  rec.timeout_from_s = now_s_;
+  phase_ = Phase::kAwaitingAck;
+  last_message_.command = OpMessage::Command::kReset;
+  last_message_.time_s = now_s_;
+  last_send_wall_s_ = ReportWall(wall_s);
+  last_item_status_ = static_cast<ItemStatus>(-1);
+  outbox_.push_back(last_message_);
+  Emit("lost",
+       {{"op_id", std::to_string(rec.op_id)},
+        {"op", rec.name},
+        {"lost", std::to_string(rec.lost)},
+        {"why", "DBHG_STATUS no longer shows it (sequencer restarted?): resent as reset"}},
+       wall_s);
+}
+
+Progress Mission::progress() const {
+  Progress p;
+  p.target = target_;
+  p.op_index = op_index_;
+  p.targets_completed = targets_completed_;
+  p.failures_at_target = failures_at_target_;
+  if (!records_.empty()) {
+    p.op_id = last_message_.op_id;
+    p.command = last_message_.command;
+  }
+  p.option = option_;
+  return p;
+}
+
+void Mission::Resume(const Progress& p) {
+  const auto& targets = plan_.deliberator.targets;
+  if (p.target < 0 || p.target >= static_cast<int>(targets.size()) || p.op_index < 0 ||
+      p.op_index >= static_cast<int>(plan_.ops.size()) || p.op_id <= 0) {
+    return;  // nothing in flight: start from the beginning
+  }
+  target_ = p.target;
+  op_index_ = p.op_index;
+  targets_completed_ = p.targets_completed;
+  failures_at_target_ = p.failures_at_target;
+  option_ = p.option;
+  const auto& target = targets[static_cast<std::size_t>(target_)];
+  OpMessage msg;
+  msg.op_id = p.op_id;
+  msg.command = p.command;
+  msg.policy = option_.policy;
+  msg.allowed = option_.allowed;
+  msg.op = OpForTarget(plan_.ops[static_cast<std::size_t>(op_index_)], target);
+  msg.time_s = now_s_;
+  OpRecord rec;
+  rec.op_id = msg.op_id;
+  rec.name = msg.op.name;
+  rec.target = target_;
+  rec.target_name = target.name;
+  rec.attempt = failures_at_target_ + 1;
+  rec.option = option_.name;
+  rec.command = msg.command;
+  rec.policy = option_.policy;
+  rec.allowed = option_.allowed;
+  rec.acknowledged = true;  // shown to the sequencer before the restart, as far as we know
+  records_.push_back(rec);
+  last_message_ = msg;
+  last_item_status_ = static_cast<ItemStatus>(-1);
+  next_reset_ = false;
+  phase_ = Phase::kRunning;
+  start_time_s_ = now_s_;  // re-timed with the first stamp (ClockKnown)
+  Emit("resume",
+       {{"op_id", std::to_string(rec.op_id)},
+        {"op", rec.name},
+        {"target", rec.target_name},
+        {"targets_completed", std::to_string(targets_completed_)}},
+       0.0);
 }
 
 void Mission::Finish(Outcome outcome, double wall_s) {

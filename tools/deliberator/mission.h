@@ -130,6 +130,20 @@ struct OpRecord {
   std::vector<std::string> available_at_end;
   int resends = 0;
   bool acknowledged = false;
+  int lost = 0;                ///< times a (restarted) sequencer no longer held it: resent
+  double timeout_from_s = 0.0;  ///< the OP's timeout counts from here (its last (re)send)
+};
+
+/// Where the mission stands, as a restarted deliberator needs it (tools/deliberator/progress.h
+/// writes and reads it): the target and OP of the cycle, and the OP in flight with its op_id.
+struct Progress {
+  int target = 0;
+  int op_index = 0;
+  int targets_completed = 0;
+  int failures_at_target = 0;
+  std::int64_t op_id = 0;  ///< the OP in flight (0: none sent yet)
+  OpMessage::Command command = OpMessage::Command::kReset;
+  SensorOption option;     ///< name, policy and allowed data of the OP in flight
 };
 
 struct DecisionRecord {
@@ -169,6 +183,14 @@ class Mission {
   std::vector<OpMessage> Step(double wall_s);
   /// Ends the mission now (signal): @return the clearing RESET to publish.
   std::vector<OpMessage> Abort(const std::string& reason, double wall_s);
+
+  /// Where the mission stands (valid once an OP was sent: progress().op_id != 0).
+  Progress progress() const;
+  /// A restarted deliberator takes up a mission where progress says it stood, before any
+  /// message: it waits for DBHG_STATUS to show the OP in flight (complete, failed or running),
+  /// and resends it with its op_id if the sequencer does not hold it. Never repeats a target
+  /// delivered before. The exclusions of failed options are not kept across the restart.
+  void Resume(const Progress& progress);
 
   Phase phase() const { return phase_; }
   bool done() const { return phase_ == Phase::kComplete || phase_ == Phase::kFailed; }
@@ -248,6 +270,10 @@ class Mission {
   bool devices_reported_ = false;
   std::vector<std::string> failed_devices_;
   ItemStatus last_item_status_ = ItemStatus::kQueued;
+  // Since when (wall_s clock) DBHG_STATUS has not shown the acknowledged OP in flight: a
+  // sequencer restarted after a crash holds no OP; after ack_timeout_s the OP is resent.
+  std::optional<double> lost_since_s_;
+  void CheckLost(bool shown, double wall_s);
   bool next_reset_ = true;  // the next OP sent is COMMAND_RESET
   OpMessage last_message_;  // resent until acknowledged
   std::vector<OpMessage> outbox_;

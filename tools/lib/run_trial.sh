@@ -4,7 +4,9 @@
 #   run_trial.sh --out DIR --world WORLD.yaml --plan PLAN.yaml --strategy S --seed N
 #                [--behaviors LIB.yaml]... [--realtime] [--until-delivered N] [--until-op NAME]
 #                [--until-sim-s T] [--timeout-s S] [--sim-arg ARG]... [--two-hosts] [--bridge]
-#                [--quiet]
+#                [--quiet] [--kill NAME@T] [--controller-arg ARG]...
+# --kill NAME@T (lockstep): kill -9 NAME (controller, sequencer or deliberator) when the sim
+# clock reaches T s, then start it again with the same arguments (tools/lib/trial_kill.sh).
 # --two-hosts (inside tools/twohost-run): the robot's side (p2at_sim, ubf_controller and the
 # recorder) on host B, the sequencer and the deliberator on host A, across the impaired link.
 # --bridge (real time only): the simulator speaks P2OS and LMS200 on pseudo-terminals and
@@ -15,7 +17,7 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 out="" world="" plan="" strategy=none seed=1 realtime=0 quiet=0 timeout_s=300 two_hosts=0 bridge=0
-behaviors=() until_args=() sim_args=()
+behaviors=() until_args=() sim_args=() controller_args=() kill_spec=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --out) out=$2; shift 2 ;;
@@ -28,6 +30,8 @@ while [[ $# -gt 0 ]]; do
     --until-delivered|--until-op|--until-sim-s|--until-ops-done) until_args+=("$1" "$2"); shift 2 ;;
     --timeout-s) timeout_s=$2; shift 2 ;;
     --sim-arg) sim_args+=("$2"); shift 2 ;;
+    --controller-arg) controller_args+=("$2"); shift 2 ;;
+    --kill) kill_spec=$2; shift 2 ;;
     --two-hosts) two_hosts=1; shift ;;
     --quiet) quiet=1; shift ;;
     --bridge) bridge=1; shift ;;
@@ -81,6 +85,7 @@ fi
 
 pids=()
 cleanup() {
+  [[ -f "$out/restarted.pids" ]] && pids+=($(cat "$out/restarted.pids"))
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
   sleep 0.2
   for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
@@ -88,10 +93,26 @@ cleanup() {
 }
 trap cleanup EXIT
 
-"${on_b[@]}" "${pin_rest[@]}" "$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" >"$out/controller.log" 2>&1 &
+# The controller and the sequencer (and, for --kill, the deliberator) start through functions:
+# tools/lib/trial_kill.sh starts a killed one again the same way, its log appended.
+start_controller() {
+  "${on_b[@]}" "${pin_rest[@]}" "$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" "${controller_args[@]}" >>"$out/controller.log" 2>&1 &
+}
+start_sequencer() {
+  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" "${qmode[@]}" >>"$out/sequencer.log" 2>&1 &
+}
+start_deliberator() {  # --quiet only; keeps where the mission stands in a state file
+  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
+    --state-file "$out/deliberator.state" --json-summary "$out/deliberator.json" >>"$out/deliberator.log" 2>&1 &
+}
+: >"$out/controller.log"
+: >"$out/sequencer.log"
+start_controller
 pids+=($!)
-"${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" "${qmode[@]}" >"$out/sequencer.log" 2>&1 &
+echo "$!" >"$out/controller.pid"
+start_sequencer
 pids+=($!)
+echo "$!" >"$out/sequencer.pid"
 "${on_b[@]}" "${pin_rest[@]}" "$(exe dbhg_recorder)" --lcm-url "$url" --out "$out" --wall-timeout-s "$timeout_s" "${rmode[@]}" "${until_args[@]}" >"$out/recorder.log" 2>&1 &
 recorder=$!
 pids+=($recorder)
@@ -105,7 +126,13 @@ else
   pids+=($!)
 fi
 [[ $realtime == 1 ]] && sleep 0.3
-if [[ $quiet == 1 ]]; then
+if [[ -n "$kill_spec" ]]; then
+  [[ $quiet == 1 && $realtime == 0 && $two_hosts == 0 ]] ||
+    { echo "run_trial.sh: --kill needs --quiet, lockstep and one host" >&2; exit 2; }
+  : >"$out/deliberator.log"
+  rm -f "$out/deliberator.state"
+  start_deliberator
+elif [[ $quiet == 1 ]]; then
   "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
     --json-summary "$out/deliberator.json" >"$out/deliberator.log" 2>&1 &
 else
@@ -114,11 +141,21 @@ else
 fi
 deliberator=$!
 pids+=($deliberator)
+if [[ -n "$kill_spec" ]]; then
+  source "$(dirname "${BASH_SOURCE[0]}")/trial_kill.sh"
+  echo "$deliberator" >"$out/deliberator.pid"
+  kill_and_restart "$kill_spec" &
+  pids+=($!)
+fi
 
 # Wait for the recorder's end condition or the deliberator to finish.
 start=$SECONDS
 rc=0
 while true; do
+  if [[ -n "$kill_spec" ]]; then  # the deliberator may have been killed and started again
+    [[ -f "$out/restarting" ]] && { sleep 0.05; continue; }
+    deliberator=$(cat "$out/deliberator.pid")
+  fi
   if ! kill -0 "$recorder" 2>/dev/null; then
     wait "$recorder" || rc=$?
     # Ended on the last delivery: the target is in the area while Drop is still finishing (2 to
