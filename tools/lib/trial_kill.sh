@@ -3,7 +3,8 @@
 # starts it again with run_trial.sh's start_NAME, its log appended. The simulator stalls on the
 # killed participant (naming it on stderr every 3 s) until the new one answers the republished
 # frame. The frame of the kill depends on wall timing: the waiter returns on the first frame at
-# or after T, and the kill lands a few frames later at most. DIR/kill.log says what was done.
+# or after T, and the kill lands some frames later. DIR/kill.log says what was done: the frame
+# seen at T and the frame the simulator stalled on (heard republished after the kill).
 kill_and_restart() {
   local name=${1%@*} at=${1#*@}
   case "$name" in
@@ -23,8 +24,12 @@ kill_and_restart() {
     [[ -e /proc/$pid && $(awk '{print $3}' "/proc/$pid/stat" 2>/dev/null) != Z ]] || break
     sleep 0.01
   done
-  echo "event=killed process=$name pid=$pid at_s=$at seen_$seen" >>"$out/kill.log"
-  sleep 0.3  # dead for a moment: the simulator republishes its frame meanwhile
+  # Dead for a moment: the simulator stalls on the frame the killed process did not answer and
+  # republishes it every 200 ms; the first frame heard now is that one.
+  sleep 0.3
+  local stalled
+  stalled=$("$(exe dbhg_sim_time_wait)" --lcm-url "$url" --at-s 0 --wall-timeout-s 5) || stalled="frame=-1 t_s=-1"
+  echo "event=killed process=$name pid=$pid at_s=$at seen_${seen// / seen_} stalled_${stalled// / stalled_}" >>"$out/kill.log"
   "start_$name"
   local new=$!
   echo "$new" >"$out/$name.pid"
