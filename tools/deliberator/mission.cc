@@ -345,17 +345,15 @@ void Mission::Decide(double wall_s) {
   next_reset_ = false;
 }
 
-void Mission::Send(OpMessage::Command command, double wall_s, std::vector<OpMessage>* out) {
+void Mission::NewOp(std::int64_t op_id, OpMessage::Command command) {
   const auto& target = plan_.deliberator.targets[static_cast<std::size_t>(target_)];
   OpMessage msg;
-  msg.op_id = next_op_id_++;
+  msg.op_id = op_id;
   msg.command = command;
   msg.policy = option_.policy;
   msg.allowed = option_.allowed;
   msg.op = OpForTarget(plan_.ops[static_cast<std::size_t>(op_index_)], target);
   msg.time_s = now_s_;
-  if (!start_time_s_) start_time_s_ = now_s_;
-
   OpRecord rec;
   rec.op_id = msg.op_id;
   rec.name = msg.op.name;
@@ -366,14 +364,21 @@ void Mission::Send(OpMessage::Command command, double wall_s, std::vector<OpMess
   rec.command = command;
   rec.policy = option_.policy;
   rec.allowed = option_.allowed;
+  records_.push_back(rec);
+  last_message_ = msg;
+  last_item_status_ = static_cast<ItemStatus>(-1);
+}
+
+void Mission::Send(OpMessage::Command command, double wall_s, std::vector<OpMessage>* out) {
+  const auto& target = plan_.deliberator.targets[static_cast<std::size_t>(target_)];
+  if (!start_time_s_) start_time_s_ = now_s_;
+  NewOp(next_op_id_++, command);
+  const OpMessage& msg = last_message_;
+  OpRecord& rec = current();
   rec.sent_time_s = now_s_;
   rec.sent_wall_s = ReportWall(wall_s) - start_wall_s_;
   rec.charge_at_send_pct = charge_pct_.value_or(-1.0);
-  records_.push_back(rec);
-
-  last_message_ = msg;
   last_send_wall_s_ = ReportWall(wall_s);
-  last_item_status_ = static_cast<ItemStatus>(-1);
   phase_ = Phase::kAwaitingAck;
   out->push_back(msg);
   Emit("send",
@@ -447,28 +452,9 @@ void Mission::Resume(const Progress& p) {
   targets_completed_ = p.targets_completed;
   failures_at_target_ = p.failures_at_target;
   option_ = p.option;
-  const auto& target = targets[static_cast<std::size_t>(target_)];
-  OpMessage msg;
-  msg.op_id = p.op_id;
-  msg.command = p.command;
-  msg.policy = option_.policy;
-  msg.allowed = option_.allowed;
-  msg.op = OpForTarget(plan_.ops[static_cast<std::size_t>(op_index_)], target);
-  msg.time_s = now_s_;
-  OpRecord rec;
-  rec.op_id = msg.op_id;
-  rec.name = msg.op.name;
-  rec.target = target_;
-  rec.target_name = target.name;
-  rec.attempt = failures_at_target_ + 1;
-  rec.option = option_.name;
-  rec.command = msg.command;
-  rec.policy = option_.policy;
-  rec.allowed = option_.allowed;
+  NewOp(p.op_id, p.command);
+  OpRecord& rec = current();
   rec.acknowledged = true;  // shown to the sequencer before the restart, as far as we know
-  records_.push_back(rec);
-  last_message_ = msg;
-  last_item_status_ = static_cast<ItemStatus>(-1);
   next_reset_ = false;
   phase_ = Phase::kRunning;
   start_time_s_ = now_s_;  // re-timed with the first stamp (ClockKnown)

@@ -223,6 +223,8 @@ class Mission {
   void Emit(const std::string& name, std::vector<std::pair<std::string, std::string>> fields,
             double wall_s);
   void Decide(double wall_s);
+  // A new OP record and last_message_ for the current target, OP and option.
+  void NewOp(std::int64_t op_id, OpMessage::Command command);
   void Send(OpMessage::Command command, double wall_s, std::vector<OpMessage>* out);
   void Finish(Outcome outcome, double wall_s);
   void AttemptFailed(Outcome outcome, const std::string& why, double wall_s);
