@@ -84,6 +84,19 @@ void LaserOdometry::Reset() noexcept {
 }
 
 core::Pose2 LaserOdometry::Correct(const core::Pose2& odometry) noexcept {
+  if (have_odometry_ && config_.max_odometry_step_m > 0.0) {
+    const core::Pose2 step = Compose(Invert(odometry_), odometry);
+    if (std::hypot(step.x_m, step.y_m) > config_.max_odometry_step_m) {
+      // No wheel moves the robot this far between two odometry messages: a glitch (a slip
+      // counted wrong, an encoder fault). The estimate stays where it was: the correction takes
+      // the jump J up, and so does the keyframe's odometry (the next match's guess is then the
+      // motion since the keyframe without the jump).
+      const core::Pose2 jump = Compose(odometry, Invert(odometry_));
+      correction_ = Compose(correction_, Invert(jump));
+      keyframe_odometry_ = Compose(jump, keyframe_odometry_);
+      ++odometry_jumps_;
+    }
+  }
   odometry_ = odometry;
   have_odometry_ = true;
   return Compose(correction_, odometry);

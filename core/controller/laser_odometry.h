@@ -9,7 +9,9 @@
 // every odometry message is corrected on entry (Correct), so every behavior, the visit grid and
 // the status see the corrected pose; a scan that matches updates C. Without laser data (the
 // laser off, failed, or a scan that does not match) the estimate follows the odometry's
-// increments, C unchanged, which is what the robot would do without this class.
+// increments, C unchanged, which is what the robot would do without this class; but an
+// odometry message that jumps further than max_odometry_step_m from the one before is a glitch
+// the estimate does not follow (C takes it up), with laser odometry on or off.
 //
 // A match is accepted only when enough points pair up, their residual is small and the result
 // stays within a bound of the odometry's guess (a few cm and a degree or two per scan); a prior
@@ -39,6 +41,9 @@ struct LaserOdometryConfig {
   double max_step_rad = 0.06;           ///< (3.4 deg)
   double prior_weight = 4.0;            ///< weight of the odometry's guess, per pair-equivalent
   std::int64_t max_gap_us = 1'000'000;  ///< scans further apart do not match: a new keyframe
+  /// An odometry message further than this from the one before is a glitch (the P2AT makes at
+  /// most 0.07 m in a 100 ms message); the estimate does not follow it. 0: follow everything.
+  double max_odometry_step_m = 0.5;
 };
 
 class LaserOdometry {
@@ -59,6 +64,8 @@ class LaserOdometry {
   const LaserOdometryConfig& config() const noexcept { return config_; }
   std::int64_t matches() const noexcept { return matches_; }
   std::int64_t rejects() const noexcept { return rejects_; }
+  /// Odometry messages whose jump the estimate did not follow (max_odometry_step_m).
+  std::int64_t odometry_jumps() const noexcept { return odometry_jumps_; }
   /// The corrected pose of the last odometry given to Correct().
   core::Pose2 estimate() const noexcept;
   /// The correction applied to the odometry (estimate = correction * odometry).
@@ -81,6 +88,7 @@ class LaserOdometry {
   core::Pose2 correction_{};   // estimate = correction_ * odometry
   core::Pose2 odometry_{};     // last raw odometry
   bool have_odometry_ = false;
+  std::int64_t odometry_jumps_ = 0;
 
   // The keyframe: its points with their normals (keyframe robot frame), indexed by beam so that
   // a point projects onto its neighbours; where it was, by odometry and by the estimate.

@@ -177,5 +177,32 @@ TEST_CASE("FindFrontier leads out through the doorway, and finds none in a close
   CHECK_FALSE(controller::FindFrontier(blind, centre, 5, &scratch).valid);
 }
 
+
+TEST_CASE("LaserOdometry does not follow an odometry jump no wheel could make", "[laser_odometry]") {
+  LaserOdometry lo;
+  core::Pose2 odometry{0.0, 0.0, 0.3};
+  core::Pose2 estimate = lo.Correct(odometry);
+  for (int i = 0; i < 40; ++i) {
+    // 5 cm forward per message; at message 20 the odometry jumps 1 m along its heading.
+    const double jump = i == 20 ? 1.0 : 0.0;
+    odometry = Compose(odometry, core::Pose2{0.05 + jump, 0.0, 0.0});
+    const core::Pose2 next = lo.Correct(odometry);
+    CHECK(std::hypot(next.x_m - estimate.x_m, next.y_m - estimate.y_m) <
+          (i == 20 ? 1e-9 : 0.05 + 1e-9));
+    estimate = next;
+  }
+  CHECK(lo.odometry_jumps() == 1);
+  // 39 steps of 5 cm along heading 0.3 (the jump's message counted as no motion).
+  CHECK(estimate.x_m == Approx(39 * 0.05 * std::cos(0.3)).margin(1e-9));
+  CHECK(estimate.y_m == Approx(39 * 0.05 * std::sin(0.3)).margin(1e-9));
+
+  controller::LaserOdometryConfig follow;
+  follow.max_odometry_step_m = 0.0;
+  LaserOdometry plain(follow);
+  plain.Correct(core::Pose2{0.0, 0.0, 0.0});
+  CHECK(plain.Correct(core::Pose2{1.0, 0.0, 0.0}).x_m == 1.0);
+  CHECK(plain.odometry_jumps() == 0);
+}
+
 }  // namespace
 }  // namespace dbhg::test
