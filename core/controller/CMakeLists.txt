@@ -6,6 +6,7 @@ add_library(dbhg_controller STATIC
   convert.cc
   frontier.cc
   laser_odometry.cc
+  pose_state.cc
   replay.cc)
 add_library(dbhg::controller ALIAS dbhg_controller)
 target_link_libraries(dbhg_controller PUBLIC dbhg::core dbhg::bus)

@@ -75,6 +75,7 @@ class Controller {
 
   const core::State& state() const noexcept { return state_; }
   const LaserOdometry& laser_odometry() const noexcept { return laser_odometry_; }
+  LaserOdometry& laser_odometry() noexcept { return laser_odometry_; }
   const ControllerConfig& config() const noexcept { return config_; }
   std::int64_t ticks() const noexcept { return tick_; }
   std::uint64_t swaps() const noexcept { return runner_.swaps(); }

@@ -167,6 +167,7 @@ void ControllerNode::UpdateCounters() noexcept {
 }
 
 void ControllerNode::Publish() noexcept {
+  if (pose_state_ != nullptr) pose_state_->Save(controller_->laser_odometry().correction());
   if (controller_->config().mode == Mode::kLockstep) {
     // P2AT_CMD is the controller's acknowledgement of the frame: everything else it publishes
     // for the frame goes first, so it has reached every socket before the simulator steps.

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "core/controller/controller.h"
+#include "core/controller/pose_state.h"
 #include "core/latency_histogram.h"
 #include "core/registry.h"
 #include "dbhg/frame_t.hpp"
@@ -58,6 +59,9 @@ class ControllerNode {
   /// Real time: how late each tick started after its deadline [us], over the whole run.
   const core::LatencyHistogram& lateness() const noexcept { return lateness_; }
   bus::Bus* bus() noexcept { return bus_.get(); }
+  /// Saves the laser odometry's correction there before each status (ubf_controller
+  /// --state-file); nullptr: not kept.
+  void KeepPoseState(PoseStateFile* file) noexcept { pose_state_ = file; }
 
   /// A datagram as if it had arrived on `channel` (the replay's input; unknown channels ignored).
   void Inject(const char* channel, const void* data, std::size_t size) noexcept;
@@ -91,6 +95,7 @@ class ControllerNode {
   std::unique_ptr<Subscriptions> subs_;
 
   bool answered_ = false;
+  PoseStateFile* pose_state_ = nullptr;
   std::int64_t answered_frame_ = -1;
   std::int64_t answered_utime_ = -1;
   std::int64_t last_frame_seen_ = -1;

@@ -60,6 +60,11 @@ class LaserOdometry {
 
   /// Forgets the keyframe and the correction.
   void Reset() noexcept;
+  /// Takes up a correction saved by an earlier process (core/controller/pose_state.h).
+  void Restore(const core::Pose2& correction) noexcept {
+    correction_ = correction;
+    have_keyframe_ = false;
+  }
 
   const LaserOdometryConfig& config() const noexcept { return config_; }
   std::int64_t matches() const noexcept { return matches_; }

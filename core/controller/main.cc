@@ -9,6 +9,7 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <sched.h>
@@ -40,6 +41,9 @@ constexpr char kUsage[] =
     "  --ticks N             exit after N ticks (default: run until SIGINT/SIGTERM)\n"
     "  --rt-priority N       run SCHED_FIFO at priority 1..99 with memory locked (needs\n"
     "                        CAP_SYS_NICE and CAP_IPC_LOCK; default: ordinary scheduling)\n"
+    "  --state-file PATH     keep the laser odometry's correction in PATH (saved at every\n"
+    "                        status); started with an existing PATH, take it up (a restart\n"
+    "                        keeps its pose estimate; core/controller/pose_state.h)\n"
     "  --replay LOG          feed a recorded run's inputs into a fresh controller and check\n"
     "                        every P2AT_CMD and UBF_STATUS against the recorded ones: exit 0\n"
     "                        \"N outputs reproduced\", 1 naming the first divergence (no bus)\n"
@@ -74,6 +78,7 @@ int main(int argc, char** argv) {
   bool list_predicates = false;
   int rt_priority = 0;
   std::string replay;
+  std::string state_file;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> const char* {
@@ -109,6 +114,8 @@ int main(int argc, char** argv) {
       rt_priority = static_cast<int>(p);
     } else if (arg == "--replay") {
       replay = value();
+    } else if (arg == "--state-file") {
+      state_file = value();
     } else if (arg == "--list-behaviors") {
       list_behaviors = true;
     } else if (arg == "--list-predicates") {
@@ -159,6 +166,17 @@ int main(int argc, char** argv) {
   std::string error;
   auto node = dbhg::controller::ControllerNode::Create(url, registry.get(), config, &error);
   if (node == nullptr) Bad("--lcm-url: " + error);
+  dbhg::controller::PoseStateFile pose_state;
+  if (!state_file.empty()) {
+    std::optional<dbhg::core::Pose2> saved;
+    if (!pose_state.Open(state_file, &saved, &error)) Bad("--state-file: " + error);
+    if (saved) {
+      node->controller().laser_odometry().Restore(*saved);
+      std::fprintf(stderr, "ubf_controller: pose correction from %s: x %.3f m, y %.3f m, theta %.4f rad\n",
+                   state_file.c_str(), saved->x_m, saved->y_m, saved->theta_rad);
+    }
+    node->KeepPoseState(&pose_state);
+  }
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   // Configure is over: from here on nothing allocates.

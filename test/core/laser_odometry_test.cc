@@ -5,11 +5,17 @@
 #include "core/controller/laser_odometry.h"
 
 #include <catch2/catch.hpp>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "core/controller/frontier.h"
+#include "core/controller/pose_state.h"
 #include "core/visit_grid.h"
 #include "test/core/laser_scene.h"
 
@@ -202,6 +208,45 @@ TEST_CASE("LaserOdometry does not follow an odometry jump no wheel could make", 
   plain.Correct(core::Pose2{0.0, 0.0, 0.0});
   CHECK(plain.Correct(core::Pose2{1.0, 0.0, 0.0}).x_m == 1.0);
   CHECK(plain.odometry_jumps() == 0);
+}
+
+TEST_CASE("PoseStateFile keeps the correction across processes; a torn record is not taken",
+          "[laser_odometry]") {
+  char dir[] = "/tmp/pose_state_XXXXXX";
+  REQUIRE(mkdtemp(dir) != nullptr);
+  const std::string path = std::string(dir) + "/controller.state";
+  std::string error;
+  std::optional<core::Pose2> saved;
+  {
+    controller::PoseStateFile file;
+    REQUIRE(file.Open(path, &saved, &error));
+    CHECK_FALSE(saved.has_value());  // new
+    CHECK(file.Save(core::Pose2{0.25, -1.5, 0.125}));
+    CHECK(file.Save(core::Pose2{0.5, -1.0, 0.0625}));
+  }
+  {
+    controller::PoseStateFile file;
+    REQUIRE(file.Open(path, &saved, &error));
+    REQUIRE(saved.has_value());
+    CHECK(saved->x_m == 0.5);
+    CHECK(saved->y_m == -1.0);
+    CHECK(saved->theta_rad == 0.0625);
+  }
+  {
+    std::FILE* f = std::fopen(path.c_str(), "r+b");
+    REQUIRE(f != nullptr);
+    std::fseek(f, 12, SEEK_SET);
+    std::fputc(0x55, f);  // one byte of x changed: the check no longer holds
+    std::fclose(f);
+    controller::PoseStateFile file;
+    REQUIRE(file.Open(path, &saved, &error));
+    CHECK_FALSE(saved.has_value());
+  }
+  controller::PoseStateFile bad;
+  CHECK_FALSE(bad.Open(std::string(dir) + "/no/such/dir", &saved, &error));
+  CHECK_FALSE(error.empty());
+  std::remove(path.c_str());
+  rmdir(dir);
 }
 
 }  // namespace

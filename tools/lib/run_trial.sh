@@ -95,8 +95,11 @@ trap cleanup EXIT
 
 # The controller and the sequencer (and, for --kill, the deliberator) start through functions:
 # tools/lib/trial_kill.sh starts a killed one again the same way, its log appended.
-start_controller() {
-  "${on_b[@]}" "${pin_rest[@]}" "$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" "${controller_args[@]}" >>"$out/controller.log" 2>&1 &
+start_controller() {  # with --kill, the controller keeps its pose correction in a state file
+  local keep=()
+  [[ -n "$kill_spec" ]] && "$(exe ubf_controller)" --help | grep -q -- --state-file &&
+    keep=(--state-file "$out/controller.state")
+  "${on_b[@]}" "${pin_rest[@]}" "$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" "${controller_args[@]}" "${keep[@]}" >>"$out/controller.log" 2>&1 &
 }
 start_sequencer() {
   "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" "${qmode[@]}" >>"$out/sequencer.log" 2>&1 &
@@ -107,6 +110,7 @@ start_deliberator() {  # --quiet only; keeps where the mission stands in a state
 }
 : >"$out/controller.log"
 : >"$out/sequencer.log"
+rm -f "$out/controller.state"
 start_controller
 pids+=($!)
 echo "$!" >"$out/controller.pid"
