@@ -210,7 +210,7 @@ TEST_CASE("LaserOdometry does not follow an odometry jump no wheel could make", 
   CHECK(plain.odometry_jumps() == 0);
 }
 
-TEST_CASE("PoseStateFile keeps the correction across processes; a torn record is not taken",
+TEST_CASE("PoseStateFile keeps the correction across processes, a torn record is not taken",
           "[laser_odometry]") {
   char dir[] = "/tmp/pose_state_XXXXXX";
   REQUIRE(mkdtemp(dir) != nullptr);

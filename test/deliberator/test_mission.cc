@@ -598,7 +598,7 @@ TEST_CASE("a deliberator restarted from its state file repeats no delivered targ
   CHECK(second.records()[0].lost == 0);
 }
 
-TEST_CASE("state files: what is written reads back; anything else is refused", "[recovery]") {
+TEST_CASE("state files: what is written reads back, anything else is refused", "[recovery]") {
   Progress p;
   p.target = 1;
   p.op_index = 2;

@@ -43,7 +43,10 @@ awk -v id="$lost" '/event=lost/ {l=1} l && $0 ~ "event=ack op_id=" id " " {found
 trial deliberator deliberator@40
 grep -q 'event=resume .*op=Deliver target=first' "$work/deliberator/deliberator.log" ||
   { echo "kill_test: deliberator: it did not resume the first Deliver"; exit 1; }
-! sed -n '/event=resume/,$p' "$work/deliberator/deliberator.log" | grep -q 'event=send .*target=first' ||
+# Resumed in the first Deliver: it goes on with the first target's Drop, and never sends the
+# first target's Find/Get or Deliver again.
+! sed -n '/event=resume/,$p' "$work/deliberator/deliberator.log" |
+  grep -Eq 'event=send .*op=(Find/Get|Deliver) target=first' ||
   { echo "kill_test: deliberator: the restarted deliberator sent the first target again"; exit 1; }
 
 trial controller controller@90
