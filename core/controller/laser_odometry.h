@@ -42,8 +42,10 @@ struct LaserOdometryConfig {
   double prior_weight = 4.0;            ///< weight of the odometry's guess, per pair-equivalent
   std::int64_t max_gap_us = 1'000'000;  ///< scans further apart do not match: a new keyframe
   /// An odometry message further than this from the one before is a glitch (the P2AT makes at
-  /// most 0.07 m in a 100 ms message); the estimate does not follow it. 0: follow everything.
-  double max_odometry_step_m = 0.5;
+  /// most 0.07 m in a 100 ms message); the estimate does not follow it. 0 (the default; the
+  /// tests' scripted odometry jumps on purpose): follow everything. ubf_controller
+  /// --max-odometry-step-m; tools/lib/run_trial.sh gives 0.5.
+  double max_odometry_step_m = 0.0;
 };
 
 class LaserOdometry {

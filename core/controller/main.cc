@@ -41,6 +41,8 @@ constexpr char kUsage[] =
     "  --ticks N             exit after N ticks (default: run until SIGINT/SIGTERM)\n"
     "  --rt-priority N       run SCHED_FIFO at priority 1..99 with memory locked (needs\n"
     "                        CAP_SYS_NICE and CAP_IPC_LOCK; default: ordinary scheduling)\n"
+    "  --max-odometry-step-m M  an odometry message more than M m from the one before is a\n"
+    "                        glitch the pose estimate does not follow (default 0: off)\n"
     "  --state-file PATH     keep the laser odometry's correction in PATH (saved at every\n"
     "                        status); started with an existing PATH, take it up (a restart\n"
     "                        keeps its pose estimate; core/controller/pose_state.h)\n"
@@ -114,6 +116,10 @@ int main(int argc, char** argv) {
       rt_priority = static_cast<int>(p);
     } else if (arg == "--replay") {
       replay = value();
+    } else if (arg == "--max-odometry-step-m") {
+      const double m = ParseNumber(arg, value());
+      if (!(m >= 0.0) || m > 100.0) Bad("--max-odometry-step-m: a number with 0 <= X <= 100");
+      config.laser_odometry.max_odometry_step_m = m;
     } else if (arg == "--state-file") {
       state_file = value();
     } else if (arg == "--list-behaviors") {

@@ -185,7 +185,9 @@ TEST_CASE("FindFrontier leads out through the doorway, and finds none in a close
 
 
 TEST_CASE("LaserOdometry does not follow an odometry jump no wheel could make", "[laser_odometry]") {
-  LaserOdometry lo;
+  controller::LaserOdometryConfig config;
+  config.max_odometry_step_m = 0.5;
+  LaserOdometry lo(config);
   core::Pose2 odometry{0.0, 0.0, 0.3};
   core::Pose2 estimate = lo.Correct(odometry);
   for (int i = 0; i < 40; ++i) {

@@ -99,7 +99,10 @@ start_controller() {  # with --kill, the controller keeps its pose correction in
   local keep=()
   [[ -n "$kill_spec" ]] && "$(exe ubf_controller)" --help | grep -q -- --state-file &&
     keep=(--state-file "$out/controller.state")
-  "${on_b[@]}" "${pin_rest[@]}" "$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" "${controller_args[@]}" "${keep[@]}" >>"$out/controller.log" 2>&1 &
+  # An odometry jump of more than 0.5 m is a glitch the estimate does not follow (the P2AT
+  # makes 0.07 m per message at most; docs/RELIABILITY.md).
+  "${on_b[@]}" "${pin_rest[@]}" "$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" --max-odometry-step-m 0.5 \
+    "${controller_args[@]}" "${keep[@]}" >>"$out/controller.log" 2>&1 &
 }
 start_sequencer() {
   "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" "${qmode[@]}" >>"$out/sequencer.log" 2>&1 &
