@@ -152,7 +152,8 @@ if [[ -n "$kill_spec" ]]; then
   source "$(dirname "${BASH_SOURCE[0]}")/trial_kill.sh"
   echo "$deliberator" >"$out/deliberator.pid"
   kill_and_restart "$kill_spec" &
-  pids+=($!)
+  killer=$!
+  pids+=($killer)
 fi
 
 # Wait for the recorder's end condition or the deliberator to finish.
@@ -162,6 +163,14 @@ while true; do
   if [[ -n "$kill_spec" ]]; then  # the deliberator may have been killed and started again
     [[ -f "$out/restarting" ]] && { sleep 0.05; continue; }
     deliberator=$(cat "$out/deliberator.pid")
+    # While the killer has not restarted its process, a deliberator gone is its doing: only the
+    # recorder's end (or the timeout) ends the run.
+    if kill -0 "$killer" 2>/dev/null && ! grep -q '^event=restarted' "$out/kill.log" 2>/dev/null; then
+      if ! kill -0 "$recorder" 2>/dev/null; then wait "$recorder" || rc=$?; break; fi
+      if (( SECONDS - start > timeout_s + 5 )); then rc=3; break; fi
+      sleep 0.05
+      continue
+    fi
   fi
   if ! kill -0 "$recorder" 2>/dev/null; then
     wait "$recorder" || rc=$?
