@@ -5,11 +5,17 @@
 #include "core/controller/laser_odometry.h"
 
 #include <catch2/catch.hpp>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "core/controller/frontier.h"
+#include "core/controller/pose_state.h"
 #include "core/visit_grid.h"
 #include "test/core/laser_scene.h"
 
@@ -175,6 +181,74 @@ TEST_CASE("FindFrontier leads out through the doorway, and finds none in a close
   core::VisitGrid blind;
   blind.Mark(0.0, 0.0, 0);
   CHECK_FALSE(controller::FindFrontier(blind, centre, 5, &scratch).valid);
+}
+
+
+TEST_CASE("LaserOdometry does not follow an odometry jump no wheel could make", "[laser_odometry]") {
+  controller::LaserOdometryConfig config;
+  config.max_odometry_step_m = 0.5;
+  LaserOdometry lo(config);
+  core::Pose2 odometry{0.0, 0.0, 0.3};
+  core::Pose2 estimate = lo.Correct(odometry);
+  for (int i = 0; i < 40; ++i) {
+    // 5 cm forward per message; at message 20 the odometry jumps 1 m along its heading.
+    const double jump = i == 20 ? 1.0 : 0.0;
+    odometry = Compose(odometry, core::Pose2{0.05 + jump, 0.0, 0.0});
+    const core::Pose2 next = lo.Correct(odometry);
+    CHECK(std::hypot(next.x_m - estimate.x_m, next.y_m - estimate.y_m) <
+          (i == 20 ? 1e-9 : 0.05 + 1e-9));
+    estimate = next;
+  }
+  CHECK(lo.odometry_jumps() == 1);
+  // 39 steps of 5 cm along heading 0.3 (the jump's message counted as no motion).
+  CHECK(estimate.x_m == Approx(39 * 0.05 * std::cos(0.3)).margin(1e-9));
+  CHECK(estimate.y_m == Approx(39 * 0.05 * std::sin(0.3)).margin(1e-9));
+
+  controller::LaserOdometryConfig follow;
+  follow.max_odometry_step_m = 0.0;
+  LaserOdometry plain(follow);
+  plain.Correct(core::Pose2{0.0, 0.0, 0.0});
+  CHECK(plain.Correct(core::Pose2{1.0, 0.0, 0.0}).x_m == 1.0);
+  CHECK(plain.odometry_jumps() == 0);
+}
+
+TEST_CASE("PoseStateFile keeps the correction across processes, a torn record is not taken",
+          "[laser_odometry]") {
+  char dir[] = "/tmp/pose_state_XXXXXX";
+  REQUIRE(mkdtemp(dir) != nullptr);
+  const std::string path = std::string(dir) + "/controller.state";
+  std::string error;
+  std::optional<core::Pose2> saved;
+  {
+    controller::PoseStateFile file;
+    REQUIRE(file.Open(path, &saved, &error));
+    CHECK_FALSE(saved.has_value());  // new
+    CHECK(file.Save(core::Pose2{0.25, -1.5, 0.125}));
+    CHECK(file.Save(core::Pose2{0.5, -1.0, 0.0625}));
+  }
+  {
+    controller::PoseStateFile file;
+    REQUIRE(file.Open(path, &saved, &error));
+    REQUIRE(saved.has_value());
+    CHECK(saved->x_m == 0.5);
+    CHECK(saved->y_m == -1.0);
+    CHECK(saved->theta_rad == 0.0625);
+  }
+  {
+    std::FILE* f = std::fopen(path.c_str(), "r+b");
+    REQUIRE(f != nullptr);
+    std::fseek(f, 12, SEEK_SET);
+    std::fputc(0x55, f);  // one byte of x changed: the check no longer holds
+    std::fclose(f);
+    controller::PoseStateFile file;
+    REQUIRE(file.Open(path, &saved, &error));
+    CHECK_FALSE(saved.has_value());
+  }
+  controller::PoseStateFile bad;
+  CHECK_FALSE(bad.Open(std::string(dir) + "/no/such/dir", &saved, &error));
+  CHECK_FALSE(error.empty());
+  std::remove(path.c_str());
+  rmdir(dir);
 }
 
 }  // namespace

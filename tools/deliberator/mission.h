@@ -113,6 +113,20 @@ struct OpRecord {
   std::vector<std::string> available_at_end;
   int resends = 0;
   bool acknowledged = false;
+  int lost = 0;                ///< times a (restarted) sequencer no longer held it: resent
+  double timeout_from_s = 0.0;  ///< the OP's timeout counts from here (its last (re)send)
+};
+
+/// Where the mission stands, as a restarted deliberator needs it (tools/deliberator/progress.h
+/// writes and reads it): the target and OP of the cycle, and the OP in flight with its op_id.
+struct Progress {
+  int target = 0;
+  int op_index = 0;
+  int targets_completed = 0;
+  int failures_at_target = 0;
+  std::int64_t op_id = 0;  ///< the OP in flight (0: none sent yet)
+  OpMessage::Command command = OpMessage::Command::kReset;
+  SensorOption option;     ///< name, policy and allowed data of the OP in flight
 };
 
 struct DecisionRecord {
@@ -153,6 +167,14 @@ class Mission {
   /// Ends the mission now (signal): @return the clearing RESET to publish.
   std::vector<OpMessage> Abort(const std::string& reason, double wall_s);
 
+  /// Where the mission stands (valid once an OP was sent: progress().op_id != 0).
+  Progress progress() const;
+  /// A restarted deliberator takes up a mission where progress says it stood, before any
+  /// message: it waits for DBHG_STATUS to show the OP in flight (complete, failed or running),
+  /// and resends it with its op_id if the sequencer does not hold it. Never repeats a target
+  /// delivered before. The exclusions of failed options are not kept across the restart.
+  void Resume(const Progress& progress);
+
   Phase phase() const { return phase_; }
   bool done() const { return phase_ == Phase::kComplete || phase_ == Phase::kFailed; }
   const std::string& reason() const { return reason_; }
@@ -184,6 +206,8 @@ class Mission {
   void Emit(const std::string& name, std::vector<std::pair<std::string, std::string>> fields,
             double wall_s);
   void Decide(double wall_s);
+  // A new OP record and last_message_ for the current target, OP and option.
+  void NewOp(std::int64_t op_id, OpMessage::Command command);
   void Send(OpMessage::Command command, double wall_s, std::vector<OpMessage>* out);
   void Finish(Outcome outcome, double wall_s);
   void AttemptFailed(Outcome outcome, const std::string& why, double wall_s);
@@ -231,6 +255,10 @@ class Mission {
   bool devices_reported_ = false;
   std::vector<std::string> failed_devices_;
   ItemStatus last_item_status_ = ItemStatus::kQueued;
+  // Since when (wall_s clock) DBHG_STATUS has not shown the acknowledged OP in flight: a
+  // sequencer restarted after a crash holds no OP; after ack_timeout_s the OP is resent.
+  std::optional<double> lost_since_s_;
+  void CheckLost(bool shown, double wall_s);
   bool next_reset_ = true;  // the next OP sent is COMMAND_RESET
   OpMessage last_message_;  // resent until acknowledged
   std::vector<OpMessage> outbox_;
