@@ -203,6 +203,9 @@ class Recorder {
   }
 
   void OnTruth(const dbhg::truth_t& m) {
+    // Lockstep: frame 0 is the roll call; a recorder that joined while it was being published
+    // may have heard only part of it (its odometry, say), so its rows start at frame 1.
+    if (RollCall(m.header)) return;
     truth_last_ = m;
     sim_s_ = Seconds(m.header.utime);
     trajectory_ << sim_s_ << "," << m.x_m << "," << m.y_m << "," << m.theta_rad << ",";
@@ -233,6 +236,7 @@ class Recorder {
   }
 
   void OnPower(const dbhg::power_t& m) {
+    if (RollCall(m.header)) return;
     power_last_ = m;
     const double t = Seconds(m.header.utime);
     power_csv_ << t << "," << m.charge_pct << "," << m.draw_w;
