@@ -117,7 +117,7 @@ bool CheckShape(const HierarchyDescription& desc, BuildError* error) noexcept {
                       static_cast<long long>(desc.id));
   }
   if (n == 0) return error->Set(RejectReason::kShape, "no nodes (node 0 must be the root)");
-  if (desc.data_mask < 0 || (desc.data_mask & ~static_cast<std::int64_t>(kAllData)) != 0) {
+  if ((desc.data_mask & ~kAllData) != 0) {
     return error->Set(RejectReason::kParameter,
                       "data_mask 0x%llx has bits outside the %d data sources",
                       static_cast<unsigned long long>(desc.data_mask), kDataSourceCount);
@@ -268,7 +268,7 @@ bool HierarchyBuilder::BuildChecked(const HierarchyDescription& desc, Hierarchy*
   }
   out->id_ = desc.id;
   out->name_ = desc.name;
-  out->data_mask_ = static_cast<DataMask>(desc.data_mask);
+  out->data_mask_ = desc.data_mask;
   out->node_count_ = n;
 
   // Pre-order means a parent exists before its children: create in order, attach as we go.

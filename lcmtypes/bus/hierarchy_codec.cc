@@ -316,7 +316,7 @@ Step Decode(Reader* r, HierarchyEnvelope* env, core::HierarchyDescription* d, Bu
   env->clear = r->Bool();
   bool bad_name = false;
   r->Name(&d->name, &bad_name);
-  d->data_mask = r->I32();
+  d->data_mask = static_cast<core::DataMask>(r->I32());
   d->seed = static_cast<std::uint64_t>(r->I64());
   if (!r->ok()) return Step::kTruncated;
   if (bad_name) {
