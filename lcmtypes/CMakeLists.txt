@@ -61,8 +61,8 @@ target_compile_features(dbhg_lcmtypes INTERFACE cxx_std_17)
 
 # Real-time transport: preallocated encode/publish, raw subscribe/decode, count validation.
 add_library(dbhg_bus STATIC bus/bus.cc bus/validate.cc bus/lockstep.cc bus/lcm_log.cc
-  bus/replay.cc)
+  bus/replay.cc bus/auth.cc)
 add_library(dbhg::bus ALIAS dbhg_bus)
 target_include_directories(dbhg_bus PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dbhg_bus PUBLIC dbhg::lcmtypes Threads::Threads)
+target_link_libraries(dbhg_bus PUBLIC dbhg::lcmtypes Threads::Threads PRIVATE PkgConfig::SODIUM)
 dbhg_target_warnings(dbhg_bus)

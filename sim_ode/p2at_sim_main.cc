@@ -74,6 +74,8 @@ constexpr char kUsage[] =
     "                      on pseudo-terminals (docs/ROBOT.md); prints 'p2os: PATH' and\n"
     "                      'lms200: PATH' first; LCM keeps P2AT_BLOBS and SIM_TRUTH only\n"
     "  --quiet             no progress on stderr\n"
+    "  --key FILE          accept P2AT_CMD and P2AT_DEVICE_CMD only with a valid MAC of a key\n"
+    "                      of FILE (mode 0600; docs/SECURITY.md); not with --serial-pty\n"
     "Exit status: 0 done, 1 runtime failure, 2 bad input.\n";
 
 [[noreturn]] void BadInput(const std::string& what) { dbhg::sim::cli::BadInput("p2at_sim", what); }
@@ -100,6 +102,7 @@ struct Args {
   bool quiet = false;
   bool serial_pty = false;
   bool lockstep_given = false;
+  std::string key;
 };
 
 Args ParseArgs(int argc, char** argv) {
@@ -173,6 +176,8 @@ Args ParseArgs(int argc, char** argv) {
       a.quiet = true;
     } else if (flag == "--serial-pty") {
       a.serial_pty = true;
+    } else if (flag == "--key") {
+      a.key = value();
     } else {
       BadInput("unknown argument '" + flag + "'");
     }
@@ -181,6 +186,9 @@ Args ParseArgs(int argc, char** argv) {
   if (a.serial_pty && (a.lockstep_given || !a.hold_until.empty() || !a.log.empty()))
     BadInput("--serial-pty runs in real time: no --lockstep, --hold-until or --log");
   if (a.serial_pty) a.lockstep = false;
+  if (a.serial_pty && !a.key.empty())
+    BadInput("--key with --serial-pty: the bus commands reach the robot through p2at_bridge, "
+             "give it the --key");
   return a;
 }
 
@@ -341,6 +349,14 @@ int main(int argc, char** argv) {
                                                       if (device_cmds.size() < 64)
                                                         device_cmds.push_back(d);
                                                     });
+  std::unique_ptr<dbhg::bus::auth::Session> auth;
+  if (!args.key.empty()) {
+    auth = dbhg::bus::auth::OpenOrExit(args.key, "p2at_sim",
+                                       args.lockstep ? dbhg::bus::auth::CounterMode::kSequence
+                                                     : dbhg::bus::auth::CounterMode::kClock);
+    cmd_sub.Authenticate(auth->MakeVerifier(dbhg::bus::kChannelCmd));
+    dev_sub.Authenticate(auth->MakeVerifier(dbhg::bus::kChannelDeviceCmd));
+  }
 
   // The start gate: any message on the channel opens it (raw subscription, nothing decoded).
   bool gate_open = args.hold_until.empty();
@@ -474,5 +490,6 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(stale_cmds), static_cast<unsigned long long>(overruns),
         sim.battery().charge_pct(), static_cast<unsigned long long>(publisher.failures()));
   }
+  if (auth) std::cerr << auth->Report();
   return 0;
 }

@@ -152,6 +152,11 @@ bool ControllerNode::Complete(const dbhg::frame_t& frame) const noexcept {
   return true;
 }
 
+void ControllerNode::Authenticate(bus::auth::Session* session) {
+  cmd_pub_.Authenticate(session->MakeSigner());
+  subs_->hierarchy.Authenticate(session->MakeVerifier(bus::kChannelHierarchy));
+}
+
 void ControllerNode::Inject(const char* channel, const void* data, std::size_t size) noexcept {
   subs_->Inject(channel, data, size);
 }

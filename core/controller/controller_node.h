@@ -59,6 +59,10 @@ class ControllerNode {
   const core::LatencyHistogram& lateness() const noexcept { return lateness_; }
   bus::Bus* bus() noexcept { return bus_.get(); }
 
+  /// From now on UBF_HIERARCHY is accepted only with a valid trailer of `session`'s keys and
+  /// P2AT_CMD carries one (docs/SECURITY.md). Configure time; `session` outlives the node.
+  void Authenticate(bus::auth::Session* session);
+
   /// A datagram as if it had arrived on `channel` (the replay's input; unknown channels ignored).
   void Inject(const char* channel, const void* data, std::size_t size) noexcept;
   /// The clocks the handlers and real-time ticks read (a replay substitutes recorded times).

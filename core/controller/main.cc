@@ -40,6 +40,7 @@ constexpr char kUsage[] =
     "  --ticks N             exit after N ticks (default: run until SIGINT/SIGTERM)\n"
     "  --rt-priority N       run SCHED_FIFO at priority 1..99 with memory locked (needs\n"
     "                        CAP_SYS_NICE and CAP_IPC_LOCK; default: ordinary scheduling)\n"
+    DBHG_KEY_USAGE
     "  --replay LOG          feed a recorded run's inputs into a fresh controller and check\n"
     "                        every P2AT_CMD and UBF_STATUS against the recorded ones: exit 0\n"
     "                        \"N outputs reproduced\", 1 naming the first divergence (no bus)\n"
@@ -74,6 +75,7 @@ int main(int argc, char** argv) {
   bool list_predicates = false;
   int rt_priority = 0;
   std::string replay;
+  std::string key;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> const char* {
@@ -109,6 +111,8 @@ int main(int argc, char** argv) {
       rt_priority = static_cast<int>(p);
     } else if (arg == "--replay") {
       replay = value();
+    } else if (arg == "--key") {
+      key = value();
     } else if (arg == "--list-behaviors") {
       list_behaviors = true;
     } else if (arg == "--list-predicates") {
@@ -159,6 +163,14 @@ int main(int argc, char** argv) {
   std::string error;
   auto node = dbhg::controller::ControllerNode::Create(url, registry.get(), config, &error);
   if (node == nullptr) Bad("--lcm-url: " + error);
+  std::unique_ptr<dbhg::bus::auth::Session> auth;
+  if (!key.empty()) {
+    auth = dbhg::bus::auth::OpenOrExit(key, "ubf_controller",
+                                       config.mode == Mode::kLockstep
+                                           ? dbhg::bus::auth::CounterMode::kSequence
+                                           : dbhg::bus::auth::CounterMode::kClock);
+    node->Authenticate(auth.get());
+  }
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   // Configure is over: from here on nothing allocates.
@@ -192,5 +204,6 @@ int main(int argc, char** argv) {
                static_cast<long long>(c.ticks()), static_cast<long long>(lo.matches()),
                static_cast<long long>(lo.rejects()), static_cast<double>(c.tick_us_p50()),
                static_cast<double>(c.tick_us_p99()), static_cast<double>(c.tick_us_max()));
+  if (auth != nullptr) std::fputs(auth->Report().c_str(), stderr);
   return rc;
 }

@@ -18,6 +18,7 @@
 #include <string_view>
 #include <vector>
 
+#include "lcmtypes/bus/auth.h"
 #include "lcmtypes/bus/channels.h"
 #include "lcmtypes/bus/validate.h"
 
@@ -71,18 +72,28 @@ class Publisher {
                                          reserve_bytes));
   }
 
+  /// From now on every message carries the trailer of `signer` (auth.h; owned by the caller,
+  /// which keeps it alive). Configure time.
+  void Authenticate(auth::Signer* signer) {
+    signer_ = signer;
+    buffer_.resize(buffer_.size() + auth::kTrailerBytes);
+  }
+
   /// Encodes `msg` and publishes it. @return false when encoding or sending failed.
   bool Publish(const T& msg) noexcept {
     try {
       const int size = msg.getEncodedSize();
       if (size < 0) return Fail();
-      if (static_cast<std::size_t>(size) > buffer_.size()) {
+      const std::size_t room = signer_ != nullptr ? auth::kTrailerBytes : 0;
+      if (static_cast<std::size_t>(size) + room > buffer_.size()) {
         // Only variable-length types get here; the fixed-array types are sized exactly.
-        buffer_.resize(static_cast<std::size_t>(size));
+        buffer_.resize(static_cast<std::size_t>(size) + room);
         ++regrows_;
       }
       if (msg.encode(buffer_.data(), 0, size) != size) return Fail();
-      if (lcm_publish(lcm_, channel_, buffer_.data(), static_cast<unsigned>(size)) != 0) {
+      std::size_t total = static_cast<std::size_t>(size);
+      if (signer_ != nullptr) total += signer_->Sign(channel_, buffer_.data(), total);
+      if (lcm_publish(lcm_, channel_, buffer_.data(), static_cast<unsigned>(total)) != 0) {
         return Fail();
       }
       ++published_;
@@ -105,6 +116,7 @@ class Publisher {
   }
   lcm_t* lcm_;
   const char* channel_;
+  auth::Signer* signer_ = nullptr;
   std::vector<std::uint8_t> buffer_;
   std::uint64_t published_ = 0;
   std::uint64_t failures_ = 0;
@@ -147,7 +159,22 @@ class Subscriber {
   /// The reason the last rejected message was rejected (a static string), or nullptr.
   const char* last_reject_reason() const { return last_reason_; }
 
-  /// Decodes and delivers one datagram; what the LCM handler does. Public for tests.
+  /// From now on a datagram is decoded only when `verifier` (auth.h; owned by the caller, which
+  /// keeps it alive) accepts its trailer; what it refuses it counts per reason. Configure time.
+  void Authenticate(auth::Verifier* verifier) noexcept { verifier_ = verifier; }
+  /// The verifier of Authenticate(), or nullptr.
+  const auth::Verifier* verifier() const noexcept { return verifier_; }
+
+  /// What the LCM handler does: the authentication check when there is one, then Receive().
+  void Deliver(const void* data, std::size_t size) noexcept {
+    if (verifier_ != nullptr &&
+        verifier_->Verify(channel_, data, &size) != auth::Verdict::kAccepted) {
+      return;
+    }
+    Receive(data, size);
+  }
+
+  /// Decodes and delivers one datagram (already authenticated). Public for tests.
   void Receive(const void* data, std::size_t size) noexcept {
     ++counters_.received;
     try {
@@ -182,13 +209,14 @@ class Subscriber {
 
  private:
   static void Dispatch(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* self) {
-    static_cast<Subscriber*>(self)->Receive(rbuf->data, rbuf->data_size);
+    static_cast<Subscriber*>(self)->Deliver(rbuf->data, rbuf->data_size);
   }
 
   lcm_t* lcm_;
   const char* channel_;
   OnMessage on_message_;
   OnReject on_reject_;
+  auth::Verifier* verifier_ = nullptr;
   std::unique_ptr<T> msg_;  // heap: some messages are tens of kilobytes
   lcm_subscription_t* subscription_ = nullptr;
   SubscriberCounters counters_;

@@ -65,7 +65,8 @@ constexpr char kUsage[] =
     "  --id-base N             hierarchy and request ids start at N (+1000 x the first lockstep\n"
     "                          frame); default: the start time in microseconds (real time), 1\n"
     "                          (lockstep)\n"
-    "  --quiet                 no log lines on stdout (live only)\n";
+    "  --quiet                 no log lines on stdout (live only)\n"
+    DBHG_KEY_USAGE;
 
 [[noreturn]] void BadInput(const std::string& message) {
   std::cerr << "dbhg_sequencer: " << message << "\n(see dbhg_sequencer --help)\n";
@@ -96,6 +97,11 @@ class BusOutputs : public dbhg::sequencer::NodeOutputs {
       : hierarchy_(bus, dbhg::bus::kChannelHierarchy),
         devices_(bus, dbhg::bus::kChannelDeviceCmd),
         status_(bus, dbhg::bus::kChannelDbhgStatus) {}
+  /// UBF_HIERARCHY and P2AT_DEVICE_CMD carry `session`'s trailer (DBHG_STATUS stays plain).
+  void Authenticate(dbhg::bus::auth::Session* session) {
+    hierarchy_.Authenticate(session->MakeSigner());
+    devices_.Authenticate(session->MakeSigner());
+  }
   void Hierarchy(const dbhg::ubf_hierarchy_t& msg) override {
     Count(hierarchy_.Publish(msg), "UBF_HIERARCHY");
   }
@@ -126,11 +132,19 @@ class BusOutputs : public dbhg::sequencer::NodeOutputs {
 };
 
 int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
-            const dbhg::sequencer::NodeOptions& options, bool quiet) {
+            const dbhg::sequencer::NodeOptions& options, bool quiet, const std::string& key) {
+  namespace auth = dbhg::bus::auth;
+  std::unique_ptr<auth::Session> session;
+  if (!key.empty()) {
+    session = auth::OpenOrExit(key, "dbhg_sequencer",
+                               options.lockstep ? auth::CounterMode::kSequence
+                                                : auth::CounterMode::kClock);
+  }
   std::string error;
   auto bus = dbhg::bus::Bus::Open(url, &error);
   if (!bus) BadInput(error);
   BusOutputs outputs(bus.get());
+  if (session) outputs.Authenticate(session.get());
   dbhg::sequencer::SequencerNode node(&library, options, &outputs, quiet ? nullptr : &std::cout);
 
   std::unique_ptr<dbhg::bus::LockstepParticipant> lockstep;
@@ -144,6 +158,7 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
   }
   dbhg::sequencer::NodeSubscriptions subscriptions(bus.get(), &node, options.lockstep,
                                                    lockstep.get());
+  if (session) subscriptions.Authenticate(session.get());
 
   std::cerr << "dbhg_sequencer: " << library.behaviors.size() << " behaviors, on " << url << ", "
             << (options.lockstep ? "lockstep" : "real time");
@@ -163,6 +178,7 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
               << node.first_hierarchy_id() << ")";
   }
   std::cerr << "\n";
+  if (session) std::cerr << session->Report();
   return 0;
 }
 
@@ -303,6 +319,7 @@ int Main(int argc, char** argv) {
   ExecutiveOptions& options = node_options.executive;
   std::int64_t& status_period_us = node_options.status_period_us;
   bool quiet = false;
+  std::string key;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> std::string {
@@ -340,6 +357,8 @@ int Main(int argc, char** argv) {
       node_options.id_base = ParseLong(arg, value(), 1, 4'000'000'000'000'000'000L);
     } else if (arg == "--quiet") {
       quiet = true;
+    } else if (arg == "--key") {
+      key = value();
     } else {
       BadInput("unknown argument '" + arg + "'");
     }
@@ -384,7 +403,7 @@ int Main(int argc, char** argv) {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
-  return RunLive(library, url, node_options, quiet);
+  return RunLive(library, url, node_options, quiet, key);
 }
 
 int main(int argc, char** argv) {

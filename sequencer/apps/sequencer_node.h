@@ -112,6 +112,11 @@ class NodeSubscriptions {
   /// `lockstep` (nullptr in real time and in a replay) is told of every P2AT_POWER accepted.
   NodeSubscriptions(bus::Bus* bus, SequencerNode* node, bool lockstep,
                     bus::LockstepParticipant* participant = nullptr);
+  /// From now on DBHG_OP is accepted only with a valid trailer of `session`'s keys
+  /// (docs/SECURITY.md). Configure time; `session` outlives the subscriptions.
+  void Authenticate(bus::auth::Session* session) {
+    ops_.Authenticate(session->MakeVerifier(bus::kChannelOp));
+  }
   /// A datagram as if it had arrived on `channel`; other channels are ignored.
   void Inject(const std::string& channel, const void* data, std::size_t size);
 

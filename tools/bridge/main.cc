@@ -62,6 +62,7 @@ constexpr char kUsage[] =
     "  --duration S            stop after S s (default: until SIGINT/SIGTERM)\n"
     "  --lcm-url URL           default udpm://239.255.76.67:7667?ttl=0\n"
     "  --quiet                 no progress on stderr\n"
+    DBHG_KEY_USAGE
     "Exit status: 0 done, 1 runtime failure (no robot, lost robot), 2 bad input.\n";
 
 [[noreturn]] void BadInput(const std::string& what) {
@@ -82,6 +83,7 @@ struct Args {
   double duration_s = -1.0;
   std::string lcm_url = dbhg::bus::kDefaultLcmUrl;
   bool quiet = false;
+  std::string key;
   BridgeConfig config;
 };
 
@@ -159,6 +161,8 @@ Args ParseArgs(int argc, char** argv) {
       a.lcm_url = value();
     } else if (flag == "--quiet") {
       a.quiet = true;
+    } else if (flag == "--key") {
+      a.key = value();
     } else {
       BadInput("unknown argument '" + flag + "'");
     }
@@ -209,6 +213,10 @@ int main(int argc, char** argv) {
   namespace p2os = dbhg::wire::p2os;
 
   std::string error;
+  std::unique_ptr<dbhg::bus::auth::Session> auth;
+  if (!args.key.empty())
+    auth = dbhg::bus::auth::OpenOrExit(args.key, "p2at_bridge",
+                                       dbhg::bus::auth::CounterMode::kClock);
   std::unique_ptr<dbhg::bus::Bus> bus = dbhg::bus::Bus::Open(args.lcm_url, &error);
   if (!bus) BadInput("--lcm-url '" + args.lcm_url + "': " + error);
   dbhg::wire::SerialPort robot_port;
@@ -252,6 +260,10 @@ int main(int argc, char** argv) {
         bridge.OnDeviceCommand(d, MonotonicUs(), &out);
         flush();
       });
+  if (auth) {
+    cmd_sub.Authenticate(auth->MakeVerifier(dbhg::bus::kChannelCmd));
+    dev_sub.Authenticate(auth->MakeVerifier(dbhg::bus::kChannelDeviceCmd));
+  }
   dbhg::bus::Subscriber<dbhg::blobs_t> blobs_sub(
       bus.get(), dbhg::bus::kChannelBlobs,
       [&](const dbhg::blobs_t& /*b*/) { bridge.OnBlobs(MonotonicUs()); });
@@ -344,5 +356,6 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(laser.restarts()),
         static_cast<unsigned long long>(reconnects));
   }
+  if (auth) std::cerr << auth->Report();
   return 0;
 }

@@ -62,6 +62,8 @@ constexpr char kUsage[] =
     "  --capacity-wh WH     battery capacity for --print-policy (default: the plan's)\n"
     "  --objective NAME     objective for --print-policy (default: the plan's)\n"
     "  --json               with --print-policy: the policy as JSON\n"
+    "  --key FILE           sign every DBHG_OP with the first key of FILE (mode 0600;\n"
+    "                       docs/SECURITY.md), for a sequencer started with --key\n"
     "Exit: 0 mission complete, 1 mission failed, 2 bad input.\n";
 
 [[noreturn]] void BadInput(const std::string& message) {
@@ -90,6 +92,7 @@ struct Options {
   double capacity_wh = 0.0;
   std::string objective;
   bool json = false;
+  std::string key;
 };
 
 Options ParseArgs(int argc, char** argv) {
@@ -120,6 +123,8 @@ Options ParseArgs(int argc, char** argv) {
       if (o.max_wall_s < 0) BadInput("--max-wall-s: must be >= 0");
     } else if (arg == "--lockstep") {
       o.lockstep = true;
+    } else if (arg == "--key") {
+      o.key = value();
     } else if (arg == "--print-policy") {
       o.print_policy = true;
     } else if (arg == "--capacity-wh") {
@@ -274,6 +279,12 @@ int Run(const Options& o) {
     BadInput(e.what());
   }
 
+  std::unique_ptr<bus::auth::Session> auth;
+  if (!o.key.empty()) {
+    auth = bus::auth::OpenOrExit(o.key, "dbhg_deliberator",
+                                 o.lockstep ? bus::auth::CounterMode::kSequence
+                                            : bus::auth::CounterMode::kClock);
+  }
   std::string error;
   auto bus = bus::Bus::Open(o.lcm_url, &error);
   if (!bus) BadInput("--lcm-url '" + o.lcm_url + "': " + error);
@@ -296,6 +307,7 @@ int Run(const Options& o) {
   }
 
   bus::Publisher<op_t> publisher(bus.get(), bus::kChannelOp, 4096);
+  if (auth) publisher.Authenticate(auth->MakeSigner());
   std::vector<dbhg_status_t> statuses;  // lockstep: what arrived since the last frame
   std::vector<power_t> powers;
   bus::Subscriber<dbhg_status_t> status_sub(bus.get(), bus::kChannelDbhgStatus,

@@ -9,7 +9,7 @@ DBHG_PACKAGES=(
   liblcm-dev liblcm-bin liblcm-java libglib2.0-dev
   libeigen3-dev libode-dev libyaml-cpp-dev catch2
   openjdk-17-jdk-headless libjchart2d-java xvfb junit4 libhamcrest-java
-  iproute2 util-linux procps stress-ng
+  iproute2 util-linux procps stress-ng libsodium-dev
   python3 python3-matplotlib python3-numpy python3-yaml graphviz
 )
 
