@@ -309,6 +309,13 @@ Verifier* Session::MakeVerifier(const char* channel) {
   return verifiers_.back().second.get();
 }
 
+const Verifier* Session::FindVerifier(const char* channel) const noexcept {
+  for (const auto& [name, v] : verifiers_) {
+    if (name == channel) return v.get();
+  }
+  return nullptr;
+}
+
 std::string Session::Report() const {
   std::ostringstream out;
   for (const auto& [channel, v] : verifiers_) {

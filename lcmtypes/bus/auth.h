@@ -130,6 +130,8 @@ class Session {
   /// Configure time; prints "PROGRAM: --key: reason" and exits 2 when the state file cannot be
   /// used.
   Verifier* MakeVerifier(const char* channel);
+  /// The verifier of `channel` made by MakeVerifier, or nullptr.
+  const Verifier* FindVerifier(const char* channel) const noexcept;
   /// One line per verified channel: the accepted count and the rejections per reason.
   std::string Report() const;
   const KeyRing& ring() const noexcept { return ring_; }

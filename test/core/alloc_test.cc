@@ -7,14 +7,20 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <atomic>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <memory>
 #include <thread>
 #include <vector>
 
+#include <sys/stat.h>
+
 #include "core/controller/controller_node.h"
 #include "core/controller/convert.h"
+#include "lcmtypes/bus/auth.h"
 #include "lcmtypes/bus/bus.h"
 #include "test/common/alloc_counter.h"
 #include "test/core/bench_behaviors.h"
@@ -139,8 +145,72 @@ struct Script {
   }
 };
 
-TEST_CASE("zero heap allocations after ready over 10,000 lockstep ticks with LCM traffic",
-          "[core][alloc]") {
+// With --key: the controller verifies every hierarchy (and keeps its replay floor in a state
+// file) and signs every command, the stand-in simulator signs its hierarchies and verifies the
+// commands; beside each genuine hierarchy come a replay of the last one, one under a key the
+// controller does not hold and one without a trailer, all refused.
+struct Authenticated {
+  std::string dir;
+  std::unique_ptr<bus::auth::Session> node_session, sim_session, stranger;
+  std::unique_ptr<bus::Publisher<dbhg::ubf_hierarchy_t>> strange, plain;
+  std::array<std::uint8_t, 65536> last{};  // the last hierarchy datagram seen, replayed
+  std::size_t last_size = 0;
+  bool want = false;
+
+  Authenticated(controller::ControllerNode* node, Sim* sim, bus::Bus* sim_bus) {
+    char name[] = "/tmp/dbhg_alloc_auth_XXXXXX";
+    REQUIRE(mkdtemp(name) != nullptr);
+    dir = name;
+    const std::string secret(64, 'a');
+    auto write = [&](const std::string& file, const std::string& text) {
+      std::ofstream(dir + "/" + file) << text;
+      chmod((dir + "/" + file).c_str(), 0600);
+      return dir + "/" + file;
+    };
+    const std::string key = write("key", "key 7 " + secret + "\n");
+    const std::string other = write("other", "key 9 " + std::string(64, 'b') + "\n");
+    std::string error;
+    // The clock counters and a state file: the heavier of the two counter modes.
+    node_session = bus::auth::Session::Open(key, "ubf_controller",
+                                            bus::auth::CounterMode::kClock, &error);
+    sim_session = bus::auth::Session::Open(key, "p2at_sim", bus::auth::CounterMode::kClock,
+                                           &error);
+    stranger = bus::auth::Session::Open(other, "x", bus::auth::CounterMode::kClock, &error);
+    REQUIRE((node_session && sim_session && stranger));
+    node->Authenticate(node_session.get());
+    sim->hierarchy.Authenticate(sim_session->MakeSigner());
+    sim->cmd.Authenticate(sim_session->MakeVerifier(bus::kChannelCmd));
+    strange = std::make_unique<bus::Publisher<dbhg::ubf_hierarchy_t>>(sim_bus,
+                                                                      bus::kChannelHierarchy);
+    strange->Authenticate(stranger->MakeSigner());
+    plain = std::make_unique<bus::Publisher<dbhg::ubf_hierarchy_t>>(sim_bus,
+                                                                    bus::kChannelHierarchy);
+    REQUIRE(lcm_subscribe(
+                sim_bus->lcm(), bus::kChannelHierarchy,
+                [](const lcm_recv_buf_t* rbuf, const char*, void* self) {
+                  auto* a = static_cast<Authenticated*>(self);
+                  // Only the genuine one: the first hierarchy after each Publish.
+                  if (!a->want || rbuf->data_size > a->last.size()) return;
+                  a->want = false;
+                  std::memcpy(a->last.data(), rbuf->data, rbuf->data_size);
+                  a->last_size = rbuf->data_size;
+                },
+                this) != nullptr);
+  }
+  ~Authenticated() { (void)std::system(("rm -rf " + dir).c_str()); }
+
+  /// Sends the refused ones beside the genuine `msg` just published.
+  void Attack(bus::Bus* sim_bus, const dbhg::ubf_hierarchy_t& msg) {
+    if (last_size > 0) {
+      lcm_publish(sim_bus->lcm(), bus::kChannelHierarchy, last.data(),
+                  static_cast<unsigned>(last_size));
+    }
+    strange->Publish(msg);
+    plain->Publish(msg);
+  }
+};
+
+void RunAllocationProof(bool authenticated) {
   {
     // The counter sees malloc and operator new, in this thread and in others.
     AllocationGuard probe;
@@ -163,6 +233,8 @@ TEST_CASE("zero heap allocations after ready over 10,000 lockstep ticks with LCM
   auto sim = std::make_unique<Sim>(sim_bus.get());
   const int hierarchy_messages = (kWarmupFrames + kCountedFrames) / kHierarchyEvery + 2;
   Script script(hierarchy_messages);
+  std::unique_ptr<Authenticated> auth;
+  if (authenticated) auth = std::make_unique<Authenticated>(node.get(), sim.get(), sim_bus.get());
 
   std::atomic<bool> stop{false};
   std::thread controller_thread([&] { node->Run(stop); });
@@ -179,7 +251,13 @@ TEST_CASE("zero heap allocations after ready over 10,000 lockstep ticks with LCM
   int next_message = 0;
   auto step = [&](std::int64_t k) {
     if (k % kHierarchyEvery == 1 && next_message < hierarchy_messages) {
-      sim->hierarchy.Publish(*script.messages[static_cast<std::size_t>(next_message++)]);
+      const auto& msg = *script.messages[static_cast<std::size_t>(next_message++)];
+      if (auth) auth->want = true;
+      sim->hierarchy.Publish(msg);
+      if (auth) {
+        sim_bus->Handle(0);  // the genuine one seen, to be replayed next time
+        auth->Attack(sim_bus.get(), msg);
+      }
     }
     if (!sim->Step(sim_bus.get(), k)) return false;
     if (k % 97 == 0) {
@@ -226,6 +304,32 @@ TEST_CASE("zero heap allocations after ready over 10,000 lockstep ticks with LCM
   CHECK(sim->running_ticks > 0);
   CHECK(mallocs == 0);
   CHECK(news == 0);
+  if (auth) {
+    INFO(auth->node_session->Report() << auth->sim_session->Report());
+    const auto& c = auth->node_session->FindVerifier(bus::kChannelHierarchy)->counters();
+    const auto n = static_cast<std::uint64_t>(next_message);
+    // Every genuine hierarchy accepted, every forgery refused for its reason (a replay is of the
+    // last hierarchy captured: the last accepted, a replay, or an older one, stale).
+    CHECK(c.accepted == n);
+    CHECK(c.wrong_key_id == n);
+    CHECK(c.unauthenticated == n);
+    CHECK(c.replay + c.stale >= n - 2);
+    CHECK(c.bad_mac == 0);
+    CHECK(c.state_write_failures == 0);
+    const auto& cmds = auth->sim_session->FindVerifier(bus::kChannelCmd)->counters();
+    CHECK(cmds.accepted >= static_cast<std::uint64_t>(kCountedFrames));
+    CHECK(cmds.rejected() == 0);
+  }
+}
+
+TEST_CASE("zero heap allocations after ready over 10,000 lockstep ticks with LCM traffic",
+          "[core][alloc]") {
+  RunAllocationProof(false);
+}
+
+TEST_CASE("zero heap allocations with authenticated hierarchies and commands (--key)",
+          "[core][alloc][auth]") {
+  RunAllocationProof(true);
 }
 
 }  // namespace
