@@ -52,3 +52,9 @@ add_test(NAME integration.replay
   COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(integration.replay PROPERTIES LABELS "integration;netns" TIMEOUT 240)
+
+# Authentication (docs/SECURITY.md): 0600 key files, authenticated lockstep trials reproducible.
+add_test(NAME integration.auth_trial
+  COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/auth_trial_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(integration.auth_trial PROPERTIES LABELS "integration;netns" TIMEOUT 300)

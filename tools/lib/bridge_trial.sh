@@ -25,7 +25,7 @@ start_sim_and_bridge() {
   pose=$(python3 -c 'import math, sys, yaml
 s = yaml.safe_load(open(sys.argv[1]))["start"]
 print("%g,%g,%g" % (s["x_m"], s["y_m"], math.radians(s["theta_deg"])))' "$world")
-  "$(exe p2at_bridge)" --lcm-url "$url" --port "$p2os" --laser-port "$lms" --start-pose "$pose" \
+  "$(exe p2at_bridge)" --lcm-url "$url" "${key_args[@]}" --port "$p2os" --laser-port "$lms" --start-pose "$pose" \
     >"$out/bridge.log" 2>&1 &
   pids+=($!)
 }

@@ -4,18 +4,20 @@
 #   run_trial.sh --out DIR --world WORLD.yaml --plan PLAN.yaml --strategy S --seed N
 #                [--behaviors LIB.yaml]... [--realtime] [--until-delivered N] [--until-op NAME]
 #                [--until-sim-s T] [--timeout-s S] [--sim-arg ARG]... [--two-hosts] [--bridge]
-#                [--quiet]
+#                [--quiet] [--key FILE]
 # --two-hosts (inside tools/twohost-run): the robot's side (p2at_sim, ubf_controller and the
 # recorder) on host B, the sequencer and the deliberator on host A, across the impaired link.
 # --bridge (real time only): the simulator speaks P2OS and LMS200 on pseudo-terminals and
 # p2at_bridge puts it on the bus (tools/lib/bridge_trial.sh).
+# --key FILE: every process authenticates its commands with FILE (docs/SECURITY.md); in lockstep
+# the counters run 1, 2, 3, ... per channel, so the run stays byte-for-byte reproducible.
 # Logs of every process go to DIR/*.log; the deliberator's progress is echoed unless --quiet.
 set -euo pipefail
 [[ "${DBHG_NETNS:-}" == 1 ]] || { echo "run_trial.sh: run me through tools/netns-run" >&2; exit 2; }
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 out="" world="" plan="" strategy=none seed=1 realtime=0 quiet=0 timeout_s=300 two_hosts=0 bridge=0
-behaviors=() until_args=() sim_args=()
+behaviors=() until_args=() sim_args=() key_args=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --out) out=$2; shift 2 ;;
@@ -31,6 +33,7 @@ while [[ $# -gt 0 ]]; do
     --two-hosts) two_hosts=1; shift ;;
     --quiet) quiet=1; shift ;;
     --bridge) bridge=1; shift ;;
+    --key) key_args=(--key "$2"); shift 2 ;;
     *) echo "run_trial.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -88,9 +91,9 @@ cleanup() {
 }
 trap cleanup EXIT
 
-"${on_b[@]}" "${pin_rest[@]}" "$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" >"$out/controller.log" 2>&1 &
+"${on_b[@]}" "${pin_rest[@]}" "$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" "${key_args[@]}" >"$out/controller.log" 2>&1 &
 pids+=($!)
-"${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" "${qmode[@]}" >"$out/sequencer.log" 2>&1 &
+"${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" "${qmode[@]}" "${key_args[@]}" >"$out/sequencer.log" 2>&1 &
 pids+=($!)
 "${on_b[@]}" "${pin_rest[@]}" "$(exe dbhg_recorder)" --lcm-url "$url" --out "$out" --wall-timeout-s "$timeout_s" "${rmode[@]}" "${until_args[@]}" >"$out/recorder.log" 2>&1 &
 recorder=$!
@@ -101,15 +104,15 @@ if [[ $bridge == 1 ]]; then
   source "$(dirname "${BASH_SOURCE[0]}")/bridge_trial.sh"
   start_sim_and_bridge
 else
-  "${on_b[@]}" "${pin_sim[@]}" "$(exe p2at_sim)" --lcm-url "$url" --world "$world" --seed "$seed" "${mode[@]}" "${smode[@]}" "${sim_args[@]}" >"$out/sim.log" 2>&1 &
+  "${on_b[@]}" "${pin_sim[@]}" "$(exe p2at_sim)" --lcm-url "$url" --world "$world" --seed "$seed" "${mode[@]}" "${smode[@]}" "${sim_args[@]}" "${key_args[@]}" >"$out/sim.log" 2>&1 &
   pids+=($!)
 fi
 [[ $realtime == 1 ]] && sleep 0.3
 if [[ $quiet == 1 ]]; then
-  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
+  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" "${key_args[@]}" \
     --json-summary "$out/deliberator.json" >"$out/deliberator.log" 2>&1 &
 else
-  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
+  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" "${key_args[@]}" \
     --json-summary "$out/deliberator.json" > >(tee "$out/deliberator.log") 2>&1 &
 fi
 deliberator=$!
