@@ -41,15 +41,17 @@ std::uint64_t GetU64(const std::uint8_t* p) noexcept {
 
 void Mac(const Key& key, const char* channel, const std::uint8_t* data, std::size_t size,
          const std::uint8_t* head, std::uint8_t* mac) noexcept {
-  crypto_auth_hmacsha256_state st;
-  crypto_auth_hmacsha256_init(&st, key.secret.data(), key.secret.size());
+  // Keyed BLAKE2b-256 (RFC 7693's MAC mode): 3-4x the speed of libsodium's HMAC-SHA256 on a
+  // 41,720-byte hierarchy here (tools/bench --only auth, docs/SECURITY.md).
+  crypto_generichash_state st;
+  crypto_generichash_init(&st, key.secret.data(), key.secret.size(), kMacBytes);
   // The channel with its NUL: a message cannot be moved to another channel, and "A" + "Bxx"
   // never authenticates as "AB" + "xx".
-  crypto_auth_hmacsha256_update(&st, reinterpret_cast<const unsigned char*>(channel),
-                                std::strlen(channel) + 1);
-  crypto_auth_hmacsha256_update(&st, data, size);
-  crypto_auth_hmacsha256_update(&st, head, kHeadBytes);
-  crypto_auth_hmacsha256_final(&st, mac);
+  crypto_generichash_update(&st, reinterpret_cast<const unsigned char*>(channel),
+                            std::strlen(channel) + 1);
+  crypto_generichash_update(&st, data, size);
+  crypto_generichash_update(&st, head, kHeadBytes);
+  crypto_generichash_final(&st, mac, kMacBytes);
   sodium_memzero(&st, sizeof st);
 }
 

@@ -5,7 +5,7 @@
 // stay unchanged (LCM's Java decoders ignore trailing bytes):
 //
 //   magic "DBA1" | key id (u32, big endian) | counter (u64, big endian) | MAC (32 bytes)
-//   MAC = HMAC-SHA256(secret, channel | 0x00 | LCM bytes | magic | key id | counter)
+//   MAC = keyed BLAKE2b-256(secret, channel | 0x00 | LCM bytes | magic | key id | counter)
 //
 // Configure time (KeyRing::Load, Session::Open, Signer/Verifier creation) may allocate and fail;
 // Signer::Sign and Verifier::Verify are noexcept and allocation free.

@@ -37,5 +37,19 @@ add_test(NAME lcmtypes.lcm_spy_decodes_every_channel
 add_test(NAME lcmtypes.java_decodes_cpp_log
   COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/log_test.sh ${check_cp}
           $<TARGET_FILE:dbhg_publish_samples> ${type_list} ${channel_count})
+# The same with the command channels authenticated: the trailer leaves the decoding unchanged.
+add_test(NAME lcmtypes.lcm_spy_decodes_authenticated
+  COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/spy_test.sh ${check_cp}
+          $<TARGET_FILE:dbhg_publish_samples> ${type_list} ${channel_count} --key)
+add_test(NAME lcmtypes.java_decodes_authenticated_log
+  COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/log_test.sh ${check_cp}
+          $<TARGET_FILE:dbhg_publish_samples> ${type_list} ${channel_count} --key)
 set_tests_properties(lcmtypes.lcm_spy_decodes_every_channel lcmtypes.java_decodes_cpp_log
+  lcmtypes.lcm_spy_decodes_authenticated lcmtypes.java_decodes_authenticated_log
   PROPERTIES LABELS "lcmtypes;netns;java" TIMEOUT 120)
+
+# tools/bench --only auth: the cost of signing and verifying (docs/SECURITY.md).
+add_executable(bench_auth bench_auth.cc)
+target_link_libraries(bench_auth PRIVATE dbhg::bus)
+target_include_directories(bench_auth PRIVATE ${PROJECT_SOURCE_DIR})
+dbhg_target_warnings(bench_auth)

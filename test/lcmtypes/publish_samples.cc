@@ -15,9 +15,10 @@ namespace {
 
 void Usage(std::FILE* out) {
   std::fprintf(out,
-               "usage: dbhg_publish_samples [--lcm-url URL] [--rounds N] [--interval-ms MS]\n"
+               "usage: dbhg_publish_samples [--lcm-url URL] [--rounds N] [--interval-ms MS] [--key F]\n"
                "Publishes one test-pattern message on each of the %d channels, N rounds (default 1)\n"
-               "MS apart (default 200). Default URL: %s\n",
+               "MS apart (default 200). Default URL: %s. --key F: DBHG_OP, UBF_HIERARCHY, P2AT_CMD\n"
+               "and P2AT_DEVICE_CMD carry the authentication trailer (docs/SECURITY.md)\n",
                dbhg::samples::kChannelCount, dbhg::bus::kDefaultLcmUrl);
 }
 
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   std::string url = dbhg::bus::kDefaultLcmUrl;
   int rounds = 1;
   int interval_ms = 200;
+  std::string key;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const bool has_value = i + 1 < argc;
@@ -43,6 +45,8 @@ int main(int argc, char** argv) {
       return 0;
     } else if (arg == "--lcm-url" && has_value) {
       url = argv[++i];
+    } else if (arg == "--key" && has_value) {
+      key = argv[++i];
     } else if (arg == "--rounds" && has_value && ParseInt(argv[i + 1], &rounds)) {
       ++i;
     } else if (arg == "--interval-ms" && has_value && ParseInt(argv[i + 1], &interval_ms)) {
@@ -59,12 +63,22 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dbhg_publish_samples: %s\n", error.c_str());
     return 2;
   }
+  std::unique_ptr<dbhg::bus::auth::Session> auth;
+  if (!key.empty()) {
+    auth = dbhg::bus::auth::OpenOrExit(key, "dbhg_publish_samples",
+                                       dbhg::bus::auth::CounterMode::kClock);
+  }
   int failures = 0;
   for (int r = 0; r < rounds; ++r) {
     dbhg::samples::ForEachChannel(
         [&](const char* channel, const auto& msg) {
           using T = std::decay_t<decltype(msg)>;
           dbhg::bus::Publisher<T> pub(bus.get(), channel);
+          const std::string name = channel;
+          if (auth && (name == dbhg::bus::kChannelOp || name == dbhg::bus::kChannelHierarchy ||
+                       name == dbhg::bus::kChannelCmd || name == dbhg::bus::kChannelDeviceCmd)) {
+            pub.Authenticate(auth->MakeSigner());
+          }
           if (!pub.Publish(msg)) ++failures;
         },
         r);

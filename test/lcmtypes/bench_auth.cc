@@ -1,0 +1,137 @@
+// bench_auth (tools/bench --only auth): what authentication costs per message. Signs and
+// verifies full-capacity UBF_HIERARCHY (41,720 bytes) and P2AT_CMD datagrams with keyed BLAKE2b
+// (lcmtypes/bus/auth.h), with the replay floor in memory (lockstep) and in a state file (real
+// time), beside the cost of decoding the same hierarchy. Prints a report, then one JSON line.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "lcmtypes/bus/auth.h"
+#include "test/lcmtypes/samples.h"
+
+namespace {
+
+namespace auth = dbhg::bus::auth;
+using Clock = std::chrono::steady_clock;
+constexpr int kSamples = 20000;
+
+struct Stats {
+  double p50 = 0, p99 = 0;
+};
+
+Stats Summarize(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) {
+    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+  };
+  return {at(0.50), at(0.99)};
+}
+
+template <class F>
+Stats Time(F f) {
+  std::vector<double> us(kSamples);
+  for (int i = 0; i < kSamples; ++i) {
+    const auto start = Clock::now();
+    f(i);
+    us[static_cast<std::size_t>(i)] =
+        std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+  }
+  return Summarize(std::move(us));
+}
+
+struct Figures {
+  Stats sign, verify, verify_state, decode;
+  std::size_t bytes = 0;
+};
+
+template <class T>
+Figures Measure(const auth::KeyRing& ring, const char* channel, const std::string& state) {
+  T msg;
+  dbhg::samples::Fill(&msg);
+  const int size = msg.getEncodedSize();
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(size) + auth::kTrailerBytes);
+  msg.encode(out.data(), 0, size);
+  Figures f;
+  f.bytes = out.size();
+  // Every datagram signed beforehand, so that each verification sees a new counter.
+  std::vector<std::vector<std::uint8_t>> signed_msgs(kSamples, out);
+  auth::Signer signer(ring.keys[0], auth::CounterMode::kClock);
+  f.sign = Time([&](int i) {
+    signer.Sign(channel, signed_msgs[static_cast<std::size_t>(i)].data(),
+                static_cast<std::size_t>(size));
+  });
+  std::string error;
+  auto run_verify = [&](const std::string& path) {
+    auto verifier = auth::Verifier::Create(ring, path, &error);
+    if (!verifier) {
+      std::fprintf(stderr, "bench_auth: %s\n", error.c_str());
+      std::exit(1);
+    }
+    const Stats s = Time([&](int i) {
+      std::size_t n = out.size();
+      if (verifier->Verify(channel, signed_msgs[static_cast<std::size_t>(i)].data(), &n) !=
+          auth::Verdict::kAccepted) {
+        std::fprintf(stderr, "bench_auth: a genuine message was refused\n");
+        std::exit(1);
+      }
+    });
+    return s;
+  };
+  f.verify = run_verify("");
+  f.verify_state = run_verify(state);
+  T decoded;
+  f.decode = Time([&](int) { decoded.decode(out.data(), 0, size); });
+  return f;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc > 1) {
+    std::printf("usage: bench_auth\n  times keyed BLAKE2b sign and verify of UBF_HIERARCHY and "
+                "P2AT_CMD (docs/SECURITY.md)\n");
+    return std::string(argv[1]) == "--help" ? 0 : 2;
+  }
+  char dir[] = "/tmp/dbhg_bench_auth_XXXXXX";
+  if (mkdtemp(dir) == nullptr) return 1;
+  const std::string key = std::string(dir) + "/key";
+  std::ofstream(key) << "key 1 " << std::string(64, '5') << "\n";
+  chmod(key.c_str(), 0600);
+  auth::KeyRing ring;
+  std::string error;
+  if (!ring.Load(key, &error)) {
+    std::fprintf(stderr, "bench_auth: %s\n", error.c_str());
+    return 1;
+  }
+  const Figures h = Measure<dbhg::ubf_hierarchy_t>(ring, "UBF_HIERARCHY", key + ".h.last");
+  const Figures c = Measure<dbhg::cmd_t>(ring, "P2AT_CMD", key + ".c.last");
+  (void)std::system((std::string("rm -rf ") + dir).c_str());
+  for (const auto& [name, f] : {std::pair<const char*, const Figures&>{"UBF_HIERARCHY", h},
+                                {"P2AT_CMD", c}}) {
+    std::printf("%s (%zu bytes with the trailer), %d samples: sign p50 %.2f us p99 %.2f us; "
+                "verify p50 %.2f us p99 %.2f us (state file: p50 %.2f us p99 %.2f us); "
+                "decode p50 %.2f us p99 %.2f us\n",
+                name, f.bytes, kSamples, f.sign.p50, f.sign.p99, f.verify.p50, f.verify.p99,
+                f.verify_state.p50, f.verify_state.p99, f.decode.p50, f.decode.p99);
+  }
+  std::printf(
+      "{\"auth_sign_hierarchy_p50_us\":%.3f,\"auth_sign_hierarchy_p99_us\":%.3f,"
+      "\"auth_verify_hierarchy_p50_us\":%.3f,\"auth_verify_hierarchy_p99_us\":%.3f,"
+      "\"auth_verify_hierarchy_state_file_p50_us\":%.3f,"
+      "\"auth_verify_hierarchy_state_file_p99_us\":%.3f,"
+      "\"hierarchy_decode_p50_us\":%.3f,\"hierarchy_decode_p99_us\":%.3f,"
+      "\"auth_verify_cmd_p50_us\":%.3f,\"auth_verify_cmd_p99_us\":%.3f,"
+      "\"auth_verify_cmd_state_file_p50_us\":%.3f,\"auth_verify_cmd_state_file_p99_us\":%.3f}\n",
+      h.sign.p50, h.sign.p99, h.verify.p50, h.verify.p99, h.verify_state.p50, h.verify_state.p99,
+      h.decode.p50, h.decode.p99, c.verify.p50, c.verify.p99, c.verify_state.p50,
+      c.verify_state.p99);
+  return 0;
+}
