@@ -13,7 +13,9 @@ compare=$(exe dbhg_lcmlog_compare)
 [[ -n "$compare" ]] || { echo "auth_trial_test: dbhg_lcmlog_compare is not built" >&2; exit 2; }
 work=$(mktemp -d)
 ok=0
-cleanup() { if [[ $ok == 1 ]]; then rm -rf "$work"; else echo "auth_trial_test: kept in $work"; fi; }
+cleanup() {
+  if [[ $ok == 1 ]]; then rm -rf "$work"; else echo "auth_trial_test: kept in $work"; fi
+}
 trap cleanup EXIT
 fail() { echo "auth_trial_test: $*"; exit 1; }
 
@@ -25,7 +27,8 @@ chmod 600 "$work/other"
 cp "$work/key" "$work/open"
 chmod 644 "$work/open"
 
-world=$src/test/fixtures/integration/one_target.yaml plan=$src/test/fixtures/integration/collect_one.yaml
+world=$src/test/fixtures/integration/one_target.yaml
+plan=$src/test/fixtures/integration/collect_one.yaml
 refuses() {  # refuses NAME ARGS...: exit 2 naming the key file and its mode
   local name=$1 rc=0 err
   shift
@@ -74,5 +77,6 @@ kill -TERM "$sequencer"
 wait "$sequencer" || true
 grep -Eq "auth DBHG_OP: accepted 0, rejected [1-9][0-9]* \(unauthenticated 0, wrong key id [1-9]" \
   "$work/foreign/sequencer.log" || { cat "$work/foreign/sequencer.log"; fail "foreign OPs"; }
-echo "auth_trial_test: 0644 keys refused by 5 programs; 2 authenticated lockstep runs delivered, the same bus bytes; foreign-key OPs refused"
+echo "auth_trial_test: 0644 keys refused by 5 programs; 2 authenticated lockstep runs" \
+  "delivered, the same bus bytes; foreign-key OPs refused"
 ok=1

@@ -27,4 +27,5 @@ sleep 0.5
 kill -INT "$logger"
 wait "$logger" || true
 logger=""
-java -cp "$classpath" dbhg.check.LogCheck "$work/samples.lcmlog" "$channels" "$types" "${min_authenticated[@]}"
+java -cp "$classpath" dbhg.check.LogCheck "$work/samples.lcmlog" "$channels" "$types" \
+  "${min_authenticated[@]}"

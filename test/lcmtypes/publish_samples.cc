@@ -15,10 +15,11 @@ namespace {
 
 void Usage(std::FILE* out) {
   std::fprintf(out,
-               "usage: dbhg_publish_samples [--lcm-url URL] [--rounds N] [--interval-ms MS] [--key F]\n"
+               "usage: dbhg_publish_samples [--lcm-url URL] [--rounds N] [--interval-ms MS]\n"
+               "                            [--key F]\n"
                "Publishes one test-pattern message on each of the %d channels, N rounds (default 1)\n"
-               "MS apart (default 200). Default URL: %s. --key F: DBHG_OP, UBF_HIERARCHY, P2AT_CMD\n"
-               "and P2AT_DEVICE_CMD carry the authentication trailer (docs/SECURITY.md)\n",
+               "MS apart (default 200). Default URL: %s. --key F: DBHG_OP, UBF_HIERARCHY,\n"
+               "P2AT_CMD and P2AT_DEVICE_CMD carry the trailer of docs/SECURITY.md\n",
                dbhg::samples::kChannelCount, dbhg::bus::kDefaultLcmUrl);
 }
 

@@ -22,7 +22,8 @@ public final class LogCheck {
 
   public static void main(String[] args) throws Exception {
     if (args.length != 3 && args.length != 4) {
-      System.err.println("usage: LogCheck LOG EXPECTED_CHANNELS TYPE[,TYPE...] [MIN_AUTHENTICATED]");
+      System.err.println(
+          "usage: LogCheck LOG EXPECTED_CHANNELS TYPE[,TYPE...] [MIN_AUTHENTICATED]");
       System.exit(2);
     }
     // Events carrying the authentication trailer of docs/SECURITY.md after their LCM bytes.
