@@ -46,6 +46,7 @@ constexpr char kUsage[] =
     "  --state-file PATH     keep the laser odometry's correction in PATH (saved at every\n"
     "                        status); started with an existing PATH, take it up (a restart\n"
     "                        keeps its pose estimate; core/controller/pose_state.h)\n"
+    DBHG_KEY_USAGE
     "  --replay LOG          feed a recorded run's inputs into a fresh controller and check\n"
     "                        every P2AT_CMD and UBF_STATUS against the recorded ones: exit 0\n"
     "                        \"N outputs reproduced\", 1 naming the first divergence (no bus)\n"
@@ -81,6 +82,7 @@ int main(int argc, char** argv) {
   int rt_priority = 0;
   std::string replay;
   std::string state_file;
+  std::string key;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> const char* {
@@ -122,6 +124,8 @@ int main(int argc, char** argv) {
       config.laser_odometry.max_odometry_step_m = m;
     } else if (arg == "--state-file") {
       state_file = value();
+    } else if (arg == "--key") {
+      key = value();
     } else if (arg == "--list-behaviors") {
       list_behaviors = true;
     } else if (arg == "--list-predicates") {
@@ -183,6 +187,14 @@ int main(int argc, char** argv) {
     }
     node->KeepPoseState(&pose_state);
   }
+  std::unique_ptr<dbhg::bus::auth::Session> auth;
+  if (!key.empty()) {
+    auth = dbhg::bus::auth::OpenOrExit(key, "ubf_controller",
+                                       config.mode == Mode::kLockstep
+                                           ? dbhg::bus::auth::CounterMode::kSequence
+                                           : dbhg::bus::auth::CounterMode::kClock);
+    node->Authenticate(auth.get());
+  }
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   // Configure is over: from here on nothing allocates.
@@ -216,5 +228,6 @@ int main(int argc, char** argv) {
                static_cast<long long>(c.ticks()), static_cast<long long>(lo.matches()),
                static_cast<long long>(lo.rejects()), static_cast<double>(c.tick_us_p50()),
                static_cast<double>(c.tick_us_p99()), static_cast<double>(c.tick_us_max()));
+  if (auth != nullptr) std::fputs(auth->Report().c_str(), stderr);
   return rc;
 }

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -20,6 +21,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "lcmtypes/bus/auth.h"
 #include "lcmtypes/bus/channels.h"
 #include "lcmtypes/bus/input_guard.h"
 #include "lcmtypes/bus/validate.h"
@@ -74,18 +76,28 @@ class Publisher {
                                          reserve_bytes));
   }
 
+  /// From now on every message carries the trailer of `signer` (auth.h; owned by the caller,
+  /// which keeps it alive). Configure time.
+  void Authenticate(auth::Signer* signer) {
+    signer_ = signer;
+    buffer_.resize(buffer_.size() + auth::kTrailerBytes);
+  }
+
   /// Encodes `msg` and publishes it. @return false when encoding or sending failed.
   bool Publish(const T& msg) noexcept {
     try {
       const int size = msg.getEncodedSize();
       if (size < 0) return Fail();
-      if (static_cast<std::size_t>(size) > buffer_.size()) {
+      const std::size_t room = signer_ != nullptr ? auth::kTrailerBytes : 0;
+      if (static_cast<std::size_t>(size) + room > buffer_.size()) {
         // Only variable-length types get here; the fixed-array types are sized exactly.
-        buffer_.resize(static_cast<std::size_t>(size));
+        buffer_.resize(static_cast<std::size_t>(size) + room);
         ++regrows_;
       }
       if (msg.encode(buffer_.data(), 0, size) != size) return Fail();
-      if (lcm_publish(lcm_, channel_, buffer_.data(), static_cast<unsigned>(size)) != 0) {
+      std::size_t total = static_cast<std::size_t>(size);
+      if (signer_ != nullptr) total += signer_->Sign(channel_, buffer_.data(), total);
+      if (lcm_publish(lcm_, channel_, buffer_.data(), static_cast<unsigned>(total)) != 0) {
         return Fail();
       }
       ++published_;
@@ -108,6 +120,7 @@ class Publisher {
   }
   lcm_t* lcm_;
   const char* channel_;
+  auth::Signer* signer_ = nullptr;
   std::vector<std::uint8_t> buffer_;
   std::uint64_t published_ = 0;
   std::uint64_t failures_ = 0;
@@ -167,7 +180,22 @@ class Subscriber {
   /// Replaces the clocks the stamp rule and the log read (tests).
   void SetClocks(InputClocks clocks) noexcept { clocks_ = clocks; }
 
-  /// Decodes and delivers one datagram; what the LCM handler does. Public for tests.
+  /// From now on a datagram is decoded only when `verifier` (auth.h; owned by the caller, which
+  /// keeps it alive) accepts its trailer; what it refuses it counts per reason. Configure time.
+  void Authenticate(auth::Verifier* verifier) noexcept { verifier_ = verifier; }
+  /// The verifier of Authenticate(), or nullptr.
+  const auth::Verifier* verifier() const noexcept { return verifier_; }
+
+  /// What the LCM handler does: the authentication check when there is one, then Receive().
+  void Deliver(const void* data, std::size_t size) noexcept {
+    if (verifier_ != nullptr &&
+        verifier_->Verify(channel_, data, &size) != auth::Verdict::kAccepted) {
+      return;
+    }
+    Receive(data, size);
+  }
+
+  /// Decodes and delivers one datagram (already authenticated). Public for tests.
   void Receive(const void* data, std::size_t size) noexcept {
     ++counters_.received;
     try {
@@ -207,13 +235,14 @@ class Subscriber {
 
  private:
   static void Dispatch(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* self) {
-    static_cast<Subscriber*>(self)->Receive(rbuf->data, rbuf->data_size);
+    static_cast<Subscriber*>(self)->Deliver(rbuf->data, rbuf->data_size);
   }
 
   lcm_t* lcm_;
   const char* channel_;
   OnMessage on_message_;
   OnReject on_reject_;
+  auth::Verifier* verifier_ = nullptr;
   std::unique_ptr<T> msg_;  // heap: some messages are tens of kilobytes
   lcm_subscription_t* subscription_ = nullptr;
   SubscriberCounters counters_;
@@ -230,6 +259,50 @@ class Subscriber {
 inline bool PublishRaw(Bus* bus, const char* channel, const void* data, std::size_t size) noexcept {
   return lcm_publish(bus->lcm(), channel, data, static_cast<unsigned>(size)) == 0;
 }
+
+/// Publishes bytes encoded elsewhere on one channel, with the trailer of a signer when it has
+/// one: the copy goes into a buffer allocated at construction, so publishing never allocates.
+class RawPublisher {
+ public:
+  /// `channel` must outlive the publisher; `capacity` is the largest message it sends.
+  RawPublisher(Bus* bus, const char* channel, std::size_t capacity)
+      : lcm_(bus->lcm()), channel_(channel), buffer_(capacity + auth::kTrailerBytes) {}
+
+  /// From now on every message carries the trailer of `signer` (owned by the caller, which
+  /// keeps it alive). Configure time.
+  void Authenticate(auth::Signer* signer) noexcept { signer_ = signer; }
+
+  /// @return false when `size` exceeds the capacity or LCM refused.
+  bool Publish(const void* data, std::size_t size) noexcept {
+    if (size + auth::kTrailerBytes > buffer_.size()) return Fail();
+    std::size_t total = size;
+    const void* out = data;
+    if (signer_ != nullptr) {
+      std::memcpy(buffer_.data(), data, size);
+      total += signer_->Sign(channel_, buffer_.data(), size);
+      out = buffer_.data();
+    }
+    if (lcm_publish(lcm_, channel_, out, static_cast<unsigned>(total)) != 0) return Fail();
+    ++published_;
+    return true;
+  }
+
+  const char* channel() const { return channel_; }
+  std::uint64_t published() const { return published_; }
+  std::uint64_t failures() const { return failures_; }
+
+ private:
+  bool Fail() noexcept {
+    ++failures_;
+    return false;
+  }
+  lcm_t* lcm_;
+  const char* channel_;
+  auth::Signer* signer_ = nullptr;
+  std::vector<std::uint8_t> buffer_;
+  std::uint64_t published_ = 0;
+  std::uint64_t failures_ = 0;
+};
 
 /// Copies a NUL-terminated name into a fixed int8 array of LCM (truncating, always terminated).
 template <std::size_t N>

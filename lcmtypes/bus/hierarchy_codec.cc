@@ -430,6 +430,7 @@ DecodeStatus DecodeHierarchy(const void* data, std::size_t size, HierarchyEnvelo
 HierarchySubscriber::HierarchySubscriber(Bus* bus, const char* channel, OnMessage on_message,
                                          OnReject on_reject)
     : lcm_(bus->lcm()),
+      channel_name_(channel),
       on_message_(std::move(on_message)),
       on_reject_(std::move(on_reject)),
       desc_(std::make_unique<core::HierarchyDescription>()) {
@@ -445,7 +446,15 @@ HierarchySubscriber::~HierarchySubscriber() {
 
 void HierarchySubscriber::Dispatch(const lcm_recv_buf_t* rbuf, const char* /*channel*/,
                                    void* self) {
-  static_cast<HierarchySubscriber*>(self)->Receive(rbuf->data, rbuf->data_size);
+  static_cast<HierarchySubscriber*>(self)->Deliver(rbuf->data, rbuf->data_size);
+}
+
+void HierarchySubscriber::Deliver(const void* data, std::size_t size) noexcept {
+  if (verifier_ != nullptr &&
+      verifier_->Verify(channel_name_, data, &size) != auth::Verdict::kAccepted) {
+    return;
+  }
+  Receive(data, size);
 }
 
 void HierarchySubscriber::Receive(const void* data, std::size_t size) noexcept {

@@ -82,13 +82,15 @@ DecodeStatus DecodeHierarchy(const void* data, std::size_t size, HierarchyEnvelo
 class HierarchyPublisher {
  public:
   HierarchyPublisher(Bus* bus, const char* channel)
-      : bus_(bus), channel_(channel), buffer_(kMaxHierarchyBytes) {}
+      : raw_(bus, channel, kMaxHierarchyBytes), buffer_(kMaxHierarchyBytes) {}
+  /// From now on every hierarchy carries the trailer of `signer` (auth.h). Configure time.
+  void Authenticate(auth::Signer* signer) noexcept { raw_.Authenticate(signer); }
   /// Encodes and publishes. @return false (with the reason in last_error()) when it did not fit
   /// or LCM refused. Allocation free.
   bool Publish(const HierarchyEnvelope& envelope, const core::HierarchyDescription& desc) noexcept {
     const std::size_t n = EncodeHierarchy(envelope, desc, buffer_.data(), buffer_.size(), &error_);
     if (n == 0) return false;
-    if (!PublishRaw(bus_, channel_, buffer_.data(), n)) {
+    if (!raw_.Publish(buffer_.data(), n)) {
       error_ = "lcm_publish failed";
       return false;
     }
@@ -96,12 +98,11 @@ class HierarchyPublisher {
     return true;
   }
   const char* last_error() const { return error_; }
-  /// Bytes of the last message published.
+  /// Bytes of the last message published (without an authentication trailer).
   std::size_t last_size() const { return last_size_; }
 
  private:
-  Bus* bus_;
-  const char* channel_;
+  RawPublisher raw_;
   std::vector<std::uint8_t> buffer_;
   const char* error_ = "";
   std::size_t last_size_ = 0;
@@ -123,19 +124,27 @@ class HierarchySubscriber {
   HierarchySubscriber& operator=(const HierarchySubscriber&) = delete;
 
   const SubscriberCounters& counters() const { return counters_; }
-  /// Decodes and delivers one datagram; what the LCM handler does. Public for tests.
+  /// From now on a datagram is decoded only when `verifier` (auth.h; owned by the caller, which
+  /// keeps it alive) accepts its trailer; what it refuses it counts per reason. Configure time.
+  void Authenticate(auth::Verifier* verifier) noexcept { verifier_ = verifier; }
+  const auth::Verifier* verifier() const noexcept { return verifier_; }
+  /// What the LCM handler does: the authentication check when there is one, then Receive().
+  void Deliver(const void* data, std::size_t size) noexcept;
+  /// Decodes and delivers one datagram (already authenticated). Public for tests.
   void Receive(const void* data, std::size_t size) noexcept;
 
  private:
   static void Dispatch(const lcm_recv_buf_t* rbuf, const char* channel, void* self);
 
   lcm_t* lcm_;
+  const char* channel_name_;  ///< must outlive the subscriber (the constants of channels.h)
   OnMessage on_message_;
   OnReject on_reject_;
   std::unique_ptr<core::HierarchyDescription> desc_;
   HierarchyEnvelope envelope_;
   core::BuildError error_;
   lcm_subscription_t* subscription_ = nullptr;
+  auth::Verifier* verifier_ = nullptr;
   SubscriberCounters counters_;
 };
 

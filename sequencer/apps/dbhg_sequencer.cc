@@ -18,7 +18,9 @@
 #include <string>
 #include <vector>
 
+#include "lcmtypes/bus/auth.h"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/hierarchy_codec.h"
 #include "lcmtypes/bus/lcm_log.h"
 #include "lcmtypes/bus/lockstep.h"
 #include "lcmtypes/bus/replay.h"
@@ -65,7 +67,8 @@ constexpr char kUsage[] =
     "  --id-base N             hierarchy and request ids start at N (+1000 x the first lockstep\n"
     "                          frame); default: the start time in microseconds (real time), 1\n"
     "                          (lockstep)\n"
-    "  --quiet                 no log lines on stdout (live only)\n";
+    "  --quiet                 no log lines on stdout (live only)\n"
+    DBHG_KEY_USAGE;
 
 [[noreturn]] void BadInput(const std::string& message) {
   std::cerr << "dbhg_sequencer: " << message << "\n(see dbhg_sequencer --help)\n";
@@ -93,12 +96,16 @@ std::int64_t MonotonicMicros() {
 class BusOutputs : public dbhg::sequencer::NodeOutputs {
  public:
   explicit BusOutputs(dbhg::bus::Bus* bus)
-      : bus_(bus),
+      : hierarchy_(bus, dbhg::bus::kChannelHierarchy, dbhg::bus::kMaxHierarchyBytes),
         devices_(bus, dbhg::bus::kChannelDeviceCmd),
         status_(bus, dbhg::bus::kChannelDbhgStatus) {}
+  /// UBF_HIERARCHY and P2AT_DEVICE_CMD carry `session`'s trailer (DBHG_STATUS stays plain).
+  void Authenticate(dbhg::bus::auth::Session* session) {
+    hierarchy_.Authenticate(session->MakeSigner());
+    devices_.Authenticate(session->MakeSigner());
+  }
   void Hierarchy(const std::vector<std::uint8_t>& bytes) override {
-    Count(dbhg::bus::PublishRaw(bus_, dbhg::bus::kChannelHierarchy, bytes.data(), bytes.size()),
-          "UBF_HIERARCHY");
+    Count(hierarchy_.Publish(bytes.data(), bytes.size()), "UBF_HIERARCHY");
   }
   void Devices(const dbhg::device_cmd_t& msg) override {
     Count(devices_.Publish(msg), "P2AT_DEVICE_CMD");
@@ -120,18 +127,26 @@ class BusOutputs : public dbhg::sequencer::NodeOutputs {
       std::cerr << "dbhg_sequencer: publishing " << channel << " failed\n";
     }
   }
-  dbhg::bus::Bus* bus_;
+  dbhg::bus::RawPublisher hierarchy_;
   dbhg::bus::Publisher<dbhg::device_cmd_t> devices_;
   dbhg::bus::Publisher<dbhg::dbhg_status_t> status_;
   int published_ = 0;
 };
 
 int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
-            const dbhg::sequencer::NodeOptions& options, bool quiet) {
+            const dbhg::sequencer::NodeOptions& options, bool quiet, const std::string& key) {
+  namespace auth = dbhg::bus::auth;
+  std::unique_ptr<auth::Session> session;
+  if (!key.empty()) {
+    session = auth::OpenOrExit(key, "dbhg_sequencer",
+                               options.lockstep ? auth::CounterMode::kSequence
+                                                : auth::CounterMode::kClock);
+  }
   std::string error;
   auto bus = dbhg::bus::Bus::Open(url, &error);
   if (!bus) BadInput(error);
   BusOutputs outputs(bus.get());
+  if (session) outputs.Authenticate(session.get());
   dbhg::sequencer::SequencerNode node(&library, options, &outputs, quiet ? nullptr : &std::cout);
 
   std::unique_ptr<dbhg::bus::LockstepParticipant> lockstep;
@@ -146,6 +161,7 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
   dbhg::sequencer::NodeSubscriptions subscriptions(bus.get(), &node, options.lockstep,
                                                    lockstep.get());
   node.SetStatusFill([&](dbhg::dbhg_status_t* m) { subscriptions.FillInputRejects(m); });
+  if (session) subscriptions.Authenticate(session.get());
 
   std::cerr << "dbhg_sequencer: " << library.behaviors.size() << " behaviors, on " << url << ", "
             << (options.lockstep ? "lockstep" : "real time");
@@ -168,6 +184,7 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
               << node.first_hierarchy_id() << ")";
   }
   std::cerr << "\n";
+  if (session) std::cerr << session->Report();
   return 0;
 }
 
@@ -309,6 +326,7 @@ int Main(int argc, char** argv) {
   ExecutiveOptions& options = node_options.executive;
   std::int64_t& status_period_us = node_options.status_period_us;
   bool quiet = false;
+  std::string key;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> std::string {
@@ -346,6 +364,8 @@ int Main(int argc, char** argv) {
       node_options.id_base = ParseLong(arg, value(), 1, 4'000'000'000'000'000'000L);
     } else if (arg == "--quiet") {
       quiet = true;
+    } else if (arg == "--key") {
+      key = value();
     } else {
       BadInput("unknown argument '" + arg + "'");
     }
@@ -390,7 +410,7 @@ int Main(int argc, char** argv) {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
-  return RunLive(library, url, node_options, quiet);
+  return RunLive(library, url, node_options, quiet, key);
 }
 
 int main(int argc, char** argv) {

@@ -223,6 +223,7 @@ inline std::unique_ptr<core::HierarchyDescription> FullHierarchy(std::int64_t se
   };
   for (int i = 0; i < core::kMaxNodes; ++i) {
     core::NodeDescription* n = d.nodes.emplace();
+    if (n == nullptr) break;  // never: the loop stops at the capacity
     n->kind = i == 0 ? core::NodeKind::kArbiter : core::NodeKind::kBehavior;
     n->parent = i == 0 ? -1 : 0;
     n->type.Assign(Name31(i == 0 ? "utility_fusion" : "around_obstacle", i));
@@ -241,6 +242,7 @@ inline std::unique_ptr<core::HierarchyDescription> FullHierarchy(std::int64_t se
   }
   for (int i = 0; i < core::kMaxConditions; ++i) {
     core::ConditionDescription* c = d.conditions.emplace();
+    if (c == nullptr) break;  // never: the loop stops at the capacity
     c->name.Assign(Name31("condition-", i));
     for (int k = 0; k < refs_each; ++k) param(i * refs_each + k + 1, &c->params);
   }

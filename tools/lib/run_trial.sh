@@ -4,20 +4,22 @@
 #   run_trial.sh --out DIR --world WORLD.yaml --plan PLAN.yaml --strategy S --seed N
 #                [--behaviors LIB.yaml]... [--realtime] [--until-delivered N] [--until-op NAME]
 #                [--until-sim-s T] [--timeout-s S] [--sim-arg ARG]... [--two-hosts] [--bridge]
-#                [--quiet] [--kill NAME@T] [--controller-arg ARG]...
+#                [--quiet] [--kill NAME@T] [--controller-arg ARG]... [--key FILE]
 # --kill NAME@T (lockstep): kill -9 NAME (controller, sequencer or deliberator) when the sim
 # clock reaches T s, then start it again with the same arguments (tools/lib/trial_kill.sh).
 # --two-hosts (inside tools/twohost-run): the robot's side (p2at_sim, ubf_controller and the
 # recorder) on host B, the sequencer and the deliberator on host A, across the impaired link.
 # --bridge (real time only): the simulator speaks P2OS and LMS200 on pseudo-terminals and
 # p2at_bridge puts it on the bus (tools/lib/bridge_trial.sh).
+# --key FILE: every process authenticates its commands with FILE (docs/SECURITY.md); in lockstep
+# the counters run 1, 2, 3, ... per channel, so the run stays byte-for-byte reproducible.
 # Logs of every process go to DIR/*.log; the deliberator's progress is echoed unless --quiet.
 set -euo pipefail
 [[ "${DBHG_NETNS:-}" == 1 ]] || { echo "run_trial.sh: run me through tools/netns-run" >&2; exit 2; }
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 out="" world="" plan="" strategy=none seed=1 realtime=0 quiet=0 timeout_s=300 two_hosts=0 bridge=0
-behaviors=() until_args=() sim_args=() controller_args=() kill_spec=""
+behaviors=() until_args=() sim_args=() controller_args=() kill_spec="" key_args=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --out) out=$2; shift 2 ;;
@@ -35,6 +37,7 @@ while [[ $# -gt 0 ]]; do
     --two-hosts) two_hosts=1; shift ;;
     --quiet) quiet=1; shift ;;
     --bridge) bridge=1; shift ;;
+    --key) key_args=(--key "$2"); shift 2 ;;
     *) echo "run_trial.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -102,13 +105,13 @@ start_controller() {  # with --kill, the controller keeps its pose correction in
   # An odometry jump of more than 0.5 m is a glitch the estimate does not follow (the P2AT
   # makes 0.07 m per message at most; docs/RELIABILITY.md).
   "${on_b[@]}" "${pin_rest[@]}" "$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" --max-odometry-step-m 0.5 \
-    "${controller_args[@]}" "${keep[@]}" >>"$out/controller.log" 2>&1 &
+    "${controller_args[@]}" "${keep[@]}" "${key_args[@]}" >>"$out/controller.log" 2>&1 &
 }
 start_sequencer() {
-  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" "${qmode[@]}" >>"$out/sequencer.log" 2>&1 &
+  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" "${qmode[@]}" "${key_args[@]}" >>"$out/sequencer.log" 2>&1 &
 }
 start_deliberator() {  # --quiet only; keeps where the mission stands in a state file
-  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
+  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" "${key_args[@]}" \
     --state-file "$out/deliberator.state" --json-summary "$out/deliberator.json" >>"$out/deliberator.log" 2>&1 &
 }
 : >"$out/controller.log"
@@ -129,7 +132,7 @@ if [[ $bridge == 1 ]]; then
   source "$(dirname "${BASH_SOURCE[0]}")/bridge_trial.sh"
   start_sim_and_bridge
 else
-  "${on_b[@]}" "${pin_sim[@]}" "$(exe p2at_sim)" --lcm-url "$url" --world "$world" --seed "$seed" "${mode[@]}" "${smode[@]}" "${sim_args[@]}" >"$out/sim.log" 2>&1 &
+  "${on_b[@]}" "${pin_sim[@]}" "$(exe p2at_sim)" --lcm-url "$url" --world "$world" --seed "$seed" "${mode[@]}" "${smode[@]}" "${sim_args[@]}" "${key_args[@]}" >"$out/sim.log" 2>&1 &
   pids+=($!)
 fi
 [[ $realtime == 1 ]] && sleep 0.3
@@ -140,10 +143,10 @@ if [[ -n "$kill_spec" ]]; then
   rm -f "$out/deliberator.state"
   start_deliberator
 elif [[ $quiet == 1 ]]; then
-  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
+  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" "${key_args[@]}" \
     --json-summary "$out/deliberator.json" >"$out/deliberator.log" 2>&1 &
 else
-  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
+  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" "${key_args[@]}" \
     --json-summary "$out/deliberator.json" > >(tee "$out/deliberator.log") 2>&1 &
 fi
 deliberator=$!
