@@ -106,6 +106,7 @@ const char* VerdictName(Verdict v) noexcept {
     case Verdict::kBadMac: return "bad mac";
     case Verdict::kReplay: return "replay";
     case Verdict::kStale: return "stale";
+    case Verdict::kDuplicate: return "duplicate";
   }
   return "?";
 }
@@ -195,14 +196,28 @@ const Key* KeyRing::Find(std::uint32_t id) const noexcept {
 }
 
 std::size_t Signer::Sign(const char* channel, std::uint8_t* data, std::size_t size) noexcept {
+  std::uint8_t* trailer = data + size;
+  if (counter_ > 0 && channel == last_channel_ && size == last_.size() &&
+      std::memcmp(data, last_.data(), size) == 0) {
+    std::memcpy(trailer, last_trailer_.data(), kTrailerBytes);
+    ++repeats_;
+    return kTrailerBytes;
+  }
   std::uint64_t next = counter_ + 1;
   if (mode_ == CounterMode::kClock) next = std::max(next, RealtimeUs());
   counter_ = next;
-  std::uint8_t* trailer = data + size;
   std::memcpy(trailer, kMagic, sizeof kMagic);
   PutU32(trailer + 4, key_.id);
   PutU64(trailer + 8, counter_);
   Mac(key_, channel, data, size, trailer, trailer + kHeadBytes);
+  last_channel_ = channel;
+  if (size <= last_.capacity()) {  // within the capacity reserved at construction: no allocation
+    last_.assign(data, data + size);
+    std::memcpy(last_trailer_.data(), trailer, kTrailerBytes);
+  } else {
+    last_.clear();
+    last_channel_ = nullptr;
+  }
   return kTrailerBytes;
 }
 
@@ -262,9 +277,17 @@ Verdict Verifier::Verify(const char* channel, const void* data, std::size_t* siz
   if (crypto_verify_32(mac, trailer + kHeadBytes) != 0)
     return reject(Verdict::kBadMac, &counters_.bad_mac);
   const std::uint64_t counter = GetU64(trailer + 8);
-  if (counter == slot->last) return reject(Verdict::kReplay, &counters_.replay);
+  if (counter == slot->last) {
+    if (std::memcmp(mac, slot->last_mac.data(), kMacBytes) == 0) {
+      ++counters_.duplicates;
+      last_ = Verdict::kDuplicate;
+      return Verdict::kDuplicate;
+    }
+    return reject(Verdict::kReplay, &counters_.replay);
+  }
   if (counter < slot->last) return reject(Verdict::kStale, &counters_.stale);
   slot->last = counter;
+  std::memcpy(slot->last_mac.data(), mac, kMacBytes);
   if (state_fd_ >= 0) {
     std::uint8_t state[kStateBytes] = {};
     for (std::size_t s = 0; s < slot_count_; ++s) {
@@ -326,6 +349,7 @@ std::string Session::Report() const {
         << c.rejected() << " (unauthenticated " << c.unauthenticated << ", wrong key id "
         << c.wrong_key_id << ", bad mac " << c.bad_mac << ", replay " << c.replay << ", stale "
         << c.stale << ")";
+    if (c.duplicates > 0) out << ", duplicates dropped " << c.duplicates;
     if (c.state_write_failures > 0) out << ", state file writes failed " << c.state_write_failures;
     out << "\n";
   }

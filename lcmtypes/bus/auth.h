@@ -55,7 +55,9 @@ enum class Verdict : std::uint8_t {
   kUnauthenticated,  ///< no trailer (too short or no magic)
   kWrongKeyId,       ///< a key id this process does not hold
   kBadMac,           ///< forged or altered
-  kReplay,           ///< the counter of the last accepted message again
+  kReplay,           ///< the counter of the last accepted message again, with another MAC
+  kDuplicate,        ///< the last accepted message again, byte for byte: dropped, not an attack
+                     ///< (a sender's retransmission, or a replay of it, which changes nothing)
   kStale,            ///< a counter below the last accepted (or below the floor of an earlier run)
 };
 const char* VerdictName(Verdict v) noexcept;
@@ -67,25 +69,40 @@ struct VerifierCounters {
   std::uint64_t bad_mac = 0;
   std::uint64_t replay = 0;
   std::uint64_t stale = 0;
+  std::uint64_t duplicates = 0;  ///< kDuplicate: dropped, not counted as rejected
   std::uint64_t state_write_failures = 0;  ///< accepted, but the state file was not updated
   std::uint64_t rejected() const noexcept {
     return unauthenticated + wrong_key_id + bad_mac + replay + stale;
   }
 };
 
-/// Appends trailers for one channel.
+/// Appends trailers for one channel. A message byte-identical to the one signed just before (a
+/// lockstep answer to a republished frame, a resent hierarchy) gets that message's trailer again,
+/// counter included: a retransmission is the same datagram, which a receiver takes for a
+/// duplicate (Verdict::kDuplicate), and a lockstep run stays byte-for-byte reproducible however
+/// often frames were republished.
 class Signer {
  public:
-  Signer(const Key& key, CounterMode mode) : key_(key), mode_(mode) {}
+  /// The largest message whose repetition is recognised (larger ones are always signed anew).
+  static constexpr std::size_t kMaxRepeatBytes = 65536;
+  Signer(const Key& key, CounterMode mode) : key_(key), mode_(mode) {
+    last_.reserve(kMaxRepeatBytes);
+  }
   /// Writes the trailer of `data[0, size)` for `channel` at `data + size` (kTrailerBytes must
-  /// fit there). @return kTrailerBytes.
+  /// fit there). @return kTrailerBytes. Allocation free.
   std::size_t Sign(const char* channel, std::uint8_t* data, std::size_t size) noexcept;
   std::uint64_t last_counter() const noexcept { return counter_; }
+  /// Messages that repeated the one before and got its trailer again.
+  std::uint64_t repeats() const noexcept { return repeats_; }
 
  private:
   Key key_;
   CounterMode mode_;
   std::uint64_t counter_ = 0;
+  std::uint64_t repeats_ = 0;
+  const char* last_channel_ = nullptr;
+  std::vector<std::uint8_t> last_;  ///< the last message signed (capacity kMaxRepeatBytes)
+  std::array<std::uint8_t, kTrailerBytes> last_trailer_{};
 };
 
 /// Checks trailers on one channel and keeps, per key id, the last counter accepted.
@@ -110,6 +127,7 @@ class Verifier {
   struct Slot {
     Key key;
     std::uint64_t last = 0;
+    std::array<std::uint8_t, kMacBytes> last_mac{};  ///< of the last accepted message
   };
   std::array<Slot, kMaxKeys> slots_{};
   std::size_t slot_count_ = 0;

@@ -306,11 +306,12 @@ void RunAllocationProof(bool authenticated) {
     const auto& c = auth->node_session->FindVerifier(bus::kChannelHierarchy)->counters();
     const auto n = static_cast<std::uint64_t>(next_message);
     // Every genuine hierarchy accepted, every forgery refused for its reason (a replay is of the
-    // last hierarchy captured: the last accepted, a replay, or an older one, stale).
+    // last hierarchy captured: the last accepted again, dropped as a duplicate, or an older one,
+    // stale).
     CHECK(c.accepted == n);
     CHECK(c.wrong_key_id == n);
     CHECK(c.unauthenticated == n);
-    CHECK(c.replay + c.stale >= n - 2);
+    CHECK(c.duplicates + c.replay + c.stale >= n - 2);
     CHECK(c.bad_mac == 0);
     CHECK(c.state_write_failures == 0);
     const auto& cmds = auth->sim_session->FindVerifier(bus::kChannelCmd)->counters();

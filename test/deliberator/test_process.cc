@@ -135,8 +135,12 @@ class FakeSequencer {
     auto next = std::chrono::steady_clock::now();
     while (std::chrono::steady_clock::now() < deadline && !child->Poll()) {
       bus_->Handle(5);
-      if (std::chrono::steady_clock::now() >= next) {
-        next += std::chrono::milliseconds(20);
+      const auto now = std::chrono::steady_clock::now();
+      if (now >= next) {
+        // From now, not from the last deadline: after a stall of this process (a loaded
+        // machine) no burst of statuses races the fake clock past the deliberator's timeouts
+        // before its OP has even been read.
+        next = now + std::chrono::milliseconds(20);
         Publish();
       }
     }

@@ -122,18 +122,28 @@ TEST_CASE("forged, altered, replayed, stale, wrong-key and plain messages are re
   REQUIRE(verifier->Verify(ch, first.data(), &size) == auth::Verdict::kAccepted);
   CHECK(size == first.size() - auth::kTrailerBytes);  // the trailer is cut off
 
-  CHECK(Check(verifier.get(), ch, first) == auth::Verdict::kReplay);
+  // The same datagram again (a retransmission, or its replay): dropped as a duplicate.
+  CHECK(Check(verifier.get(), ch, first) == auth::Verdict::kDuplicate);
+  // Its counter under another message (a signer that lost its counter, or a forger who cannot
+  // make the MAC): a replay.
+  auth::Signer restarted(ring.keys[0], auth::CounterMode::kSequence);
+  msg.hierarchy_id += 1;
+  CHECK(Check(verifier.get(), ch, Signed(&restarted, ch, msg)) == auth::Verdict::kReplay);
   auto second = Signed(&signer, ch, msg);
+  msg.hierarchy_id += 1;
   auto third = Signed(&signer, ch, msg);
   CHECK(Check(verifier.get(), ch, third) == auth::Verdict::kAccepted);
   CHECK(Check(verifier.get(), ch, second) == auth::Verdict::kStale);  // older than the last
 
+  msg.hierarchy_id += 1;
   auto altered = Signed(&signer, ch, msg);
   altered[100] ^= 0x01;
   CHECK(Check(verifier.get(), ch, altered) == auth::Verdict::kBadMac);
+  msg.hierarchy_id += 1;
   auto bumped = Signed(&signer, ch, msg);
   bumped[bumped.size() - auth::kTrailerBytes + 15] ^= 0x40;  // the counter, raised by a forger
   CHECK(Check(verifier.get(), ch, bumped) == auth::Verdict::kBadMac);
+  msg.hierarchy_id += 1;
   CHECK(Check(verifier.get(), dbhg::bus::kChannelOp, Signed(&signer, ch, msg)) ==
         auth::Verdict::kBadMac);  // moved to another channel
   CHECK(Check(verifier.get(), ch, Signed(&forger, ch, msg)) == auth::Verdict::kBadMac);
@@ -145,15 +155,36 @@ TEST_CASE("forged, altered, replayed, stale, wrong-key and plain messages are re
   CHECK(Check(verifier.get(), ch, {1, 2, 3}) == auth::Verdict::kUnauthenticated);
 
   // The rejections did not move the counter: the next genuine message passes.
+  msg.hierarchy_id += 1;
   CHECK(Check(verifier.get(), ch, Signed(&signer, ch, msg)) == auth::Verdict::kAccepted);
   const auto& c = verifier->counters();
   CHECK(c.accepted == 3);
+  CHECK(c.duplicates == 1);
   CHECK(c.replay == 1);
   CHECK(c.stale == 1);
   CHECK(c.bad_mac == 4);
   CHECK(c.wrong_key_id == 1);
   CHECK(c.unauthenticated == 2);
   CHECK(c.rejected() == 9);
+}
+
+TEST_CASE("a message repeated byte for byte gets the same trailer; any change a new counter",
+          "[auth]") {
+  const auth::KeyRing ring = Ring("key 7 " + std::string(kSecretA) + "\n");
+  auth::Signer signer(ring.keys[0], auth::CounterMode::kSequence);
+  dbhg::cmd_t cmd;
+  dbhg::samples::Fill(&cmd);
+  const char* ch = dbhg::bus::kChannelCmd;
+  const auto a = Signed(&signer, ch, cmd);
+  const auto again = Signed(&signer, ch, cmd);  // a lockstep answer to a republished frame
+  CHECK(again == a);
+  CHECK(signer.last_counter() == 1);
+  CHECK(signer.repeats() == 1);
+  cmd.velocity_m_s += 0.01;
+  const auto b = Signed(&signer, ch, cmd);
+  CHECK(signer.last_counter() == 2);
+  CHECK(Signed(&signer, dbhg::bus::kChannelOp, cmd) != b);  // another channel: signed anew
+  CHECK(signer.last_counter() == 3);
 }
 
 TEST_CASE("a rotated key ring verifies either key, each with its own counter", "[auth]") {
@@ -167,7 +198,11 @@ TEST_CASE("a rotated key ring verifies either key, each with its own counter", "
   dbhg::op_t op;
   dbhg::samples::Fill(&op);
   const char* ch = dbhg::bus::kChannelOp;
-  for (int i = 0; i < 3; ++i) (void)Signed(&new_sender, ch, op);  // new_sender ahead: 4
+  for (int i = 0; i < 3; ++i) {  // new_sender ahead: 4
+    op.op_id += 1;
+    (void)Signed(&new_sender, ch, op);
+  }
+  op.op_id += 1;
   CHECK(Check(verifier.get(), ch, Signed(&new_sender, ch, op)) == auth::Verdict::kAccepted);
   CHECK(Check(verifier.get(), ch, Signed(&old_sender, ch, op)) == auth::Verdict::kAccepted);
   CHECK(new_sender.last_counter() == 4);
@@ -187,6 +222,7 @@ TEST_CASE("clock counters grow past the wall clock and a receiver's floor surviv
   const auto early = Signed(&sender, ch, cmd);
   const std::uint64_t c1 = sender.last_counter();
   CHECK(c1 > 1'700'000'000'000'000ull);  // microseconds since 1970, after 2023
+  cmd.header.utime += 100'000;
   const auto late = Signed(&sender, ch, cmd);
   CHECK(sender.last_counter() > c1);
   // A sender restarted: a fresh Signer starts from the clock, above every counter before.
