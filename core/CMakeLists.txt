@@ -11,4 +11,5 @@ target_include_directories(dbhg_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dbhg_core PUBLIC Eigen3::Eigen)
 dbhg_target_warnings(dbhg_core)
 
+add_subdirectory(perception)
 add_subdirectory(controller)

@@ -10,8 +10,8 @@
 #include <cstdint>
 
 #include "core/controller/frontier.h"
-#include "core/controller/laser_odometry.h"
 #include "core/hierarchy.h"
+#include "core/perception/laser_odometry.h"
 #include "core/registry.h"
 #include "core/state.h"
 #include "dbhg/blobs_t.hpp"
@@ -27,6 +27,9 @@
 #include "lcmtypes/bus/hierarchy_codec.h"
 
 namespace dbhg::controller {
+
+using perception::LaserOdometry;
+using perception::LaserOdometryConfig;
 
 enum class Mode : std::uint8_t { kRealtime = 0, kLockstep = 1 };
 

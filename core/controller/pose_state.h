@@ -1,7 +1,7 @@
 #pragma once
 
 // ubf_controller --state-file PATH: the laser odometry's correction (estimate = correction x
-// odometry, core/controller/laser_odometry.h), saved at every status the controller publishes
+// odometry, core/perception/laser_odometry.h), saved at every status the controller publishes
 // and loaded when it starts, so that a controller killed and started again keeps its pose
 // estimate instead of falling back to the raw odometry (which had drifted by up to a metre in
 // the fault trials, docs/RELIABILITY.md). The visit grid and the keyframe are not kept.

@@ -142,7 +142,7 @@ MatchTimes MeasureScanMatch(int repeats) {
   std::vector<double> us;
   MatchTimes m;
   for (int r = 0; r < repeats; ++r) {
-    auto lo = std::make_unique<dbhg::controller::LaserOdometry>();
+    auto lo = std::make_unique<dbhg::perception::LaserOdometry>();
     dbhg::core::Pose2 odometry = path.front();
     for (std::size_t k = 0; k < path.size(); ++k) {
       if (k > 0) {

@@ -2,7 +2,7 @@
 // odometry along a featureless corridor, passes the odometry through without scans; and the
 // controller's visit grid, marked at the corrected pose, outlives a hierarchy.
 
-#include "core/controller/laser_odometry.h"
+#include "core/perception/laser_odometry.h"
 
 #include <catch2/catch.hpp>
 #include <unistd.h>
@@ -22,9 +22,9 @@
 namespace dbhg::test {
 namespace {
 
-using controller::Compose;
-using controller::Invert;
-using controller::LaserOdometry;
+using perception::Compose;
+using perception::Invert;
+using perception::LaserOdometry;
 using laser_scene::kPi;
 using laser_scene::Loop;
 using laser_scene::Room;
@@ -185,7 +185,7 @@ TEST_CASE("FindFrontier leads out through the doorway, and finds none in a close
 
 
 TEST_CASE("LaserOdometry does not follow an odometry jump no wheel could make", "[laser_odometry]") {
-  controller::LaserOdometryConfig config;
+  perception::LaserOdometryConfig config;
   config.max_odometry_step_m = 0.5;
   LaserOdometry lo(config);
   core::Pose2 odometry{0.0, 0.0, 0.3};
@@ -204,7 +204,7 @@ TEST_CASE("LaserOdometry does not follow an odometry jump no wheel could make", 
   CHECK(estimate.x_m == Approx(39 * 0.05 * std::cos(0.3)).margin(1e-9));
   CHECK(estimate.y_m == Approx(39 * 0.05 * std::sin(0.3)).margin(1e-9));
 
-  controller::LaserOdometryConfig follow;
+  perception::LaserOdometryConfig follow;
   follow.max_odometry_step_m = 0.0;
   LaserOdometry plain(follow);
   plain.Correct(core::Pose2{0.0, 0.0, 0.0});

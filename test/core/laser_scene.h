@@ -7,12 +7,12 @@
 #include <cmath>
 #include <vector>
 
-#include "core/controller/laser_odometry.h"
+#include "core/perception/laser_odometry.h"
 #include "core/state.h"
 
 namespace dbhg::test::laser_scene {
 
-using controller::Compose;
+using perception::Compose;
 
 constexpr double kPi = 3.14159265358979323846;
 

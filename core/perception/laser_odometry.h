@@ -24,9 +24,10 @@
 #include <array>
 #include <cstdint>
 
+#include "core/perception/scan_map.h"
 #include "core/state.h"
 
-namespace dbhg::controller {
+namespace dbhg::perception {
 
 struct LaserOdometryConfig {
   bool enabled = true;
@@ -46,11 +47,17 @@ struct LaserOdometryConfig {
   /// tests' scripted odometry jumps on purpose): follow everything. ubf_controller
   /// --max-odometry-step-m; tools/lib/run_trial.sh gives 0.5.
   double max_odometry_step_m = 0.0;
+  /// Each scan is also matched against the map of every scan so far (core/perception/
+  /// scan_map.h), from the keyframe match's result, and then inserted into it at the pose
+  /// found: the estimate does not drift on ground seen before. false: keyframe matching only.
+  bool scan_to_map = true;
+  ScanMapConfig map;
 };
 
 class LaserOdometry {
  public:
-  explicit LaserOdometry(const LaserOdometryConfig& config = {}) noexcept : config_(config) {}
+  explicit LaserOdometry(const LaserOdometryConfig& config = {}) noexcept
+      : config_(config), map_(config.map) {}
 
   /// A raw odometry pose arrives: remembers it and returns the corrected pose.
   core::Pose2 Correct(const core::Pose2& odometry) noexcept;
@@ -70,6 +77,10 @@ class LaserOdometry {
 
   const LaserOdometryConfig& config() const noexcept { return config_; }
   std::int64_t matches() const noexcept { return matches_; }
+  /// Scans the map matched (scan_to_map) and the ones it refused.
+  std::int64_t map_matches() const noexcept { return map_matches_; }
+  std::int64_t map_rejects() const noexcept { return map_rejects_; }
+  const ScanMap& map() const noexcept { return map_; }
   std::int64_t rejects() const noexcept { return rejects_; }
   /// Odometry messages whose jump the estimate did not follow (max_odometry_step_m).
   std::int64_t odometry_jumps() const noexcept { return odometry_jumps_; }
@@ -120,6 +131,10 @@ class LaserOdometry {
 
   std::int64_t matches_ = 0;
   std::int64_t rejects_ = 0;
+
+  ScanMap map_;
+  std::int64_t map_matches_ = 0;
+  std::int64_t map_rejects_ = 0;
 };
 
 /// a * b for rigid transforms written as poses (b expressed in a's frame).
@@ -127,4 +142,4 @@ core::Pose2 Compose(const core::Pose2& a, const core::Pose2& b) noexcept;
 /// The inverse transform.
 core::Pose2 Invert(const core::Pose2& a) noexcept;
 
-}  // namespace dbhg::controller
+}  // namespace dbhg::perception

@@ -1,9 +1,9 @@
-#include "core/controller/laser_odometry.h"
+#include "core/perception/laser_odometry.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace dbhg::controller {
+namespace dbhg::perception {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -78,6 +78,7 @@ core::Pose2 Invert(const core::Pose2& a) noexcept {
 
 void LaserOdometry::Reset() noexcept {
   correction_ = core::Pose2{};
+  map_.Clear();
   have_odometry_ = false;
   have_keyframe_ = false;
   last_scan_us_ = -1;
@@ -249,6 +250,19 @@ bool LaserOdometry::OnScan(const core::LaserData& laser, std::int64_t stamp_us) 
   const bool fresh = last_scan_us_ >= 0 && stamp_us - last_scan_us_ <= config_.max_gap_us;
   last_scan_us_ = stamp_us;
   if (!same_geometry || !fresh) {
+    // The first scan starts the map; after a gap (the laser off a while) the map is tried from
+    // the odometry's estimate, and the keyframe starts again from wherever that leaves it.
+    if (config_.scan_to_map) {
+      const core::Pose2 estimate = Compose(correction_, odometry_);
+      ScanMatch m;
+      if (!map_.anchored()) {
+        map_.Insert(laser, estimate);
+      } else if (map_.Match(laser, estimate, &m)) {
+        ++map_matches_;
+        correction_ = Compose(m.pose, Invert(odometry_));
+        map_.Insert(laser, m.pose);
+      }
+    }
     SetKeyframe(laser, stamp_us);
     return false;
   }
@@ -264,6 +278,24 @@ bool LaserOdometry::OnScan(const core::LaserData& laser, std::int64_t stamp_us) 
     ++rejects_;
     relative = guess;
   }
+  if (config_.scan_to_map) {
+    // Against the map, from the estimate as the keyframe match (or the odometry) left it. The
+    // keyframe's estimate moves with the result, so that the next keyframe match continues
+    // from the map's pose rather than pulling back to its own.
+    const core::Pose2 estimate = Compose(correction_, odometry_);
+    ScanMatch m;
+    if (map_.Match(laser, estimate, &m)) {
+      ++map_matches_;
+      correction_ = Compose(m.pose, Invert(odometry_));
+      keyframe_estimate_ = Compose(m.pose, Invert(relative));
+      map_.Insert(laser, m.pose);
+    } else {
+      ++map_rejects_;
+      // Ground the map has not seen yet (too few points on it): the scan extends the map from
+      // the keyframe match's pose. A scan that neither match accepted is not inserted.
+      if (ok && m.points < config_.map.min_points) map_.Insert(laser, estimate);
+    }
+  }
   if (!ok || std::hypot(relative.x_m, relative.y_m) >= config_.keyframe_distance_m ||
       std::abs(relative.theta_rad) >= config_.keyframe_angle_rad) {
     SetKeyframe(laser, stamp_us);
@@ -271,4 +303,4 @@ bool LaserOdometry::OnScan(const core::LaserData& laser, std::int64_t stamp_us) 
   return ok;
 }
 
-}  // namespace dbhg::controller
+}  // namespace dbhg::perception
