@@ -100,14 +100,25 @@ void ScanMap::Insert(const core::LaserData& laser, const core::Pose2& pose) noex
   const double s = std::sin(pose.theta_rad);
   const int n = std::clamp(laser.count, 0, core::LaserData::kCapacity);
   const double max2 = config_.max_insert_range_m * config_.max_insert_range_m;
+  // Only returns on ground the map does not hold yet are splatted, judged against the map as it
+  // was before this scan: a surface is mapped once, from the first view of it, and a later view
+  // that is a few centimetres off (the estimate's own error) does not widen it. A map that took
+  // every view would grow a plateau as wide as the drift, on which any pose fits, and follow it.
+  std::size_t fresh = 0;
   for (int i = 0; i < n; i += std::max(1, config_.stride)) {
     if (!ValidRange(laser, i)) continue;
     double px = 0.0;
     double py = 0.0;
     Point(laser, i, &px, &py);
     if (px * px + py * py > max2) continue;
-    Splat(pose.x_m + c * px - s * py, pose.y_m + s * px + c * py);
+    const double wx = pose.x_m + c * px - s * py;
+    const double wy = pose.y_m + s * px + c * py;
+    if (Likelihood(wx, wy) >= config_.mapped_likelihood) continue;
+    fresh_x_[fresh] = wx;
+    fresh_y_[fresh] = wy;
+    ++fresh;
   }
+  for (std::size_t k = 0; k < fresh; ++k) Splat(fresh_x_[k], fresh_y_[k]);
 }
 
 double ScanMap::Sample(double x_m, double y_m, double* gx, double* gy) const noexcept {

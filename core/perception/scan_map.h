@@ -9,8 +9,9 @@
 //
 // The map is a likelihood field: each return splats exp(-d^2 / 2 sigma^2) (d: distance to the
 // return, sigma 6 cm, out to 3 cells) into the cells around it, keeping the larger value, so the
-// field is smooth, has a gradient up to 15 cm from a wall, and a surface seen many times is
-// no wider than one seen once. A match is Gauss-Newton on sum (1 - M(T p))^2 over the scan's
+// field is smooth and has a gradient up to 15 cm from a wall. A surface is mapped from its first
+// view only (a return within about 10 cm of a mapped one is not inserted), so that it stays as
+// thin as one view made it and the map does not follow the estimate's drift. A match is Gauss-Newton on sum (1 - M(T p))^2 over the scan's
 // points p (bilinear M), with a prior on the guess so that the solution stays defined along a
 // featureless corridor (as Hector mapping's, without its pyramid: the guess comes from the
 // keyframe match and is within centimetres). Fixed memory (one byte per cell, 256 KiB), no
@@ -37,6 +38,9 @@ struct ScanMapConfig {
   int min_points = 30;               ///< points that land on mapped ground (M > 0.05)
   double min_fit = 0.55;             ///< mean M over those points to accept
   double max_insert_range_m = 7.0;   ///< returns further away are not inserted (noisier)
+  /// A return where the map already has this likelihood (within about 10 cm of a mapped
+  /// return) is not inserted again.
+  double mapped_likelihood = 0.25;
 };
 
 struct ScanMatch {
@@ -85,6 +89,8 @@ class ScanMap {
   /// exp(-d^2 / 2 sigma^2) * 255 over d^2 in [0, kSplatReach^2], kTable steps: no exp per cell.
   static constexpr int kTable = 256;
   std::array<std::uint8_t, kTable> splat_{};
+  std::array<double, core::LaserData::kCapacity> fresh_x_{};  ///< Insert()'s new returns
+  std::array<double, core::LaserData::kCapacity> fresh_y_{};
   double splat_scale_ = 0.0;  ///< table index per m^2
   bool splat_ready_ = false;
 };
