@@ -68,11 +68,14 @@ double AroundObstacle::DoTick(const core::State& state, core::Action* action) no
     return 0.0;
   }
   const double gap = PathGapM(state, config_.sensor, config_.side_margin_m, config_.clear_m);
-  // Closest return ahead of the flank line (bearings within +-100 deg), from the flank.
+  // Closest return ahead of the flank line (bearings within +-100 deg), from the flank; and the
+  // closest return at all, from the circle the body's corners sweep in a turn in place.
   double side_m = kInf;
   double side_sign = 0.0;
+  double swing_m = kInf;
   ForEachReturn(state, config_.sensor, [&](double x, double y) {
     const double r = std::sqrt(x * x + y * y);
+    swing_m = std::min(swing_m, r - kSwingRadiusM);
     // |bearing| <= kSideLimitRad, as a comparison: cos is decreasing on [0, pi].
     if (x < r * kCosSideLimit) return;
     const double d = r - kHalfWidthM;
@@ -94,6 +97,15 @@ double AroundObstacle::DoTick(const core::State& state, core::Action* action) no
   }
   if (!active_) {
     if (!(gap < config_.threshold_m)) return 0.0;
+    // A robot that is not driving forward hits nothing along its projected path: turning in
+    // place (a goal behavior aligning its heading, or turning before it drives) only its swing
+    // circle can touch. So it enters its context then only for a return inside the swing
+    // circle plus side_margin_m, or on the path within stop_m; otherwise the goal behavior's
+    // turn stands, and the path ahead is judged once the robot moves along it
+    // (docs/BEHAVIORS.md, "Turning in place near a wall").
+    const bool driving = !state.Has(core::DataSource::kOdometry) ||
+                         state.odometry.velocity_m_s > kMovingVelocityM_S;
+    if (!driving && !(swing_m < config_.side_margin_m) && !(gap < config_.stop_m)) return 0.0;
     active_ = true;
     episode_since_us_ = state.now_us;
     clear_since_valid_ = false;

@@ -11,7 +11,9 @@
 namespace dbhg::behaviors {
 
 /// AroundObstacle / LaserAroundObstacle: votes `vote_close` (4 sonar, 7 laser) from the moment a
-/// return enters the projected path closer than threshold_m (threshold-min) until it has moved
+/// return enters the projected path closer than threshold_m (threshold-min; while the robot is
+/// not driving forward, only a return inside the circle its corners sweep plus side_margin_m, or
+/// on the path within stop_m: docs/BEHAVIORS.md, "Turning in place near a wall") until it has moved
 /// to where nothing is close, 0 otherwise. While the path is obstructed within clear_m it turns
 /// towards the more open side (latched for the episode, so it does not dither) and slows down,
 /// with no forward motion inside stop_m. Once the path is clear it drives on, steering off the

@@ -13,20 +13,27 @@ namespace {
 
 const core::Pose2 kOrigin{0.0, 0.0, 0.0};
 
+// The robot driving forward at 0.3 m/s (the odometry's measured velocity): the avoider judges
+// the projected path. Standing or turning in place, only the swing circle (see the test below).
+core::State Driving(core::State s) {
+  s.odometry.velocity_m_s = 0.3;
+  return s;
+}
+
 TEST_CASE("LaserAroundObstacle votes 0 in free space and 7 with an obstacle in the projected path", "[avoid]") {
   AroundObstacle b;
   REQUIRE(b.Configure(P({{"threshold_m", 0.6}, {"vote_close", 7}}, {{"sensor", "laser"}})).ok());
   b.Reset();
 
   const Scene free;
-  TickResult r = TickOnce(&b, free.Render(kOrigin));
+  TickResult r = TickOnce(&b, Driving(free.Render(kOrigin)));
   CHECK(r.vote == 0.0);
   CHECK(r.action.empty());
 
   // A post 0.4 m ahead of the bumper, a little left of the centre line.
   Scene post;
   post.AddPost(kReach + 0.4 + 0.1, 0.08, 0.1);
-  r = TickOnce(&b, post.Render(kOrigin));
+  r = TickOnce(&b, Driving(post.Render(kOrigin)));
   CHECK(r.vote == 7.0);
   CHECK(r.action.rotation_velocity_rad_s() < -0.3);  // steers right, away from it
   CHECK(r.action.velocity_m_s() < 0.3);
@@ -37,7 +44,7 @@ TEST_CASE("LaserAroundObstacle votes 0 in free space and 7 with an obstacle in t
   REQUIRE(fresh.Configure(P({}, {{"sensor", "laser"}})).ok());
   Scene side;
   side.AddPost(0.6, 0.7, 0.1);
-  CHECK(TickOnce(&fresh, side.Render(kOrigin)).vote == 0.0);
+  CHECK(TickOnce(&fresh, Driving(side.Render(kOrigin))).vote == 0.0);
 }
 
 TEST_CASE("AroundObstacle keeps its vote until the path is clear for clear_m (hysteresis)", "[avoid]") {
@@ -45,22 +52,22 @@ TEST_CASE("AroundObstacle keeps its vote until the path is clear for clear_m (hy
   REQUIRE(b.Configure(P({{"threshold_m", 0.6}, {"clear_m", 0.9}}, {{"sensor", "laser"}})).ok());
   Scene close;
   close.AddPost(kReach + 0.5 + 0.1, -0.05, 0.1);
-  CHECK(TickOnce(&b, close.Render(kOrigin)).vote == 7.0);
+  CHECK(TickOnce(&b, Driving(close.Render(kOrigin))).vote == 7.0);
   Scene mid;  // gap 0.75: beyond the threshold, inside clear_m
   mid.AddPost(kReach + 0.75 + 0.1, -0.05, 0.1);
-  const TickResult r = TickOnce(&b, mid.Render(kOrigin));
+  const TickResult r = TickOnce(&b, Driving(mid.Render(kOrigin)));
   CHECK(r.vote == 7.0);
   CHECK(r.action.rotation_velocity_rad_s() > 0.0);  // same direction as it chose: left
   // Path clear: it moves on at least escape_min_m (0.25 m) before leaving its context.
-  TickResult on = TickOnce(&b, Scene().Render(kOrigin));
+  TickResult on = TickOnce(&b, Driving(Scene().Render(kOrigin)));
   CHECK(on.vote == 7.0);
   CHECK(on.action.velocity_m_s() > 0.2);
-  CHECK(TickOnce(&b, Scene().Render({0.15, 0.0, 0.0})).vote == 7.0);
-  CHECK(TickOnce(&b, Scene().Render({0.3, 0.0, 0.0})).vote == 0.0);
+  CHECK(TickOnce(&b, Driving(Scene().Render({0.15, 0.0, 0.0}))).vote == 7.0);
+  CHECK(TickOnce(&b, Driving(Scene().Render({0.3, 0.0, 0.0}))).vote == 0.0);
   // Fresh, the same mid distance is not close.
   AroundObstacle fresh;
   REQUIRE(fresh.Configure(P({{"threshold_m", 0.6}, {"clear_m", 0.9}}, {{"sensor", "laser"}})).ok());
-  CHECK(TickOnce(&fresh, mid.Render(kOrigin)).vote == 0.0);
+  CHECK(TickOnce(&fresh, Driving(mid.Render(kOrigin))).vote == 0.0);
 }
 
 TEST_CASE("AroundObstacle in a place with no open side yields to the goal's behaviors after episode_s", "[avoid]") {
@@ -72,20 +79,20 @@ TEST_CASE("AroundObstacle in a place with no open side yields to the goal's beha
   confined.AddPost(kReach + 0.4 + 0.1, 0.0, 0.1);
   std::int64_t now = 1000000;
   int voting = 0;
-  for (; now < 1000000 + 4000000; now += 100000) voting += TickOnce(&b, confined.Render(kOrigin, now)).vote > 0.0 ? 1 : 0;
+  for (; now < 1000000 + 4000000; now += 100000) voting += TickOnce(&b, Driving(confined.Render(kOrigin, now))).vote > 0.0 ? 1 : 0;
   CHECK(voting == 40);  // the whole episode
-  CHECK(TickOnce(&b, confined.Render(kOrigin, now)).vote == 0.0);  // episode_s over
+  CHECK(TickOnce(&b, Driving(confined.Render(kOrigin, now))).vote == 0.0);  // episode_s over
   for (now += 100000; now < 1000000 + 5900000; now += 100000) {
-    CHECK(TickOnce(&b, confined.Render(kOrigin, now)).vote == 0.0);  // yielding
+    CHECK(TickOnce(&b, Driving(confined.Render(kOrigin, now))).vote == 0.0);  // yielding
   }
   now = 1000000 + 6100000;
-  CHECK(TickOnce(&b, confined.Render(kOrigin, now)).vote == 7.0);  // yield_s over: a new episode
+  CHECK(TickOnce(&b, Driving(confined.Render(kOrigin, now))).vote == 7.0);  // yield_s over: a new episode
   // While yielding, something about to be hit (inside stop_m, 0.2 m) starts a new episode.
-  for (now += 100000; now < 1000000 + 10200000; now += 100000) TickOnce(&b, confined.Render(kOrigin, now));
-  REQUIRE(TickOnce(&b, confined.Render(kOrigin, now)).vote == 0.0);
+  for (now += 100000; now < 1000000 + 10200000; now += 100000) TickOnce(&b, Driving(confined.Render(kOrigin, now)));
+  REQUIRE(TickOnce(&b, Driving(confined.Render(kOrigin, now))).vote == 0.0);
   Scene touching;
   touching.AddPost(kReach + 0.1 + 0.1, 0.0, 0.1);
-  CHECK(TickOnce(&b, touching.Render(kOrigin, now + 100000)).vote == 7.0);
+  CHECK(TickOnce(&b, Driving(touching.Render(kOrigin, now + 100000))).vote == 7.0);
 }
 
 TEST_CASE("SonarAroundObstacle votes 0 or 4 from the sonar ring and turns to the open side", "[avoid]") {
@@ -94,7 +101,7 @@ TEST_CASE("SonarAroundObstacle votes 0 or 4 from the sonar ring and turns to the
   // Wall ahead at 0.45 m, and a wall on the right: the open side is left.
   Scene s;
   s.Wall(kReach + 0.45, -3.0, kReach + 0.45, 3.0).Wall(-3.0, -0.6, 3.0, -0.6);
-  TickResult r = TickOnce(&b, s.Render(kOrigin));
+  TickResult r = TickOnce(&b, Driving(s.Render(kOrigin)));
   CHECK(r.vote == 4.0);
   CHECK(r.action.rotation_velocity_rad_s() > 0.3);
   // Only sonar counts: a laser-only obstacle is invisible to it.
@@ -103,6 +110,34 @@ TEST_CASE("SonarAroundObstacle votes 0 or 4 from the sonar ring and turns to the
   core::State only_laser = s.Render(kOrigin);
   only_laser.sonar = core::SonarData{};
   CHECK(TickOnce(&fresh, only_laser).vote == 0.0);
+}
+
+TEST_CASE("AroundObstacle, turning in place, takes over only for what its corners would sweep", "[avoid]") {
+  // Standing (measured velocity 0): a wall 0.4 m ahead of the bumper is not hit by a turn in
+  // place, so the goal behavior's turn stands; driving towards it, the same wall is avoided.
+  Scene wall;
+  wall.Wall(kReach + 0.4, -3.0, kReach + 0.4, 3.0);
+  for (const char* sensor : {"laser", "sonar"}) {
+    INFO(sensor);
+    AroundObstacle standing;
+    REQUIRE(standing.Configure(P({}, {{"sensor", sensor}})).ok());
+    CHECK(TickOnce(&standing, wall.Render(kOrigin)).vote == 0.0);
+    AroundObstacle driving;
+    REQUIRE(driving.Configure(P({}, {{"sensor", sensor}})).ok());
+    CHECK(TickOnce(&driving, Driving(wall.Render(kOrigin))).vote > 0.0);
+  }
+  // A post inside the swing circle (0.40 m from the centre, at the front-left corner's bearing),
+  // or on the path within stop_m, is taken over for even standing.
+  AroundObstacle corner;
+  REQUIRE(corner.Configure(P({}, {{"sensor", "laser"}})).ok());
+  Scene post;
+  post.AddPost(0.32, 0.30, 0.03);
+  CHECK(TickOnce(&corner, post.Render(kOrigin)).vote == 7.0);
+  AroundObstacle ahead;
+  REQUIRE(ahead.Configure(P({}, {{"sensor", "laser"}})).ok());
+  Scene close;
+  close.AddPost(kReach + 0.1 + 0.1, 0.0, 0.1);
+  CHECK(TickOnce(&ahead, close.Render(kOrigin)).vote == 7.0);
 }
 
 TEST_CASE("AroundObstacle needs a valid sensor", "[avoid]") {

@@ -6,6 +6,7 @@
 // VFH, and Find/Get then Drop of the first target of the power world.
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -171,6 +172,15 @@ class Loop {
 
   sim::Simulator& sim() { return sim_; }
   int switches() const { return switches_; }
+  /// The node that won the velocity at the last step (-1: none).
+  int winner() const { return last_winner_; }
+  /// Every condition of the running hierarchy holds.
+  bool AllHold() {
+    const core::ConditionSet& cs = slot_.hierarchy()->conditions();
+    bool all = cs.size() > 0;
+    for (int i = 0; i < cs.size(); ++i) all &= cs.value(i) == core::ConditionValue::kTrue;
+    return all;
+  }
 
  private:
   sim::Simulator sim_;
@@ -218,6 +228,63 @@ TEST_CASE("Deliver: GoToXYT with both avoiders reaches (5.5, -5.5) in the power 
               TruthError(loop.sim(), 5.5, -5.5), loop.sim().collisions(), loop.switches());
   CHECK(t > 0.0);
   CHECK(TruthError(loop.sim(), 5.5, -5.5) < 0.3);
+  CHECK(loop.sim().collisions() == 0);
+}
+
+// Goal poses near walls and corners (docs/BEHAVIORS.md, "Turning in place near a wall"): Deliver's
+// hierarchy (GoToXYT under both avoiders) drives to 20 poses of the power world, one after the
+// other, each 0.5 to 1.5 m from the arena's walls or a corner, headings all round (18 deg apart;
+// many face the wall). Each is reached (every condition holds) within 60 s of sim time, with at
+// most 2 changes of the velocity's winner once the robot is within 1 m of the goal (truth).
+// Not yet passing (docs/BEHAVIORS.md, "Turning in place near a wall": corner goals still see-saw
+// and this loop's raw odometry drifts from goal to goal), hence hidden: run it by name.
+TEST_CASE("GoToXYT with Deliver's avoiders reaches poses near walls and corners without see-saw", "[.][sim]") {
+  // (x, y): distance to the nearest wall in [0.5, 1.5] m; the corners' poses 0.5 to 1.1 m from both.
+  const double goals[20][2] = {{6.0, -3.0}, {6.3, -6.3}, {3.0, -6.2}, {-1.0, -6.5}, {-5.5, -6.0},
+                               {-6.3, -5.8}, {-6.0, -1.5}, {-6.5, -0.3}, {-2.0, -6.0}, {0.5, -5.8},
+                               {5.0, -6.4}, {6.5, -4.5}, {5.8, -1.0}, {6.2, 1.5}, {6.4, 3.5},
+                               {6.0, 6.0}, {3.5, 6.3}, {1.0, 5.6}, {5.5, 5.8}, {6.5, 0.0}};
+  Loop loop(kWorlds + "/power.yaml", 259.2);
+  int worst_changes = 0;
+  double worst_s = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    const double x = goals[k][0];
+    const double y = goals[k][1];
+    const double theta = std::remainder(k * 18.0 * 3.14159265358979 / 180.0, 2 * 3.14159265358979);
+    std::vector<NodeSpec> n = Deliver(false, x, y, true);
+    n[3].numbers = {{"x", x}, {"y", y}, {"theta", theta}};
+    const std::vector<std::pair<const char*, double>> goal = {{"x", x}, {"y", y}, {"theta", theta}};
+    loop.Dispatch(10 + k, n, {{"desired-x-location", goal}, {"desired-y-location", goal}, {"desired-theta", goal}});
+    const double t0 = loop.sim().now_s();
+    int changes = 0;
+    int last = -2;
+    bool reached = false;
+    while (loop.sim().now_s() < t0 + 60.0) {
+      loop.Step();
+      loop.Trace(1.0);
+      if (TruthError(loop.sim(), x, y) < 1.0) {
+        if (last != -2 && loop.winner() != last) ++changes;
+        last = loop.winner();
+      }
+      if (loop.AllHold()) {
+        reached = true;
+        break;
+      }
+    }
+    const double took = loop.sim().now_s() - t0;
+    std::printf("near wall %2d: (%.1f, %.1f, %4.0f deg) %s in %.1f s, truth error %.3f m, winner changes in the "
+                "last metre %d, collisions %d\n",
+                k, x, y, theta * 180.0 / 3.14159265358979, reached ? "reached" : "NOT reached", took,
+                TruthError(loop.sim(), x, y), changes, loop.sim().collisions());
+    INFO("goal " << k << " (" << x << ", " << y << ", " << theta << ")");
+    CHECK(reached);
+    CHECK(changes <= 2);
+    CHECK(TruthError(loop.sim(), x, y) < 0.35);  // the tolerance (0.1 m) plus the odometry's drift
+    worst_changes = std::max(worst_changes, changes);
+    worst_s = std::max(worst_s, took);
+  }
+  std::printf("near walls: slowest %.1f s, most winner changes in the last metre %d, collisions %d\n", worst_s,
+              worst_changes, loop.sim().collisions());
   CHECK(loop.sim().collisions() == 0);
 }
 
