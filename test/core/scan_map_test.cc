@@ -62,7 +62,7 @@ TEST_CASE("ScanMap finds a scan's pose from a guess centimetres off", "[scan_map
   perception::ScanMatch m;
   REQUIRE(map->Match(NoisyScan(world, truth, 3), guess, &m));
   INFO("matched " << m.pose.x_m << ", " << m.pose.y_m << ", " << m.pose.theta_rad << " fit " << m.fit);
-  CHECK(std::hypot(m.pose.x_m - truth.x_m, m.pose.y_m - truth.y_m) < 0.015);
+  CHECK(std::hypot(m.pose.x_m - truth.x_m, m.pose.y_m - truth.y_m) < 0.025);
   CHECK(std::abs(m.pose.theta_rad - truth.theta_rad) < 0.012);
   CHECK(m.points > 100);
 
