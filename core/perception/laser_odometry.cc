@@ -3,42 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/perception/scan_math.h"
+
 namespace dbhg::perception {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-double Wrap(double a) noexcept { return std::remainder(a, 2.0 * kPi); }
-
-// Solves the symmetric positive definite 3x3 system H x = b (Cholesky). False when H is not
-// positive definite.
-bool Solve3(const double (&h)[3][3], const double (&b)[3], double (&x)[3]) noexcept {
-  double l[3][3] = {};
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j <= i; ++j) {
-      double s = h[i][j];
-      for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
-      if (i == j) {
-        if (!(s > 1e-12)) return false;
-        l[i][i] = std::sqrt(s);
-      } else {
-        l[i][j] = s / l[j][j];
-      }
-    }
-  }
-  double y[3];
-  for (int i = 0; i < 3; ++i) {
-    double s = b[i];
-    for (int k = 0; k < i; ++k) s -= l[i][k] * y[k];
-    y[i] = s / l[i][i];
-  }
-  for (int i = 2; i >= 0; --i) {
-    double s = y[i];
-    for (int k = i + 1; k < 3; ++k) s -= l[k][i] * x[k];
-    x[i] = s / l[i][i];
-  }
-  return true;
-}
+using detail::kPi;
+using detail::Solve3;
+using detail::ValidRange;
+using detail::Wrap;
 
 // atan2 to within 2e-5 rad (a minimax polynomial for atan on [0, 1], then the octant): the
 // projection into the keyframe's beams needs a beam index (0.5 deg apart), not libm's last bit,
@@ -56,10 +29,6 @@ double FastAtan2(double y, double x) noexcept {
   return y < 0.0 ? -a : a;
 }
 
-bool ValidRange(const core::LaserData& l, int i) noexcept {
-  const float r = l.range_m[static_cast<std::size_t>(i)];
-  return r > 0.02F && r < l.range_max_m - 1e-3F && std::isfinite(r);
-}
 
 }  // namespace
 
@@ -186,8 +155,9 @@ bool LaserOdometry::Match(const core::Pose2& guess, core::Pose2* result) noexcep
   for (int it = 0; it < kIterations; ++it) {
     const double c = std::cos(th);
     const double s = std::sin(th);
-    double h[3][3] = {{w, 0.0, 0.0}, {0.0, w, 0.0}, {0.0, 0.0, w}};
-    double g[3] = {w * (x - guess.x_m), w * (y - guess.y_m), w * Wrap(th - guess.theta_rad)};
+    double h[3][3];
+    double g[3];
+    detail::BeginNormalEquations(w, x, y, th, guess, h, g);
     pairs = 0;
     sum_e2 = 0.0;
     for (int i = 0; i < scan_.count; ++i) {
@@ -218,10 +188,7 @@ bool LaserOdometry::Match(const core::Pose2& guess, core::Pose2* result) noexcep
       // d(p)/d(theta) = (-(py - y), px - x).
       const double jt = nx * -(py - y) + ny * (px - x);
       const double jac[3] = {nx, ny, jt};
-      for (int a = 0; a < 3; ++a) {
-        g[a] += jac[a] * e;
-        for (int b = 0; b < 3; ++b) h[a][b] += jac[a] * jac[b];
-      }
+      detail::AddResidual(jac, e, h, g);
       ++pairs;
       sum_e2 += e * e;
     }

@@ -3,18 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/perception/scan_math.h"
+
 namespace dbhg::perception {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using detail::Solve3;
+using detail::ValidRange;
+using detail::Wrap;
+
 constexpr int kReach = 3;  // cells either side of a return that its splat reaches
-
-double Wrap(double a) noexcept { return std::remainder(a, 2.0 * kPi); }
-
-bool ValidRange(const core::LaserData& l, int i) noexcept {
-  const float r = l.range_m[static_cast<std::size_t>(i)];
-  return std::isfinite(r) && r > 0.02F && r < l.range_max_m - 1e-3F;
-}
 
 // The beam's return in the robot frame.
 void Point(const core::LaserData& l, int i, double* x, double* y) noexcept {
@@ -24,35 +22,6 @@ void Point(const core::LaserData& l, int i, double* x, double* y) noexcept {
   l.Direction(i, &c, &s);
   *x = static_cast<double>(l.mount_x_m) + r * c;
   *y = static_cast<double>(l.mount_y_m) + r * s;
-}
-
-// Solves the 3x3 symmetric positive definite system h x = b (Cholesky); false if not definite.
-bool Solve3(const double (&h)[3][3], const double (&b)[3], double (&x)[3]) noexcept {
-  double l[3][3] = {};
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j <= i; ++j) {
-      double s = h[i][j];
-      for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
-      if (i == j) {
-        if (!(s > 1e-12)) return false;
-        l[i][i] = std::sqrt(s);
-      } else {
-        l[i][j] = s / l[j][j];
-      }
-    }
-  }
-  double y[3];
-  for (int i = 0; i < 3; ++i) {
-    double s = b[i];
-    for (int k = 0; k < i; ++k) s -= l[i][k] * y[k];
-    y[i] = s / l[i][i];
-  }
-  for (int i = 2; i >= 0; --i) {
-    double s = y[i];
-    for (int k = i + 1; k < 3; ++k) s -= l[k][i] * x[k];
-    x[i] = s / l[i][i];
-  }
-  return true;
 }
 
 }  // namespace
@@ -232,8 +201,9 @@ bool ScanMap::Match(const core::LaserData& laser, const core::Pose2& guess, Scan
   for (int it = 0; it <= config_.max_iterations; ++it) {
     const double c = std::cos(th);
     const double s = std::sin(th);
-    double h[3][3] = {{w, 0.0, 0.0}, {0.0, w, 0.0}, {0.0, 0.0, w}};
-    double g[3] = {w * (x - guess.x_m), w * (y - guess.y_m), w * Wrap(th - guess.theta_rad)};
+    double h[3][3];
+    double g[3];
+    detail::BeginNormalEquations(w, x, y, th, guess, h, g);
     on_map = 0;
     sum_m = 0.0;
     hxx = hxy = hyy = 0.0;
@@ -254,10 +224,7 @@ bool ScanMap::Match(const core::LaserData& laser, const core::Pose2& guess, Scan
       hxy += gx * gy;
       hyy += gy * gy;
       const double r = 1.0 - m;
-      for (int a = 0; a < 3; ++a) {
-        g[a] += jac[a] * r;
-        for (int b = 0; b < 3; ++b) h[a][b] += jac[a] * jac[b];
-      }
+      detail::AddResidual(jac, r, h, g);
     }
     if (it == config_.max_iterations) break;  // the last pass only scores the solution
     double rhs[3] = {-g[0], -g[1], -g[2]};
