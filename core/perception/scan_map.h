@@ -10,9 +10,8 @@
 // The map is a likelihood field: each return splats exp(-d^2 / 2 sigma^2) (d: distance to the
 // return, sigma 6 cm, out to 3 cells) into the cells around it, keeping the larger value, so the
 // field is smooth and has a gradient up to 15 cm from a wall. A surface is mapped from its first
-// view only (a return within about 4 cm of a mapped one is not inserted), so that it stays as
-// thin as one view made it and the map does not follow the estimate's drift; neighbouring returns
-// are joined into a continuous surface. A match is Gauss-Newton on sum (1 - M(T p))^2 over the scan's
+// view only (a return within about 10 cm of a mapped one is not inserted), so that it stays as
+// thin as one view made it and the map does not follow the estimate's drift. A match is Gauss-Newton on sum (1 - M(T p))^2 over the scan's
 // points p (bilinear M), with a prior on the guess so that the solution stays defined along a
 // featureless corridor (as Hector mapping's, without its pyramid: the guess comes from the
 // keyframe match and is within centimetres). Fixed memory (one byte per cell, 256 KiB), no
@@ -38,14 +37,10 @@ struct ScanMapConfig {
   double max_step_rad = 0.12;
   int min_points = 30;               ///< points that land on mapped ground (M > 0.05)
   double min_fit = 0.55;             ///< mean M over those points to accept
-  /// Smallest over largest eigenvalue of the translation's information to accept (a corridor,
-  /// constrained across only, falls below).
-  double min_conditioning = 0.2;
   double max_insert_range_m = 7.0;   ///< returns further away are not inserted (noisier)
-  double match_margin_m = 1.0;       ///< and those beyond max_insert_range_m - this not matched
-  /// A return where the map already has this likelihood (within about 4 cm of a mapped one) is
-  /// not inserted again.
-  double mapped_likelihood = 0.8;
+  /// A return where the map already has this likelihood (within about 10 cm of a mapped
+  /// return) is not inserted again.
+  double mapped_likelihood = 0.25;
 };
 
 struct ScanMatch {
@@ -85,9 +80,6 @@ class ScanMap {
     return cells_[static_cast<std::size_t>(iy) * kCells + static_cast<std::size_t>(ix)];
   }
   void Splat(double x_m, double y_m) noexcept;
-  /// The scan's surface returns within max_range_m (robot frame) into point_x_/point_y_, in
-  /// beam order, joined_[k]: point k continues the surface of point k - 1. Returns the count.
-  int SurfacePoints(const core::LaserData& laser, double max_range_m) noexcept;
 
   ScanMapConfig config_;
   bool anchored_ = false;
@@ -97,12 +89,8 @@ class ScanMap {
   /// exp(-d^2 / 2 sigma^2) * 255 over d^2 in [0, kSplatReach^2], kTable steps: no exp per cell.
   static constexpr int kTable = 256;
   std::array<std::uint8_t, kTable> splat_{};
-  std::array<double, core::LaserData::kCapacity> point_x_{};
-  std::array<double, core::LaserData::kCapacity> point_y_{};
-  std::array<bool, core::LaserData::kCapacity> joined_{};
-  /// Insert()'s new points: the returns and up to 5 samples between each two neighbours.
-  std::array<double, 6 * core::LaserData::kCapacity> fresh_x_{};
-  std::array<double, 6 * core::LaserData::kCapacity> fresh_y_{};
+  std::array<double, core::LaserData::kCapacity> fresh_x_{};  ///< Insert()'s new returns
+  std::array<double, core::LaserData::kCapacity> fresh_y_{};
   double splat_scale_ = 0.0;  ///< table index per m^2
   bool splat_ready_ = false;
 };
