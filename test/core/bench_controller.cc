@@ -146,9 +146,9 @@ MatchTimes MeasureScanMatch(int repeats) {
     dbhg::core::Pose2 odometry = path.front();
     for (std::size_t k = 0; k < path.size(); ++k) {
       if (k > 0) {
-        dbhg::core::Pose2 step = dbhg::controller::Compose(dbhg::controller::Invert(path[k - 1]), path[k]);
+        dbhg::core::Pose2 step = dbhg::perception::Compose(dbhg::perception::Invert(path[k - 1]), path[k]);
         step.theta_rad += 0.5 * ls::kPi / 180.0 * std::hypot(step.x_m, step.y_m);
-        odometry = dbhg::controller::Compose(odometry, step);
+        odometry = dbhg::perception::Compose(odometry, step);
       }
       lo->Correct(odometry);
       const Clock::time_point start = Clock::now();
