@@ -8,7 +8,8 @@ add_library(dbhg_controller STATIC
   pose_state.cc
   replay.cc)
 add_library(dbhg::controller ALIAS dbhg_controller)
-target_link_libraries(dbhg_controller PUBLIC dbhg::core dbhg::perception dbhg::bus dbhg::hierarchy_codec)
+target_link_libraries(dbhg_controller PUBLIC
+  dbhg::core dbhg::perception dbhg::bus dbhg::hierarchy_codec)
 dbhg_target_warnings(dbhg_controller)
 
 add_executable(ubf_controller main.cc)

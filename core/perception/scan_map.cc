@@ -43,7 +43,8 @@ void ScanMap::Splat(double x_m, double y_m) noexcept {
       const double dx = (ix + 0.5 - fx) * kCellM;
       const auto k = static_cast<std::size_t>((dx * dx + dy * dy) * splat_scale_);
       if (k >= static_cast<std::size_t>(kTable)) continue;
-      std::uint8_t& c = cells_[static_cast<std::size_t>(iy) * kCells + static_cast<std::size_t>(ix)];
+      std::uint8_t& c =
+          cells_[static_cast<std::size_t>(iy) * kCells + static_cast<std::size_t>(ix)];
       c = std::max(c, splat_[k]);
     }
   }
@@ -56,7 +57,8 @@ void ScanMap::Insert(const core::LaserData& laser, const core::Pose2& pose) noex
     const double two_s2 = 2.0 * config_.sigma_m * config_.sigma_m;
     for (int k = 0; k < kTable; ++k) {
       const double d2 = (k + 0.5) / splat_scale_;
-      splat_[static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(std::lround(255.0 * std::exp(-d2 / two_s2)));
+      splat_[static_cast<std::size_t>(k)] =
+          static_cast<std::uint8_t>(std::lround(255.0 * std::exp(-d2 / two_s2)));
     }
     splat_ready_ = true;
   }
@@ -119,7 +121,8 @@ double ScanMap::Likelihood(double x_m, double y_m) const noexcept {
   return Sample(x_m, y_m, &gx, &gy);
 }
 
-bool ScanMap::Match(const core::LaserData& laser, const core::Pose2& guess, ScanMatch* out) noexcept {
+bool ScanMap::Match(const core::LaserData& laser, const core::Pose2& guess,
+                    ScanMatch* out) noexcept {
   *out = ScanMatch{guess, 0, 0.0};
   if (!anchored_) return false;
   const int n = std::clamp(laser.count, 0, core::LaserData::kCapacity);

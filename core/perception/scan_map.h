@@ -11,12 +11,12 @@
 // return, sigma 6 cm, out to 3 cells) into the cells around it, keeping the larger value, so the
 // field is smooth and has a gradient up to 15 cm from a wall. A surface is mapped from its first
 // view only (a return within about 10 cm of a mapped one is not inserted), so that it stays as
-// thin as one view made it and the map does not follow the estimate's drift. A match is Gauss-Newton on sum (1 - M(T p))^2 over the scan's
-// points p (bilinear M), with a prior on the guess so that the solution stays defined along a
-// featureless corridor (as Hector mapping's, without its pyramid: the guess comes from the
-// keyframe match and is within centimetres). Fixed memory (one byte per cell, 256 KiB), no
-// allocation; a match is at most 12 iterations over at most 361 points, an insert 49 cells per
-// return.
+// thin as one view made it and the map does not follow the estimate's drift. A match is
+// Gauss-Newton on sum (1 - M(T p))^2 over the scan's points p (bilinear M), with a prior on the
+// guess so that the solution stays defined along a featureless corridor (as Hector mapping's,
+// without its pyramid: the guess comes from the keyframe match and is within centimetres). Fixed
+// memory (one byte per cell, 256 KiB), no allocation; a match is at most 12 iterations over at most
+// 361 points, an insert 49 cells per return.
 //
 // Frame: the map lives in the estimate's frame (the odometry frame, corrected). The first
 // Insert() centres the map on the pose. Std only.
@@ -29,24 +29,24 @@
 namespace dbhg::perception {
 
 struct ScanMapConfig {
-  int stride = 1;                    ///< every stride-th beam is matched and inserted
-  double sigma_m = 0.06;             ///< width of a return's splat
+  int stride = 1;         ///< every stride-th beam is matched and inserted
+  double sigma_m = 0.06;  ///< width of a return's splat
   int max_iterations = 12;
-  double prior_weight = 2.0;         ///< weight of the guess, in point-equivalents
-  double max_step_m = 0.25;          ///< a match further than this from the guess is refused
+  double prior_weight = 2.0;  ///< weight of the guess, in point-equivalents
+  double max_step_m = 0.25;   ///< a match further than this from the guess is refused
   double max_step_rad = 0.12;
-  int min_points = 30;               ///< points that land on mapped ground (M > 0.05)
-  double min_fit = 0.55;             ///< mean M over those points to accept
-  double max_insert_range_m = 7.0;   ///< returns further away are not inserted (noisier)
+  int min_points = 30;              ///< points that land on mapped ground (M > 0.05)
+  double min_fit = 0.55;            ///< mean M over those points to accept
+  double max_insert_range_m = 7.0;  ///< returns further away are not inserted (noisier)
   /// A return where the map already has this likelihood (within about 10 cm of a mapped
   /// return) is not inserted again.
   double mapped_likelihood = 0.25;
 };
 
 struct ScanMatch {
-  core::Pose2 pose;   ///< the matched pose (estimate frame)
-  int points = 0;     ///< scan points on mapped ground
-  double fit = 0.0;   ///< their mean likelihood, 0..1
+  core::Pose2 pose;  ///< the matched pose (estimate frame)
+  int points = 0;    ///< scan points on mapped ground
+  double fit = 0.0;  ///< their mean likelihood, 0..1
 };
 
 class ScanMap {

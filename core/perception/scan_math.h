@@ -63,7 +63,8 @@ inline void BeginNormalEquations(double w, double x, double y, double th, const 
 }
 
 /// Adds one residual e with Jacobian jac (d e / d(x, y, th)).
-inline void AddResidual(const double (&jac)[3], double e, double (&h)[3][3], double (&g)[3]) noexcept {
+inline void AddResidual(const double (&jac)[3], double e, double (&h)[3][3],
+                        double (&g)[3]) noexcept {
   for (int a = 0; a < 3; ++a) {
     g[a] += jac[a] * e;
     for (int b = 0; b < 3; ++b) h[a][b] += jac[a] * jac[b];

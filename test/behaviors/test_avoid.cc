@@ -79,16 +79,21 @@ TEST_CASE("AroundObstacle in a place with no open side yields to the goal's beha
   confined.AddPost(kReach + 0.4 + 0.1, 0.0, 0.1);
   std::int64_t now = 1000000;
   int voting = 0;
-  for (; now < 1000000 + 4000000; now += 100000) voting += TickOnce(&b, Driving(confined.Render(kOrigin, now))).vote > 0.0 ? 1 : 0;
+  for (; now < 1000000 + 4000000; now += 100000) {
+    voting += TickOnce(&b, Driving(confined.Render(kOrigin, now))).vote > 0.0 ? 1 : 0;
+  }
   CHECK(voting == 40);  // the whole episode
   CHECK(TickOnce(&b, Driving(confined.Render(kOrigin, now))).vote == 0.0);  // episode_s over
   for (now += 100000; now < 1000000 + 5900000; now += 100000) {
     CHECK(TickOnce(&b, Driving(confined.Render(kOrigin, now))).vote == 0.0);  // yielding
   }
   now = 1000000 + 6100000;
-  CHECK(TickOnce(&b, Driving(confined.Render(kOrigin, now))).vote == 7.0);  // yield_s over: a new episode
+  // yield_s over: a new episode.
+  CHECK(TickOnce(&b, Driving(confined.Render(kOrigin, now))).vote == 7.0);
   // While yielding, something about to be hit (inside stop_m, 0.2 m) starts a new episode.
-  for (now += 100000; now < 1000000 + 10200000; now += 100000) TickOnce(&b, Driving(confined.Render(kOrigin, now)));
+  for (now += 100000; now < 1000000 + 10200000; now += 100000) {
+    TickOnce(&b, Driving(confined.Render(kOrigin, now)));
+  }
   REQUIRE(TickOnce(&b, Driving(confined.Render(kOrigin, now))).vote == 0.0);
   Scene touching;
   touching.AddPost(kReach + 0.1 + 0.1, 0.0, 0.1);
@@ -112,7 +117,8 @@ TEST_CASE("SonarAroundObstacle votes 0 or 4 from the sonar ring and turns to the
   CHECK(TickOnce(&fresh, only_laser).vote == 0.0);
 }
 
-TEST_CASE("AroundObstacle, turning in place, takes over only for what its corners would sweep", "[avoid]") {
+TEST_CASE("AroundObstacle, turning in place, takes over only for what its corners would sweep",
+          "[avoid]") {
   // Standing (measured velocity 0): a wall 0.4 m ahead of the bumper is not hit by a turn in
   // place, so the goal behavior's turn stands; driving towards it, the same wall is avoided.
   Scene wall;

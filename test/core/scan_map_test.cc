@@ -39,7 +39,8 @@ core::LaserData NoisyScan(const std::vector<laser_scene::Segment>& world, const 
                           std::uint64_t k) {
   core::LaserData l = Scan(world, truth);
   for (int i = 0; i < l.count; ++i) {
-    l.range_m[static_cast<std::size_t>(i)] += static_cast<float>(0.02 * Noise(k, static_cast<std::uint64_t>(i)));
+    l.range_m[static_cast<std::size_t>(i)] +=
+        static_cast<float>(0.02 * Noise(k, static_cast<std::uint64_t>(i)));
   }
   return l;
 }
@@ -61,7 +62,8 @@ TEST_CASE("ScanMap finds a scan's pose from a guess centimetres off", "[scan_map
   const core::Pose2 guess = Compose(truth, core::Pose2{0.08, -0.06, 0.04});
   perception::ScanMatch m;
   REQUIRE(map->Match(NoisyScan(world, truth, 3), guess, &m));
-  INFO("matched " << m.pose.x_m << ", " << m.pose.y_m << ", " << m.pose.theta_rad << " fit " << m.fit);
+  INFO("matched " << m.pose.x_m << ", " << m.pose.y_m << ", " << m.pose.theta_rad << " fit "
+                  << m.fit);
   CHECK(std::hypot(m.pose.x_m - truth.x_m, m.pose.y_m - truth.y_m) < 0.025);
   CHECK(std::abs(m.pose.theta_rad - truth.theta_rad) < 0.012);
   CHECK(m.points > 100);
@@ -122,14 +124,15 @@ Errors Laps(int laps, bool scan_to_map) {
   return e;
 }
 
-TEST_CASE("Scan-to-map localization does not drift over laps of a room", "[scan_map][laser_odometry]") {
+TEST_CASE("Scan-to-map localization does not drift over laps of a room",
+          "[scan_map][laser_odometry]") {
   const Errors map = Laps(6, true);
   const Errors key = Laps(6, false);
   INFO("scan to map: max " << map.max_m << " m (first lap " << map.first_lap_max_m << ", last "
                            << map.last_lap_max_m << "), p99 " << map.p99_m << ", map matches "
                            << map.map_matches << "; keyframe only: max " << key.max_m
-                           << " (first lap " << key.first_lap_max_m << ", last " << key.last_lap_max_m
-                           << "), p99 " << key.p99_m);
+                           << " (first lap " << key.first_lap_max_m << ", last "
+                           << key.last_lap_max_m << "), p99 " << key.p99_m);
   // Six laps, about 100 m: against the map the estimate stays within a few centimetres at every
   // frame, and the last lap is no worse than the first one.
   CHECK(map.map_matches > 2000);
