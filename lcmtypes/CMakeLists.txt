@@ -75,7 +75,7 @@ dbhg_target_warnings(dbhg_bus)
 
 # The UBF_HIERARCHY codec: core::HierarchyDescription to and from the wire, allocation free.
 # Its own target because it needs core, which the simulator (a dbhg::bus user) may not link.
-add_library(dbhg_hierarchy_codec STATIC bus/hierarchy_codec.cc)
+add_library(dbhg_hierarchy_codec STATIC bus/hierarchy_codec.cc bus/hierarchy_input.cc)
 add_library(dbhg::hierarchy_codec ALIAS dbhg_hierarchy_codec)
 target_link_libraries(dbhg_hierarchy_codec PUBLIC dbhg::bus dbhg::core)
 dbhg_target_warnings(dbhg_hierarchy_codec)

@@ -261,6 +261,16 @@ void Executive::OnBadOp(std::int64_t now_us, std::int64_t op_id, const std::stri
     Log(now_us, "bad_op", nullptr, {"bad OP '" + safe_name + "' with op_id < 0: " + reason});
     return;
   }
+  // A bad message carrying the id of an OP already received is a damaged copy of it (as a good
+  // one is a repeated datagram, OnOp): it leaves that OP as it is.
+  for (const auto* list : {&queue_, &history_}) {
+    for (const Item& item : *list) {
+      if (item.op.op_id == op_id) {
+        Log(now_us, "bad_op", &item, {"bad copy of a known OP, ignored: " + reason});
+        return;
+      }
+    }
+  }
   Item item;
   item.op.op_id = op_id;
   item.op.name = safe_name;

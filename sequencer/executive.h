@@ -125,7 +125,8 @@ class Executive {
             const ExecutiveOptions& options = ExecutiveOptions{});
 
   void OnOp(std::int64_t now_us, const Op& op, OpCommand command);
-  /// An OP that could not be read (bad names, counts): reported FAILED with `reason`.
+  /// An OP that could not be read (bad names, counts): reported FAILED with `reason`, unless its
+  /// id is that of an OP already received (a damaged copy: that OP is left as it is).
   void OnBadOp(std::int64_t now_us, std::int64_t op_id, const std::string& name,
                const std::string& reason);
   void OnPower(std::int64_t now_us, const PowerReport& report);

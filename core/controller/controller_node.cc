@@ -122,10 +122,8 @@ struct ControllerNode::Subscriptions {
   void FillInputRejects(dbhg::ubf_status_t* s) const noexcept {
     bus::FillInputRejects({&odometry.rejects(), &sonar.rejects(), &laser.rejects(),
                            &blobs.rejects(), &gripper.rejects(), &bumpers.rejects(),
-                           &power.rejects(), &frame.rejects()},
+                           &power.rejects(), &frame.rejects(), &hierarchy.rejects()},
                           s);
-    // UBF_HIERARCHY's drops (the codec's decoder: counts, names, indexes) are in the status's
-    // undecodable and rejected counters; the codec has no per-reason table or stamp rule yet.
   }
 };
 

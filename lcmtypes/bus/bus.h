@@ -116,14 +116,18 @@ class Publisher {
 
 /// Types whose decoded message must be cleared before each decode: lcm-gen's decoder leaves a
 /// primitive variable-length array untouched when its count is 0, so a reused message would keep
-/// the previous datagram's entries (DBHG_STATUS.input_reject_total did). Only the string-bearing
-/// types, which never reach the controller, have such arrays.
+/// the previous datagram's entries (DBHG_STATUS.input_reject_total did). The string-bearing types
+/// and UBF_HIERARCHY have such arrays (its names and parameter indexes: in the bus flood the
+/// recorder dropped hierarchies for the indexes of the one before). None reaches the controller
+/// through this class (it reads UBF_HIERARCHY with the codec's decoder).
 template <class T>
 struct ClearBeforeDecode : std::false_type {};
 template <>
 struct ClearBeforeDecode<dbhg::op_t> : std::true_type {};
 template <>
 struct ClearBeforeDecode<dbhg::dbhg_status_t> : std::true_type {};
+template <>
+struct ClearBeforeDecode<dbhg::ubf_hierarchy_t> : std::true_type {};
 
 template <class T>
 class Subscriber {

@@ -6,6 +6,7 @@
 
 #include "core/vocabulary.h"
 #include "dbhg/ubf_hierarchy_t.hpp"
+#include "lcmtypes/bus/hierarchy_input.h"
 
 namespace dbhg::bus {
 namespace {
@@ -432,7 +433,8 @@ HierarchySubscriber::HierarchySubscriber(Bus* bus, const char* channel, OnMessag
     : lcm_(bus->lcm()),
       on_message_(std::move(on_message)),
       on_reject_(std::move(on_reject)),
-      desc_(std::make_unique<core::HierarchyDescription>()) {
+      desc_(std::make_unique<core::HierarchyDescription>()),
+      rejects_(channel) {
   subscription_ = lcm_subscribe(lcm_, channel, &HierarchySubscriber::Dispatch, this);
   if (subscription_ == nullptr)
     throw std::runtime_error(std::string("cannot subscribe to ") + channel);
@@ -451,21 +453,25 @@ void HierarchySubscriber::Dispatch(const lcm_recv_buf_t* rbuf, const char* /*cha
 void HierarchySubscriber::Receive(const void* data, std::size_t size) noexcept {
   ++counters_.received;
   try {
-    switch (DecodeHierarchy(data, size, &envelope_, desc_.get(), &error_)) {
-      case DecodeStatus::kOk:
-        ++counters_.accepted;
-        if (on_message_) on_message_(envelope_, *desc_);
-        return;
-      case DecodeStatus::kRejected:
-        ++counters_.rejected;
-        if (on_reject_) on_reject_(desc_->id, error_);
-        return;
-      case DecodeStatus::kUndecodable:
-        ++counters_.undecodable;
-        return;
+    const HierarchyVerdict v = CheckHierarchyInput(data, size, &envelope_, desc_.get(), &error_);
+    const char* reason = v.reason;
+    if (reason == kReasonUndecodable) {
+      ++counters_.undecodable;
+      rejects_.Count(reason, clocks_.monotonic_us());
+      return;
     }
+    if (reason == nullptr) reason = stamps_.Admit(envelope_.utime, clocks_.realtime_us());
+    if (reason != nullptr) {
+      ++counters_.rejected;
+      rejects_.Count(reason, clocks_.monotonic_us());
+      if (v.decoder_rejected && on_reject_) on_reject_(desc_->id, error_);
+      return;
+    }
+    ++counters_.accepted;
+    if (on_message_) on_message_(envelope_, *desc_);
   } catch (...) {
     ++counters_.errors;
+    rejects_.Count(kReasonException, clocks_.monotonic_us());
   }
 }
 

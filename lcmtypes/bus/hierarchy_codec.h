@@ -109,6 +109,9 @@ class HierarchyPublisher {
 
 /// Subscribes to UBF_HIERARCHY and decodes with DecodeHierarchy into a description allocated
 /// once here. Callbacks run inside Bus::Handle(); exceptions they throw are caught and counted.
+/// Like bus::Subscriber, it drops a message that fails the header rule, has a negative id, is
+/// rejected by the decoder (also handed to `on_reject`) or fails the stamp rule, and counts every
+/// drop per reason (hierarchy_input.h, docs/RELIABILITY.md).
 class HierarchySubscriber {
  public:
   using OnMessage =
@@ -123,6 +126,10 @@ class HierarchySubscriber {
   HierarchySubscriber& operator=(const HierarchySubscriber&) = delete;
 
   const SubscriberCounters& counters() const { return counters_; }
+  /// Drops per reason (undecodable, header, id, the decoder's rejections, stamps, exceptions).
+  const RejectTable& rejects() const { return rejects_; }
+  /// Replaces the clocks the stamp rule and the log read (tests).
+  void SetClocks(InputClocks clocks) noexcept { clocks_ = clocks; }
   /// Decodes and delivers one datagram; what the LCM handler does. Public for tests.
   void Receive(const void* data, std::size_t size) noexcept;
 
@@ -137,6 +144,9 @@ class HierarchySubscriber {
   core::BuildError error_;
   lcm_subscription_t* subscription_ = nullptr;
   SubscriberCounters counters_;
+  RejectTable rejects_;
+  StampGuard stamps_;
+  InputClocks clocks_ = SystemInputClocks();
 };
 
 }  // namespace dbhg::bus

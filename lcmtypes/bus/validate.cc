@@ -109,6 +109,8 @@ bool ValidRefs(const std::vector<std::int16_t>& refs, std::int16_t table_size) {
 
 }  // namespace
 
+const char* Check(const dbhg::header_t& m) noexcept { return CheckHeader(m); }
+
 const char* Check(const dbhg::odometry_t& m) noexcept {
   if (const char* e = CheckHeader(m.header)) return e;
   if (!Coordinate(m.x_m) || !Coordinate(m.y_m))

@@ -25,6 +25,8 @@
 
 namespace dbhg::bus {
 
+/// The header rule every type's check starts with (stamps and sequence numbers not negative).
+const char* Check(const dbhg::header_t& m) noexcept;
 const char* Check(const dbhg::odometry_t& m) noexcept;
 const char* Check(const dbhg::sonar_t& m) noexcept;
 const char* Check(const dbhg::laser_t& m) noexcept;

@@ -63,7 +63,11 @@ void SequencerNode::EnsureExecutive(std::int64_t first_id) {
 void SequencerNode::HandleOp(std::int64_t now_us, const dbhg::op_t& msg,
                              const char* reject_reason) {
   if (reject_reason != nullptr) {
-    executive_->OnBadOp(now_us, msg.op_id, msg.name, reject_reason);
+    // It failed the bus checks (meaning or stamp rule): dropped whole, and counted and logged by
+    // the subscriber. Its op_id is no more to be trusted than the rest, so it names no item: in
+    // the bus flood a mutated copy of the deliberator's Deliver made Deliver FAILED, and the
+    // mission failed (docs/RELIABILITY.md, "Flood").
+    (void)now_us;
     return;
   }
   Op op;

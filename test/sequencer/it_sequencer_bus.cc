@@ -360,6 +360,22 @@ int main(int argc, char** argv) {
              w.last_status.charge_pct == 80.0,
          "a charge of 54,861 % is dropped and counted; the charge stays 80 %");
 
+  // 4c. The bus flood: a damaged copy of an OP (here the finished Deliver, 11) that fails the
+  // checks made that OP FAILED (a running Deliver failed, and the mission with it). It is
+  // dropped whole: counted, and the OP keeps its state; the next new OP is not FAILED ahead.
+  dbhg::op_t copy = MakeOp(11, "Deliver");
+  copy.header.seq = -1;
+  ops.Publish(copy);
+  dbhg::op_t next = MakeOp(14, "Deliver");
+  next.header.frame = -7;
+  ops.Publish(next);
+  Expect(w.RunUntil([&] { return dropped("DBHG_OP: header.frame < -1") == 1; }, 5, &power,
+                    &status) &&
+             dropped("DBHG_OP: header.seq < 0") == 1,
+         "DBHG_STATUS counts the damaged OPs under DBHG_OP and their reasons");
+  Expect(w.items[11].status == dbhg::dbhg_item_t::COMPLETE && w.items.count(14) == 0,
+         "a damaged OP names no item: Deliver stays COMPLETE, and OP 14 has none");
+
   // 5. Restart: ids stay unique.
   std::int64_t max_id = 0;
   for (const auto& h : w.robot.received) max_id = std::max(max_id, h.hierarchy_id);

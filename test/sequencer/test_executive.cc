@@ -398,6 +398,27 @@ TEST_CASE("executive: a flood of OPs cannot grow the queue beyond max_queue", "[
   CHECK(exec.history().size() <= static_cast<std::size_t>(options.history));
 }
 
+TEST_CASE("executive: a bad copy of a known OP leaves that OP as it is", "[executive]") {
+  // The bus flood: a damaged copy of the running Deliver made it FAILED, and the mission failed.
+  Recorder out;
+  Executive exec(&Lib(), Plan, &out);
+  exec.OnPower(0, AllPublishing());
+  exec.OnOp(0, DropOp(9), OpCommand::kEnqueue);
+  REQUIRE(exec.queue().size() == 1);
+  REQUIRE(exec.state() == ExecState::kDispatching);
+  exec.OnBadOp(10, 9, "Drop", "op_t.policy unknown");
+  CHECK(exec.queue().size() == 1);
+  CHECK(exec.queue().front().status != ItemStatus::kFailed);
+  CHECK(exec.state() == ExecState::kDispatching);
+  CHECK(exec.history().empty());
+  CHECK(exec.last_failed_op_id() != 9);
+  // An unknown id is still reported FAILED, naming the reason.
+  exec.OnBadOp(20, 10, "Drop", "op_t.policy unknown");
+  REQUIRE(exec.history().size() == 1);
+  CHECK(exec.history().back().op.op_id == 10);
+  CHECK(exec.history().back().status == ItemStatus::kFailed);
+}
+
 TEST_CASE("executive: a rejected OP's fields never break DBHG_STATUS", "[executive]") {
   Recorder out;
   Executive exec(&Lib(), Plan, &out);

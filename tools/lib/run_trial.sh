@@ -122,6 +122,7 @@ pids+=($!)
 echo "$!" >"$out/sequencer.pid"
 "${on_b[@]}" "${pin_rest[@]}" "$(exe dbhg_recorder)" --lcm-url "$url" --out "$out" --wall-timeout-s "$timeout_s" "${rmode[@]}" "${until_args[@]}" >"$out/recorder.log" 2>&1 &
 recorder=$!
+echo "$recorder" >"$out/recorder.pid"
 pids+=($recorder)
 # Real time has no roll call: give the subscribers a moment before the robot and the OPs.
 [[ $realtime == 1 ]] && sleep 0.5
@@ -131,6 +132,7 @@ if [[ $bridge == 1 ]]; then
 else
   "${on_b[@]}" "${pin_sim[@]}" "$(exe p2at_sim)" --lcm-url "$url" --world "$world" --seed "$seed" "${mode[@]}" "${smode[@]}" "${sim_args[@]}" >"$out/sim.log" 2>&1 &
   pids+=($!)
+  echo "$!" >"$out/sim.pid"
 fi
 [[ $realtime == 1 ]] && sleep 0.3
 if [[ -n "$kill_spec" ]]; then
@@ -147,6 +149,7 @@ else
     --json-summary "$out/deliberator.json" > >(tee "$out/deliberator.log") 2>&1 &
 fi
 deliberator=$!
+[[ -n "$kill_spec" ]] || echo "$deliberator" >"$out/deliberator.pid"
 pids+=($deliberator)
 if [[ -n "$kill_spec" ]]; then
   source "$(dirname "${BASH_SOURCE[0]}")/trial_kill.sh"
