@@ -145,6 +145,12 @@ void Controller::OnHierarchy(const bus::HierarchyEnvelope& envelope,
 }
 
 void Controller::OnInvalidHierarchy(std::int64_t id, const core::BuildError& error) noexcept {
+  // A message with the id of the hierarchy that runs or is staged is a copy of it, and a good
+  // copy is ignored (HierarchyRunner::Stage): so is a damaged one. Reporting it rejected made
+  // the sequencer fail the OP it had just dispatched (the bus flood, docs/RELIABILITY.md).
+  if (id > 0 && id == runner_.active_id()) return;
+  const core::Hierarchy* staged = runner_.staged();
+  if (id > 0 && staged != nullptr && staged->id() == id) return;
   Reject(id, error.reason, error.detail.c_str());
 }
 

@@ -63,7 +63,8 @@ class Controller {
   /// swapped in at the next Tick(); or rejected, with the reason in the next status.
   void OnHierarchy(const bus::HierarchyEnvelope& envelope,
                    const core::HierarchyDescription& desc) noexcept;
-  /// A UBF_HIERARCHY the decoder refused (a count, name or index beyond the capacities).
+  /// A UBF_HIERARCHY the decoder refused (a count, name or index beyond the capacities):
+  /// reported rejected, unless its id is the running or the staged hierarchy's (a damaged copy).
   void OnInvalidHierarchy(std::int64_t id, const core::BuildError& error) noexcept;
   /// Bus-level counters for the status (summed over the subscribers).
   void SetMessageCounters(std::uint64_t undecodable, std::uint64_t rejected) noexcept;

@@ -188,6 +188,13 @@ void FillInputRejects(std::initializer_list<const RejectTable*> tables,
     status->input_reject_total.push_back(static_cast<std::int64_t>(count));
     return true;
   });
+  // The drops whose reason found no slot in a table, per channel (DBHG_STATUS has no "other"
+  // field; without this line they were missing from it, which the bus flood's accounting found).
+  for (const RejectTable* t : tables) {
+    if (t == nullptr || t->other() == 0) continue;
+    status->input_reject_key.push_back(std::string(t->channel()) + ": " + kReasonOther);
+    status->input_reject_total.push_back(static_cast<std::int64_t>(t->other()));
+  }
   status->input_reject_count = static_cast<std::int16_t>(status->input_reject_key.size());
 }
 

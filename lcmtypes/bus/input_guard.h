@@ -26,6 +26,8 @@ inline constexpr char kReasonException[] = "exception while decoding or handling
 inline constexpr char kReasonStampStale[] = "header.utime older than the last accepted by > 0.5 s";
 inline constexpr char kReasonStampFuture[] = "header.utime ahead of this host's clock by > 0.25 s";
 inline constexpr char kReasonStampLeap[] = "header.utime ahead of the last accepted by > 1 h";
+/// DBHG_STATUS's key for a channel's drops whose reason did not fit in its table.
+inline constexpr char kReasonOther[] = "reasons beyond the first 16";
 
 /// The clocks the input checks read [us]; replaceable for tests.
 struct InputClocks {

@@ -207,6 +207,17 @@ TEST_CASE("controller: a rejected hierarchy leaves the running one, with its rea
   CHECK(o.status.last_rejected_id == 12);
   CHECK(o.status.reject_reason == S::REJECT_CAPACITY);
   CHECK(o.status.hierarchy_id == 11);
+  // A damaged copy of the running (or the staged) hierarchy is ignored like a good one: the bus
+  // flood's copies of a just dispatched Deliver, reported rejected, made the sequencer fail it.
+  c.OnInvalidHierarchy(11, why);
+  c.Tick(0, 0, 0, &o.cmd, &o.status);
+  CHECK(o.status.last_rejected_id == 12);
+  CHECK(o.status.hierarchy_id == 11);
+  c.OnHierarchy({}, Desc(13));  // staged: runs from the next tick
+  c.OnInvalidHierarchy(13, why);
+  c.Tick(0, 0, 0, &o.cmd, &o.status);
+  CHECK(o.status.last_rejected_id == 12);
+  CHECK(o.status.hierarchy_id == 13);
 }
 
 TEST_CASE("controller: stale needed data stops the robot within 3 ticks, in sim time",

@@ -5,6 +5,7 @@
 // publisher that lcm-spy and the log check listen to, and the allocation test.
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -205,6 +206,33 @@ inline std::string Name31(const std::string& stem, int i) {
   return n;
 }
 
+/// A new entry of a fixed-capacity list the samples never fill beyond capacity (aborts if one
+/// did: GCC's -Wnull-dereference cannot see that emplace() succeeds).
+template <class List>
+auto* Emplace(List* list) {
+  auto* p = list->emplace();
+  if (p == nullptr) std::abort();
+  return p;
+}
+
+/// The sequencer's Drop: a highest_activation root over one release behavior, gated on one
+/// condition (carrying).
+inline std::unique_ptr<core::HierarchyDescription> SmallHierarchy(std::int64_t id = 5) {
+  auto d = std::make_unique<core::HierarchyDescription>();
+  d->id = id;
+  d->name.Assign("Drop");
+  core::NodeDescription* root = Emplace(&d->nodes);
+  root->kind = core::NodeKind::kArbiter;
+  root->type.Assign("highest_activation");
+  core::NodeDescription* leaf = Emplace(&d->nodes);
+  leaf->parent = 0;
+  leaf->type.Assign("release");
+  leaf->name.Assign("Release");
+  Emplace(&d->conditions)->name.Assign("carrying");
+  leaf->gates.push({0, true});
+  return d;
+}
+
 /// A full-capacity hierarchy: 256 nodes, 256 conditions, 128 distinct text parameters, 2048
 /// parameter references and 6144 gate terms, every name and text 31 bytes: the largest
 /// UBF_HIERARCHY (bus::kMaxHierarchyBytes).
@@ -222,7 +250,7 @@ inline std::unique_ptr<core::HierarchyDescription> FullHierarchy(std::int64_t se
     out->AddText(Name31("param_", k), Name31("yellow_", k));
   };
   for (int i = 0; i < core::kMaxNodes; ++i) {
-    core::NodeDescription* n = d.nodes.emplace();
+    core::NodeDescription* n = Emplace(&d.nodes);
     n->kind = i == 0 ? core::NodeKind::kArbiter : core::NodeKind::kBehavior;
     n->parent = i == 0 ? -1 : 0;
     n->type.Assign(Name31(i == 0 ? "utility_fusion" : "around_obstacle", i));
@@ -240,7 +268,7 @@ inline std::unique_ptr<core::HierarchyDescription> FullHierarchy(std::int64_t se
     }
   }
   for (int i = 0; i < core::kMaxConditions; ++i) {
-    core::ConditionDescription* c = d.conditions.emplace();
+    core::ConditionDescription* c = Emplace(&d.conditions);
     c->name.Assign(Name31("condition-", i));
     for (int k = 0; k < refs_each; ++k) param(i * refs_each + k + 1, &c->params);
   }

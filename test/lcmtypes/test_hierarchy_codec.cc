@@ -221,20 +221,8 @@ TEST_CASE("codec: the full-capacity hierarchy is the largest message and one dat
 }
 
 TEST_CASE("codec: a small hierarchy is a small datagram", "[lcmtypes][codec]") {
-  core::HierarchyDescription d;
-  d.id = 5;
-  d.name.Assign("Drop");
-  core::NodeDescription* root = d.nodes.emplace();
-  root->kind = core::NodeKind::kArbiter;
-  root->type.Assign("highest_activation");
-  core::NodeDescription* leaf = d.nodes.emplace();
-  leaf->parent = 0;
-  leaf->type.Assign("release");
-  leaf->name.Assign("Release");
-  d.conditions.emplace()->name.Assign("carrying");
-  leaf->gates.push({0, true});
   std::string error;
-  const auto bytes = dbhg::bus::EncodeHierarchy({}, d, &error);
+  const auto bytes = dbhg::bus::EncodeHierarchy({}, *dbhg::samples::SmallHierarchy(), &error);
   // 91 bytes of envelope, two nodes of 30 and 34, one condition, one gate.
   CHECK(bytes.size() < 200);
 }

@@ -16,6 +16,7 @@
 #include "lcmtypes/bus/hierarchy_codec.h"
 #include "lcmtypes/bus/hierarchy_input.h"
 #include "lcmtypes/bus/input_guard.h"
+#include "test/lcmtypes/samples.h"
 
 namespace {
 
@@ -29,23 +30,14 @@ void Quiet(const char*) noexcept {}
 
 std::vector<std::uint8_t> Bytes(std::int64_t id, std::int64_t utime, std::int64_t seq,
                                 std::int64_t frame, bool with_param = false) {
-  core::HierarchyDescription d;
-  d.id = id;
-  d.name.Assign("Drop");
-  core::NodeDescription* root = d.nodes.emplace();
-  root->kind = core::NodeKind::kArbiter;
-  root->type.Assign("highest_activation");
-  core::NodeDescription* leaf = d.nodes.emplace();
-  leaf->parent = 0;
-  leaf->type.Assign("release");
-  leaf->name.Assign("Release");
-  if (with_param) leaf->params.AddText("color", "yellow");
+  auto d = dbhg::samples::SmallHierarchy(id);
+  if (with_param) d->nodes[1].params.AddText("color", "yellow");
   bus::HierarchyEnvelope e;
   e.utime = utime;
   e.seq = seq;
   e.frame = frame;
   std::string error;
-  return bus::EncodeHierarchy(e, d, &error);
+  return bus::EncodeHierarchy(e, *d, &error);
 }
 
 /// One node more than the controller holds, written by lcm-gen's encoder.

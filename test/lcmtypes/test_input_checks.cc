@@ -559,5 +559,11 @@ TEST_CASE("drop counts reach UBF_STATUS and DBHG_STATUS per channel and reason",
     CHECK(u.input_reject_count == 16);
     CHECK(u.input_reject_other == 3);  // 2 keys beyond 16, plus the one the table had no room for
     CHECK(dbhg::bus::Check(u) == nullptr);
+    // DBHG_STATUS lists every key, and the drops the table had no room for under their own.
+    dbhg::bus::FillInputRejects({&sonar, &power}, &d);
+    REQUIRE(d.input_reject_count == 18);
+    CHECK(d.input_reject_key.back() == "P2AT_POWER: reasons beyond the first 16");
+    CHECK(d.input_reject_total.back() == 1);
+    CHECK(dbhg::bus::Check(d) == nullptr);
   }
 }

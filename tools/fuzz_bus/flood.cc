@@ -11,12 +11,7 @@
 #include "lcmtypes/bus/input_guard.h"
 #include "lcmtypes/bus/limits.h"
 #include "lcmtypes/bus/validate.h"
-// The samples' FullHierarchy() inlined here makes GCC's -O2 see a pool's emplace() as possibly
-// null (it is not: the pool is sized for the full hierarchy).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wnull-dereference"
 #include "test/lcmtypes/samples.h"
-#pragma GCC diagnostic pop
 
 namespace dbhg::flood {
 
@@ -114,24 +109,6 @@ X ExtremeFloat(Rng* rng, X x) {
   }
 }
 
-/// The sample hierarchy is the largest datagram of the bus (60 KB at full capacity): until the
-/// sequencer's own is heard, the base is a two-node one, as small as the sequencer's Drop.
-void SmallHierarchy(dbhg::ubf_hierarchy_t* m) {
-  m->param_count = 0;
-  m->params.clear();
-  m->node_count = 2;
-  m->nodes.resize(2);
-  m->nodes[1].parent = 0;
-  m->condition_count = 0;
-  m->conditions.clear();
-  for (auto& n : m->nodes) {
-    n.param_count = 0;
-    n.params.clear();
-    n.gate_count = 0;
-    n.gates.clear();
-  }
-}
-
 /// Hands one field, chosen among the eligible ones by its index, to the mutation of `kind`.
 /// A first pass (apply = false) counts the eligible fields.
 class Mutator {
@@ -195,8 +172,15 @@ template <class T>
 class TypedChannel final : public Channel {
  public:
   explicit TypedChannel(const char* name) : name_(name) {
-    samples::Fill(&base_);
-    if constexpr (std::is_same_v<T, dbhg::ubf_hierarchy_t>) SmallHierarchy(&base_);
+    if constexpr (std::is_same_v<T, dbhg::ubf_hierarchy_t>) {
+      // The sample is the largest datagram of the bus (60 KB at full capacity): until the
+      // sequencer's own is heard, the base is its Drop.
+      std::string error;
+      base_bytes_ = bus::EncodeHierarchy({}, *samples::SmallHierarchy(), &error);
+      base_.decode(base_bytes_.data(), 0, static_cast<int>(base_bytes_.size()));
+    } else {
+      samples::Fill(&base_);
+    }
     Encode(base_, &base_bytes_);
   }
   const char* name() const noexcept override { return name_; }
