@@ -563,7 +563,7 @@ TEST_CASE("drop counts reach UBF_STATUS and DBHG_STATUS per channel and reason",
     dbhg::bus::FillInputRejects({&sonar, &power}, &d);
     REQUIRE(d.input_reject_count == 18);
     CHECK(d.input_reject_key.back() == "P2AT_POWER: reasons beyond the first 16");
-    CHECK(d.input_reject_total.back() == 1);
+    CHECK(d.input_reject_total.back() == 2);  // the two reasons the table had no room for
     CHECK(dbhg::bus::Check(d) == nullptr);
   }
 }
