@@ -1,7 +1,6 @@
 #include "core/controller/controller.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 
@@ -14,7 +13,16 @@ namespace dbhg::controller {
 namespace {
 
 using S = dbhg::ubf_status_t;
-using Clock = std::chrono::steady_clock;
+
+static_assert(S::PHASE_COUNT == core::kPhaseCount &&
+              S::PHASE_RECEIVE == static_cast<int>(core::Phase::kReceive) &&
+              S::PHASE_CHECKS == static_cast<int>(core::Phase::kChecks) &&
+              S::PHASE_SENSE == static_cast<int>(core::Phase::kSense) &&
+              S::PHASE_PERCEPTION == static_cast<int>(core::Phase::kPerception) &&
+              S::PHASE_TICK == static_cast<int>(core::Phase::kTick) &&
+              S::PHASE_PUBLISH == static_cast<int>(core::Phase::kPublish) &&
+              sizeof(S::phase_us_p50) / sizeof(float) == core::kPhaseCount,
+              "UBF_STATUS's PHASE_* are core::Phase");
 
 template <std::size_t N>
 void Copy(std::int8_t (&dst)[N], const char* src) noexcept {
@@ -53,31 +61,73 @@ Controller::Controller(const core::Registry* registry, const ControllerConfig& c
 }
 
 void Controller::OnOdometry(const dbhg::odometry_t& m, std::int64_t receive_us) noexcept {
+  PerceiveEarlier();
   // The pose is corrected on entry, so that the behaviors, the visit grid and the status all
   // see the estimate.
   dbhg::odometry_t corrected = m;
-  const core::Pose2 pose = laser_odometry_.Correct(core::Pose2{m.x_m, m.y_m, m.theta_rad});
+  core::Pose2 pose;
+  {
+    core::ScopedPhase t(&phases_, core::Phase::kPerception);
+    pose = laser_odometry_.Correct(core::Pose2{m.x_m, m.y_m, m.theta_rad});
+  }
   corrected.x_m = pose.x_m;
   corrected.y_m = pose.y_m;
   corrected.theta_rad = pose.theta_rad;
-  Fill(corrected, Stamp(m.header, receive_us), &state_);
-  if (scan_pending_ && state_.odometry.stamp_us >= state_.laser.stamp_us) MatchPendingScan();
+  {
+    core::ScopedPhase t(&phases_, core::Phase::kSense);
+    Fill(corrected, Stamp(m.header, receive_us), &state_);
+  }
+  if (scan_pending_ && !Deferred() && state_.odometry.stamp_us >= state_.laser.stamp_us) {
+    core::ScopedPhase t(&phases_, core::Phase::kPerception);
+    MatchPendingScan();
+  }
 }
 void Controller::OnSonar(const dbhg::sonar_t& m, std::int64_t receive_us) noexcept {
-  Fill(m, Stamp(m.header, receive_us), &state_);
+  PerceiveEarlier();
+  {
+    core::ScopedPhase t(&phases_, core::Phase::kSense);
+    Fill(m, Stamp(m.header, receive_us), &state_);
+  }
+  if (Deferred()) {
+    sonar_pending_ = true;
+    pending_tick_ = tick_;
+    return;
+  }
+  core::ScopedPhase t(&phases_, core::Phase::kPerception);
+  SeeSonar();
+}
+void Controller::SeeSonar() noexcept {
+  sonar_pending_ = false;
   if (state_.odometry.stamp_us == core::kNever) return;
   See(state_.sonar, laser_odometry_.estimate(), &state_.visits);
   UpdateFrontier(state_.sonar.stamp_us);
 }
 void Controller::OnLaser(const dbhg::laser_t& m, std::int64_t receive_us) noexcept {
-  Fill(m, Stamp(m.header, receive_us), &state_);
+  PerceiveEarlier();
+  {
+    core::ScopedPhase t(&phases_, core::Phase::kSense);
+    Fill(m, Stamp(m.header, receive_us), &state_);
+  }
   // A scan is matched at the odometry of its own time: in lockstep both carry the frame's sim
-  // time, and the scan waits if its odometry has not arrived yet (at the latest until the tick).
-  // In real time the two are not synchronised; the latest odometry is the nearest there is.
+  // time, and the scan waits if its odometry has not arrived yet (at the latest until the tick,
+  // or, deferred, until after the command). In real time the two are not synchronised; the
+  // latest odometry is the nearest there is.
   scan_pending_ = true;
+  pending_tick_ = tick_;
+  if (Deferred()) return;
   if (config_.mode != Mode::kLockstep || state_.odometry.stamp_us >= state_.laser.stamp_us) {
+    core::ScopedPhase t(&phases_, core::Phase::kPerception);
     MatchPendingScan();
   }
+}
+
+void Controller::Perceive() noexcept {
+  if (!scan_pending_ && !sonar_pending_) return;
+  core::ScopedPhase t(&phases_, core::Phase::kPerception);
+  // In the order the simulator publishes them (sonar, then laser), so that the grid and the
+  // frontier come out as when each message was perceived on arrival.
+  if (sonar_pending_) SeeSonar();
+  if (scan_pending_) MatchPendingScan();
 }
 
 void Controller::MatchPendingScan() noexcept {
@@ -99,16 +149,23 @@ void Controller::UpdateFrontier(std::int64_t now_us) noexcept {
   state_.visits.SetFrontier(FindFrontier(state_.visits, laser_odometry_.estimate(), now_us, &frontier_scratch_));
 }
 void Controller::OnBlobs(const dbhg::blobs_t& m, std::int64_t receive_us) noexcept {
+  PerceiveEarlier();
+  core::ScopedPhase t(&phases_, core::Phase::kSense);
   Fill(m, Stamp(m.header, receive_us), &state_);
 }
 void Controller::OnGripper(const dbhg::gripper_t& m, std::int64_t receive_us) noexcept {
+  PerceiveEarlier();
+  core::ScopedPhase t(&phases_, core::Phase::kSense);
   Fill(m, Stamp(m.header, receive_us), &state_);
 }
 void Controller::OnBumpers(const dbhg::bumpers_t& m, std::int64_t receive_us) noexcept {
+  PerceiveEarlier();
+  core::ScopedPhase t(&phases_, core::Phase::kSense);
   Fill(m, Stamp(m.header, receive_us), &state_);
 }
 
 void Controller::OnPower(const dbhg::power_t& m) noexcept {
+  core::ScopedPhase t(&phases_, core::Phase::kSense);
   power_seen_ = true;
   device_state_.fill(-1);
   for (int i = 0; i < m.count && i < dbhg::device_t::COUNT; ++i) {
@@ -155,9 +212,9 @@ void Controller::SetMessageCounters(std::uint64_t undecodable, std::uint64_t rej
 
 void Controller::Tick(std::int64_t now_us, std::int64_t header_utime, std::int64_t frame,
                       dbhg::cmd_t* cmd, dbhg::ubf_status_t* status) noexcept {
-  const Clock::time_point start = Clock::now();
+  const std::int64_t start_ns = core::PhaseProfile::NowNs();
   runner_.BeginTick();  // the tick boundary: a staged hierarchy becomes active here
-  if (scan_pending_) MatchPendingScan();
+  if (scan_pending_ && !Deferred()) MatchPendingScan();
   state_.now_us = now_us;
   state_.tick = tick_;
 
@@ -218,15 +275,28 @@ void Controller::Tick(std::int64_t now_us, std::int64_t header_utime, std::int64
 
   FillStatus(header_utime, frame, run_state, needed, stale, off, status);
   ++tick_;
-  const float us = std::chrono::duration<float, std::micro>(Clock::now() - start).count();
-  RecordTickTime(us);
+  const std::int64_t tick_ns = core::PhaseProfile::NowNs() - start_ns;
+  phases_.Add(core::Phase::kTick, tick_ns);
+  RecordTickTime(static_cast<float>(tick_ns) / 1000.0F);
   // In lockstep the status carries no wall-clock measurement: two runs of one seed publish the
-  // same bytes (docs/CONTRACTS.md). The figures stay readable through tick_us_p50() and friends.
+  // same bytes (docs/CONTRACTS.md). The figures stay readable through tick_us_p50(), phases()
+  // and friends.
   const bool wall_figures = config_.mode != Mode::kLockstep;
   status->tick_us_last = wall_figures ? tick_us_last_ : 0.0F;
   status->tick_us_p50 = wall_figures ? tick_us_p50_ : 0.0F;
   status->tick_us_p99 = wall_figures ? tick_us_p99_ : 0.0F;
   status->tick_us_max = wall_figures ? tick_us_max_ : 0.0F;
+  if (wall_figures && (tick_ <= 64 || tick_ % 64 == 0)) {
+    for (int i = 0; i < core::kPhaseCount; ++i) {
+      const auto p = static_cast<core::Phase>(i);
+      phase_us_p50_[static_cast<std::size_t>(i)] = phases_.PercentileUs(p, 0.50);
+      phase_us_p99_[static_cast<std::size_t>(i)] = phases_.PercentileUs(p, 0.99);
+    }
+  }
+  for (std::size_t i = 0; i < phase_us_p50_.size(); ++i) {
+    status->phase_us_p50[i] = wall_figures ? phase_us_p50_[i] : 0.0F;
+    status->phase_us_p99[i] = wall_figures ? phase_us_p99_[i] : 0.0F;
+  }
 }
 
 void Controller::FillStatus(std::int64_t header_utime, std::int64_t frame, std::int8_t run_state,

@@ -12,6 +12,7 @@
 #include "core/controller/frontier.h"
 #include "core/controller/laser_odometry.h"
 #include "core/hierarchy.h"
+#include "core/phase_profile.h"
 #include "core/registry.h"
 #include "core/state.h"
 #include "dbhg/blobs_t.hpp"
@@ -37,6 +38,11 @@ struct ControllerConfig {
   /// Correcting the odometry with the laser (docs/RUNTIME.md); `enabled = false` passes the
   /// odometry through as it comes.
   LaserOdometryConfig laser_odometry;
+  /// Lockstep: the perception of a frame (scan matching, the visit grid's sightings and the
+  /// frontier search) runs after that frame's command, in Perceive(), and takes effect at the
+  /// next frame's tick; false: before the tick, as the messages arrive (docs/RUNTIME.md). Real
+  /// time always perceives as messages arrive.
+  bool perceive_after_command = true;
 };
 
 /// The device that serves a data source (DESIGN.md section 12).
@@ -68,6 +74,10 @@ class Controller {
   /// Bus-level counters for the status (summed over the subscribers).
   void SetMessageCounters(std::uint64_t undecodable, std::uint64_t rejected) noexcept;
   void CountDeadlineMiss() noexcept { ++deadline_misses_; }
+  /// Runs the perception waiting for it (lockstep with perceive_after_command: what the frame's
+  /// laser and sonar messages left for after the command). A sensor message of a later frame
+  /// runs it first, so a caller that never calls Perceive() gets the same results.
+  void Perceive() noexcept;
 
   /// One tick at `now_us` (the clock the data is stamped with), answering sensor frame
   /// `frame`, with `header_utime` in the headers. Fills `*cmd` and `*status`.
@@ -86,6 +96,10 @@ class Controller {
   float tick_us_p50() const noexcept { return tick_us_p50_; }
   float tick_us_p99() const noexcept { return tick_us_p99_; }
   float tick_us_max() const noexcept { return tick_us_max_; }
+  /// Wall time per phase of each frame (core/phase_profile.h): the controller adds sense,
+  /// perception and tick; ControllerNode adds receive, checks and publish and closes each frame.
+  core::PhaseProfile& phases() noexcept { return phases_; }
+  const core::PhaseProfile& phases() const noexcept { return phases_; }
 
  private:
   std::int64_t Stamp(const dbhg::header_t& h, std::int64_t receive_us) const noexcept {
@@ -97,6 +111,16 @@ class Controller {
                   dbhg::ubf_status_t* status) noexcept;
   void RecordTickTime(float us) noexcept;
   void MatchPendingScan() noexcept;
+  /// The perception of the sonar ring's last message: its sightings, the frontier.
+  void SeeSonar() noexcept;
+  /// Lockstep with perceive_after_command: perception is left for after the command.
+  bool Deferred() const noexcept {
+    return config_.mode == Mode::kLockstep && config_.perceive_after_command;
+  }
+  /// Runs the perception a tick before this one left (a caller that did not call Perceive()).
+  void PerceiveEarlier() noexcept {
+    if ((scan_pending_ || sonar_pending_) && pending_tick_ < tick_) Perceive();
+  }
   void UpdateFrontier(std::int64_t now_us) noexcept;
 
   ControllerConfig config_;
@@ -105,7 +129,12 @@ class Controller {
   LaserOdometry laser_odometry_;
   FrontierScratch frontier_scratch_;
   std::int64_t frontier_us_ = core::kNever;  // when the frontier was last searched
-  bool scan_pending_ = false;  // lockstep: a scan waiting for its frame's odometry
+  bool scan_pending_ = false;   // lockstep: a scan waiting for its odometry, or the command
+  bool sonar_pending_ = false;  // lockstep, deferred: sonar sightings waiting for the command
+  std::int64_t pending_tick_ = 0;  // tick_ when the waiting perception's messages arrived
+  core::PhaseProfile phases_;
+  std::array<float, core::kPhaseCount> phase_us_p50_{};
+  std::array<float, core::kPhaseCount> phase_us_p99_{};
   std::array<std::int8_t, dbhg::device_t::COUNT> device_state_{};
   bool power_seen_ = false;
 

@@ -83,6 +83,15 @@ struct ControllerNode::Subscriptions {
             [n](std::int64_t id, const core::BuildError& error) {
               n->controller_->OnInvalidHierarchy(id, error);
             }) {
+    // Where each message's receive and checks end (the node's phases).
+    odometry.SetMarks(&n->marks_);
+    sonar.SetMarks(&n->marks_);
+    laser.SetMarks(&n->marks_);
+    blobs.SetMarks(&n->marks_);
+    gripper.SetMarks(&n->marks_);
+    bumpers.SetMarks(&n->marks_);
+    power.SetMarks(&n->marks_);
+    frame.SetMarks(&n->marks_);
     // A republished frame repeats its sensor messages: the state takes each once (a scan
     // counted twice in the visit grid would make two runs of one seed differ).
     odometry.DropRepeats();
@@ -151,7 +160,29 @@ ControllerNode::ControllerNode(std::unique_ptr<bus::Bus> b, const core::Registry
 
 ControllerNode::~ControllerNode() = default;
 
+void ControllerNode::AccountReceive() noexcept {
+  if (marks_.decoded_ns == 0 || handle_start_ns_ == 0) return;  // not a measured sensor message
+  const std::int64_t checked =
+      marks_.checked_ns != 0 ? marks_.checked_ns : bus::ReceiveMarks::NowNs();
+  core::PhaseProfile& p = controller_->phases();
+  p.Add(core::Phase::kReceive, marks_.decoded_ns - handle_start_ns_);
+  p.Add(core::Phase::kChecks, checked - marks_.decoded_ns);
+  marks_ = {};
+  handle_start_ns_ = 0;
+}
+
+int ControllerNode::HandleMeasured() noexcept {
+  marks_ = {};
+  handle_start_ns_ = bus::ReceiveMarks::NowNs();
+  const int rc = bus_->Handle(0);
+  AccountReceive();  // a message dropped before its handler (refused, a repeat)
+  handle_start_ns_ = 0;
+  return rc;
+}
+
 void ControllerNode::Seen(std::int32_t bit, const dbhg::header_t& h) noexcept {
+  AccountReceive();
+  core::ScopedPhase t(&controller_->phases(), core::Phase::kChecks);
   for (int i = 0; i < kSeenChannels; ++i) {
     if (bit == (1 << i)) {
       seen_frame_[static_cast<std::size_t>(i)] = h.frame;
@@ -170,7 +201,11 @@ bool ControllerNode::Complete(const dbhg::frame_t& frame) const noexcept {
 }
 
 void ControllerNode::Inject(const char* channel, const void* data, std::size_t size) noexcept {
+  marks_ = {};
+  handle_start_ns_ = bus::ReceiveMarks::NowNs();
   subs_->Inject(channel, data, size);
+  AccountReceive();
+  handle_start_ns_ = 0;
 }
 
 void ControllerNode::UpdateCounters() noexcept {
@@ -184,6 +219,7 @@ void ControllerNode::UpdateCounters() noexcept {
 }
 
 void ControllerNode::Publish() noexcept {
+  core::ScopedPhase t(&controller_->phases(), core::Phase::kPublish);
   subs_->FillInputRejects(status_.get());
   if (pose_state_ != nullptr) pose_state_->Save(controller_->laser_odometry().correction());
   if (controller_->config().mode == Mode::kLockstep) {
@@ -198,6 +234,7 @@ void ControllerNode::Publish() noexcept {
 }
 
 void ControllerNode::OnFrame(const dbhg::frame_t& frame) noexcept {
+  AccountReceive();
   last_frame_seen_ = frame.header.frame;
   if (controller_->config().mode != Mode::kLockstep) return;
   if (answered_ && frame.header.frame == answered_frame_ && frame.header.utime == answered_utime_) {
@@ -208,7 +245,12 @@ void ControllerNode::OnFrame(const dbhg::frame_t& frame) noexcept {
   }
   // Tick only on the whole frame: a controller that joined while the frame was being published,
   // or lost one of its datagrams, waits for the republication instead of acting on part of it.
-  if (!Complete(frame)) {
+  bool complete = false;
+  {
+    core::ScopedPhase t(&controller_->phases(), core::Phase::kChecks);
+    complete = Complete(frame);
+  }
+  if (!complete) {
     ++incomplete_frames_;
     return;
   }
@@ -219,12 +261,17 @@ void ControllerNode::OnFrame(const dbhg::frame_t& frame) noexcept {
   answered_frame_ = frame.header.frame;
   answered_utime_ = frame.header.utime;
   Publish();
+  // The command is out: now the perception the frame left for after it (it takes effect at the
+  // next frame's tick; docs/RUNTIME.md).
+  controller_->Perceive();
+  controller_->phases().EndFrame();
 }
 
 void ControllerNode::TickNow() noexcept {
   UpdateCounters();
   controller_->Tick(monotonic_(), realtime_(), last_frame_seen_, cmd_.get(), status_.get());
   Publish();
+  controller_->phases().EndFrame();
 }
 
 int ControllerNode::Run(const std::atomic<bool>& stop, std::int64_t max_ticks) noexcept {
@@ -233,9 +280,14 @@ int ControllerNode::Run(const std::atomic<bool>& stop, std::int64_t max_ticks) n
 }
 
 int ControllerNode::RunLockstep(const std::atomic<bool>& stop, std::int64_t max_ticks) noexcept {
+  pollfd fd{bus_->fileno(), POLLIN, 0};
   while (!stop.load(std::memory_order_relaxed)) {
     if (max_ticks > 0 && controller_->ticks() >= max_ticks) return 0;
-    if (bus_->Handle(50) < 0 && errno != EINTR) return 1;
+    // Wait outside the measured phases, then handle what arrived.
+    fd.revents = 0;
+    const int ready = poll(&fd, 1, 50);
+    if (ready < 0 && errno != EINTR) return 1;
+    if (ready > 0 && (fd.revents & POLLIN) != 0 && HandleMeasured() < 0) return 1;
   }
   return 0;
 }
@@ -255,7 +307,7 @@ int ControllerNode::RunRealtime(const std::atomic<bool>& stop, std::int64_t max_
       fd.revents = 0;
       const int ready = ppoll(&fd, 1, &timeout, nullptr);
       if (ready > 0 && (fd.revents & POLLIN) != 0) {
-        if (bus_->Handle(0) < 0) return 1;
+        if (HandleMeasured() < 0) return 1;
       } else if (ready < 0 && errno != EINTR) {
         return 1;
       }

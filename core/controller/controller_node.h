@@ -76,6 +76,10 @@ class ControllerNode {
   ControllerNode(std::unique_ptr<bus::Bus> bus, const core::Registry* registry,
                  const ControllerConfig& config);
   void OnFrame(const dbhg::frame_t& frame) noexcept;
+  /// Handles one message now, measuring its receive and checks phases.
+  int HandleMeasured() noexcept;
+  /// The receive and checks phases of the message being handled, from marks_.
+  void AccountReceive() noexcept;
   /// A sensor message of channel `bit` (frame_t::HAS_*) arrived with header `h`.
   void Seen(std::int32_t bit, const dbhg::header_t& h) noexcept;
   /// Every channel the frame lists (truth aside: not the controller's) arrived for it.
@@ -106,6 +110,8 @@ class ControllerNode {
   std::array<std::int64_t, kSeenChannels> seen_frame_{-1, -1, -1, -1, -1, -1, -1};
   std::array<std::int64_t, kSeenChannels> seen_utime_{-1, -1, -1, -1, -1, -1, -1};
   Clock monotonic_ = MonotonicUs;
+  bus::ReceiveMarks marks_;           // where the subscriber handling a message got to
+  std::int64_t handle_start_ns_ = 0;  // when that message's handling began; 0: not measured
   Clock realtime_ = RealtimeUs;
 };
 

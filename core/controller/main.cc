@@ -38,6 +38,8 @@ constexpr char kUsage[] =
     "0.5)\n"
     "  --no-laser-odometry   use the wheel odometry as it comes (default: corrected by matching\n"
     "                        each laser scan against the last keyframe, docs/RUNTIME.md)\n"
+    "  --perceive-before-tick  lockstep: match scans and mark the grid before the tick, as the\n"
+    "                        messages arrive (default: after the command; docs/RUNTIME.md)\n"
     "  --ticks N             exit after N ticks (default: run until SIGINT/SIGTERM)\n"
     "  --rt-priority N       run SCHED_FIFO at priority 1..99 with memory locked (needs\n"
     "                        CAP_SYS_NICE and CAP_IPC_LOCK; default: ordinary scheduling)\n"
@@ -106,6 +108,8 @@ int main(int argc, char** argv) {
       config.stale_limit_us = static_cast<std::int64_t>(std::llround(s * 1e6));
     } else if (arg == "--no-laser-odometry") {
       config.laser_odometry.enabled = false;
+    } else if (arg == "--perceive-before-tick") {
+      config.perceive_after_command = false;
     } else if (arg == "--ticks") {
       const double n = ParseNumber(arg, value());
       if (n < 1.0 || n != std::floor(n) || n > 1e15) Bad("--ticks: a positive integer");
@@ -216,5 +220,7 @@ int main(int argc, char** argv) {
                static_cast<long long>(c.ticks()), static_cast<long long>(lo.matches()),
                static_cast<long long>(lo.rejects()), static_cast<double>(c.tick_us_p50()),
                static_cast<double>(c.tick_us_p99()), static_cast<double>(c.tick_us_max()));
+  // Per frame, each phase's wall time (in lockstep the status carries none of it).
+  std::fprintf(stderr, "ubf_controller: phases %s\n", c.phases().Json().c_str());
   return rc;
 }

@@ -65,6 +65,11 @@ int ReplayLog(const std::string& path, const core::Registry* registry,
                           "deadline_misses"}) {
       check.Ignore(std::string("ubf_status_t.") + f);
     }
+    for (int i = 0; i < dbhg::ubf_status_t::PHASE_COUNT; ++i) {
+      for (const char* f : {"phase_us_p50", "phase_us_p99"}) {
+        check.Ignore(std::string("ubf_status_t.") + f + "[" + std::to_string(i) + "]");
+      }
+    }
   }
   std::int64_t ticks = node->controller().ticks();
   auto check_tick = [&] {

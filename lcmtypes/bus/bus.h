@@ -11,6 +11,7 @@
 #include <lcm/lcm.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -114,6 +115,18 @@ class Publisher {
   std::uint64_t regrows_ = 0;
 };
 
+/// Where Subscriber::Receive() got to, for a caller that profiles its phases (ControllerNode):
+/// steady-clock nanoseconds after decoding and after the checks; 0 when it did not get there.
+struct ReceiveMarks {
+  std::int64_t decoded_ns = 0;
+  std::int64_t checked_ns = 0;
+  static std::int64_t NowNs() noexcept {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+};
+
 /// Types whose decoded message must be cleared before each decode: lcm-gen's decoder leaves a
 /// primitive variable-length array untouched when its count is 0, so a reused message would keep
 /// the previous datagram's entries (DBHG_STATUS.input_reject_total did). Only the string-bearing
@@ -166,6 +179,8 @@ class Subscriber {
   const StampGuard& stamps() const { return stamps_; }
   /// Replaces the clocks the stamp rule and the log read (tests).
   void SetClocks(InputClocks clocks) noexcept { clocks_ = clocks; }
+  /// From now on Receive() writes its progress there (nullptr: nowhere).
+  void SetMarks(ReceiveMarks* marks) noexcept { marks_ = marks; }
 
   /// Decodes and delivers one datagram; what the LCM handler does. Public for tests.
   void Receive(const void* data, std::size_t size) noexcept {
@@ -179,6 +194,7 @@ class Subscriber {
         rejects_.Count(kReasonUndecodable, clocks_.monotonic_us());
         return;
       }
+      if (marks_ != nullptr) marks_->decoded_ns = ReceiveMarks::NowNs();
       const char* reason = Check(*msg_);
       if (reason == nullptr) reason = stamps_.Admit(msg_->header.utime, clocks_.realtime_us());
       if (reason != nullptr) {
@@ -198,6 +214,7 @@ class Subscriber {
         have_last_ = true;
       }
       ++counters_.accepted;
+      if (marks_ != nullptr) marks_->checked_ns = ReceiveMarks::NowNs();
       if (on_message_) on_message_(*msg_);
     } catch (...) {
       ++counters_.errors;
@@ -224,6 +241,7 @@ class Subscriber {
   RejectTable rejects_;
   StampGuard stamps_;
   InputClocks clocks_ = SystemInputClocks();
+  ReceiveMarks* marks_ = nullptr;
 };
 
 /// Publishes bytes encoded elsewhere (UBF_HIERARCHY's codec). @return false when LCM refused.

@@ -417,6 +417,11 @@ const char* Check(const dbhg::ubf_status_t& m) noexcept {
       !Within(m.tick_us_p99, 0.0, 1e12) || !Within(m.tick_us_max, 0.0, 1e12)) {
     return "ubf_status_t tick durations negative or not finite";
   }
+  for (int i = 0; i < S::PHASE_COUNT; ++i) {
+    if (!Within(m.phase_us_p50[i], 0.0, 1e12) || !Within(m.phase_us_p99[i], 0.0, 1e12)) {
+      return "ubf_status_t phase durations negative or not finite";
+    }
+  }
   if (!Coordinate(m.pose_x_m) || !Coordinate(m.pose_y_m) || !Heading(m.pose_theta_rad)) {
     return "ubf_status_t pose not finite or beyond 1 km";
   }

@@ -15,7 +15,6 @@
 #include <cstring>
 #include <memory>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include "behaviors/registry.h"
@@ -24,6 +23,7 @@
 #include "core/hierarchy.h"
 #include "test/common/alloc_counter.h"
 #include "test/core/bench_behaviors.h"
+#include "test/core/find_get.h"
 #include "test/core/laser_scene.h"
 #include "test/core/sensor_script.h"
 
@@ -163,88 +163,6 @@ MatchTimes MeasureScanMatch(int repeats) {
   return m;
 }
 
-dbhg::core::NodeDescription Real(int parent, const char* type, const char* name, int rank,
-                                 int controls, double vote_max) {
-  dbhg::core::NodeDescription n = dbhg::test::bench::Node(dbhg::core::NodeKind::kBehavior, parent,
-                                                          type, rank, controls, vote_max);
-  n.name.Assign(name);
-  return n;
-}
-
-// Paper Table 6a, Find/Get with laser and sonar, with the library's implementations and params:
-//   0 utility_fusion
-//     1 highest_activation                         (velocity, rotation)
-//       2 LaserAroundObstacle  around_obstacle  rank 2, 0..7   gate not-carrying
-//       3 SonarAroundObstacle  around_obstacle  rank 2, 0..4   gate not-carrying
-//       4 highest_activation   rank 1
-//         5 LaserApproachTarget approach_target 0..6
-//         6 SonarApproachTarget approach_target 0..5
-//         7 WallFollow           coverage_explore 0..2 (sonar)
-//         8 LaserWallFollow      coverage_explore 0..3 (laser)
-//     9 LocateTarget           locate_target   0..1         (camera)
-//    10 Grab                   grab            0..5         (gripper) gate target-visible
-dbhg::core::HierarchyDescription RealFindGet(std::int64_t id) {
-  using dbhg::core::NodeKind;
-  using dbhg::test::bench::Node;
-  constexpr int kVW = 3, kG = 4, kC = 8;
-  dbhg::core::HierarchyDescription d;
-  d.id = id;
-  d.name.Assign("Find/Get");
-  d.data_mask = dbhg::core::Bit(dbhg::core::DataSource::kOdometry) |
-                dbhg::core::Bit(dbhg::core::DataSource::kSonar) |
-                dbhg::core::Bit(dbhg::core::DataSource::kLaser) |
-                dbhg::core::Bit(dbhg::core::DataSource::kBlobfinder) |
-                dbhg::core::Bit(dbhg::core::DataSource::kGripper);
-  d.nodes.push(Node(NodeKind::kArbiter, -1, "utility_fusion", 2, 15, 100));
-  d.nodes.push(Node(NodeKind::kArbiter, 0, "highest_activation", 2, kVW, 100));
-  d.nodes.push(Real(1, "around_obstacle", "LaserAroundObstacle", 2, kVW, 7));
-  d.nodes.back().params.AddText("sensor", "laser");
-  d.nodes.back().params.AddNumber("threshold_m", 0.6);
-  d.nodes.back().params.AddNumber("vote_close", 7);
-  d.nodes.back().gates.push({0, true});
-  d.nodes.push(Real(1, "around_obstacle", "SonarAroundObstacle", 2, kVW, 4));
-  d.nodes.back().params.AddText("sensor", "sonar");
-  d.nodes.back().params.AddNumber("threshold_m", 0.6);
-  d.nodes.back().params.AddNumber("vote_close", 4);
-  d.nodes.back().gates.push({0, true});
-  d.nodes.push(Node(NodeKind::kArbiter, 1, "highest_activation", 1, kVW, 100));
-  d.nodes.push(Real(4, "approach_target", "LaserApproachTarget", 1, kVW, 6));
-  d.nodes.back().params.AddText("sensor", "laser");
-  d.nodes.back().params.AddText("color", "yellow");
-  d.nodes.push(Real(4, "approach_target", "SonarApproachTarget", 1, kVW, 5));
-  d.nodes.back().params.AddText("sensor", "sonar");
-  d.nodes.back().params.AddText("color", "yellow");
-  // The explorers as behaviors/lib.yaml has them (WallFollow and LaserWallFollow).
-  for (const auto& [name, sensor, vote] : {std::tuple{"WallFollow", "sonar", 2}, std::tuple{"LaserWallFollow", "laser", 3}}) {
-    d.nodes.push(Real(4, "coverage_explore", name, 1, kVW, vote));
-    d.nodes.back().params.AddText("sensor", sensor);
-    d.nodes.back().params.AddNumber("look_m", 4.0);
-    d.nodes.back().params.AddNumber("open_m", 0.7);
-    d.nodes.back().params.AddNumber("max_speed_m_s", 0.6);
-    d.nodes.back().params.AddNumber("vote", vote);
-  }
-  d.nodes.push(Real(0, "locate_target", "LocateTarget", 1, kC, 1));
-  d.nodes.back().params.AddText("color", "yellow");
-  d.nodes.push(Real(0, "grab", "Grab", 1, kG, 5));
-  d.nodes.back().gates.push({1, true});
-  dbhg::core::ConditionDescription c;
-  c.name.Assign("not-carrying");
-  d.conditions.push(c);
-  c.name.Assign("target-visible");
-  c.params.AddText("color", "yellow");
-  d.conditions.push(c);
-  c.name.Assign("threshold-min");
-  c.params.Clear();
-  c.params.AddNumber("threshold_m", 0.6);
-  d.conditions.push(c);
-  c.name.Assign("carrying");
-  c.params.Clear();
-  d.conditions.push(c);
-  c.name.Assign("target-in-gripper");
-  d.conditions.push(c);
-  return d;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -272,7 +190,7 @@ int main(int argc, char** argv) {
   }
   dbhg::test::bench::Register(registry.get());  // stand-ins under their own names
 
-  const Run real = Measure(registry.get(), RealFindGet, ticks);
+  const Run real = Measure(registry.get(), dbhg::test::RealFindGet, ticks);
   const Run stand_in = Measure(registry.get(), dbhg::test::bench::FindGet, ticks);
   if (!real.ok || !stand_in.ok) return 1;
 

@@ -1,16 +1,24 @@
 // bench_lcm: sensor message to command over one LCM hop each way, in the namespace (run it
 // through tools/netns-run). Acts as the simulator: publishes every sensor channel of a frame at
-// full capacity, closes it with P2AT_FRAME, and times until the P2AT_CMD answering that frame
-// arrives, from two answerers in one run, in alternating blocks of frames so that both see the
-// same machine: ubf_controller --lockstep, and a bare echo (this binary with --echo: it
-// receives the same messages on the same channels and answers each P2AT_FRAME with a cmd_t,
-// decoding nothing and ticking nothing), the limit LCM itself sets. Prints one flat JSON object
-// as its last line, with the ratio frame_to_cmd_over_echo of the two p99s.
-//   bench_lcm [--controller PATH] [--frames N] [--blocks B] [--lcm-url URL] [--rt]
-// --rt runs both sides SCHED_FIFO (the answerer with its priority), as on a robot.
+// full capacity (the laser's scans ray cast in a room along a driven loop, so that the laser
+// odometry matches them as on a robot), closes it with P2AT_FRAME, and times until the P2AT_CMD
+// answering that frame arrives; then waits --gap-us (the simulator's step) before the next.
+// Three answerers in one run, in alternating blocks of frames so that all see the same machine:
+// ubf_controller --lockstep running paper Table 6a's Find/Get with the real behaviors (its
+// perception after the command, the default), the same with --perceive-before-tick, and a bare
+// echo (this binary with --echo: it receives the same messages on the same channels and answers
+// each P2AT_FRAME with a cmd_t, decoding nothing and ticking nothing), the limit LCM itself sets.
+// Prints one flat JSON object as its last line: the p99s, their ratios to the echo's
+// (frame_to_cmd_over_echo), and the controller's phases per frame (p50/p99, the median over the
+// blocks of what each controller process printed when it stopped).
+//   bench_lcm [--controller PATH] [--frames N] [--blocks B] [--gap-us G] [--lcm-url URL] [--rt]
+// --rt runs every side SCHED_FIFO (the answerer with its priority, memory locked), as on a robot.
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <map>
+#include <thread>
 #include <cstdio>
 #include <cstdlib>
 #include <csignal>
@@ -20,17 +28,34 @@
 #include <vector>
 
 #include <sched.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include "core/controller/convert.h"
+#include "core/phase_profile.h"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
 #include "test/core/child_process.h"
+#include "test/core/find_get.h"
+#include "test/core/laser_scene.h"
 #include "test/core/sensor_script.h"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// The number after "key": in a line of ubf_controller's stderr; nullopt-like: -1 when absent.
+double Number(const std::string& text, const std::string& key) {
+  const std::size_t at = text.find(key);
+  if (at == std::string::npos) return -1.0;
+  return std::atof(text.c_str() + at + key.size());
+}
 
 double Percentile(std::vector<double> v, double q) {
   const auto k =
@@ -85,7 +110,8 @@ int RunEcho(const std::string& url, bool rt) {
   if (rt) {
     sched_param param{};
     param.sched_priority = 50;
-    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) return 1;
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0 || sched_setscheduler(0, SCHED_FIFO, &param) != 0)
+      return 1;
   }
   while (g_echo_stop == 0) lcm_handle_timeout(lcm, 50);
   lcm_destroy(lcm);
@@ -99,6 +125,7 @@ int main(int argc, char** argv) {
   std::string url = "udpm://239.255.76.67:7667?ttl=0";
   int frames = 5000;
   int blocks = 5;
+  long gap_us = 300;
   bool rt = false;
   bool echo_mode = false;
   for (int i = 1; i < argc; ++i) {
@@ -106,9 +133,11 @@ int main(int argc, char** argv) {
     if (a == "--help") {
       std::puts(
           "usage: bench_lcm [--controller PATH] [--frames N (>= 100, default 5000 each)]\n"
-          "                 [--blocks B (default 5)] [--lcm-url URL] [--rt]\n"
-          "Times sensor frame to P2AT_CMD from ubf_controller --lockstep and from a bare echo,\n"
-          "in B alternating blocks each. Run it inside tools/netns-run.");
+          "                 [--blocks B (default 5)] [--gap-us G (0..100000, default 300)]\n"
+          "                 [--lcm-url URL] [--rt]\n"
+          "Times sensor frame to P2AT_CMD from ubf_controller --lockstep (perception after the\n"
+          "command, and before the tick) and from a bare echo, in B alternating blocks each,\n"
+          "G us between a command and the next frame. Run it inside tools/netns-run.");
       return 0;
     }
     if (a == "--rt") {
@@ -128,6 +157,9 @@ int main(int argc, char** argv) {
     } else if (a == "--blocks") {
       blocks = std::atoi(argv[++i]);
       if (blocks < 1 || blocks > 100) Bad("--blocks must be within 1..100");
+    } else if (a == "--gap-us") {
+      gap_us = std::atol(argv[++i]);
+      if (gap_us < 0 || gap_us > 100'000) Bad("--gap-us must be within 0..100000");
     } else if (a == "--lcm-url") {
       url = argv[++i];
     } else {
@@ -144,6 +176,14 @@ int main(int argc, char** argv) {
   auto bus = dbhg::bus::Bus::Open(url, &error);
   if (bus == nullptr) Bad(error.c_str());
   auto frame = std::make_unique<dbhg::test::SensorFrame>();
+  // The robot drives two laps of a loop in a room with two boxes (test/core/laser_scene.h); each
+  // frame's odometry is the pose and its scan is ray cast from it, so that scans match.
+  namespace ls = dbhg::test::laser_scene;
+  const std::vector<ls::Segment> room = ls::Room();
+  const std::vector<dbhg::core::Pose2> path = ls::Loop(2);
+  std::vector<dbhg::core::LaserData> scans;
+  scans.reserve(path.size());
+  for (const auto& pose : path) scans.push_back(ls::Scan(room, pose));
   std::int64_t answered = -1;
   Clock::time_point answered_at;
   dbhg::bus::Publisher<dbhg::odometry_t> odometry(bus.get(), dbhg::bus::kChannelOdometry);
@@ -173,22 +213,39 @@ int main(int argc, char** argv) {
   std::int64_t k = 0;
   auto step = [&](bool record, std::vector<double>* hop_us, std::vector<double>* close_us) {
     frame->Make(k);
+    const std::size_t at = static_cast<std::size_t>(k) % path.size();
+    frame->odometry.x_m = path[at].x_m;
+    frame->odometry.y_m = path[at].y_m;
+    frame->odometry.theta_rad = path[at].theta_rad;
+    const dbhg::core::LaserData& scan = scans[at];
+    frame->laser.count = static_cast<std::int16_t>(scan.count);
+    frame->laser.angle_min_rad = scan.angle_min_rad;
+    frame->laser.angle_increment_rad = scan.angle_increment_rad;
+    frame->laser.range_max_m = scan.range_max_m;
+    frame->laser.mount_x_m = scan.mount_x_m;
+    std::copy(scan.range_m.begin(), scan.range_m.begin() + scan.count, frame->laser.range_m);
     const std::int64_t this_frame = k++;
+    auto sensors = [&] {
+      odometry.Publish(frame->odometry);
+      sonar.Publish(frame->sonar);
+      laser.Publish(frame->laser);
+      blobs.Publish(frame->blobs);
+      gripper.Publish(frame->gripper);
+      bumpers.Publish(frame->bumpers);
+      power.Publish(frame->power);
+    };
     const Clock::time_point first = Clock::now();
-    odometry.Publish(frame->odometry);
-    sonar.Publish(frame->sonar);
-    laser.Publish(frame->laser);
-    blobs.Publish(frame->blobs);
-    gripper.Publish(frame->gripper);
-    bumpers.Publish(frame->bumpers);
-    power.Publish(frame->power);
+    sensors();
     const Clock::time_point close = Clock::now();
     frame_pub.Publish(frame->frame);
     for (int waits = 0; answered != this_frame; ++waits) {
       if (waits > 0 && waits % 20 == 0) {
+        // A lost datagram, or the answerer not yet listening: the whole frame again, as the
+        // simulator does (the controller ticks only on a complete frame).
         ++frame->frame.republished;
-        frame_pub.Publish(frame->frame);  // lost datagram or not yet listening: republish
-        record = false;                   // a republished frame is not a clean measurement
+        sensors();
+        frame_pub.Publish(frame->frame);
+        record = false;  // a republished frame is not a clean measurement
       }
       if (waits > 500) return false;
       bus->Handle(10);
@@ -197,91 +254,150 @@ int main(int argc, char** argv) {
       hop_us->push_back(std::chrono::duration<double, std::micro>(answered_at - first).count());
       close_us->push_back(std::chrono::duration<double, std::micro>(answered_at - close).count());
     }
+    // The simulator's step: the answerer has this long before the next frame arrives.
+    if (gap_us > 0) std::this_thread::sleep_for(std::chrono::microseconds(gap_us));
     return true;
   };
 
-  // The controller runs a hierarchy of the one behavior every build has, so that a real
-  // hierarchy ticks; the echo ignores it.
-  auto send_hierarchy = [&](std::int64_t id) {
-    dbhg::core::HierarchyDescription d;
-    d.id = id;
-    d.name.Assign("bench");
-    d.data_mask = dbhg::core::Bit(dbhg::core::DataSource::kOdometry);
-    dbhg::core::NodeDescription root;
-    root.kind = dbhg::core::NodeKind::kArbiter;
-    root.type.Assign("highest_activation");
-    root.vote_max = 10;
-    d.nodes.push(root);
-    dbhg::core::NodeDescription leaf;
-    leaf.parent = 0;
-    leaf.type.Assign("all_stop");
-    leaf.name.Assign("AllStop");
-    leaf.vote_min = 0;
-    leaf.vote_max = 10;
-    leaf.controls = 3;
-    d.nodes.push(leaf);
-    hierarchy.Publish({}, d);
-  };
+  // The controller runs paper Table 6a's Find/Get with the real behaviors; the echo ignores it.
+  auto send_hierarchy = [&](std::int64_t id) { hierarchy.Publish({}, dbhg::test::RealFindGet(id)); };
 
   struct Side {
     const char* name;
+    const char* key;  // the JSON prefix of its figures
     std::vector<std::string> args;
+    bool controller;
     std::vector<double> hop_us, close_us;
+    std::map<std::string, std::vector<double>> phases;  // per block, what the controller printed
+    double scans_matched = 0, scans_rejected = 0;
     int exit_status = 0;
   };
   char self[4096] = {};
   if (readlink("/proc/self/exe", self, sizeof self - 1) <= 0) Bad("cannot find my own path");
-  Side controller{"ubf_controller --lockstep", {controller_path, "--lockstep", "--lcm-url", url},
-                  {}, {}, 0};
-  if (rt) controller.args.insert(controller.args.end(), {"--rt-priority", "50"});
-  Side echo{"bare echo", {self, "--echo", "--lcm-url", url}, {}, {}, 0};
-  if (rt) echo.args.emplace_back("--rt");
-  const int per_block = std::max(1, frames / blocks);
-  for (int b = 0; b < blocks; ++b) {
-    for (Side* side : {&controller, &echo}) {
-      dbhg::test::ChildProcess child(side->args);
-      if (child.pid() <= 0) Bad("cannot start a child");
-      // Until it answers (it may still be starting), then a warm-up.
-      if (!step(false, nullptr, nullptr)) {
-        std::fprintf(stderr, "bench_lcm: %s never answered\n", side->name);
-        return 1;
+  std::vector<Side> sides = {
+      {"ubf_controller --lockstep", "lcm", {controller_path, "--lockstep", "--lcm-url", url},
+       true, {}, {}, {}, 0, 0, 0},
+      {"  ... --perceive-before-tick", "lcm_before_tick",
+       {controller_path, "--lockstep", "--perceive-before-tick", "--lcm-url", url}, true, {}, {},
+       {}, 0, 0, 0},
+      {"bare echo", "lcm_echo", {self, "--echo", "--lcm-url", url}, false, {}, {}, {}, 0, 0, 0}};
+  for (Side& side : sides) {
+    if (rt) {
+      if (side.controller) {
+        side.args.insert(side.args.end(), {"--rt-priority", "50"});
+      } else {
+        side.args.emplace_back("--rt");
       }
-      send_hierarchy(b + 1);
-      for (int i = 0; i < 200; ++i) {
-        if (!step(false, nullptr, nullptr)) return 1;
-      }
-      for (int i = 0; i < per_block; ++i) {
-        if (!step(true, &side->hop_us, &side->close_us)) {
-          std::fprintf(stderr, "bench_lcm: %s: frame %lld got no answer\n", side->name,
-                       static_cast<long long>(k - 1));
-          return 1;
-        }
-      }
-      side->exit_status = child.Stop(std::chrono::milliseconds(2000));
     }
   }
-  for (const Side* side : {&controller, &echo}) {
-    if (side->hop_us.size() < static_cast<std::size_t>(per_block * blocks) / 2) {
+  const std::string err_path = "/tmp/bench_lcm." + std::to_string(getpid()) + ".err";
+  const int per_block = std::max(1, frames / blocks);
+  for (int b = 0; b < blocks; ++b) {
+    for (Side& side : sides) {
+      {
+        dbhg::test::ChildProcess child(side.args, "", side.controller ? err_path : "");
+        if (child.pid() <= 0) Bad("cannot start a child");
+        // Until it answers (it may still be starting), then a warm-up.
+        if (!step(false, nullptr, nullptr)) {
+          std::fprintf(stderr, "bench_lcm: %s never answered\n", side.name);
+          return 1;
+        }
+        send_hierarchy(b + 1);
+        for (int i = 0; i < 200; ++i) {
+          if (!step(false, nullptr, nullptr)) return 1;
+        }
+        for (int i = 0; i < per_block; ++i) {
+          if (!step(true, &side.hop_us, &side.close_us)) {
+            std::fprintf(stderr, "bench_lcm: %s: frame %lld got no answer\n", side.name,
+                         static_cast<long long>(k - 1));
+            return 1;
+          }
+        }
+        side.exit_status = child.Stop(std::chrono::milliseconds(2000));
+      }
+      if (!side.controller) continue;
+      // What the controller printed when it stopped: its phases, the scans it matched.
+      std::ifstream err(err_path);
+      std::string line;
+      bool got_phases = false;
+      while (std::getline(err, line)) {
+        if (line.rfind("ubf_controller: phases {", 0) == 0) {
+          got_phases = true;
+          for (int i = 0; i <= dbhg::core::kPhaseCount; ++i) {
+            const std::string name = i < dbhg::core::kPhaseCount
+                                         ? dbhg::core::PhaseName(static_cast<dbhg::core::Phase>(i))
+                                         : "total";
+            for (const char* q : {"_p50_us", "_p99_us"}) {
+              side.phases[name + q].push_back(Number(line, "\"" + name + q + "\":"));
+            }
+          }
+        }
+        if (line.find("scans matched ") != std::string::npos) {
+          side.scans_matched += Number(line, "scans matched ");
+          side.scans_rejected += Number(line, "rejected ");
+        }
+      }
+      std::remove(err_path.c_str());
+      if (!got_phases) {
+        std::fprintf(stderr, "bench_lcm: %s printed no phases (exit status %d)\n", side.name,
+                     side.exit_status);
+        return 1;
+      }
+    }
+  }
+  for (const Side& side : sides) {
+    if (side.hop_us.size() < static_cast<std::size_t>(per_block * blocks) / 2) {
       std::fprintf(stderr, "bench_lcm: %s: too many republished frames (%zu clean of %d)\n",
-                   side->name, side->hop_us.size(), per_block * blocks);
+                   side.name, side.hop_us.size(), per_block * blocks);
       return 1;
     }
   }
-  std::printf("%d blocks of %d frames each (7 sensor messages, 361 beams, then P2AT_FRAME)%s\n",
-              blocks, per_block, rt ? ", both sides SCHED_FIFO" : "");
-  for (const Side* side : {&controller, &echo}) {
-    std::printf("  %-26s first sensor message -> P2AT_CMD p50 %7.1f us, p99 %7.1f us; "
-                "P2AT_FRAME -> P2AT_CMD p50 %7.1f us, p99 %7.1f us (exit status %d)\n",
-                side->name, Percentile(side->hop_us, 0.50), Percentile(side->hop_us, 0.99),
-                Percentile(side->close_us, 0.50), Percentile(side->close_us, 0.99),
-                side->exit_status);
-  }
-  const double c99 = Percentile(controller.close_us, 0.99);
-  const double e99 = Percentile(echo.close_us, 0.99);
   std::printf(
+      "%d blocks of %d frames each (7 sensor messages, 361 beams, then P2AT_FRAME; %ld us "
+      "between a command and the next frame)%s\n",
+      blocks, per_block, gap_us, rt ? ", every side SCHED_FIFO, memory locked" : "");
+  for (const Side& side : sides) {
+    std::printf("  %-30s first sensor message -> P2AT_CMD p50 %7.1f us, p99 %7.1f us; "
+                "P2AT_FRAME -> P2AT_CMD p50 %7.1f us, p99 %7.1f us (exit status %d)\n",
+                side.name, Percentile(side.hop_us, 0.50), Percentile(side.hop_us, 0.99),
+                Percentile(side.close_us, 0.50), Percentile(side.close_us, 0.99),
+                side.exit_status);
+    if (!side.controller) continue;
+    std::printf("    per frame (median of the blocks), p50 / p99 us:");
+    for (const auto& [name, values] : side.phases) std::printf(" %s %.1f", name.c_str(), Median(values));
+    std::printf("\n    scans matched %.0f, rejected %.0f\n", side.scans_matched,
+                side.scans_rejected);
+  }
+  const Side& controller = sides[0];
+  const Side& before = sides[1];
+  const Side& echo = sides[2];
+  const double c99 = Percentile(controller.close_us, 0.99);
+  const double b99 = Percentile(before.close_us, 0.99);
+  const double e99 = Percentile(echo.close_us, 0.99);
+  std::string json;
+  char part[200];
+  std::snprintf(
+      part, sizeof part,
       "{\"lcm_hop_p50_us\":%.1f,\"lcm_hop_p99_us\":%.1f,\"lcm_frame_to_cmd_p99_us\":%.1f,"
-      "\"lcm_echo_p99_us\":%.1f,\"lcm_echo_hop_p99_us\":%.1f,\"frame_to_cmd_over_echo\":%.2f}\n",
+      "\"lcm_echo_p99_us\":%.1f,\"lcm_echo_hop_p99_us\":%.1f,\"frame_to_cmd_over_echo\":%.2f",
       Percentile(controller.hop_us, 0.50), Percentile(controller.hop_us, 0.99), c99, e99,
       Percentile(echo.hop_us, 0.99), c99 / e99);
+  json += part;
+  std::snprintf(part, sizeof part,
+                ",\"lcm_before_tick_frame_to_cmd_p99_us\":%.1f,"
+                "\"frame_to_cmd_before_tick_over_echo\":%.2f,\"lcm_gap_us\":%ld,"
+                "\"lcm_scan_match_fraction\":%.3f",
+                b99, b99 / e99, gap_us,
+                controller.scans_matched /
+                    std::max(1.0, controller.scans_matched + controller.scans_rejected));
+  json += part;
+  for (const Side* side : {&controller, &before}) {
+    for (const auto& [name, values] : side->phases) {
+      std::snprintf(part, sizeof part, ",\"%s_phase_%s\":%.2f", side->key, name.c_str(),
+                    Median(values));
+      json += part;
+    }
+  }
+  std::printf("%s}\n", json.c_str());
   return 0;
 }

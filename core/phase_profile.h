@@ -1,0 +1,156 @@
+#pragma once
+
+// Where a frame's time goes in the controller: the wall time of each phase of one frame (receive
+// and decode, checks, sense into state, perception, tick, encode and publish), summed over the
+// frame's messages and recorded once per tick into a fixed-memory histogram per phase. Nothing
+// here allocates; the clock is std::chrono::steady_clock (CLOCK_MONOTONIC). docs/RUNTIME.md,
+// "Where a frame's time goes in the controller".
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+namespace dbhg::core {
+
+enum class Phase : std::uint8_t {
+  kReceive = 0,     ///< LCM's dispatch and the decoder, up to a decoded message
+  kChecks = 1,      ///< meaning checks, stamp rule, repeats, the frame's completeness
+  kSense = 2,       ///< messages into core::State (controller::Fill)
+  kPerception = 3,  ///< laser odometry, visit-grid sightings, frontier search
+  kTick = 4,        ///< Controller::Tick
+  kPublish = 5,     ///< encoding and publishing P2AT_CMD and UBF_STATUS
+};
+inline constexpr int kPhaseCount = 6;
+/// The phase's name in figures and JSON keys (`receive`, `checks`, ...).
+constexpr const char* PhaseName(Phase p) noexcept {
+  constexpr const char* kNames[kPhaseCount] = {"receive", "checks",  "sense",
+                                               "perception", "tick", "publish"};
+  return kNames[static_cast<int>(p)];
+}
+
+/// A histogram of durations in nanoseconds with a relative resolution of 1/32 (log-linear
+/// buckets: 32 per power of two above 32 ns, exact below), up to about 30 s. Fixed memory.
+class DurationHistogram {
+ public:
+  static constexpr int kSubBits = 5;
+  static constexpr int kSub = 1 << kSubBits;
+  static constexpr int kBuckets = kSub * 32;
+
+  void Add(std::int64_t ns) noexcept {
+    const std::uint64_t v = static_cast<std::uint64_t>(std::max<std::int64_t>(0, ns));
+    ++buckets_[static_cast<std::size_t>(Index(v))];
+    max_ns_ = std::max(max_ns_, static_cast<std::int64_t>(v));
+    ++count_;
+  }
+  std::uint64_t count() const noexcept { return count_; }
+  std::int64_t max_ns() const noexcept { return max_ns_; }
+  /// The upper edge of the bucket holding the q-quantile (at most max_ns()); 0 when empty.
+  std::int64_t Percentile(double q) const noexcept {
+    if (count_ == 0) return 0;
+    const auto rank = static_cast<std::uint64_t>(q * static_cast<double>(count_ - 1)) + 1;
+    std::uint64_t seen = 0;
+    for (int i = 0; i < kBuckets; ++i) {
+      seen += buckets_[static_cast<std::size_t>(i)];
+      if (seen >= rank) return std::min(UpperEdge(i), max_ns_);
+    }
+    return max_ns_;
+  }
+  void Clear() noexcept { *this = DurationHistogram(); }
+
+  /// The bucket of `v` ns: exact below kSub, then kSub buckets per power of two.
+  static int Index(std::uint64_t v) noexcept {
+    if (v < static_cast<std::uint64_t>(kSub)) return static_cast<int>(v);
+    const int msb = 63 - __builtin_clzll(v);  // >= kSubBits
+    const int shift = msb - kSubBits;
+    const int i = (shift + 1) * kSub + static_cast<int>((v >> shift) - kSub);
+    return std::min(i, kBuckets - 1);
+  }
+  /// The largest value bucket `i` holds.
+  static std::int64_t UpperEdge(int i) noexcept {
+    if (i < kSub) return i;
+    const int shift = i / kSub - 1;
+    const std::int64_t mantissa = kSub + i % kSub;
+    return ((mantissa + 1) << shift) - 1;
+  }
+
+ private:
+  std::array<std::uint32_t, kBuckets> buckets_{};
+  std::uint64_t count_ = 0;
+  std::int64_t max_ns_ = 0;
+};
+
+/// The phases of the frames a controller handled: time is added to the open frame's phases as
+/// it is spent, and EndFrame() records each phase's total of that frame into its histogram.
+class PhaseProfile {
+ public:
+  static std::int64_t NowNs() noexcept {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+  void Add(Phase p, std::int64_t ns) noexcept { open_ns_[static_cast<std::size_t>(p)] += ns; }
+  /// Closes the open frame: every phase's total (0 for a phase the frame did not pass) into
+  /// its histogram, and their sum into total().
+  void EndFrame() noexcept {
+    std::int64_t sum = 0;
+    for (std::size_t i = 0; i < open_ns_.size(); ++i) {
+      histograms_[i].Add(open_ns_[i]);
+      sum += open_ns_[i];
+      open_ns_[i] = 0;
+    }
+    total_.Add(sum);
+  }
+  /// The controller's whole work per frame (the phases' sum).
+  const DurationHistogram& total() const noexcept { return total_; }
+  const DurationHistogram& histogram(Phase p) const noexcept {
+    return histograms_[static_cast<std::size_t>(p)];
+  }
+  std::uint64_t frames() const noexcept { return histograms_[0].count(); }
+  /// The q-quantile of the phase per frame [us].
+  float PercentileUs(Phase p, double q) const noexcept {
+    return static_cast<float>(static_cast<double>(histogram(p).Percentile(q)) / 1000.0);
+  }
+  /// {"frames":N,"receive_p50_us":..,"receive_p99_us":..,"receive_max_us":..,...,
+  /// "total_max_us":..}, every phase then the total; allocates (for the end of a run).
+  std::string Json() const {
+    std::string s = "{\"frames\":" + std::to_string(frames());
+    auto add = [&s](const char* name, const DurationHistogram& h) {
+      char part[128];
+      std::snprintf(part, sizeof part, ",\"%s_p50_us\":%.2f,\"%s_p99_us\":%.2f,\"%s_max_us\":%.1f",
+                    name, static_cast<double>(h.Percentile(0.50)) / 1000.0, name,
+                    static_cast<double>(h.Percentile(0.99)) / 1000.0, name,
+                    static_cast<double>(h.max_ns()) / 1000.0);
+      s += part;
+    };
+    for (int i = 0; i < kPhaseCount; ++i) add(PhaseName(static_cast<Phase>(i)), histograms_[static_cast<std::size_t>(i)]);
+    add("total", total_);
+    return s + "}";
+  }
+
+ private:
+  std::array<std::int64_t, kPhaseCount> open_ns_{};
+  std::array<DurationHistogram, kPhaseCount> histograms_{};
+  DurationHistogram total_;
+};
+
+/// Adds the time from construction to destruction to a phase of `profile` (nullptr: nothing).
+class ScopedPhase {
+ public:
+  ScopedPhase(PhaseProfile* profile, Phase phase) noexcept
+      : profile_(profile), phase_(phase), start_ns_(PhaseProfile::NowNs()) {}
+  ~ScopedPhase() {
+    if (profile_ != nullptr) profile_->Add(phase_, PhaseProfile::NowNs() - start_ns_);
+  }
+  ScopedPhase(const ScopedPhase&) = delete;
+  ScopedPhase& operator=(const ScopedPhase&) = delete;
+
+ private:
+  PhaseProfile* profile_;
+  Phase phase_;
+  std::int64_t start_ns_;
+};
+
+}  // namespace dbhg::core
