@@ -181,9 +181,7 @@ int main(int argc, char** argv) {
   namespace ls = dbhg::test::laser_scene;
   const std::vector<ls::Segment> room = ls::Room();
   const std::vector<dbhg::core::Pose2> path = ls::Loop(2);
-  std::vector<dbhg::core::LaserData> scans;
-  scans.reserve(path.size());
-  for (const auto& pose : path) scans.push_back(ls::Scan(room, pose));
+  const std::vector<dbhg::core::LaserData> scans = ls::Scans(room, path);
   std::int64_t answered = -1;
   Clock::time_point answered_at;
   dbhg::bus::Publisher<dbhg::odometry_t> odometry(bus.get(), dbhg::bus::kChannelOdometry);
@@ -213,17 +211,7 @@ int main(int argc, char** argv) {
   std::int64_t k = 0;
   auto step = [&](bool record, std::vector<double>* hop_us, std::vector<double>* close_us) {
     frame->Make(k);
-    const std::size_t at = static_cast<std::size_t>(k) % path.size();
-    frame->odometry.x_m = path[at].x_m;
-    frame->odometry.y_m = path[at].y_m;
-    frame->odometry.theta_rad = path[at].theta_rad;
-    const dbhg::core::LaserData& scan = scans[at];
-    frame->laser.count = static_cast<std::int16_t>(scan.count);
-    frame->laser.angle_min_rad = scan.angle_min_rad;
-    frame->laser.angle_increment_rad = scan.angle_increment_rad;
-    frame->laser.range_max_m = scan.range_max_m;
-    frame->laser.mount_x_m = scan.mount_x_m;
-    std::copy(scan.range_m.begin(), scan.range_m.begin() + scan.count, frame->laser.range_m);
+    ls::DriveFrame(path, scans, k, &frame->odometry, &frame->laser);
     const std::int64_t this_frame = k++;
     auto sensors = [&] {
       odometry.Publish(frame->odometry);

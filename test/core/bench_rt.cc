@@ -1,10 +1,13 @@
 // bench_rt: ubf_controller's real-time loop at the limit. Runs a ControllerNode in real time at
-// --period-us (1 ms: 10^5 ticks in 100 s) while a second thread feeds it a full sensor frame
-// (361 beams, 16 sonars, blobs, ...) every 10 ms over LCM, with the CPU saturated by
-// `stress-ng --cpu 2`, twice in one run: with ordinary scheduling, then SCHED_FIFO at
-// --rt-priority with memory locked (needs CAP_SYS_NICE and CAP_IPC_LOCK). For each it reports
-// how late every tick started after its absolute deadline (p50, p99, max) and the deadline
-// misses (a tick more than a whole period late). Run inside tools/netns-run. Last stdout line:
+// --period-us (1 ms: 10^5 ticks in 100 s), running paper Table 6a's Find/Get with the real
+// behaviors, while a second thread feeds it a full sensor frame every period over LCM (361
+// beams cast in a room along a driven loop, so that the laser odometry matches them; 16 sonars,
+// blobs, ...: 10^5 frames), with the CPU saturated by `stress-ng --cpu 2`, twice in one run:
+// with ordinary scheduling, then as `ubf_controller --rt-priority` runs, SCHED_FIFO at
+// --rt-priority with memory locked (mlockall; needs CAP_SYS_NICE and CAP_IPC_LOCK). For each it
+// reports how late every tick started after its absolute deadline (p50, p99, max), the deadline
+// misses (a tick more than a whole period late), the frames received and the controller's
+// phases per tick (core/phase_profile.h). Run inside tools/netns-run. Last stdout line:
 //   {"rt_ticks":..,"rt_deadline_misses":..,"rt_lateness_p50_us":..,...,"plain_...":..}
 //   bench_rt [--ticks N] [--period-us P] [--rt-priority N] [--no-stress] [--only plain|rt]
 
@@ -27,6 +30,8 @@
 #include "behaviors/registry.h"
 #include "core/controller/controller_node.h"
 #include "lcmtypes/bus/bus.h"
+#include "test/core/find_get.h"
+#include "test/core/laser_scene.h"
 #include "test/core/sensor_script.h"
 
 namespace {
@@ -40,6 +45,8 @@ struct Figures {
   std::uint64_t ticks = 0;
   std::int64_t misses = 0;
   std::int64_t p50 = 0, p99 = 0, max = 0;
+  std::uint64_t frames = 0, scans_matched = 0;
+  std::string phases;  // PhaseProfile::Json()
 };
 
 // One run of the node in real time; `rt_priority` 0: ordinary scheduling.
@@ -51,6 +58,8 @@ Figures RunOnce(const std::string& url, const dbhg::core::Registry* registry, lo
   std::string error;
   std::atomic<bool> stop{false};
   std::atomic<bool> feeding{true};
+  std::atomic<bool> counting{false};         // the node is running
+  std::atomic<std::uint64_t> published{0};  // frames the feeder sent while it ran
   // The feeder (the simulator's stand-in) starts first, so that it keeps ordinary scheduling.
   std::thread feeder([&] {
     std::string feeder_error;
@@ -61,15 +70,25 @@ Figures RunOnce(const std::string& url, const dbhg::core::Registry* registry, lo
     dbhg::bus::Publisher<dbhg::laser_t> laser(bus.get(), dbhg::bus::kChannelLaser);
     dbhg::bus::Publisher<dbhg::blobs_t> blobs(bus.get(), dbhg::bus::kChannelBlobs);
     dbhg::bus::Publisher<dbhg::power_t> power(bus.get(), dbhg::bus::kChannelPower);
+    dbhg::bus::Publisher<dbhg::gripper_t> gripper(bus.get(), dbhg::bus::kChannelGripper);
+    namespace ls = dbhg::test::laser_scene;
+    const std::vector<dbhg::core::Pose2> path = ls::Loop(2);
+    const std::vector<dbhg::core::LaserData> scans = ls::Scans(ls::Room(), path);
     auto frame = std::make_unique<dbhg::test::SensorFrame>();
+    // One frame per period, on an absolute schedule (the robot's sensors do not wait).
+    auto next = std::chrono::steady_clock::now();
     for (std::int64_t k = 0; feeding.load(); ++k) {
-      frame->Make(k);
+      frame->Make(k, period_us);
+      ls::DriveFrame(path, scans, k, &frame->odometry, &frame->laser);
       odometry.Publish(frame->odometry);
       sonar.Publish(frame->sonar);
       laser.Publish(frame->laser);
       blobs.Publish(frame->blobs);
+      gripper.Publish(frame->gripper);
       power.Publish(frame->power);
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (counting.load()) published.fetch_add(1);
+      next += std::chrono::microseconds(period_us);
+      std::this_thread::sleep_until(next);
     }
   });
   if (rt_priority > 0) {
@@ -87,7 +106,10 @@ Figures RunOnce(const std::string& url, const dbhg::core::Registry* registry, lo
   }
   auto node = dbhg::controller::ControllerNode::Create(url, registry, config, &error);
   if (node == nullptr) Bad("LCM: " + error);
+  node->controller().OnHierarchy({}, dbhg::test::RealFindGet(1));
+  counting = true;
   node->Run(stop, ticks);
+  counting = false;
   if (rt_priority > 0) {
     sched_param normal{};
     sched_setscheduler(0, SCHED_OTHER, &normal);
@@ -102,6 +124,9 @@ Figures RunOnce(const std::string& url, const dbhg::core::Registry* registry, lo
   f.p50 = late.Percentile(0.50);
   f.p99 = late.Percentile(0.99);
   f.max = late.max_us();
+  f.frames = published.load();
+  f.scans_matched = static_cast<std::uint64_t>(node->controller().laser_odometry().matches());
+  f.phases = node->controller().phases().Json();
   return f;
 }
 
@@ -171,10 +196,11 @@ int main(int argc, char** argv) {
     const Figures f = RunOnce(url, registry.get(), ticks, period_us, rt ? rt_priority : 0);
     std::fprintf(stderr,
                  "bench_rt: %s: %llu ticks, lateness p50 %lld us, p99 %lld us, max %lld us, %lld "
-                 "deadline misses\n",
+                 "deadline misses; %llu frames, %llu scans matched; phases %s\n",
                  mode, static_cast<unsigned long long>(f.ticks), static_cast<long long>(f.p50),
                  static_cast<long long>(f.p99), static_cast<long long>(f.max),
-                 static_cast<long long>(f.misses));
+                 static_cast<long long>(f.misses), static_cast<unsigned long long>(f.frames),
+                 static_cast<unsigned long long>(f.scans_matched), f.phases.c_str());
     char part[400];
     std::snprintf(part, sizeof part,
                   "%s\"%s_ticks\":%llu,\"%s_deadline_misses\":%lld,\"%s_lateness_p50_us\":%lld,"
@@ -183,6 +209,19 @@ int main(int argc, char** argv) {
                   static_cast<long long>(f.misses), mode, static_cast<long long>(f.p50), mode,
                   static_cast<long long>(f.p99), mode, static_cast<long long>(f.max));
     json += part;
+    std::snprintf(part, sizeof part, ",\"%s_frames\":%llu,\"%s_scans_matched\":%llu", mode,
+                  static_cast<unsigned long long>(f.frames), mode,
+                  static_cast<unsigned long long>(f.scans_matched));
+    json += part;
+    // The phases' figures under the mode's prefix: {"frames":N,"receive_p50_us":..} ->
+    // "rt_phase_receive_p50_us":.. (the frames count left out: it is the ticks).
+    const std::size_t first = f.phases.find(',');
+    std::string phases = f.phases.substr(first + 1, f.phases.size() - first - 2);
+    for (std::size_t at = 0; (at = phases.find('"', at)) != std::string::npos;) {
+      phases.insert(at + 1, std::string(mode) + "_phase_");
+      at = phases.find('"', at + 1) + 1;  // past the key's closing quote
+    }
+    json += "," + phases;
   }
   if (stressor > 0) {
     kill(stressor, SIGTERM);

@@ -5,10 +5,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "core/controller/controller_node.h"
@@ -18,6 +20,7 @@
 #include "lcmtypes/bus/limits.h"
 #include "test/core/describe.h"
 #include "test/core/fake_behaviors.h"
+#include "test/core/laser_scene.h"
 
 namespace dbhg::test {
 namespace {
@@ -321,7 +324,11 @@ struct MemqRig {
     f.lockstep = true;
     f.republished = republished;
     f.channels = dbhg::frame_t::HAS_ODOMETRY;
-    odom_pub->Publish(Odometry(k * 100'000, 0.0));
+    // The frame's odometry, stamped with the frame (the node ticks only on a complete frame).
+    dbhg::odometry_t odometry = Odometry(k * 100'000, 0.0);
+    odometry.header.frame = k;
+    odometry.header.seq = k;
+    odom_pub->Publish(odometry);
     frame_pub->Publish(f);
     Drain();
   }
@@ -469,6 +476,106 @@ TEST_CASE("controller: where the robot has been outlives the hierarchy, and the 
   // No laser here: the pose the behaviors see is the odometry's, and the status carries it.
   CHECK(o.status.pose_x_m == Approx(last_x));
   CHECK(o.status.scan_matches == 0);
+}
+
+// Frame k of a drive through the room of test/core/laser_scene.h: odometry, sonar and a scan.
+struct RoomFrames {
+  std::vector<laser_scene::Segment> room = laser_scene::Room();
+  std::vector<core::Pose2> path = laser_scene::Loop(1);
+  std::vector<core::LaserData> scans = laser_scene::Scans(room, path);
+  void Feed(Controller* c, int k) const {
+    const std::int64_t t = k * 100'000;
+    dbhg::odometry_t odometry = Odometry(t, 0.0);
+    dbhg::laser_t laser{};
+    laser.header.utime = t;
+    laser_scene::DriveFrame(path, scans, k, &odometry, &laser);
+    c->OnOdometry(odometry, 0);
+    dbhg::sonar_t sonar{};
+    sonar.header.utime = t;
+    sonar.count = 2;
+    sonar.max_range_m = 5.0F;
+    sonar.pose_yaw_rad[1] = 1.57F;
+    sonar.range_m[0] = 1.0F;
+    sonar.range_m[1] = 2.0F;
+    c->OnSonar(sonar, 0);
+    c->OnLaser(laser, 0);
+  }
+};
+
+TEST_CASE("controller: in lockstep a frame's perception runs after its command and takes effect "
+          "at the next frame's tick",
+          "[controller]") {
+  const RoomFrames frames;
+  ControllerConfig after{Mode::kLockstep, 100'000, 500'000, {}};
+  ControllerConfig before = after;
+  before.perceive_after_command = false;
+  auto explicit_calls = std::make_unique<Controller>(&Reg(), after);  // as ControllerNode does
+  auto implicit = std::make_unique<Controller>(&Reg(), after);        // never calls Perceive()
+  auto old_order = std::make_unique<Controller>(&Reg(), before);
+  Out a, b, o;
+  constexpr int kFrames = 40;
+  for (int k = 0; k < kFrames; ++k) {
+    frames.Feed(explicit_calls.get(), k);
+    frames.Feed(implicit.get(), k);
+    frames.Feed(old_order.get(), k);
+    const std::int64_t t = k * 100'000;
+    const int grid_before = explicit_calls->state().visits.VisitedCells();
+    const std::int64_t matches_before = explicit_calls->laser_odometry().matches();
+    explicit_calls->Tick(t, t, k, &a.cmd, &a.status);
+    implicit->Tick(t, t, k, &b.cmd, &b.status);
+    old_order->Tick(t, t, k, &o.cmd, &o.status);
+    // The tick saw the perception of the frames before this one only.
+    CHECK(explicit_calls->laser_odometry().matches() == matches_before);
+    CHECK(a.status.scan_matches == matches_before);
+    CHECK(explicit_calls->state().visits.VisitedCells() == grid_before);
+    explicit_calls->Perceive();
+    // The pose the tick used is the same in every order: odometry k corrected by scans < k.
+    CHECK(a.status.pose_x_m == o.status.pose_x_m);
+    CHECK(a.status.pose_theta_rad == o.status.pose_theta_rad);
+    // Whether Perceive() is called or left to the next message, the same outputs.
+    CHECK(a.status.pose_x_m == b.status.pose_x_m);
+    CHECK(a.status.pose_y_m == b.status.pose_y_m);
+    CHECK(a.status.pose_theta_rad == b.status.pose_theta_rad);
+    CHECK(a.status.scan_matches == b.status.scan_matches);
+    // Before the tick, the frame's own scan is already counted.
+    CHECK(o.status.scan_matches == explicit_calls->laser_odometry().matches());
+  }
+  CHECK(explicit_calls->laser_odometry().matches() >= kFrames - 2);  // the room's scans match
+  CHECK(explicit_calls->state().visits.VisitedCells() == old_order->state().visits.VisitedCells());
+  CHECK(explicit_calls->laser_odometry().correction().x_m ==
+        old_order->laser_odometry().correction().x_m);
+}
+
+TEST_CASE("node: every lockstep frame's phases are recorded; the status carries none of them",
+          "[controller]") {
+  MemqRig rig(Mode::kLockstep);
+  rig.hier_pub->Publish({}, Desc(41));
+  rig.Drain();
+  for (int k = 0; k < 3; ++k) rig.Frame(k);
+  rig.Frame(2, 1);  // a republication: no tick, no frame recorded
+  const core::PhaseProfile& p = rig.node->controller().phases();
+  CHECK(p.frames() == 3);
+  CHECK(p.histogram(core::Phase::kTick).max_ns() > 0);
+  CHECK(p.histogram(core::Phase::kPublish).max_ns() > 0);
+  CHECK(p.histogram(core::Phase::kSense).max_ns() > 0);
+  REQUIRE(rig.statuses.size() == 3);
+  for (int i = 0; i < S::PHASE_COUNT; ++i) {
+    CHECK(rig.statuses.back().phase_us_p50[i] == 0.0F);
+    CHECK(rig.statuses.back().phase_us_p99[i] == 0.0F);
+  }
+}
+
+TEST_CASE("node: in real time the status reports each phase per frame", "[controller]") {
+  MemqRig rig(Mode::kRealtime, 2'000);
+  std::atomic<bool> stop{false};
+  REQUIRE(rig.node->Run(stop, 5) == 0);
+  CHECK(rig.node->controller().phases().frames() == 5);
+  rig.Drain();
+  REQUIRE(rig.statuses.size() == 5);
+  // The last status reports the four frames before it: each spent time ticking and publishing.
+  CHECK(rig.statuses.back().phase_us_p99[S::PHASE_TICK] > 0.0F);
+  CHECK(rig.statuses.back().phase_us_p99[S::PHASE_PUBLISH] > 0.0F);
+  CHECK(rig.statuses.back().phase_us_p50[S::PHASE_PERCEPTION] == 0.0F);  // nothing arrived
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 
 #include "core/controller/laser_odometry.h"
 #include "core/state.h"
+#include "dbhg/laser_t.hpp"
+#include "dbhg/odometry_t.hpp"
 
 namespace dbhg::test::laser_scene {
 
@@ -92,6 +94,32 @@ inline std::vector<core::Pose2> Loop(int laps) {
   }
   path.push_back(p);
   return path;
+}
+
+// Frame k of a drive along `path` (k wraps around), with `scans[i]` cast from `path[i]`: the
+// pose into the odometry message, the scan into the laser message (headers left alone).
+inline void DriveFrame(const std::vector<core::Pose2>& path, const std::vector<core::LaserData>& scans,
+                       std::int64_t k, dbhg::odometry_t* odometry, dbhg::laser_t* laser) {
+  const std::size_t at = static_cast<std::size_t>(k) % path.size();
+  odometry->x_m = path[at].x_m;
+  odometry->y_m = path[at].y_m;
+  odometry->theta_rad = path[at].theta_rad;
+  const core::LaserData& scan = scans[at];
+  laser->count = static_cast<std::int16_t>(scan.count);
+  laser->angle_min_rad = scan.angle_min_rad;
+  laser->angle_increment_rad = scan.angle_increment_rad;
+  laser->range_max_m = scan.range_max_m;
+  laser->mount_x_m = scan.mount_x_m;
+  for (int i = 0; i < scan.count; ++i) laser->range_m[i] = scan.range_m[static_cast<std::size_t>(i)];
+}
+
+// Every pose's scan.
+inline std::vector<core::LaserData> Scans(const std::vector<Segment>& world,
+                                          const std::vector<core::Pose2>& path) {
+  std::vector<core::LaserData> scans;
+  scans.reserve(path.size());
+  for (const auto& pose : path) scans.push_back(Scan(world, pose));
+  return scans;
 }
 
 }  // namespace dbhg::test::laser_scene

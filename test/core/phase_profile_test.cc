@@ -1,0 +1,76 @@
+// core::DurationHistogram and core::PhaseProfile: buckets within 1/32 of their values,
+// percentiles over every sample, one record per phase and frame.
+
+#include "core/phase_profile.h"
+
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <memory>
+
+using dbhg::core::DurationHistogram;
+using dbhg::core::Phase;
+using dbhg::core::PhaseProfile;
+
+TEST_CASE("DurationHistogram: every value in a bucket within 1/32 of it, exact below 32 ns",
+          "[core]") {
+  for (std::uint64_t v = 0; v < 32; ++v) {
+    CHECK(DurationHistogram::UpperEdge(DurationHistogram::Index(v)) == static_cast<std::int64_t>(v));
+  }
+  int last = -1;
+  for (std::uint64_t v = 1; v < (std::uint64_t{1} << 34); v = v + 1 + v / 7) {
+    const int i = DurationHistogram::Index(v);
+    CHECK(i >= last);  // monotonic
+    last = i;
+    const std::int64_t upper = DurationHistogram::UpperEdge(i);
+    REQUIRE(upper >= static_cast<std::int64_t>(v));
+    CHECK(static_cast<double>(upper - static_cast<std::int64_t>(v)) <=
+          static_cast<double>(v) / 32.0);
+    if (i > 0) CHECK(DurationHistogram::UpperEdge(i - 1) < static_cast<std::int64_t>(v));
+  }
+  CHECK(DurationHistogram::Index(~std::uint64_t{0} >> 1) == DurationHistogram::kBuckets - 1);
+}
+
+TEST_CASE("DurationHistogram: percentiles over every sample, the exact maximum", "[core]") {
+  auto h = std::make_unique<DurationHistogram>();
+  CHECK(h->Percentile(0.5) == 0);
+  for (int i = 1; i <= 100; ++i) h->Add(i * 1000);  // 1..100 us
+  CHECK(h->count() == 100);
+  CHECK(h->max_ns() == 100'000);
+  const auto near = [](std::int64_t got, std::int64_t want) {
+    return got >= want && static_cast<double>(got - want) <= static_cast<double>(want) / 32.0;
+  };
+  CHECK(near(h->Percentile(0.50), 50'000));
+  CHECK(near(h->Percentile(0.99), 99'000));
+  CHECK(h->Percentile(1.0) == 100'000);  // never above the maximum
+  h->Add(-3);                            // a clock stepping back counts as 0
+  CHECK(h->Percentile(0.0) == 0);
+  h->Clear();
+  CHECK(h->count() == 0);
+}
+
+TEST_CASE("PhaseProfile: a frame's time per phase summed, recorded once per frame", "[core]") {
+  auto p = std::make_unique<PhaseProfile>();
+  p->Add(Phase::kReceive, 10);
+  p->Add(Phase::kReceive, 12);  // two messages of the frame
+  p->Add(Phase::kTick, 30);
+  p->EndFrame();
+  p->Add(Phase::kTick, 5);
+  p->EndFrame();
+  CHECK(p->frames() == 2);
+  CHECK(p->histogram(Phase::kReceive).count() == 2);  // 22, then 0 (not passed)
+  CHECK(p->histogram(Phase::kReceive).max_ns() == 22);
+  CHECK(p->histogram(Phase::kReceive).Percentile(0.0) == 0);
+  CHECK(p->histogram(Phase::kTick).Percentile(1.0) == 30);
+  CHECK(p->total().max_ns() == 52);
+  CHECK(p->histogram(Phase::kPerception).max_ns() == 0);
+  const std::string json = p->Json();
+  CHECK(json.rfind("{\"frames\":2,\"receive_p50_us\":", 0) == 0);
+  CHECK(json.find("\"publish_p99_us\":0.00") != std::string::npos);
+  CHECK(json.find("\"total_max_us\":0.1}") != std::string::npos);
+  {
+    dbhg::core::ScopedPhase t(p.get(), Phase::kPublish);
+  }
+  p->EndFrame();
+  CHECK(p->histogram(Phase::kPublish).count() == 3);
+}
