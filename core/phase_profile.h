@@ -13,6 +13,8 @@
 #include <cstdio>
 #include <string>
 
+#include "core/latency_histogram.h"
+
 namespace dbhg::core {
 
 enum class Phase : std::uint8_t {
@@ -31,36 +33,12 @@ constexpr const char* PhaseName(Phase p) noexcept {
   return kNames[static_cast<int>(p)];
 }
 
-/// A histogram of durations in nanoseconds with a relative resolution of 1/32 (log-linear
-/// buckets: 32 per power of two above 32 ns, exact below), up to about 30 s. Fixed memory.
-class DurationHistogram {
- public:
+/// Durations in nanoseconds with a relative resolution of 1/32: exact below 32 ns, then 32
+/// log-linear buckets per power of two, up to about 34 s (the last bucket open-ended).
+struct LogLinearNsScale {
   static constexpr int kSubBits = 5;
   static constexpr int kSub = 1 << kSubBits;
   static constexpr int kBuckets = kSub * 32;
-
-  void Add(std::int64_t ns) noexcept {
-    const std::uint64_t v = static_cast<std::uint64_t>(std::max<std::int64_t>(0, ns));
-    ++buckets_[static_cast<std::size_t>(Index(v))];
-    max_ns_ = std::max(max_ns_, static_cast<std::int64_t>(v));
-    ++count_;
-  }
-  std::uint64_t count() const noexcept { return count_; }
-  std::int64_t max_ns() const noexcept { return max_ns_; }
-  /// The upper edge of the bucket holding the q-quantile (at most max_ns()); 0 when empty.
-  std::int64_t Percentile(double q) const noexcept {
-    if (count_ == 0) return 0;
-    const auto rank = static_cast<std::uint64_t>(q * static_cast<double>(count_ - 1)) + 1;
-    std::uint64_t seen = 0;
-    for (int i = 0; i < kBuckets; ++i) {
-      seen += buckets_[static_cast<std::size_t>(i)];
-      if (seen >= rank) return std::min(UpperEdge(i), max_ns_);
-    }
-    return max_ns_;
-  }
-  void Clear() noexcept { *this = DurationHistogram(); }
-
-  /// The bucket of `v` ns: exact below kSub, then kSub buckets per power of two.
   static int Index(std::uint64_t v) noexcept {
     if (v < static_cast<std::uint64_t>(kSub)) return static_cast<int>(v);
     const int msb = 63 - __builtin_clzll(v);  // >= kSubBits
@@ -68,18 +46,18 @@ class DurationHistogram {
     const int i = (shift + 1) * kSub + static_cast<int>((v >> shift) - kSub);
     return std::min(i, kBuckets - 1);
   }
-  /// The largest value bucket `i` holds.
   static std::int64_t UpperEdge(int i) noexcept {
     if (i < kSub) return i;
     const int shift = i / kSub - 1;
     const std::int64_t mantissa = kSub + i % kSub;
     return ((mantissa + 1) << shift) - 1;
   }
+};
 
- private:
-  std::array<std::uint32_t, kBuckets> buckets_{};
-  std::uint64_t count_ = 0;
-  std::int64_t max_ns_ = 0;
+/// Durations in nanoseconds (4 KiB).
+class DurationHistogram : public BucketHistogram<LogLinearNsScale> {
+ public:
+  std::int64_t max_ns() const noexcept { return max(); }
 };
 
 /// The phases of the frames a controller handled: time is added to the open frame's phases as

@@ -184,13 +184,7 @@ int main(int argc, char** argv) {
   const std::vector<dbhg::core::LaserData> scans = ls::Scans(room, path);
   std::int64_t answered = -1;
   Clock::time_point answered_at;
-  dbhg::bus::Publisher<dbhg::odometry_t> odometry(bus.get(), dbhg::bus::kChannelOdometry);
-  dbhg::bus::Publisher<dbhg::sonar_t> sonar(bus.get(), dbhg::bus::kChannelSonar);
-  dbhg::bus::Publisher<dbhg::laser_t> laser(bus.get(), dbhg::bus::kChannelLaser);
-  dbhg::bus::Publisher<dbhg::blobs_t> blobs(bus.get(), dbhg::bus::kChannelBlobs);
-  dbhg::bus::Publisher<dbhg::gripper_t> gripper(bus.get(), dbhg::bus::kChannelGripper);
-  dbhg::bus::Publisher<dbhg::bumpers_t> bumpers(bus.get(), dbhg::bus::kChannelBumpers);
-  dbhg::bus::Publisher<dbhg::power_t> power(bus.get(), dbhg::bus::kChannelPower);
+  dbhg::test::SensorPublishers sensor_pub(bus.get());
   dbhg::bus::Publisher<dbhg::frame_t> frame_pub(bus.get(), dbhg::bus::kChannelFrame);
   dbhg::bus::HierarchyPublisher hierarchy(bus.get(), dbhg::bus::kChannelHierarchy);
   dbhg::bus::Subscriber<dbhg::cmd_t> cmd(bus.get(), dbhg::bus::kChannelCmd,
@@ -213,15 +207,7 @@ int main(int argc, char** argv) {
     frame->Make(k);
     ls::DriveFrame(path, scans, k, &frame->odometry, &frame->laser);
     const std::int64_t this_frame = k++;
-    auto sensors = [&] {
-      odometry.Publish(frame->odometry);
-      sonar.Publish(frame->sonar);
-      laser.Publish(frame->laser);
-      blobs.Publish(frame->blobs);
-      gripper.Publish(frame->gripper);
-      bumpers.Publish(frame->bumpers);
-      power.Publish(frame->power);
-    };
+    auto sensors = [&] { sensor_pub.Publish(*frame); };
     const Clock::time_point first = Clock::now();
     sensors();
     const Clock::time_point close = Clock::now();

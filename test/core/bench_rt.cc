@@ -65,12 +65,7 @@ Figures RunOnce(const std::string& url, const dbhg::core::Registry* registry, lo
     std::string feeder_error;
     auto bus = dbhg::bus::Bus::Open(url, &feeder_error);
     if (bus == nullptr) return;
-    dbhg::bus::Publisher<dbhg::odometry_t> odometry(bus.get(), dbhg::bus::kChannelOdometry);
-    dbhg::bus::Publisher<dbhg::sonar_t> sonar(bus.get(), dbhg::bus::kChannelSonar);
-    dbhg::bus::Publisher<dbhg::laser_t> laser(bus.get(), dbhg::bus::kChannelLaser);
-    dbhg::bus::Publisher<dbhg::blobs_t> blobs(bus.get(), dbhg::bus::kChannelBlobs);
-    dbhg::bus::Publisher<dbhg::power_t> power(bus.get(), dbhg::bus::kChannelPower);
-    dbhg::bus::Publisher<dbhg::gripper_t> gripper(bus.get(), dbhg::bus::kChannelGripper);
+    dbhg::test::SensorPublishers sensors(bus.get());
     namespace ls = dbhg::test::laser_scene;
     const std::vector<dbhg::core::Pose2> path = ls::Loop(2);
     const std::vector<dbhg::core::LaserData> scans = ls::Scans(ls::Room(), path);
@@ -80,12 +75,7 @@ Figures RunOnce(const std::string& url, const dbhg::core::Registry* registry, lo
     for (std::int64_t k = 0; feeding.load(); ++k) {
       frame->Make(k, period_us);
       ls::DriveFrame(path, scans, k, &frame->odometry, &frame->laser);
-      odometry.Publish(frame->odometry);
-      sonar.Publish(frame->sonar);
-      laser.Publish(frame->laser);
-      blobs.Publish(frame->blobs);
-      gripper.Publish(frame->gripper);
-      power.Publish(frame->power);
+      sensors.Publish(*frame);
       if (counting.load()) published.fetch_add(1);
       next += std::chrono::microseconds(period_us);
       std::this_thread::sleep_until(next);

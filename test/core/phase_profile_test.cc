@@ -9,26 +9,27 @@
 #include <memory>
 
 using dbhg::core::DurationHistogram;
+using dbhg::core::LogLinearNsScale;
 using dbhg::core::Phase;
 using dbhg::core::PhaseProfile;
 
-TEST_CASE("DurationHistogram: every value in a bucket within 1/32 of it, exact below 32 ns",
+TEST_CASE("LogLinearNsScale: every value in a bucket within 1/32 of it, exact below 32 ns",
           "[core]") {
   for (std::uint64_t v = 0; v < 32; ++v) {
-    CHECK(DurationHistogram::UpperEdge(DurationHistogram::Index(v)) == static_cast<std::int64_t>(v));
+    CHECK(LogLinearNsScale::UpperEdge(LogLinearNsScale::Index(v)) == static_cast<std::int64_t>(v));
   }
   int last = -1;
   for (std::uint64_t v = 1; v < (std::uint64_t{1} << 34); v = v + 1 + v / 7) {
-    const int i = DurationHistogram::Index(v);
+    const int i = LogLinearNsScale::Index(v);
     CHECK(i >= last);  // monotonic
     last = i;
-    const std::int64_t upper = DurationHistogram::UpperEdge(i);
+    const std::int64_t upper = LogLinearNsScale::UpperEdge(i);
     REQUIRE(upper >= static_cast<std::int64_t>(v));
     CHECK(static_cast<double>(upper - static_cast<std::int64_t>(v)) <=
           static_cast<double>(v) / 32.0);
-    if (i > 0) CHECK(DurationHistogram::UpperEdge(i - 1) < static_cast<std::int64_t>(v));
+    if (i > 0) CHECK(LogLinearNsScale::UpperEdge(i - 1) < static_cast<std::int64_t>(v));
   }
-  CHECK(DurationHistogram::Index(~std::uint64_t{0} >> 1) == DurationHistogram::kBuckets - 1);
+  CHECK(LogLinearNsScale::Index(~std::uint64_t{0} >> 1) == LogLinearNsScale::kBuckets - 1);
 }
 
 TEST_CASE("DurationHistogram: percentiles over every sample, the exact maximum", "[core]") {

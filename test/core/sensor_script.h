@@ -16,6 +16,7 @@
 #include "dbhg/odometry_t.hpp"
 #include "dbhg/power_t.hpp"
 #include "dbhg/sonar_t.hpp"
+#include "lcmtypes/bus/bus.h"
 
 namespace dbhg::test {
 
@@ -123,6 +124,35 @@ struct SensorFrame {
     return static_cast<float>(state_ >> 40U) / static_cast<float>(1U << 24U);
   }
   std::uint64_t state_ = 12345;
+};
+
+/// A publisher for every sensor channel of a SensorFrame (P2AT_FRAME aside).
+struct SensorPublishers {
+  explicit SensorPublishers(bus::Bus* b)
+      : odometry(b, bus::kChannelOdometry),
+        sonar(b, bus::kChannelSonar),
+        laser(b, bus::kChannelLaser),
+        blobs(b, bus::kChannelBlobs),
+        gripper(b, bus::kChannelGripper),
+        bumpers(b, bus::kChannelBumpers),
+        power(b, bus::kChannelPower) {}
+  /// The frame's sensor messages, in the simulator's order.
+  void Publish(const SensorFrame& f) {
+    odometry.Publish(f.odometry);
+    sonar.Publish(f.sonar);
+    laser.Publish(f.laser);
+    blobs.Publish(f.blobs);
+    gripper.Publish(f.gripper);
+    bumpers.Publish(f.bumpers);
+    power.Publish(f.power);
+  }
+  bus::Publisher<dbhg::odometry_t> odometry;
+  bus::Publisher<dbhg::sonar_t> sonar;
+  bus::Publisher<dbhg::laser_t> laser;
+  bus::Publisher<dbhg::blobs_t> blobs;
+  bus::Publisher<dbhg::gripper_t> gripper;
+  bus::Publisher<dbhg::bumpers_t> bumpers;
+  bus::Publisher<dbhg::power_t> power;
 };
 
 }  // namespace dbhg::test
