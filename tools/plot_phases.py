@@ -6,8 +6,8 @@
 Left: the controller's phases per frame (p50 bar, p99 whisker) from `tools/bench --only lcm`
 (`lcm_phase_*`: perception after the command; `lcm_before_tick_phase_*`: before the tick),
 and from `tools/bench --only rt` when present (`rt_phase_*`, 1 ms real time under stress-ng,
-SCHED_FIFO). Right: P2AT_FRAME to P2AT_CMD p99 of both controllers and of the bare echo, the
-ratios written on the bars. Every figure is one run's: bench.json is rewritten by every run.
+SCHED_FIFO). Right: P2AT_FRAME to P2AT_CMD, p50 and p99, of both controllers and of the bare echo, their
+ratios to the echo's written on the bars. Every figure is one run's: bench.json is rewritten by every run.
 """
 
 import argparse
@@ -60,22 +60,27 @@ def main():
     left.legend(fontsize=8)
     left.grid(axis="y", alpha=0.3)
 
-    names, values = [], []
-    for key, name in [("lcm_frame_to_cmd_p99_us", "after\ncommand"),
-                      ("lcm_before_tick_frame_to_cmd_p99_us", "before\ntick"),
-                      ("lcm_echo_p99_us", "bare\necho")]:
-        if key in b:
-            names.append(name)
-            values.append(b[key])
-    bars = right.bar(names, values, color=["C0", "C1", "C7"][:len(values)])
-    echo = b.get("lcm_echo_p99_us")
-    for bar, v in zip(bars, values):
-        note = "%.0f us" % v + ("\n%.2fx echo" % (v / echo) if echo else "")
-        right.annotate(note, (bar.get_x() + bar.get_width() / 2, v), ha="center", va="bottom",
-                       fontsize=8)
-    right.set_ylabel("us")
-    right.set_title("P2AT_FRAME -> P2AT_CMD, p99")
-    right.set_ylim(0, max(values) * 1.3)
+    sides = [("lcm_frame_to_cmd", "after\ncommand"), ("lcm_before_tick_frame_to_cmd", "before\ntick"),
+             ("lcm_echo", "bare\necho")]
+    sides = [(k, n) for k, n in sides if k + "_p99_us" in b]
+    top = 0.0
+    for j, q in enumerate(["p50", "p99"]):
+        echo = b.get("lcm_echo_%s_us" % q)
+        xs = [i + (j - 0.5) * 0.4 for i in range(len(sides))]
+        values = [b.get("%s_%s_us" % (k, q), 0.0) for k, _ in sides]
+        bars = right.bar(xs, values, 0.4, label=q, color=["C2", "C3"][j])
+        for bar, v in zip(bars, values):
+            note = "%.0f" % v + ("\n%.2fx" % (v / echo) if echo else "")
+            right.annotate(note, (bar.get_x() + bar.get_width() / 2, v), ha="center",
+                           va="bottom", fontsize=7)
+        top = max([top] + values)
+    right.set_xticks(range(len(sides)))
+    right.set_xticklabels([n for _, n in sides])
+    right.set_yscale("log")
+    right.set_ylim(10, top * 4)
+    right.set_ylabel("us (log), ratio to the echo's")
+    right.set_title("P2AT_FRAME -> P2AT_CMD")
+    right.legend(fontsize=8)
     right.grid(axis="y", alpha=0.3)
     fig.tight_layout()
     fig.savefig(a.out, dpi=100)

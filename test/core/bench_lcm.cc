@@ -365,6 +365,16 @@ int main(int argc, char** argv) {
                 controller.scans_matched /
                     std::max(1.0, controller.scans_matched + controller.scans_rejected));
   json += part;
+  // The medians too: on a loaded machine the p99s are the scheduler's.
+  const double c50 = Percentile(controller.close_us, 0.50);
+  const double b50 = Percentile(before.close_us, 0.50);
+  const double e50 = Percentile(echo.close_us, 0.50);
+  std::snprintf(part, sizeof part,
+                ",\"lcm_frame_to_cmd_p50_us\":%.1f,\"lcm_before_tick_frame_to_cmd_p50_us\":%.1f,"
+                "\"lcm_echo_p50_us\":%.1f,\"frame_to_cmd_over_echo_p50\":%.2f,"
+                "\"frame_to_cmd_before_tick_over_echo_p50\":%.2f",
+                c50, b50, e50, c50 / e50, b50 / e50);
+  json += part;
   for (const Side* side : {&controller, &before}) {
     for (const auto& [name, values] : side->phases) {
       std::snprintf(part, sizeof part, ",\"%s_phase_%s\":%.2f", side->key, name.c_str(),

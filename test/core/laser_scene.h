@@ -3,6 +3,7 @@
 // A 2-D world of segments ray cast into a SICK LMS200 at the P2AT's mount, and a room with a
 // driven loop: for the laser odometry's test and its benchmark.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -110,7 +111,11 @@ inline void DriveFrame(const std::vector<core::Pose2>& path, const std::vector<c
   laser->angle_increment_rad = scan.angle_increment_rad;
   laser->range_max_m = scan.range_max_m;
   laser->mount_x_m = scan.mount_x_m;
-  for (int i = 0; i < scan.count; ++i) laser->range_m[i] = scan.range_m[static_cast<std::size_t>(i)];
+  // Within the scanner's range (the centimetre of noise would put a beam without return beyond
+  // it, and the controller's input check would drop the whole scan).
+  for (int i = 0; i < scan.count; ++i) {
+    laser->range_m[i] = std::min(scan.range_m[static_cast<std::size_t>(i)], scan.range_max_m);
+  }
 }
 
 // Every pose's scan.

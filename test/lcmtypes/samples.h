@@ -293,10 +293,6 @@ inline void Fill(dbhg::ubf_status_t* m, std::int64_t seq = 7) {
   m->tick_us_p50 = 3.5F;
   m->tick_us_p99 = 9.0F;
   m->tick_us_max = 20.0F;
-  for (int i = 0; i < dbhg::ubf_status_t::PHASE_COUNT; ++i) {
-    m->phase_us_p50[i] = 1.0F + static_cast<float>(i);
-    m->phase_us_p99[i] = 5.0F + static_cast<float>(i);
-  }
 }
 
 inline void Fill(dbhg::op_t* m, std::int64_t seq = 7) {
