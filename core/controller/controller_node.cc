@@ -221,7 +221,6 @@ void ControllerNode::UpdateCounters() noexcept {
 void ControllerNode::Publish() noexcept {
   core::ScopedPhase t(&controller_->phases(), core::Phase::kPublish);
   subs_->FillInputRejects(status_.get());
-  if (pose_state_ != nullptr) pose_state_->Save(controller_->laser_odometry().correction());
   if (controller_->config().mode == Mode::kLockstep) {
     // P2AT_CMD is the controller's acknowledgement of the frame: everything else it publishes
     // for the frame goes first, so it has reached every socket before the simulator steps.
@@ -264,6 +263,8 @@ void ControllerNode::OnFrame(const dbhg::frame_t& frame) noexcept {
   // The command is out: now the perception the frame left for after it (it takes effect at the
   // next frame's tick; docs/RUNTIME.md).
   controller_->Perceive();
+  // The correction as the frame's scan left it (a restarted controller takes it up).
+  if (pose_state_ != nullptr) pose_state_->Save(controller_->laser_odometry().correction());
   controller_->phases().EndFrame();
 }
 
@@ -271,6 +272,7 @@ void ControllerNode::TickNow() noexcept {
   UpdateCounters();
   controller_->Tick(monotonic_(), realtime_(), last_frame_seen_, cmd_.get(), status_.get());
   Publish();
+  if (pose_state_ != nullptr) pose_state_->Save(controller_->laser_odometry().correction());
   controller_->phases().EndFrame();
 }
 

@@ -59,8 +59,8 @@ class ControllerNode {
   /// Real time: how late each tick started after its deadline [us], over the whole run.
   const core::LatencyHistogram& lateness() const noexcept { return lateness_; }
   bus::Bus* bus() noexcept { return bus_.get(); }
-  /// Saves the laser odometry's correction there before each status (ubf_controller
-  /// --state-file); nullptr: not kept.
+  /// Saves the laser odometry's correction there after each tick's publication and
+  /// perception (ubf_controller --state-file); nullptr: not kept.
   void KeepPoseState(PoseStateFile* file) noexcept { pose_state_ = file; }
 
   /// A datagram as if it had arrived on `channel` (the replay's input; unknown channels ignored).

@@ -60,8 +60,16 @@ Figures RunOnce(const std::string& url, const dbhg::core::Registry* registry, lo
   std::atomic<bool> feeding{true};
   std::atomic<bool> counting{false};         // the node is running
   std::atomic<std::uint64_t> published{0};  // frames the feeder sent while it ran
-  // The feeder (the simulator's stand-in) starts first, so that it keeps ordinary scheduling.
+  // The feeder (the robot's sensor drivers' stand-in) starts first, so that it does not inherit
+  // the node's policy; in the SCHED_FIFO run it takes one priority below the node's, as drivers
+  // on the robot's PC would (left at ordinary priority, stress-ng starved it: a quarter of the
+  // frames).
   std::thread feeder([&] {
+    if (rt_priority > 1) {
+      sched_param feeder_param{};
+      feeder_param.sched_priority = rt_priority - 1;
+      sched_setscheduler(0, SCHED_FIFO, &feeder_param);
+    }
     std::string feeder_error;
     auto bus = dbhg::bus::Bus::Open(url, &feeder_error);
     if (bus == nullptr) return;
