@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/assert.h"
 #include "core/hierarchy_description.h"
 #include "dbhg/blobs_t.hpp"
 #include "dbhg/bumpers_t.hpp"
@@ -223,6 +224,7 @@ inline std::unique_ptr<core::HierarchyDescription> FullHierarchy(std::int64_t se
   };
   for (int i = 0; i < core::kMaxNodes; ++i) {
     core::NodeDescription* n = d.nodes.emplace();
+    DBHG_ASSERT(n != nullptr, "kMaxNodes nodes fit");  // (and GCC's -Wnull-dereference knows it)
     n->kind = i == 0 ? core::NodeKind::kArbiter : core::NodeKind::kBehavior;
     n->parent = i == 0 ? -1 : 0;
     n->type.Assign(Name31(i == 0 ? "utility_fusion" : "around_obstacle", i));
@@ -241,6 +243,7 @@ inline std::unique_ptr<core::HierarchyDescription> FullHierarchy(std::int64_t se
   }
   for (int i = 0; i < core::kMaxConditions; ++i) {
     core::ConditionDescription* c = d.conditions.emplace();
+    DBHG_ASSERT(c != nullptr, "kMaxConditions conditions fit");
     c->name.Assign(Name31("condition-", i));
     for (int k = 0; k < refs_each; ++k) param(i * refs_each + k + 1, &c->params);
   }
@@ -293,6 +296,10 @@ inline void Fill(dbhg::ubf_status_t* m, std::int64_t seq = 7) {
   m->tick_us_p50 = 3.5F;
   m->tick_us_p99 = 9.0F;
   m->tick_us_max = 20.0F;
+  for (int i = 0; i < dbhg::ubf_status_t::PHASE_COUNT; ++i) {
+    m->phase_us_p50[i] = 1.0F + static_cast<float>(i);
+    m->phase_us_p99[i] = 5.0F + static_cast<float>(i);
+  }
 }
 
 inline void Fill(dbhg::op_t* m, std::int64_t seq = 7) {

@@ -231,7 +231,9 @@ TEST_CASE("codec: a small hierarchy is a small datagram", "[lcmtypes][codec]") {
   leaf->parent = 0;
   leaf->type.Assign("release");
   leaf->name.Assign("Release");
-  d.conditions.emplace()->name.Assign("carrying");
+  core::ConditionDescription* carrying = d.conditions.emplace();
+  REQUIRE(carrying != nullptr);  // (and GCC's -Wnull-dereference knows it)
+  carrying->name.Assign("carrying");
   leaf->gates.push({0, true});
   std::string error;
   const auto bytes = dbhg::bus::EncodeHierarchy({}, d, &error);
