@@ -103,7 +103,9 @@ class PhaseProfile {
                     static_cast<double>(h.max_ns()) / 1000.0);
       s += part;
     };
-    for (int i = 0; i < kPhaseCount; ++i) add(PhaseName(static_cast<Phase>(i)), histograms_[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < kPhaseCount; ++i) {
+      add(PhaseName(static_cast<Phase>(i)), histograms_[static_cast<std::size_t>(i)]);
+    }
     add("total", total_);
     return s + "}";
   }

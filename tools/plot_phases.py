@@ -55,7 +55,9 @@ def main():
     left.set_xticks(range(len(PHASES)))
     left.set_xticklabels(["receive and\ndecode", "checks", "sense into\nstate",
                           "perception", "tick", "encode and\npublish"])
-    left.set_ylabel("us per frame")
+    left.set_yscale("log")
+    left.set_ylim(0.1, None)
+    left.set_ylabel("us per frame (log)")
     left.set_title("ubf_controller: wall time per phase of a frame")
     left.legend(fontsize=8)
     left.grid(axis="y", alpha=0.3)

@@ -234,7 +234,9 @@ int main(int argc, char** argv) {
   };
 
   // The controller runs paper Table 6a's Find/Get with the real behaviors; the echo ignores it.
-  auto send_hierarchy = [&](std::int64_t id) { hierarchy.Publish({}, dbhg::test::RealFindGet(id)); };
+  auto send_hierarchy = [&](std::int64_t id) {
+    hierarchy.Publish({}, dbhg::test::RealFindGet(id));
+  };
 
   struct Side {
     const char* name;
@@ -338,7 +340,9 @@ int main(int argc, char** argv) {
                 side.exit_status);
     if (!side.controller) continue;
     std::printf("    per frame (median of the blocks), p50 / p99 us:");
-    for (const auto& [name, values] : side.phases) std::printf(" %s %.1f", name.c_str(), Median(values));
+    for (const auto& [name, values] : side.phases) {
+      std::printf(" %s %.1f", name.c_str(), Median(values));
+    }
     std::printf("\n    scans matched %.0f, rejected %.0f\n", side.scans_matched,
                 side.scans_rejected);
   }

@@ -63,7 +63,8 @@ inline core::HierarchyDescription RealFindGet(std::int64_t id) {
   d.nodes.back().params.AddText("sensor", "sonar");
   d.nodes.back().params.AddText("color", "yellow");
   // The explorers as behaviors/lib.yaml has them (WallFollow and LaserWallFollow).
-  for (const auto& [name, sensor, vote] : {std::tuple{"WallFollow", "sonar", 2}, std::tuple{"LaserWallFollow", "laser", 3}}) {
+  for (const auto& [name, sensor, vote] :
+       {std::tuple{"WallFollow", "sonar", 2}, std::tuple{"LaserWallFollow", "laser", 3}}) {
     d.nodes.push(RealNode(4, "coverage_explore", name, 1, kVW, vote));
     d.nodes.back().params.AddText("sensor", sensor);
     d.nodes.back().params.AddNumber("look_m", 4.0);

@@ -99,8 +99,9 @@ inline std::vector<core::Pose2> Loop(int laps) {
 
 // Frame k of a drive along `path` (k wraps around), with `scans[i]` cast from `path[i]`: the
 // pose into the odometry message, the scan into the laser message (headers left alone).
-inline void DriveFrame(const std::vector<core::Pose2>& path, const std::vector<core::LaserData>& scans,
-                       std::int64_t k, dbhg::odometry_t* odometry, dbhg::laser_t* laser) {
+inline void DriveFrame(const std::vector<core::Pose2>& path,
+                       const std::vector<core::LaserData>& scans, std::int64_t k,
+                       dbhg::odometry_t* odometry, dbhg::laser_t* laser) {
   const std::size_t at = static_cast<std::size_t>(k) % path.size();
   odometry->x_m = path[at].x_m;
   odometry->y_m = path[at].y_m;
