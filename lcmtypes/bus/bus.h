@@ -11,6 +11,7 @@
 #include <lcm/lcm.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <functional>
@@ -127,6 +128,18 @@ class Publisher {
   std::uint64_t regrows_ = 0;
 };
 
+/// Where Subscriber::Receive() got to, for a caller that profiles its phases (ControllerNode):
+/// steady-clock nanoseconds after decoding and after the checks; 0 when it did not get there.
+struct ReceiveMarks {
+  std::int64_t decoded_ns = 0;
+  std::int64_t checked_ns = 0;
+  static std::int64_t NowNs() noexcept {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+};
+
 /// Types whose decoded message must be cleared before each decode: lcm-gen's decoder leaves a
 /// primitive variable-length array untouched when its count is 0, so a reused message would keep
 /// the previous datagram's entries (DBHG_STATUS.input_reject_total did). The string-bearing types
@@ -183,6 +196,8 @@ class Subscriber {
   const StampGuard& stamps() const { return stamps_; }
   /// Replaces the clocks the stamp rule and the log read (tests).
   void SetClocks(InputClocks clocks) noexcept { clocks_ = clocks; }
+  /// From now on Receive() writes its progress there (nullptr: nowhere).
+  void SetMarks(ReceiveMarks* marks) noexcept { marks_ = marks; }
 
   /// From now on a datagram is decoded only when `verifier` (auth.h; owned by the caller, which
   /// keeps it alive) accepts its trailer; what it refuses it counts per reason. Configure time.
@@ -211,6 +226,7 @@ class Subscriber {
         rejects_.Count(kReasonUndecodable, clocks_.monotonic_us());
         return;
       }
+      if (marks_ != nullptr) marks_->decoded_ns = ReceiveMarks::NowNs();
       const char* reason = Check(*msg_);
       if (reason == nullptr) reason = stamps_.Admit(msg_->header.utime, clocks_.realtime_us());
       if (reason != nullptr) {
@@ -230,6 +246,7 @@ class Subscriber {
         have_last_ = true;
       }
       ++counters_.accepted;
+      if (marks_ != nullptr) marks_->checked_ns = ReceiveMarks::NowNs();
       if (on_message_) on_message_(*msg_);
     } catch (...) {
       ++counters_.errors;
@@ -257,6 +274,7 @@ class Subscriber {
   RejectTable rejects_;
   StampGuard stamps_;
   InputClocks clocks_ = SystemInputClocks();
+  ReceiveMarks* marks_ = nullptr;
 };
 
 /// Publishes bytes encoded elsewhere (UBF_HIERARCHY's codec). @return false when LCM refused.
