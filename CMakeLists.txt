@@ -4,7 +4,7 @@ project(dbhg VERSION 0.1.0 LANGUAGES C CXX)
 # Dynamic Behavior Hierarchy Generation (Peterson, Duffy, Hooper 2011) for a Pioneer P2AT.
 # One folder per layer, one target per folder, each with a dbhg:: alias:
 #   lcmtypes/  dbhg::lcmtypes, dbhg::bus   LCM types, Java jar, real-time transport
-#   objectives/ dbhg::objectives           power policy, OP item status, executive state (shared)
+#   objectives/ dbhg::objectives           the plan format: OP model, YAML loading, DBHG_OP/STATUS
 #   core/      dbhg::core                  UBF runtime (no LCM, YAML or ODE)
 #   core/controller/                       ubf_controller (the only part of core that sees LCM)
 #   behaviors/ dbhg::behaviors             P2AT behaviors, predicates, registry, lib.yaml
@@ -80,6 +80,9 @@ endif()
 # The layer table (README): the sequencer knows behaviors only by their descriptions, and the
 # runtime library core/ sees neither LCM, YAML, ODE nor the layers above it.
 dbhg_forbid_link(dbhg_sequencer_lib dbhg_behaviors)
+# The plan format sits below both of its users (the sequencer and the deliberator).
+dbhg_forbid_link(dbhg_objectives dbhg_behaviors dbhg_sequencer_lib dbhg_deliberator_lib dbhg_core
+                 dbhg_controller dbhg_bus dbhg_sim PkgConfig::ODE)
 foreach(app dbhg_plan dbhg_sequencer)
   dbhg_forbid_link(${app} dbhg_behaviors)
 endforeach()

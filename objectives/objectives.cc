@@ -6,6 +6,9 @@
 
 namespace dbhg::objectives {
 
+static_assert(static_cast<int>(OpCommand::kEnqueue) == dbhg::op_t::COMMAND_ENQUEUE &&
+                  static_cast<int>(OpCommand::kReset) == dbhg::op_t::COMMAND_RESET,
+              "OpCommand must match op_t COMMAND_*");
 static_assert(static_cast<int>(PowerPolicy::kNone) == dbhg::op_t::POLICY_NONE &&
                   static_cast<int>(PowerPolicy::kStrict) == dbhg::op_t::POLICY_STRICT &&
                   static_cast<int>(PowerPolicy::kLenient) == dbhg::op_t::POLICY_LENIENT,

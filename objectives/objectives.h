@@ -1,15 +1,19 @@
 #pragma once
 
 // What the deliberator, the sequencer and their tools say about objectives plans in common: the
-// power policy an OP carries, the status of a queued OP and the executive's state, each once,
-// with its names. The values are DBHG_OP's and DBHG_STATUS's constants (checked at compile time
-// in objectives.cc), so a value crosses the bus as it is.
+// command and power policy an OP carries, the status of a queued OP and the executive's state,
+// each once, with its names (the OP model itself is plan.h). The values are DBHG_OP's and
+// DBHG_STATUS's constants (checked at compile time in objectives.cc), so a value crosses the bus
+// as it is.
 
 #include <cstdint>
 #include <optional>
 #include <string_view>
 
 namespace dbhg::objectives {
+
+/// op_t COMMAND_*: what the sequencer does with a DBHG_OP.
+enum class OpCommand : std::uint8_t { kEnqueue = 0, kReset = 1 };
 
 /// op_t POLICY_*: which data the Resource Manager forbids (DESIGN.md section 12).
 enum class PowerPolicy : std::int8_t { kNone = 0, kStrict = 1, kLenient = 2 };

@@ -40,7 +40,7 @@ using objectives::ExecStateName;
 using objectives::ItemStatus;
 using objectives::ItemStatusName;
 
-enum class OpCommand : std::uint8_t { kEnqueue = 0, kReset = 1 };
+using objectives::OpCommand;
 
 /// Condition values as UBF_STATUS reports them (ubf_status_t COND_*).
 inline constexpr std::int8_t kCondUnknown = -1;

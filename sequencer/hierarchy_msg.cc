@@ -115,81 +115,6 @@ bool EncodeDispatch(const HierarchyDispatch& d, std::int64_t utime, std::int64_t
   return !bytes->empty();
 }
 
-bool FromMessage(const dbhg::op_t& m, Op* op, OpCommand* command, std::string* error) {
-  *op = Op{};
-  op->op_id = m.op_id;
-  op->name = m.name;
-  if (m.command == dbhg::op_t::COMMAND_ENQUEUE) {
-    *command = OpCommand::kEnqueue;
-  } else if (m.command == dbhg::op_t::COMMAND_RESET) {
-    *command = OpCommand::kReset;
-  } else {
-    *error = "command " + std::to_string(m.command) + " unknown; valid: 0 (enqueue), 1 (reset)";
-    return false;
-  }
-  switch (m.policy) {
-    case dbhg::op_t::POLICY_NONE:
-      op->policy = PowerPolicy::kNone;
-      break;
-    case dbhg::op_t::POLICY_STRICT:
-      op->policy = PowerPolicy::kStrict;
-      break;
-    case dbhg::op_t::POLICY_LENIENT:
-      op->policy = PowerPolicy::kLenient;
-      break;
-    default:
-      *error =
-          "policy " + std::to_string(m.policy) + " unknown; valid: 0 none, 1 strict, 2 lenient";
-      return false;
-  }
-  if (!m.allowed_data.empty()) {
-    std::set<core::DataSource> allowed;
-    for (const auto& name : m.allowed_data) {
-      const auto data = core::ParseDataSource(name);
-      if (!data) {
-        *error = "allowed_data '" + name +
-                 "' unknown; valid: position, odometry, sonar, laser, blobfinder, gripper, bumpers";
-        return false;
-      }
-      allowed.insert(*data);
-    }
-    op->allowed = allowed;
-  }
-  if (m.tasks.empty() && *command == OpCommand::kEnqueue) {
-    *error = "an enqueued OP needs at least one task";
-    return false;
-  }
-  if (op->name.empty() && !m.tasks.empty()) {
-    *error = "the OP has no name";
-    return false;
-  }
-  for (const auto& t : m.tasks) {
-    if (t.goal.empty()) {
-      *error = "a task of OP '" + op->name + "' has an empty goal";
-      return false;
-    }
-    Task task;
-    task.goal = t.goal;
-    task.seq = t.seq;
-    task.rank = t.rank;
-    task.maintain = t.maintain;
-    for (const auto& p : t.params) {
-      if (p.name.empty()) {
-        *error = "task " + t.goal + " has a parameter without a name";
-        return false;
-      }
-      ParamValue value;
-      value.is_text = p.is_text;
-      value.number = p.is_text ? 0.0 : p.value;
-      value.text = p.is_text ? p.text : "";
-      task.params[p.name] = value;
-    }
-    op->tasks.push_back(std::move(task));
-  }
-  for (const auto& s : m.state) op->state.insert(s);
-  return true;
-}
-
 PowerReport FromMessage(const dbhg::power_t& m) {
   PowerReport r;
   r.charge_pct = m.charge_pct;
@@ -251,7 +176,7 @@ namespace {
 void FillItem(const Item& item, dbhg::dbhg_item_t* out) {
   out->op_id = item.op.op_id;
   out->name = item.op.name;
-  out->status = static_cast<std::int8_t>(item.status);
+  out->status = objectives::ToWire(item.status);
   out->hierarchy_id = item.hierarchy_id;
   const bool ok = item.planned && item.plan.status == PlanStatus::kOk;
   out->arbiter = ok ? item.plan.arbiter : "";
@@ -273,7 +198,7 @@ void ToStatusMessage(const Executive& e, std::int64_t utime, std::int64_t seq,
   msg->header.utime = utime;
   msg->header.seq = seq;
   msg->header.frame = 0;
-  msg->executive_state = static_cast<std::int8_t>(e.state());
+  msg->executive_state = objectives::ToWire(e.state());
   const Item* current = e.current();
   msg->current_op_id = current != nullptr ? current->op.op_id : -1;
   msg->hierarchy_id = e.dispatched_id();

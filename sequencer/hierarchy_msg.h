@@ -14,6 +14,7 @@
 #include "dbhg/op_t.hpp"
 #include "dbhg/power_t.hpp"
 #include "dbhg/ubf_status_t.hpp"
+#include "objectives/plan_msg.h"
 #include "sequencer/executive.h"
 #include "sequencer/model.h"
 
@@ -31,9 +32,8 @@ bool EncodeDispatch(const HierarchyDispatch& dispatch, std::int64_t utime, std::
                     std::vector<std::uint8_t>* bytes, std::string* error,
                     std::int64_t frame = 0);
 
-/// Reads a DBHG_OP (already through bus::Check). @return false with `*error` for names outside
-/// the vocabulary, an unknown policy or command, or an enqueue without tasks.
-bool FromMessage(const dbhg::op_t& msg, Op* op, OpCommand* command, std::string* error);
+/// DBHG_OP -> Op: objectives/plan_msg.h (the deliberator's conversion too).
+using objectives::FromMessage;
 
 PowerReport FromMessage(const dbhg::power_t& msg);
 ControllerStatus FromMessage(const dbhg::ubf_status_t& msg);

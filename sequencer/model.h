@@ -1,8 +1,8 @@
 #pragma once
 
 // The representation model of the sequencer (paper section 3.1): behavior descriptions
-// {I, P, D, G, C, v}, objectives plans (Table 5), and what planning produced. Plain data,
-// shared by the library loader, the planner, the executive and dbhg_plan. The hierarchy a plan
+// {I, P, D, G, C, v}, objectives plans (Table 5, objectives/plan.h), and what planning
+// produced. Plain data, shared by the library loader, the planner, the executive and dbhg_plan. The hierarchy a plan
 // becomes is core::HierarchyDescription, the model the controller builds from.
 
 #include <cstdint>
@@ -14,24 +14,18 @@
 
 #include "core/hierarchy_description.h"
 #include "core/vocabulary.h"
-#include "objectives/objectives.h"
+#include "objectives/plan.h"
+#include "objectives/source_mark.h"
 
 namespace dbhg::sequencer {
 
-/// A parameter value: a number or a symbol (`color: yellow`, `sensor: laser`).
-struct ParamValue {
-  bool is_text = false;
-  double number = 0.0;
-  std::string text;
-};
-using ParamMap = std::map<std::string, ParamValue>;  // ordered: deterministic output
-
-/// Where something came from in a YAML file, for error messages.
-struct SourceMark {
-  std::string file;
-  int line = 0;    ///< 1-based, 0 when unknown
-  int column = 0;  ///< 1-based
-};
+// The objectives-plan model and the YAML marks are objectives/'s, shared with the deliberator.
+using objectives::Op;
+using objectives::ParamMap;
+using objectives::ParamValue;
+using objectives::PowerPolicy;
+using objectives::SourceMark;
+using objectives::Task;
 
 /// One library entry: the paper's tuple plus the implementation that realises it.
 struct BehaviorDesc {
@@ -59,27 +53,6 @@ struct Library {
     }
     return nullptr;
   }
-};
-
-/// One task of an objectives plan.
-struct Task {
-  std::string goal;
-  int seq = 1;
-  int rank = 1;
-  bool maintain = false;  ///< the paper's passive task: served for the whole OP
-  ParamMap params;
-};
-
-using objectives::PowerPolicy;
-
-struct Op {
-  std::string name;
-  std::vector<Task> tasks;
-  std::set<std::string> state;  ///< conditions true when the OP starts (offline planning)
-  // Live fields (DBHG_OP); offline defaults.
-  std::int64_t op_id = 0;
-  PowerPolicy policy = PowerPolicy::kNone;
-  std::optional<std::set<core::DataSource>> allowed;  ///< nullopt: every data source allowed
 };
 
 /// The composite behavior's own description (paper 3.3.2).

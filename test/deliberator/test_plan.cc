@@ -5,17 +5,16 @@
 
 #include <algorithm>
 
+#include "objectives/plan_file.h"
 #include "tools/deliberator/plan.h"
 #include "tools/deliberator/strategy.h"
 
 namespace dbhg::deliberator {
 namespace {
 
-const TaskParam* FindParam(const TaskSpec& task, const std::string& name) {
-  for (const auto& p : task.params) {
-    if (p.name == name) return &p;
-  }
-  return nullptr;
+const objectives::ParamValue* FindParam(const objectives::Task& task, const std::string& name) {
+  const auto it = task.params.find(name);
+  return it == task.params.end() ? nullptr : &it->second;
 }
 
 bool Has(const std::vector<core::DataSource>& data, core::DataSource d) {
@@ -47,15 +46,15 @@ TEST_CASE("collect.yaml is Table 5 with the deliberator's settings", "[plan]") {
   CHECK(plan.ops[0].tasks[0].maintain);
   CHECK(plan.ops[0].tasks[2].goal == "GRAB_OBJECT");
   CHECK(plan.ops[0].tasks[2].seq == 2);
-  const TaskParam* color = FindParam(plan.ops[0].tasks[1], "color");
+  const objectives::ParamValue* color = FindParam(plan.ops[0].tasks[1], "color");
   REQUIRE(color != nullptr);
   CHECK(color->is_text);
   CHECK(color->text == "yellow");
   CHECK(plan.ops[1].tasks[0].rank == 2);
-  const TaskParam* y = FindParam(plan.ops[1].tasks[1], "y");
+  const objectives::ParamValue* y = FindParam(plan.ops[1].tasks[1], "y");
   REQUIRE(y != nullptr);
   CHECK_FALSE(y->is_text);
-  CHECK(y->value == Approx(-5.5));
+  CHECK(y->number == Approx(-5.5));
   CHECK(plan.ops[0].timeout_s == Approx(200.0));
   CHECK(plan.ops[2].timeout_s == Approx(30.0));
 
@@ -75,6 +74,35 @@ TEST_CASE("collect.yaml is Table 5 with the deliberator's settings", "[plan]") {
   CHECK(Has(d.predictive[1].allowed, core::DataSource::kSonar));  // Table 6a needs the sonar
   CHECK(d.mdp.objective == Objective::kCharge);
   CHECK(d.mdp.max_attempts == 3);
+}
+
+TEST_CASE("the deliberator reads the OPs as dbhg_plan and the sequencer do", "[plan]") {
+  // One plan format (objectives/): the same file gives the same OPs to every reader.
+  const Plan plan = LoadPlan(DBHG_COLLECT_PLAN);
+  const std::vector<objectives::Op> ops = objectives::LoadOps(DBHG_COLLECT_PLAN);
+  REQUIRE(plan.ops.size() == ops.size());
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    const objectives::Op& a = plan.ops[i];
+    CHECK(a.name == ops[i].name);
+    CHECK(a.state == ops[i].state);
+    REQUIRE(a.tasks.size() == ops[i].tasks.size());
+    for (std::size_t j = 0; j < a.tasks.size(); ++j) {
+      CHECK(a.tasks[j].goal == ops[i].tasks[j].goal);
+      CHECK(a.tasks[j].seq == ops[i].tasks[j].seq);
+      CHECK(a.tasks[j].rank == ops[i].tasks[j].rank);
+      CHECK(a.tasks[j].maintain == ops[i].tasks[j].maintain);
+      CHECK(a.tasks[j].params.size() == ops[i].tasks[j].params.size());
+    }
+  }
+  // An OP error is the shared loader's, in its format.
+  const std::string bad = R"(ops:
+  - name: Drop
+    tasks:
+      - {goal: RELEASE_OBJECT, sequence: 1}
+)" + std::string(kGoodDeliberator);
+  CHECK_THROWS_WITH(ParsePlan(bad, "bad.yaml"),
+                    Catch::StartsWith("bad.yaml:4:") &&
+                        Catch::Contains("ops[0].tasks[0].sequence: unknown key"));
 }
 
 TEST_CASE("a minimal plan gets the documented defaults", "[plan]") {

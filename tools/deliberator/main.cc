@@ -13,6 +13,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@
 #include "dbhg/device_t.hpp"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/lockstep.h"
+#include "objectives/plan_msg.h"
 #include "tools/deliberator/mission.h"
 #include "tools/deliberator/plan.h"
 #include "tools/deliberator/power_mdp.h"
@@ -156,7 +158,8 @@ double WallNow() {
 StatusView ToView(const dbhg_status_t& m) {
   StatusView v;
   v.time_s = static_cast<double>(m.header.utime) * 1e-6;
-  v.executive_state = static_cast<ExecutiveState>(m.executive_state);
+  v.executive_state =
+      objectives::ExecStateFromWire(m.executive_state).value_or(ExecutiveState::kIdle);
   v.current_op_id = m.current_op_id;
   v.hierarchy_id = m.hierarchy_id;
   v.last_completed_op_id = m.last_completed_op_id;
@@ -164,9 +167,11 @@ StatusView ToView(const dbhg_status_t& m) {
   v.available = m.available_data;
   std::sort(v.available.begin(), v.available.end());
   for (const auto& item : m.items) {
+    const auto status = objectives::ItemStatusFromWire(item.status);
+    if (!status) continue;  // not a dbhg_item_t status: nothing the mission can act on
     ItemView i;
     i.op_id = item.op_id;
-    i.status = static_cast<ItemStatus>(item.status);
+    i.status = *status;
     i.hierarchy_id = item.hierarchy_id;
     i.arbiter = item.arbiter;
     i.behaviors = item.behaviors;
@@ -215,36 +220,12 @@ PowerView ToView(const power_t& m) {
 }
 
 op_t ToMessage(const OpMessage& msg, std::int64_t seq) {
+  objectives::Op op = msg.op;
+  op.op_id = msg.op_id;
+  op.policy = msg.policy;
+  op.allowed = std::set<core::DataSource>(msg.allowed.begin(), msg.allowed.end());
   op_t m;
-  m.header.utime = static_cast<std::int64_t>(msg.time_s * 1e6);
-  m.header.seq = seq;
-  m.header.frame = 0;
-  m.op_id = msg.op_id;
-  m.name = msg.op.tasks.empty() ? "clear" : msg.op.name;
-  m.command = static_cast<std::int8_t>(msg.command);
-  m.policy = static_cast<std::int8_t>(msg.policy);
-  for (auto d : msg.allowed) m.allowed_data.emplace_back(core::Name(d));
-  m.allowed_count = static_cast<std::int16_t>(m.allowed_data.size());
-  for (const auto& t : msg.op.tasks) {
-    op_task_t task;
-    task.goal = t.goal;
-    task.seq = t.seq;
-    task.rank = t.rank;
-    task.maintain = t.maintain;
-    for (const auto& p : t.params) {
-      op_param_t param;
-      param.name = p.name;
-      param.is_text = p.is_text;
-      param.value = p.value;
-      param.text = p.text;
-      task.params.push_back(param);
-    }
-    task.param_count = static_cast<std::int16_t>(task.params.size());
-    m.tasks.push_back(std::move(task));
-  }
-  m.task_count = static_cast<std::int16_t>(m.tasks.size());
-  m.state = msg.op.state;
-  m.state_count = static_cast<std::int16_t>(m.state.size());
+  objectives::ToMessage(op, msg.command, static_cast<std::int64_t>(msg.time_s * 1e6), seq, &m);
   return m;
 }
 

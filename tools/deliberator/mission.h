@@ -69,7 +69,7 @@ struct PowerView {
 
 /// One DBHG_OP to publish.
 struct OpMessage {
-  enum class Command : std::int8_t { kEnqueue = 0, kReset = 1 };
+  using Command = objectives::OpCommand;
   std::int64_t op_id = 0;
   Command command = Command::kEnqueue;
   PowerPolicy policy = PowerPolicy::kNone;

@@ -8,6 +8,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "objectives/plan_file.h"
+#include "objectives/yaml_reader.h"
+
 namespace dbhg::deliberator {
 namespace {
 
@@ -15,6 +18,7 @@ namespace {
 class Reader {
  public:
   explicit Reader(std::string path) : path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
 
   [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
                          const std::string& what) const {
@@ -111,26 +115,6 @@ class Reader {
     return {set.begin(), set.end()};
   }
 
-  std::vector<TaskParam> Params(const YAML::Node& node, const std::string& field) const {
-    RequireMap(node, field);
-    std::vector<TaskParam> params;
-    for (const auto& kv : node) {
-      TaskParam p;
-      p.name = kv.first.as<std::string>();
-      const std::string pf = field + "." + p.name;
-      if (!kv.second.IsScalar()) Fail(kv.second, pf, "must be a number or a string");
-      double v = 0.0;
-      if (YAML::convert<double>::decode(kv.second, v) && std::isfinite(v)) {
-        p.value = v;
-      } else {
-        p.is_text = true;
-        p.text = kv.second.as<std::string>();
-      }
-      params.push_back(std::move(p));
-    }
-    return params;
-  }
-
  private:
   std::string path_;
 };
@@ -178,36 +162,6 @@ std::vector<SensorOption> DefaultPredictive() {
   SensorOption sonar{"sonar", PowerPolicy::kNone, AllButLaser(), 0.7, 4.0};
   SensorOption laser{"laser", PowerPolicy::kNone, AllData(), 20.7, 1.0};
   return {sonar, laser};
-}
-
-OpSpec ParseOp(const Reader& r, const YAML::Node& node, const std::string& field) {
-  r.RequireMap(node, field);
-  OpSpec op;
-  op.name = r.String(node["name"], field + ".name");
-  if (op.name.empty()) r.Fail(node["name"], field + ".name", "must not be empty");
-  const YAML::Node tasks = node["tasks"];
-  if (!tasks.IsDefined()) r.Fail(node, field + ".tasks", "missing (a list of tasks is required)");
-  r.RequireSeq(tasks, field + ".tasks");
-  if (tasks.size() == 0) r.Fail(tasks, field + ".tasks", "must hold at least one task");
-  for (std::size_t i = 0; i < tasks.size(); ++i) {
-    const std::string tf = field + ".tasks[" + std::to_string(i) + "]";
-    const YAML::Node t = tasks[i];
-    r.RequireMap(t, tf);
-    TaskSpec task;
-    task.goal = r.String(t["goal"], tf + ".goal");
-    task.seq = r.Integer(t["seq"], tf + ".seq", 1, 1000);
-    task.rank = r.Integer(t["rank"], tf + ".rank", 0, 1000);
-    if (t["maintain"].IsDefined()) task.maintain = r.Bool(t["maintain"], tf + ".maintain");
-    if (t["params"].IsDefined()) task.params = r.Params(t["params"], tf + ".params");
-    op.tasks.push_back(std::move(task));
-  }
-  if (node["state"].IsDefined()) {
-    r.RequireSeq(node["state"], field + ".state");
-    for (std::size_t i = 0; i < node["state"].size(); ++i) {
-      op.state.push_back(r.String(node["state"][i], field + ".state[" + std::to_string(i) + "]"));
-    }
-  }
-  return op;
 }
 
 SensorOption ParseFixed(const Reader& r, const YAML::Node& node, const std::string& field,
@@ -311,7 +265,8 @@ void ParseDeliberator(const Reader& r, const YAML::Node& node, Plan* plan) {
         r.RequireMap(op_kv.second, of);
         for (const auto& goal_kv : op_kv.second) {
           const std::string goal = goal_kv.first.as<std::string>();
-          target.overrides[op_name][goal] = r.Params(goal_kv.second, of + "." + goal);
+          target.overrides[op_name][goal] =
+              objectives::Reader(r.path()).Params(goal_kv.second, of + "." + goal);
         }
       }
     }
@@ -390,9 +345,7 @@ void ParseDeliberator(const Reader& r, const YAML::Node& node, Plan* plan) {
                                        "in [0.1, 3600] s");
 }
 
-}  // namespace
-
-Plan ParsePlan(const std::string& text, const std::string& path) {
+Plan ParsePlanOrThrow(const std::string& text, const std::string& path) {
   Reader r(path);
   YAML::Node root;
   try {
@@ -405,14 +358,15 @@ Plan ParsePlan(const std::string& text, const std::string& path) {
   Plan plan;
   plan.path = path;
   if (!root.IsMap()) r.Fail(root, "(top level)", "must be a mapping with keys ops and deliberator");
+  // The OPs as every reader of an objectives-plan file reads them (objectives/plan_file.h).
   const YAML::Node ops = root["ops"];
   if (!ops.IsDefined()) r.Fail(root, "ops", "missing (the list of OPs, DESIGN.md section 11)");
-  r.RequireSeq(ops, "ops");
-  if (ops.size() == 0) r.Fail(ops, "ops", "must hold at least one OP");
   std::set<std::string> names;
-  for (std::size_t i = 0; i < ops.size(); ++i) {
+  const std::vector<objectives::Op> read = objectives::ReadOps(root, path);
+  for (std::size_t i = 0; i < read.size(); ++i) {
     const std::string field = "ops[" + std::to_string(i) + "]";
-    OpSpec op = ParseOp(r, ops[i], field);
+    OpSpec op;
+    static_cast<objectives::Op&>(op) = read[i];
     if (!names.insert(op.name).second) r.Fail(ops[i]["name"], field + ".name", "duplicate OP name");
     plan.ops.push_back(std::move(op));
   }
@@ -420,6 +374,16 @@ Plan ParsePlan(const std::string& text, const std::string& path) {
   if (!d.IsDefined()) r.Fail(root, "deliberator", "missing (targets, strategies and MDP figures)");
   ParseDeliberator(r, d, &plan);
   return plan;
+}
+
+}  // namespace
+
+Plan ParsePlan(const std::string& text, const std::string& path) {
+  try {
+    return ParsePlanOrThrow(text, path);
+  } catch (const objectives::LoadError& e) {
+    throw PlanError(e.what());
+  }
 }
 
 Plan LoadPlan(const std::string& path) {
@@ -464,15 +428,7 @@ OpSpec OpForTarget(const OpSpec& op, const TargetSpec& target) {
   for (auto& task : out.tasks) {
     const auto goal_it = op_it->second.find(task.goal);
     if (goal_it == op_it->second.end()) continue;
-    for (const auto& p : goal_it->second) {
-      auto same = std::find_if(task.params.begin(), task.params.end(),
-                               [&](const TaskParam& q) { return q.name == p.name; });
-      if (same != task.params.end()) {
-        *same = p;
-      } else {
-        task.params.push_back(p);
-      }
-    }
+    for (const auto& [name, value] : goal_it->second) task.params[name] = value;
   }
   return out;
 }

@@ -1,8 +1,9 @@
 #pragma once
 
 // The deliberator's plan file: DESIGN.md section 11's OP list (the cycle of paper Table 5, sent
-// once per target) plus a top-level `deliberator:` section (targets, strategy settings, the power
-// MDP's figures) that dbhg_plan ignores. Parsed once into typed structs; every error names the
+// once per target, read by objectives/plan_file.h as dbhg_plan reads it) plus a top-level
+// `deliberator:` section (targets, strategy settings, the power MDP's figures) that dbhg_plan
+// ignores. Parsed once into typed structs; every error names the
 // file, line, column and field, and what would be valid.
 
 #include <cstdint>
@@ -12,7 +13,7 @@
 #include <vector>
 
 #include "core/vocabulary.h"
-#include "objectives/objectives.h"
+#include "objectives/plan.h"
 
 namespace dbhg::deliberator {
 
@@ -22,27 +23,10 @@ class PlanError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// One OP task parameter: numbers travel as `value`, strings as `text` (docs/CONTRACTS.md).
-struct TaskParam {
-  std::string name;
-  bool is_text = false;
-  double value = 0.0;
-  std::string text;
-};
-
-struct TaskSpec {
-  std::string goal;
-  int seq = 1;
-  int rank = 1;
-  bool maintain = false;
-  std::vector<TaskParam> params;
-};
-
-struct OpSpec {
-  std::string name;
-  std::vector<TaskSpec> tasks;
-  std::vector<std::string> state;  ///< conditions true when the OP starts
-  double timeout_s = 0.0;          ///< sim time after which the OP counts as stuck
+/// One OP of the plan: the shared objectives-plan model (objectives/plan.h, the sequencer's
+/// too), with the deliberator's own timeout.
+struct OpSpec : objectives::Op {
+  double timeout_s = 0.0;  ///< sim time after which the OP counts as stuck
 };
 
 /// The op_t POLICY_* values (objectives/, shared with the sequencer).
@@ -68,7 +52,7 @@ struct TargetSpec {
   double duration_s = 0.0;                ///< a successful attempt (the whole OP cycle) [s]
   double failure_s = 0.0;                 ///< a failed attempt, until it is given up [s]
   /// Parameter overrides: OP name -> goal -> params (the task's own params otherwise).
-  std::map<std::string, std::map<std::string, std::vector<TaskParam>>> overrides;
+  std::map<std::string, std::map<std::string, objectives::ParamMap>> overrides;
 };
 
 enum class Objective : std::uint8_t {
