@@ -80,6 +80,11 @@ endif()
 # The layer table (README): the sequencer knows behaviors only by their descriptions, and the
 # runtime library core/ sees neither LCM, YAML, ODE nor the layers above it.
 dbhg_forbid_link(dbhg_sequencer_lib dbhg_behaviors)
+# The controller process runs hierarchies it receives and never plans (tests may plan with the
+# sequencer to build what it receives: test/common/planned_hierarchy.h).
+foreach(target ubf_controller dbhg_controller)
+  dbhg_forbid_link(${target} dbhg_sequencer_lib dbhg_objectives dbhg_test_planned yaml-cpp)
+endforeach()
 # The plan format sits below both of its users (the sequencer and the deliberator).
 dbhg_forbid_link(dbhg_objectives dbhg_behaviors dbhg_sequencer_lib dbhg_deliberator_lib dbhg_core
                  dbhg_controller dbhg_bus dbhg_sim PkgConfig::ODE)

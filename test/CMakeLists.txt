@@ -6,6 +6,15 @@ add_library(dbhg_catch_main STATIC catch_main.cc)
 target_link_libraries(dbhg_catch_main PUBLIC Catch2::Catch2)
 target_compile_features(dbhg_catch_main PUBLIC cxx_std_17)
 
+# Hierarchies the sequencer's planner builds from the shipped libraries and plans, as the
+# controller receives them (test/common/planned_hierarchy.h): for tests and benchmarks only.
+add_library(dbhg_test_planned STATIC common/planned_hierarchy.cc)
+target_link_libraries(dbhg_test_planned PUBLIC dbhg::sequencer dbhg::hierarchy_codec)
+target_compile_definitions(dbhg_test_planned PRIVATE
+  DBHG_BEHAVIORS_DIR="${PROJECT_SOURCE_DIR}/behaviors"
+  DBHG_PLANS_DIR="${PROJECT_SOURCE_DIR}/tools/plans")
+dbhg_target_warnings(dbhg_test_planned)
+
 add_subdirectory(lcmtypes)
 add_subdirectory(core)
 add_subdirectory(behaviors)

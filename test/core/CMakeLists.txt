@@ -21,7 +21,8 @@ set_tests_properties(core.controller_process PROPERTIES LABELS "core;netns" TIME
 
 # The zero-allocation proof: replaces the allocator, so never under ASan or TSan (-LE alloc).
 add_executable(test_core_alloc alloc_test.cc)
-target_link_libraries(test_core_alloc PRIVATE dbhg::controller dbhg_catch_main)
+target_link_libraries(test_core_alloc PRIVATE dbhg::controller dbhg::behaviors dbhg_test_planned
+                      dbhg_catch_main)
 dbhg_target_warnings(test_core_alloc)
 add_test(NAME core.zero_allocation COMMAND ${DBHG_NETNS_RUN} $<TARGET_FILE:test_core_alloc>)
 set_tests_properties(core.zero_allocation PROPERTIES
@@ -29,7 +30,7 @@ set_tests_properties(core.zero_allocation PROPERTIES
 
 # Benchmarks (tools/bench runs them from a Release build; not ctest tests).
 add_executable(bench_controller bench_controller.cc)
-target_link_libraries(bench_controller PRIVATE dbhg::controller dbhg::behaviors)
+target_link_libraries(bench_controller PRIVATE dbhg::controller dbhg::behaviors dbhg_test_planned)
 dbhg_target_warnings(bench_controller)
 
 add_executable(bench_lcm bench_lcm.cc)

@@ -1,23 +1,31 @@
-// Zero heap allocations after ready, proven over real LCM UDP multicast (run inside
-// tools/netns-run): a ControllerNode in lockstep in one thread, a scripted frame publisher (a
-// stand-in simulator) in another, over 10,000+ frames carrying every sensor channel at full
-// capacity, P2AT_POWER, repeated frames, and hierarchy traffic: swaps between Find/Get-sized
-// hierarchies, rejections (unknown behavior, reused id, over capacity) and clears. Counted in
-// every thread of this process after a warm-up that received every channel once.
+// Zero heap allocations after ready, proven for what ships, over real LCM UDP multicast (run
+// inside tools/netns-run): a ControllerNode with behaviors::RegisterAll's behaviors and
+// predicates in lockstep in one thread, a scripted frame publisher (a stand-in simulator) in
+// another, over 10,000+ frames carrying every sensor channel at full capacity, P2AT_POWER,
+// repeated frames, and hierarchy traffic: the hierarchies the sequencer's planner builds from
+// behaviors/lib.yaml and vfh.yaml for tools/plans/ (Find/Get, Deliver, Drop, the hallway's
+// Traverse, with and without VFH), each configured and swapped in, rejections (unknown behavior,
+// reused id, a parameter the behavior refuses at configure, over capacity) and clears. malloc,
+// calloc, realloc and every operator new are counted in every thread of this process after a
+// warm-up that received every channel once (test/common/alloc_counter.h).
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <atomic>
 #include <cstring>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
+#include "behaviors/registry.h"
 #include "core/controller/controller_node.h"
 #include "lcmtypes/bus/bus.h"
 #include "test/common/alloc_counter.h"
 #include "test/common/hierarchy_wire.h"
-#include "test/core/bench_behaviors.h"
+#include "test/common/planned_hierarchy.h"
 #include "test/core/sensor_script.h"
 
 namespace dbhg::test {
@@ -27,6 +35,25 @@ constexpr char kUrl[] = "udpm://239.255.76.67:7667?ttl=0";
 constexpr int kWarmupFrames = 300;  // 6 hierarchy messages: every kind at least once
 constexpr int kCountedFrames = 10'000;
 constexpr int kHierarchyEvery = 50;  // 200 hierarchy messages while counting
+
+// What ships: the hierarchies the sequencer's planner builds from behaviors/lib.yaml and vfh.yaml
+// for the plans the experiments run (tools/plans/collect.yaml and hallway.yaml), with the real
+// behaviors and predicates of behaviors::RegisterAll. Hierarchy ids encode the plan (kind).
+struct Shipped {
+  const char* plan;
+  const char* op;
+  bool vfh;
+};
+constexpr Shipped kShipped[] = {
+    {"collect.yaml", "Find/Get", false}, {"collect.yaml", "Deliver", false},
+    {"collect.yaml", "Drop", false},     {"collect.yaml", "Deliver", true},
+    {"hallway.yaml", "Traverse", false}, {"hallway.yaml", "Traverse", true},
+    {"collect.yaml", "Find/Get", true},
+};
+constexpr int kKinds = static_cast<int>(sizeof(kShipped) / sizeof(kShipped[0]));
+constexpr std::int64_t kIdsPerKind = 100'000;
+constexpr std::int64_t IdOf(int kind, int j) { return kIdsPerKind * (kind + 1) + j; }
+constexpr int KindOf(std::int64_t id) { return static_cast<int>(id / kIdsPerKind) - 1; }
 
 struct Sim {
   explicit Sim(bus::Bus* b)
@@ -46,6 +73,10 @@ struct Sim {
             }),
         status(b, bus::kChannelUbfStatus, [this](const dbhg::ubf_status_t& m) {
           if (m.hierarchy_id != last_hierarchy_id) ++hierarchy_changes;
+          const int kind = KindOf(m.hierarchy_id);
+          if (m.state == dbhg::ubf_status_t::STATE_RUNNING && kind >= 0 && kind < kKinds) {
+            ++ran[static_cast<std::size_t>(kind)];
+          }
           last_hierarchy_id = m.hierarchy_id;
           last_rejected_id = m.last_rejected_id;
           last_reject_reason = m.reject_reason;
@@ -98,38 +129,95 @@ struct Sim {
                 running_ticks = 0;
   std::int64_t last_hierarchy_id = -1, last_rejected_id = 0, rejected = 0;
   std::int8_t last_reject_reason = 0;
+  std::array<std::uint64_t, kKinds> ran{};  ///< statuses with a shipped hierarchy running
 };
+
+std::vector<core::HierarchyDescription> PlanShipped() {
+  std::vector<core::HierarchyDescription> out;
+  for (const Shipped& s : kShipped) {
+    std::vector<std::string> libraries{ShippedLibrary()};
+    if (s.vfh) libraries.push_back(ShippedVfhLibrary());
+    out.push_back(PlanHierarchy(libraries, ShippedPlan(s.plan), s.op, 1).description);
+  }
+  return out;
+}
+
+core::HierarchyDescription WithId(core::HierarchyDescription d, std::int64_t id) {
+  d.id = id;
+  d.seed = static_cast<std::uint64_t>(id);
+  return d;
+}
+
+// `params` with `name` set to `value` (added or replaced).
+core::Params WithNumber(const core::Params& params, const char* name, double value) {
+  core::Params out;
+  for (int i = 0; i < params.size(); ++i) {
+    const core::Param& p = params[i];
+    if (p.name.view() == name) continue;
+    if (p.is_text) {
+      out.AddText(p.name.view(), p.text.view());
+    } else {
+      out.AddNumber(p.name.view(), p.value);
+    }
+  }
+  out.AddNumber(name, value);
+  return out;
+}
 
 // The hierarchy traffic, prepared before counting: datagram j of the script.
 struct Script {
   std::vector<std::vector<std::uint8_t>> messages;
-  explicit Script(int count) {
+  Script(const std::vector<core::HierarchyDescription>& shipped, int count) {
+    const core::HierarchyDescription& find_get = shipped[0];
     for (int j = 0; j < count; ++j) {
+      const int kind = (j / 5 * 2 + (j % 5 == 2 ? 1 : 0)) % kKinds;
       switch (j % 5) {
         case 0:
-        case 2:  // a new Find/Get: a swap
-          messages.push_back(Encode(bench::FindGet(1000 + j)));
+        case 2:  // a new planned hierarchy: configured, then swapped in
+          messages.push_back(Encode(WithId(shipped[static_cast<std::size_t>(kind)], IdOf(kind, j))));
           break;
         case 1: {  // unknown behavior: rejected, the running one stays
-          core::HierarchyDescription d = bench::FindGet(5000 + j);
-          d.nodes[3].type.Assign("no_such_behavior");
+          core::HierarchyDescription d = WithId(find_get, IdOf(0, 50'000 + j));
+          for (auto& n : d.nodes) {
+            if (n.kind == core::NodeKind::kBehavior) {
+              n.type.Assign("no_such_behavior");
+              break;
+            }
+          }
           messages.push_back(Encode(d));
           break;
         }
-        case 3: {  // a reused id (the first Find/Get's) or, every other round, over capacity
-          if ((j / 5) % 2 == 1) {
-            dbhg::ubf_hierarchy_t m = ToLcm(bench::FindGet(7000 + j));
-            m.node_count = core::kMaxNodes + 1;
-            m.nodes.resize(static_cast<std::size_t>(m.node_count), m.nodes.back());
-            messages.push_back(Encode(m));
-          } else {
-            messages.push_back(Encode(bench::FindGet(1000)));
+        case 3: {  // a reused id, a parameter the behavior refuses, or over capacity
+          switch ((j / 5) % 3) {
+            case 0:
+              messages.push_back(Encode(WithId(find_get, IdOf(0, 0))));
+              break;
+            case 1: {  // around_obstacle refuses threshold_m outside [0.05, 4] m when configured
+              core::HierarchyDescription d = WithId(shipped[1], IdOf(1, 60'000 + j));
+              bool changed = false;
+              for (auto& n : d.nodes) {
+                if (n.type.view() == "around_obstacle") {
+                  n.params = WithNumber(n.params, "threshold_m", 99.0);
+                  changed = true;
+                }
+              }
+              if (!changed) throw std::runtime_error("Deliver has no around_obstacle");
+              messages.push_back(Encode(d));
+              break;
+            }
+            default: {
+              dbhg::ubf_hierarchy_t m = ToLcm(WithId(find_get, IdOf(0, 70'000 + j)));
+              m.node_count = core::kMaxNodes + 1;
+              m.nodes.resize(static_cast<std::size_t>(m.node_count), m.nodes.back());
+              messages.push_back(Encode(m));
+              break;
+            }
           }
           break;
         }
         case 4: {  // clear: AllStop
           core::HierarchyDescription none;
-          none.id = 9000 + j;
+          none.id = 90'000 + j;
           messages.push_back(Encode(none, /*clear=*/true));
           break;
         }
@@ -150,8 +238,9 @@ TEST_CASE("zero heap allocations after ready over 10,000 lockstep ticks with LCM
     REQUIRE(probe.news() >= 1);
   }
 
+  const std::vector<core::HierarchyDescription> shipped = PlanShipped();
   auto registry = std::make_unique<core::Registry>();
-  bench::Register(registry.get());
+  REQUIRE(behaviors::RegisterAll(registry.get()));
   std::string error;
   auto node = controller::ControllerNode::Create(
       kUrl, registry.get(),
@@ -161,7 +250,7 @@ TEST_CASE("zero heap allocations after ready over 10,000 lockstep ticks with LCM
   REQUIRE(sim_bus != nullptr);
   auto sim = std::make_unique<Sim>(sim_bus.get());
   const int hierarchy_messages = (kWarmupFrames + kCountedFrames) / kHierarchyEvery + 2;
-  Script script(hierarchy_messages);
+  Script script(shipped, hierarchy_messages);
 
   std::atomic<bool> stop{false};
   std::thread controller_thread([&] { node->Run(stop); });
@@ -200,6 +289,7 @@ TEST_CASE("zero heap allocations after ready over 10,000 lockstep ticks with LCM
   const std::uint64_t swaps_before = node->controller().swaps();
   const std::uint64_t repeated_before = node->repeated_frames();
   const std::int64_t rejected_before = sim->rejected;
+  const std::array<std::uint64_t, kKinds> ran_before = sim->ran;
 
   AllocationGuard guard;
   for (; k < kWarmupFrames + kCountedFrames && ok; ++k) ok = step(k);
@@ -218,12 +308,17 @@ TEST_CASE("zero heap allocations after ready over 10,000 lockstep ticks with LCM
                 << ", retransmissions " << sim->retransmissions << ", rejected "
                 << sim->rejected - rejected_before);
   CHECK(ticks >= kCountedFrames);
-  // 200 messages while counting: 80 new Find/Gets and 40 clears (swaps), 80 rejections.
+  // 200 messages while counting: 80 new planned hierarchies and 40 clears (swaps), 80 rejections
+  // (unknown behavior; reused id, refused parameter or over capacity).
   CHECK(node->controller().swaps() - swaps_before >= 110);
   CHECK(node->repeated_frames() - repeated_before >= 100);
-  CHECK(sim->rejected - rejected_before >= 75);  // unknown behavior, reused id, over capacity
+  CHECK(sim->rejected - rejected_before >= 75);
   CHECK(sim->hierarchy_changes >= 110);
   CHECK(sim->running_ticks > 0);
+  for (int kind = 0; kind < kKinds; ++kind) {
+    INFO(kShipped[kind].plan << " " << kShipped[kind].op << (kShipped[kind].vfh ? " with VFH" : ""));
+    CHECK(sim->ran[static_cast<std::size_t>(kind)] > ran_before[static_cast<std::size_t>(kind)]);
+  }
   CHECK(mallocs == 0);
   CHECK(news == 0);
 }

@@ -2,13 +2,15 @@
 
 // Stand-ins for the P2AT behaviors of a Find/Get hierarchy (paper Table 6a), doing comparable
 // work per tick: projecting every laser beam and sonar into the robot frame, searching the scan
-// for the widest gap, matching blobs by colour. The benchmark and the zero-allocation test use
-// them so that their figures do not depend on behaviors/ (which is developed alongside); they
-// are not the real behaviors and make no claim to drive a robot well.
+// for the widest gap, matching blobs by colour. bench_controller reports the planned Find/Get
+// with them beside its headline figures (the same hierarchy with behaviors/' implementations), so
+// that a change of tick time can be told apart from a change in behaviors/; they are not the
+// real behaviors and make no claim to drive a robot well.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string_view>
 
 #include "core/behavior.h"
 #include "core/hierarchy_description.h"
@@ -193,33 +195,6 @@ class Trivial final : public core::Behavior {
   }
 };
 
-// The stand-in predicates read one distance each, parsed when the hierarchy is built.
-struct DistanceArgs {
-  float distance_m = 0.0F;
-};
-inline const char* ThresholdConfigure(const core::Params& p, DistanceArgs* a) noexcept {
-  a->distance_m = static_cast<float>(p.NumberOr("threshold_m", 0.6));
-  return nullptr;
-}
-inline const char* RangeConfigure(const core::Params& p, DistanceArgs* a) noexcept {
-  a->distance_m = static_cast<float>(p.NumberOr("range_m", 0.4));
-  return nullptr;
-}
-inline core::ConditionValue ThresholdMin(const core::State& s, const DistanceArgs& a) noexcept {
-  if (s.laser.stamp_us == core::kNever) return core::ConditionValue::kUnknown;
-  bool close = false;
-  for (int i = 0; i < s.laser.count; ++i) close = close || s.laser.range_m[i] < a.distance_m;
-  return core::FromBool(close);
-}
-inline core::ConditionValue NearTarget(const core::State& s, const DistanceArgs& a) noexcept {
-  const int i = FindBlob(s.blobs, 0xFFFF00U, 40);
-  return core::FromBool(i >= 0 && s.blobs.blobs[i].range_m >= 0.0F &&
-                        s.blobs.blobs[i].range_m < a.distance_m);
-}
-inline core::ConditionValue Carrying(const core::State& s, const core::NoArgs& /*a*/) noexcept {
-  return core::FromBool(s.gripper.holding);
-}
-
 inline void Register(core::Registry* r) {
   r->behaviors.Add<LaserAround>("bench_laser_around");
   r->behaviors.Add<SonarAround>("bench_sonar_around");
@@ -229,9 +204,31 @@ inline void Register(core::Registry* r) {
   r->behaviors.Add<Grab>("bench_grab");
   r->behaviors.Add<GoToXY>("bench_go_to_xy");
   r->behaviors.Add<Trivial>("bench_trivial");
-  r->predicates.Add<ThresholdMin, ThresholdConfigure>("threshold-min");
-  r->predicates.Add<NearTarget, RangeConfigure>("near-target");
-  r->predicates.Add<Carrying>("carrying");
+}
+
+/// The stand-in for a behaviors/ implementation (and its sensor), bench_trivial for the rest.
+inline const char* StandInFor(std::string_view implementation, std::string_view sensor) {
+  if (implementation == "around_obstacle") {
+    return sensor == "laser" ? "bench_laser_around" : "bench_sonar_around";
+  }
+  if (implementation == "approach_target" || implementation == "visual_track_object") {
+    return "bench_visual_track";
+  }
+  if (implementation == "coverage_explore" || implementation == "wander") return "bench_wander";
+  if (implementation == "locate_target") return "bench_camera_track";
+  if (implementation == "grab") return "bench_grab";
+  if (implementation == "go_to_xy" || implementation == "go_to_xyt") return "bench_go_to_xy";
+  return "bench_trivial";
+}
+
+/// `planned` with every behavior replaced by its stand-in: the same shape, arbiters, gates and
+/// conditions (evaluated by the registry's predicates), other behaviors' work.
+inline core::HierarchyDescription WithStandIns(core::HierarchyDescription planned) {
+  for (auto& n : planned.nodes) {
+    if (n.kind != core::NodeKind::kBehavior) continue;
+    n.type.Assign(StandInFor(n.type.view(), n.params.Text("sensor").value_or("")));
+  }
+  return planned;
 }
 
 inline core::NodeDescription Node(core::NodeKind kind, int parent, const char* type, int rank,
@@ -246,57 +243,6 @@ inline core::NodeDescription Node(core::NodeKind kind, int parent, const char* t
   n.vote_max = vote_max;
   n.controls = controls;
   return n;
-}
-
-/// A Find/Get-sized hierarchy: 7 behaviors under 3 arbiters (two levels of nesting), 3
-/// monitored conditions and gates, needing odometry, sonar, laser, blobfinder and gripper.
-///   0 utility_fusion
-///     1 highest_activation               (velocity, rotation)
-///       2 bench_laser_around   rank 2
-///       3 bench_sonar_around   rank 2
-///       4 highest_activation   rank 1
-///         5 bench_visual_track rank 1   gate: carrying = false
-///         6 bench_wander       rank 1
-///         7 bench_go_to_xy     rank 0   gate: carrying = true
-///     8 bench_camera_track                (camera)
-///     9 bench_grab                        (gripper) gate: near-target = true
-inline core::HierarchyDescription FindGet(std::int64_t id) {
-  using core::NodeKind;
-  constexpr int kV = 1, kW = 2, kG = 4, kC = 8;
-  core::HierarchyDescription d;
-  d.id = id;
-  d.name.Assign("Find/Get");
-  d.seed = 7;
-  d.data_mask = core::Bit(core::DataSource::kOdometry) | core::Bit(core::DataSource::kSonar) |
-                core::Bit(core::DataSource::kLaser) | core::Bit(core::DataSource::kBlobfinder) |
-                core::Bit(core::DataSource::kGripper);
-  d.nodes.push(Node(NodeKind::kArbiter, -1, "utility_fusion", 2, kV | kW | kG | kC, 100));
-  d.nodes.push(Node(NodeKind::kArbiter, 0, "highest_activation", 2, kV | kW, 100));
-  d.nodes.push(Node(NodeKind::kBehavior, 1, "bench_laser_around", 2, kV | kW, 7));
-  d.nodes.back().params.AddNumber("threshold_m", 0.6);
-  d.nodes.push(Node(NodeKind::kBehavior, 1, "bench_sonar_around", 2, kV | kW, 4));
-  d.nodes.push(Node(NodeKind::kArbiter, 1, "highest_activation", 1, kV | kW, 100));
-  d.nodes.push(Node(NodeKind::kBehavior, 4, "bench_visual_track", 1, kV | kW, 5));
-  d.nodes.push(Node(NodeKind::kBehavior, 4, "bench_wander", 1, kV | kW, 1));
-  d.nodes.push(Node(NodeKind::kBehavior, 4, "bench_go_to_xy", 0, kV | kW, 2));
-  d.nodes.back().params.AddNumber("x", 5.5);
-  d.nodes.back().params.AddNumber("y", -5.5);
-  d.nodes.push(Node(NodeKind::kBehavior, 0, "bench_camera_track", 1, kC, 3));
-  d.nodes.push(Node(NodeKind::kBehavior, 0, "bench_grab", 1, kG, 6));
-  core::ConditionDescription c;
-  c.name.Assign("carrying");
-  d.conditions.push(c);
-  c.name.Assign("near-target");
-  c.params.AddNumber("range_m", 0.4);
-  d.conditions.push(c);
-  c.name.Assign("threshold-min");
-  c.params.Clear();
-  c.params.AddNumber("threshold_m", 0.6);
-  d.conditions.push(c);
-  d.nodes[5].gates.push({0, false});
-  d.nodes[7].gates.push({0, true});
-  d.nodes[9].gates.push({1, true});
-  return d;
 }
 
 /// BehaviorTree.CPP's comparison tree (DESIGN.md section 9): 2 arbiters over 6 trivial actions

@@ -1,10 +1,10 @@
-// bench_controller: tick time of the controller on a Find/Get-sized hierarchy (7 behaviors, 3
-// arbiters nested two deep, conditions and gates, 361 laser beams, 16 sonars, blobs), and heap
-// allocations per tick, counted over the whole run including hierarchy swaps. The headline
-// figures use the real behaviors/ implementations (paper Table 6a's Find/Get with both
-// sensors); the same shape with the stand-ins of bench_behaviors.h is reported beside them.
-// Also the BehaviorTree.CPP comparison tree (DESIGN.md section 9): 6 trivial actions under
-// 2 arbiters under a root. Prints one flat JSON object as its last line.
+// bench_controller: tick time of the controller on paper Table 6a's Find/Get as the sequencer's
+// planner builds it from behaviors/lib.yaml for tools/plans/collect.yaml (its arbiters nested
+// two deep, conditions and gates, 361 laser beams, 16 sonars, blobs), with the behaviors/
+// implementations (the headline figures), and heap allocations per tick, counted over the whole
+// run including hierarchy swaps. The same hierarchy with the stand-ins of bench_behaviors.h is
+// reported beside it. Also the BehaviorTree.CPP comparison tree (DESIGN.md section 9): 6 trivial
+// actions under 2 arbiters under a root. Prints one flat JSON object as its last line.
 //   bench_controller [--ticks N]
 
 #include <algorithm>
@@ -15,7 +15,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
-#include <tuple>
+#include <stdexcept>
 #include <vector>
 
 #include "behaviors/registry.h"
@@ -23,6 +23,7 @@
 #include "core/controller/convert.h"
 #include "core/hierarchy.h"
 #include "test/common/alloc_counter.h"
+#include "test/common/planned_hierarchy.h"
 #include "test/core/bench_behaviors.h"
 #include "test/core/laser_scene.h"
 #include "test/core/sensor_script.h"
@@ -163,86 +164,25 @@ MatchTimes MeasureScanMatch(int repeats) {
   return m;
 }
 
-dbhg::core::NodeDescription Real(int parent, const char* type, const char* name, int rank,
-                                 int controls, double vote_max) {
-  dbhg::core::NodeDescription n = dbhg::test::bench::Node(dbhg::core::NodeKind::kBehavior, parent,
-                                                          type, rank, controls, vote_max);
-  n.name.Assign(name);
-  return n;
+// The headline hierarchy: paper Table 6a's Find/Get as the sequencer's planner builds it from
+// behaviors/lib.yaml for tools/plans/collect.yaml (both sensors), as the controller receives it.
+dbhg::core::HierarchyDescription PlannedFindGet() {
+  using dbhg::test::PlanHierarchy;
+  return PlanHierarchy({dbhg::test::ShippedLibrary()}, dbhg::test::ShippedPlan("collect.yaml"),
+                       "Find/Get", 1)
+      .description;
 }
 
-// Paper Table 6a, Find/Get with laser and sonar, with the library's implementations and params:
-//   0 utility_fusion
-//     1 highest_activation                         (velocity, rotation)
-//       2 LaserAroundObstacle  around_obstacle  rank 2, 0..7   gate not-carrying
-//       3 SonarAroundObstacle  around_obstacle  rank 2, 0..4   gate not-carrying
-//       4 highest_activation   rank 1
-//         5 LaserApproachTarget approach_target 0..6
-//         6 SonarApproachTarget approach_target 0..5
-//         7 WallFollow           coverage_explore 0..2 (sonar)
-//         8 LaserWallFollow      coverage_explore 0..3 (laser)
-//     9 LocateTarget           locate_target   0..1         (camera)
-//    10 Grab                   grab            0..5         (gripper) gate target-visible
-dbhg::core::HierarchyDescription RealFindGet(std::int64_t id) {
-  using dbhg::core::NodeKind;
-  using dbhg::test::bench::Node;
-  constexpr int kVW = 3, kG = 4, kC = 8;
-  dbhg::core::HierarchyDescription d;
+dbhg::core::HierarchyDescription WithId(dbhg::core::HierarchyDescription d, std::int64_t id) {
   d.id = id;
-  d.name.Assign("Find/Get");
-  d.data_mask = dbhg::core::Bit(dbhg::core::DataSource::kOdometry) |
-                dbhg::core::Bit(dbhg::core::DataSource::kSonar) |
-                dbhg::core::Bit(dbhg::core::DataSource::kLaser) |
-                dbhg::core::Bit(dbhg::core::DataSource::kBlobfinder) |
-                dbhg::core::Bit(dbhg::core::DataSource::kGripper);
-  d.nodes.push(Node(NodeKind::kArbiter, -1, "utility_fusion", 2, 15, 100));
-  d.nodes.push(Node(NodeKind::kArbiter, 0, "highest_activation", 2, kVW, 100));
-  d.nodes.push(Real(1, "around_obstacle", "LaserAroundObstacle", 2, kVW, 7));
-  d.nodes.back().params.AddText("sensor", "laser");
-  d.nodes.back().params.AddNumber("threshold_m", 0.6);
-  d.nodes.back().params.AddNumber("vote_close", 7);
-  d.nodes.back().gates.push({0, true});
-  d.nodes.push(Real(1, "around_obstacle", "SonarAroundObstacle", 2, kVW, 4));
-  d.nodes.back().params.AddText("sensor", "sonar");
-  d.nodes.back().params.AddNumber("threshold_m", 0.6);
-  d.nodes.back().params.AddNumber("vote_close", 4);
-  d.nodes.back().gates.push({0, true});
-  d.nodes.push(Node(NodeKind::kArbiter, 1, "highest_activation", 1, kVW, 100));
-  d.nodes.push(Real(4, "approach_target", "LaserApproachTarget", 1, kVW, 6));
-  d.nodes.back().params.AddText("sensor", "laser");
-  d.nodes.back().params.AddText("color", "yellow");
-  d.nodes.push(Real(4, "approach_target", "SonarApproachTarget", 1, kVW, 5));
-  d.nodes.back().params.AddText("sensor", "sonar");
-  d.nodes.back().params.AddText("color", "yellow");
-  // The explorers as behaviors/lib.yaml has them (WallFollow and LaserWallFollow).
-  for (const auto& [name, sensor, vote] : {std::tuple{"WallFollow", "sonar", 2}, std::tuple{"LaserWallFollow", "laser", 3}}) {
-    d.nodes.push(Real(4, "coverage_explore", name, 1, kVW, vote));
-    d.nodes.back().params.AddText("sensor", sensor);
-    d.nodes.back().params.AddNumber("look_m", 4.0);
-    d.nodes.back().params.AddNumber("open_m", 0.7);
-    d.nodes.back().params.AddNumber("max_speed_m_s", 0.6);
-    d.nodes.back().params.AddNumber("vote", vote);
-  }
-  d.nodes.push(Real(0, "locate_target", "LocateTarget", 1, kC, 1));
-  d.nodes.back().params.AddText("color", "yellow");
-  d.nodes.push(Real(0, "grab", "Grab", 1, kG, 5));
-  d.nodes.back().gates.push({1, true});
-  dbhg::core::ConditionDescription c;
-  c.name.Assign("not-carrying");
-  d.conditions.push(c);
-  c.name.Assign("target-visible");
-  c.params.AddText("color", "yellow");
-  d.conditions.push(c);
-  c.name.Assign("threshold-min");
-  c.params.Clear();
-  c.params.AddNumber("threshold_m", 0.6);
-  d.conditions.push(c);
-  c.name.Assign("carrying");
-  c.params.Clear();
-  d.conditions.push(c);
-  c.name.Assign("target-in-gripper");
-  d.conditions.push(c);
+  d.seed = static_cast<std::uint64_t>(id);
   return d;
+}
+
+int BehaviorCount(const dbhg::core::HierarchyDescription& d) {
+  int n = 0;
+  for (const auto& node : d.nodes) n += node.kind == dbhg::core::NodeKind::kBehavior ? 1 : 0;
+  return n;
 }
 
 }  // namespace
@@ -272,8 +212,19 @@ int main(int argc, char** argv) {
   }
   dbhg::test::bench::Register(registry.get());  // stand-ins under their own names
 
-  const Run real = Measure(registry.get(), RealFindGet, ticks);
-  const Run stand_in = Measure(registry.get(), dbhg::test::bench::FindGet, ticks);
+  dbhg::core::HierarchyDescription planned;
+  try {
+    planned = PlannedFindGet();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_controller: %s\n", e.what());
+    return 1;
+  }
+  const dbhg::core::HierarchyDescription stand_ins = dbhg::test::bench::WithStandIns(planned);
+  const int behaviors = BehaviorCount(planned);
+  const Run real =
+      Measure(registry.get(), [&](std::int64_t id) { return WithId(planned, id); }, ticks);
+  const Run stand_in =
+      Measure(registry.get(), [&](std::int64_t id) { return WithId(stand_ins, id); }, ticks);
   if (!real.ok || !stand_in.ok) return 1;
 
   // The comparison tree, on the hierarchy alone (what a behavior tree's tick does).
@@ -302,8 +253,8 @@ int main(int argc, char** argv) {
   const double t50 = Percentile(trivial_us, 0.50);
 
   auto report = [&](const char* what, const Run& r) {
-    std::printf("%s: %d nodes (7 behaviors), 361 beams; %d ticks, %llu swaps\n", what, r.nodes,
-                ticks, static_cast<unsigned long long>(r.swaps));
+    std::printf("%s: %d nodes (%d behaviors), 361 beams; %d ticks, %llu swaps\n", what, r.nodes,
+                behaviors, ticks, static_cast<unsigned long long>(r.swaps));
     std::printf(
         "  Controller::Tick p50 %.3f us, p99 %.3f us, max %.3f us; velocity winner changed %llu "
         "times; "
@@ -316,8 +267,8 @@ int main(int argc, char** argv) {
         r.sense_p99);
   };
   const MatchTimes match = MeasureScanMatch(5);
-  report("Find/Get, behaviors/ implementations", real);
-  report("Find/Get, bench stand-ins", stand_in);
+  report("Find/Get as planned from lib.yaml, behaviors/ implementations", real);
+  report("the same Find/Get, bench stand-ins", stand_in);
   std::printf(
       "Comparison tree (6 trivial actions, 2 arbiters, root; 9 nodes): Hierarchy::Tick p50 %.3f us "
       "(%.1f ns per node), %llu allocations; BehaviorTree.CPP 4.10: 1.87 us, 11 allocations per "
