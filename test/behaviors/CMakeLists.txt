@@ -15,8 +15,8 @@ target_compile_definitions(test_behaviors PRIVATE DBHG_BEHAVIORS_DIR="${PROJECT_
 dbhg_target_warnings(test_behaviors)
 catch_discover_tests(test_behaviors TEST_PREFIX "behaviors: " PROPERTIES LABELS behaviors)
 
-# The behaviors in closed loop with the ODE simulator and the UBF runtime (no bus, one
-# process): the paper's Deliver, hallway and Find/Get tasks.
+# The behaviors in closed loop with the ODE simulator and the real controller::Controller (no
+# bus, one process; test/behaviors/controller_loop.h): the paper's Deliver, hallway and Find/Get.
 add_executable(test_behaviors_sim test_sim_loop.cc)
 target_link_libraries(test_behaviors_sim PRIVATE dbhg::behaviors dbhg::controller dbhg::sim dbhg_catch_main)
 target_compile_definitions(test_behaviors_sim PRIVATE DBHG_WORLDS_DIR="${PROJECT_SOURCE_DIR}/sim_ode/worlds")
@@ -26,8 +26,8 @@ catch_discover_tests(test_behaviors_sim TEST_PREFIX "behaviors sim: " PROPERTIES
 # The VFH add-on end to end: the sequencer's planner plans Deliver and the hallway with and
 # without behaviors/vfh.yaml, and the planned hierarchies drive the ODE simulator.
 add_executable(test_behaviors_sim_vfh test_sim_vfh.cc)
-target_link_libraries(test_behaviors_sim_vfh PRIVATE dbhg::behaviors dbhg::controller dbhg::sequencer dbhg::sim
-                      dbhg_catch_main)
+target_link_libraries(test_behaviors_sim_vfh PRIVATE dbhg::behaviors dbhg::controller dbhg_test_planned
+                      dbhg::sim dbhg_catch_main)
 target_compile_definitions(test_behaviors_sim_vfh PRIVATE
   DBHG_BEHAVIORS_DIR="${PROJECT_SOURCE_DIR}/behaviors"
   DBHG_WORLDS_DIR="${PROJECT_SOURCE_DIR}/sim_ode/worlds"
