@@ -10,6 +10,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "objectives/yaml_reader.h"
 #include "sequencer/json_writer.h"
 #include "sequencer/library_loader.h"
 
@@ -19,11 +20,7 @@ namespace {
 
 // ---------------------------------------------------------------- loading
 
-std::string Join(const std::vector<std::string>& items) {
-  std::string out;
-  for (std::size_t i = 0; i < items.size(); ++i) out += (i > 0 ? ", " : "") + items[i];
-  return out;
-}
+using objectives::Join;
 
 class Reader {
  public:
@@ -31,14 +28,7 @@ class Reader {
 
   [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
                          const std::string& message) const {
-    SourceMark mark;
-    mark.file = file_;
-    const YAML::Mark m = node.Mark();
-    if (m.line >= 0) {
-      mark.line = m.line + 1;
-      mark.column = m.column + 1;
-    }
-    throw LoadError(mark, field, message);
+    throw LoadError(objectives::MarkOf(file_, node), field, message);
   }
 
   void CheckMap(const YAML::Node& node, const std::string& field,

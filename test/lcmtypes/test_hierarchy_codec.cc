@@ -225,13 +225,17 @@ TEST_CASE("codec: a small hierarchy is a small datagram", "[lcmtypes][codec]") {
   d.id = 5;
   d.name.Assign("Drop");
   core::NodeDescription* root = d.nodes.emplace();
+  REQUIRE(root != nullptr);
   root->kind = core::NodeKind::kArbiter;
   root->type.Assign("highest_activation");
   core::NodeDescription* leaf = d.nodes.emplace();
+  REQUIRE(leaf != nullptr);
   leaf->parent = 0;
   leaf->type.Assign("release");
   leaf->name.Assign("Release");
-  d.conditions.emplace()->name.Assign("carrying");
+  core::ConditionDescription* carrying = d.conditions.emplace();
+  REQUIRE(carrying != nullptr);
+  carrying->name.Assign("carrying");
   leaf->gates.push({0, true});
   std::string error;
   const auto bytes = dbhg::bus::EncodeHierarchy({}, d, &error);
