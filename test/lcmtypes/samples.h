@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/assert.h"
 #include "core/hierarchy_description.h"
 #include "dbhg/blobs_t.hpp"
 #include "dbhg/bumpers_t.hpp"
@@ -223,6 +224,7 @@ inline std::unique_ptr<core::HierarchyDescription> FullHierarchy(std::int64_t se
   };
   for (int i = 0; i < core::kMaxNodes; ++i) {
     core::NodeDescription* n = d.nodes.emplace();
+    DBHG_ASSERT(n != nullptr, "FullHierarchy: kMaxNodes nodes fit");
     n->kind = i == 0 ? core::NodeKind::kArbiter : core::NodeKind::kBehavior;
     n->parent = i == 0 ? -1 : 0;
     n->type.Assign(Name31(i == 0 ? "utility_fusion" : "around_obstacle", i));
@@ -241,6 +243,7 @@ inline std::unique_ptr<core::HierarchyDescription> FullHierarchy(std::int64_t se
   }
   for (int i = 0; i < core::kMaxConditions; ++i) {
     core::ConditionDescription* c = d.conditions.emplace();
+    DBHG_ASSERT(c != nullptr, "FullHierarchy: kMaxConditions conditions fit");
     c->name.Assign(Name31("condition-", i));
     for (int k = 0; k < refs_each; ++k) param(i * refs_each + k + 1, &c->params);
   }
