@@ -1,10 +1,10 @@
-// bench_controller: tick time of the controller on a Find/Get-sized hierarchy (7 behaviors, 3
-// arbiters nested two deep, conditions and gates, 361 laser beams, 16 sonars, blobs), and heap
-// allocations per tick, counted over the whole run including hierarchy swaps. The headline
-// figures use the real behaviors/ implementations (paper Table 6a's Find/Get with both
-// sensors); the same shape with the stand-ins of bench_behaviors.h is reported beside them.
-// Also the BehaviorTree.CPP comparison tree (DESIGN.md section 9): 6 trivial actions under
-// 2 arbiters under a root. Prints one flat JSON object as its last line.
+// bench_controller: tick time of the controller on paper Table 6a's Find/Get as the sequencer's
+// planner builds it from behaviors/lib.yaml for tools/plans/collect.yaml (its arbiters nested
+// two deep, conditions and gates, 361 laser beams, 16 sonars, blobs), with the behaviors/
+// implementations (the headline figures), and heap allocations per tick, counted over the whole
+// run including hierarchy swaps. The same hierarchy with the stand-ins of bench_behaviors.h is
+// reported beside it. Also the BehaviorTree.CPP comparison tree (DESIGN.md section 9): 6 trivial
+// actions under 2 arbiters under a root. Prints one flat JSON object as its last line.
 //   bench_controller [--ticks N]
 
 #include <algorithm>
@@ -15,6 +15,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <stdexcept>
 #include <vector>
 
 #include "behaviors/registry.h"
@@ -22,6 +23,7 @@
 #include "core/controller/convert.h"
 #include "core/hierarchy.h"
 #include "test/common/alloc_counter.h"
+#include "test/common/planned_hierarchy.h"
 #include "test/core/bench_behaviors.h"
 #include "test/core/find_get.h"
 #include "test/core/laser_scene.h"
@@ -163,6 +165,27 @@ MatchTimes MeasureScanMatch(int repeats) {
   return m;
 }
 
+// The headline hierarchy: paper Table 6a's Find/Get as the sequencer's planner builds it from
+// behaviors/lib.yaml for tools/plans/collect.yaml (both sensors), as the controller receives it.
+dbhg::core::HierarchyDescription PlannedFindGet() {
+  using dbhg::test::PlanHierarchy;
+  return PlanHierarchy({dbhg::test::ShippedLibrary()}, dbhg::test::ShippedPlan("collect.yaml"),
+                       "Find/Get", 1)
+      .description;
+}
+
+dbhg::core::HierarchyDescription WithId(dbhg::core::HierarchyDescription d, std::int64_t id) {
+  d.id = id;
+  d.seed = static_cast<std::uint64_t>(id);
+  return d;
+}
+
+int BehaviorCount(const dbhg::core::HierarchyDescription& d) {
+  int n = 0;
+  for (const auto& node : d.nodes) n += node.kind == dbhg::core::NodeKind::kBehavior ? 1 : 0;
+  return n;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -190,8 +213,19 @@ int main(int argc, char** argv) {
   }
   dbhg::test::bench::Register(registry.get());  // stand-ins under their own names
 
-  const Run real = Measure(registry.get(), dbhg::test::RealFindGet, ticks);
-  const Run stand_in = Measure(registry.get(), dbhg::test::bench::FindGet, ticks);
+  dbhg::core::HierarchyDescription planned;
+  try {
+    planned = PlannedFindGet();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_controller: %s\n", e.what());
+    return 1;
+  }
+  const dbhg::core::HierarchyDescription stand_ins = dbhg::test::bench::WithStandIns(planned);
+  const int behaviors = BehaviorCount(planned);
+  const Run real =
+      Measure(registry.get(), [&](std::int64_t id) { return WithId(planned, id); }, ticks);
+  const Run stand_in =
+      Measure(registry.get(), [&](std::int64_t id) { return WithId(stand_ins, id); }, ticks);
   if (!real.ok || !stand_in.ok) return 1;
 
   // The comparison tree, on the hierarchy alone (what a behavior tree's tick does).
@@ -220,8 +254,8 @@ int main(int argc, char** argv) {
   const double t50 = Percentile(trivial_us, 0.50);
 
   auto report = [&](const char* what, const Run& r) {
-    std::printf("%s: %d nodes (7 behaviors), 361 beams; %d ticks, %llu swaps\n", what, r.nodes,
-                ticks, static_cast<unsigned long long>(r.swaps));
+    std::printf("%s: %d nodes (%d behaviors), 361 beams; %d ticks, %llu swaps\n", what, r.nodes,
+                behaviors, ticks, static_cast<unsigned long long>(r.swaps));
     std::printf(
         "  Controller::Tick p50 %.3f us, p99 %.3f us, max %.3f us; velocity winner changed %llu "
         "times; "
@@ -234,8 +268,8 @@ int main(int argc, char** argv) {
         r.sense_p99);
   };
   const MatchTimes match = MeasureScanMatch(5);
-  report("Find/Get, behaviors/ implementations", real);
-  report("Find/Get, bench stand-ins", stand_in);
+  report("Find/Get as planned from lib.yaml, behaviors/ implementations", real);
+  report("the same Find/Get, bench stand-ins", stand_in);
   std::printf(
       "Comparison tree (6 trivial actions, 2 arbiters, root; 9 nodes): Hierarchy::Tick p50 %.3f us "
       "(%.1f ns per node), %llu allocations; BehaviorTree.CPP 4.10: 1.87 us, 11 allocations per "
