@@ -66,8 +66,8 @@ target_compile_features(dbhg_lcmtypes INTERFACE cxx_std_17)
 # Real-time transport: preallocated encode/publish, raw subscribe/decode, meaning checks of
 # every field, the stamp rule, drop counters and rate-limited logs (docs/RELIABILITY.md), the
 # lockstep participant, LCM logs and replay checks (docs/CONTRACTS.md).
-add_library(dbhg_bus STATIC bus/bus.cc bus/validate.cc bus/input_guard.cc bus/lockstep.cc
-  bus/lcm_log.cc bus/replay.cc)
+add_library(dbhg_bus STATIC bus/bus.cc bus/channels.cc bus/validate.cc bus/input_guard.cc
+  bus/lockstep.cc bus/lcm_log.cc bus/replay.cc)
 add_library(dbhg::bus ALIAS dbhg_bus)
 target_include_directories(dbhg_bus PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dbhg_bus PUBLIC dbhg::lcmtypes Threads::Threads)

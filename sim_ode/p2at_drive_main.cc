@@ -25,7 +25,7 @@ constexpr char kUsage[] =
     "Usage: p2at_drive [--script wander|straight|spin|stop] [--velocity V] [--rotation W]\n"
     "                  [--frames N] [--drop-frame K]... [--device T:DEV=on|off]...\n"
     "                  [--gripper T:open|close|up|down|stop]... [--record FILE]\n"
-    "                  [--idle-timeout S] [--timeout S] [--lcm-url URL]\n"
+    "                  [--idle-timeout S] [--timeout S] [--lcm-url URL] [--robot NAME]\n"
     "Answers p2at_sim's frames in lockstep. wander: forward 0.4 m/s, turns away from what the\n"
     "front sonars see; straight: --velocity (0.5); spin: --rotation (1.0 rad/s); stop: zero.\n"
     "--frames N stops after answering N frames; --drop-frame K ignores frame K once (the\n"
@@ -54,6 +54,7 @@ std::int64_t NowMs() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  dbhg::bus::TakeRobotOption(&argc, argv, "p2at_drive");  // --robot NAME (channels.h)
   std::string script = "wander";
   double velocity = 0.5;
   double rotation = 1.0;

@@ -61,6 +61,7 @@ constexpr char kUsage[] =
     "  --seed N            noise seed (default 1); the same seed gives the same lockstep run\n"
     "  --duration S        stop after S simulated seconds (default: run until SIGINT/SIGTERM)\n"
     "  --lcm-url URL       default udpm://239.255.76.67:7667?ttl=0\n"
+    "  --robot NAME        robot namespace of the channels (docs/CONTRACTS.md)\n"
     "  --fail DEV@T[:U]    device fails at T s (until U s); DEV: encoders sonar laser camera\n"
     "                      gripper bumpers motors. Adds to the world file's faults\n"
     "  --stall DEV@T[:U]   sensor DEV reports publishing but its channel is silent from T (to U)\n"
@@ -287,6 +288,7 @@ void StampRealtime(std::int64_t utime, FrameMessages* m) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  dbhg::bus::TakeRobotOption(&argc, argv, "p2at_sim");  // --robot NAME (channels.h)
   const Args args = ParseArgs(argc, argv);
   const dbhg::sim::WorldSpec world = BuildWorld(args);
   std::signal(SIGINT, OnSignal);

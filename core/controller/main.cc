@@ -32,6 +32,7 @@ constexpr char kUsage[] =
     "  arrives) on the P2AT's sensor channels and publishes P2AT_CMD and UBF_STATUS.\n"
     "options:\n"
     "  --lcm-url URL         LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
+    "  --robot NAME          robot namespace of the channels (docs/CONTRACTS.md)\n"
     "  --period-ms N         real-time tick period, 1..10000 ms (default 100)\n"
     "  --lockstep            tick once per P2AT_FRAME (sim time) instead of on the clock\n"
     "  --stale-limit-s X     needed data older than X s stops the robot, 0 < X <= 60 (default "
@@ -71,6 +72,7 @@ double ParseNumber(const std::string& flag, const char* text) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  dbhg::bus::TakeRobotOption(&argc, argv, "ubf_controller");  // --robot NAME (channels.h)
   using dbhg::controller::ControllerConfig;
   using dbhg::controller::Mode;
   std::string url = dbhg::bus::kDefaultLcmUrl;

@@ -19,9 +19,9 @@ std::int64_t ReplayClock() noexcept { return g_replay_us; }
 // simulator's publishing order (docs/CONTRACTS.md).
 const std::vector<std::string>& InputOrder() {
   static const std::vector<std::string> order{
-      bus::kChannelHierarchy, bus::kChannelOdometry, bus::kChannelSonar,
-      bus::kChannelLaser,     bus::kChannelBlobs,    bus::kChannelGripper,
-      bus::kChannelBumpers,   bus::kChannelPower};
+      bus::kChannelHierarchy.name(), bus::kChannelOdometry.name(), bus::kChannelSonar.name(),
+      bus::kChannelLaser.name(),     bus::kChannelBlobs.name(),    bus::kChannelGripper.name(),
+      bus::kChannelBumpers.name(),   bus::kChannelPower.name()};
   return order;
 }
 
@@ -58,8 +58,8 @@ int ReplayLog(const std::string& path, const core::Registry* registry,
                                       : std::numeric_limits<std::int64_t>::max();
   const std::int64_t first_compared =
       framed.lockstep ? 1 : std::numeric_limits<std::int64_t>::min();
-  bus::OutputCheck check(events, {bus::kChannelCmd, bus::kChannelUbfStatus}, first_compared,
-                         last_frame);
+  bus::OutputCheck check(events, {bus::kChannelCmd.name(), bus::kChannelUbfStatus.name()},
+                         first_compared, last_frame);
   if (!framed.lockstep) {
     for (const char* f : {"tick_us_last", "tick_us_p50", "tick_us_p99", "tick_us_max",
                           "deadline_misses"}) {
@@ -70,8 +70,8 @@ int ReplayLog(const std::string& path, const core::Registry* registry,
   auto check_tick = [&] {
     if (node->controller().ticks() == ticks) return;
     ticks = node->controller().ticks();
-    check.Check(bus::kChannelUbfStatus, node->last_status());
-    check.Check(bus::kChannelCmd, node->last_cmd());
+    check.Check(bus::kChannelUbfStatus.name(), node->last_status());
+    check.Check(bus::kChannelCmd.name(), node->last_cmd());
   };
   if (framed.lockstep) {
     for (const auto& f : framed.frames) {
@@ -95,8 +95,8 @@ int ReplayLog(const std::string& path, const core::Registry* registry,
         g_replay_us = h.utime;
         node->TickNow();
         ++ticks;
-        check.Check(bus::kChannelUbfStatus, node->last_status());
-        check.Check(bus::kChannelCmd, node->last_cmd());
+        check.Check(bus::kChannelUbfStatus.name(), node->last_status());
+        check.Check(bus::kChannelCmd.name(), node->last_cmd());
       } else if (IsInput(e.channel)) {
         g_replay_us = e.timestamp;
         node->Inject(e.channel.c_str(), e.data.data(), e.data.size());

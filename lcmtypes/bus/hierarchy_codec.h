@@ -51,7 +51,7 @@ inline constexpr std::size_t kMaxHierarchyBytes =
     core::kMaxGates * wire::kGate;
 // LCM 1.3.1 sends a message in one datagram when payload, channel name and its 8-byte short
 // header stay under LCM_SHORT_MESSAGE_MAX_SIZE (65499).
-static_assert(kMaxHierarchyBytes + sizeof(kChannelHierarchy) + 8 < 65499,
+static_assert(kMaxHierarchyBytes + kMaxChannelName + 1 + 8 < 65499,
               "a full UBF_HIERARCHY must stay one datagram");
 
 /// Encodes `desc` (with `envelope`) into `buffer`. Allocation free.

@@ -55,6 +55,7 @@ constexpr char kUsage[] =
     "                          1 naming the first divergence (give the run's options, --id-base\n"
     "                          included, or it is taken from the first recorded id)\n"
     "  --lcm-url URL           default udpm://239.255.76.67:7667?ttl=0\n"
+    "  --robot NAME            robot namespace of the channels (docs/CONTRACTS.md)\n"
     "  --resend-ms N           resend a hierarchy or device command until echoed (default 250)\n"
     "  --switch-on-timeout-s S a device switched on must publish within S (default 5)\n"
     "  --status-period-ms N    DBHG_STATUS at least this often (default 1000)\n"
@@ -176,13 +177,13 @@ class ReplayOutputs : public dbhg::sequencer::NodeOutputs {
  public:
   explicit ReplayOutputs(dbhg::bus::OutputCheck* check) : check_(check) {}
   void Hierarchy(const std::vector<std::uint8_t>& bytes) override {
-    check_->CheckBytes<dbhg::ubf_hierarchy_t>(dbhg::bus::kChannelHierarchy, bytes);
+    check_->CheckBytes<dbhg::ubf_hierarchy_t>(dbhg::bus::kChannelHierarchy.name(), bytes);
   }
   void Devices(const dbhg::device_cmd_t& msg) override {
-    check_->Check(dbhg::bus::kChannelDeviceCmd, msg);
+    check_->Check(dbhg::bus::kChannelDeviceCmd.name(), msg);
   }
   void Status(const dbhg::dbhg_status_t& msg) override {
-    check_->Check(dbhg::bus::kChannelDbhgStatus, msg);
+    check_->Check(dbhg::bus::kChannelDbhgStatus.name(), msg);
   }
 
  private:
@@ -217,8 +218,9 @@ int RunReplay(const dbhg::sequencer::Library& library, const std::string& path,
   std::vector<dbhg::bus::LogEvent> events;
   std::string error;
   if (!dbhg::bus::ReadLog(path, &events, &error)) BadInput("--replay: " + error);
-  const std::vector<std::string> inputs{dbhg::bus::kChannelPower, dbhg::bus::kChannelUbfStatus,
-                                        dbhg::bus::kChannelOp};
+  const std::vector<std::string> inputs{dbhg::bus::kChannelPower.name(),
+                                        dbhg::bus::kChannelUbfStatus.name(),
+                                        dbhg::bus::kChannelOp.name()};
   const dbhg::bus::FramedLog framed = dbhg::bus::FrameInputs(events, inputs);
   auto bus = dbhg::bus::Bus::Open("memq://", &error);  // subscribers only: nothing is sent
   if (!bus) BadInput(error);
@@ -239,8 +241,9 @@ int RunReplay(const dbhg::sequencer::Library& library, const std::string& path,
       lockstep && !framed.frames.empty() ? framed.frames.back().number - 1
                                          : std::numeric_limits<std::int64_t>::max();
   const std::int64_t first_compared = lockstep ? 1 : std::numeric_limits<std::int64_t>::min();
-  dbhg::bus::OutputCheck check(events, {kChannelHierarchy, kChannelDeviceCmd, kChannelDbhgStatus},
-                               first_compared, last_frame);
+  dbhg::bus::OutputCheck check(
+      events, {kChannelHierarchy.name(), kChannelDeviceCmd.name(), kChannelDbhgStatus.name()},
+      first_compared, last_frame);
   ReplayOutputs outputs(&check);
   std::int64_t replay_clock_us = 0;
   options.lockstep = lockstep;
@@ -394,6 +397,7 @@ int Main(int argc, char** argv) {
 }
 
 int main(int argc, char** argv) {
+  dbhg::bus::TakeRobotOption(&argc, argv, "dbhg_sequencer");  // --robot NAME (channels.h)
   try {
     return Main(argc, argv);
   } catch (const std::exception& e) {

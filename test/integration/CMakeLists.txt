@@ -52,3 +52,10 @@ add_test(NAME integration.replay
   COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(integration.replay PROPERTIES LABELS "integration;netns" TIMEOUT 240)
+
+# A fleet on one bus: two stacks (--robot a, --robot b) in lockstep at once, each with the same
+# messages and files as alone; a robot-less recorder hears exactly both robots' channels.
+add_test(NAME integration.fleet
+  COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(integration.fleet PROPERTIES LABELS "integration;netns" TIMEOUT 300)

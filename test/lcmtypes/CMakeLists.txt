@@ -37,5 +37,16 @@ add_test(NAME lcmtypes.lcm_spy_decodes_every_channel
 add_test(NAME lcmtypes.java_decodes_cpp_log
   COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/log_test.sh ${check_cp}
           $<TARGET_FILE:dbhg_publish_samples> ${type_list} ${channel_count})
+# A fleet on one bus: lcm-spy decodes every channel of two robots (ROBOT/SHORT names).
+add_test(NAME lcmtypes.lcm_spy_decodes_fleet
+  COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/spy_test.sh ${check_cp}
+          $<TARGET_FILE:dbhg_publish_samples> ${type_list} ${channel_count} a,b)
 set_tests_properties(lcmtypes.lcm_spy_decodes_every_channel lcmtypes.java_decodes_cpp_log
-  PROPERTIES LABELS "lcmtypes;netns;java" TIMEOUT 120)
+  lcmtypes.lcm_spy_decodes_fleet PROPERTIES LABELS "lcmtypes;netns;java" TIMEOUT 120)
+
+# The channel names of a robot (--robot): its own executable, since SetRobot is once a process.
+add_executable(channels_tests test_channels.cc)
+target_link_libraries(channels_tests PRIVATE dbhg::bus dbhg_catch_main)
+target_include_directories(channels_tests PRIVATE ${PROJECT_SOURCE_DIR})
+dbhg_target_warnings(channels_tests)
+catch_discover_tests(channels_tests PROPERTIES LABELS "lcmtypes")

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # lcm-spy, headless under Xvfb, inside the private namespace: while every channel's type is
 # published once per round, lcm-spy must find every project type and decode every message.
-#   spy_test.sh CLASSPATH PUBLISHER TYPES EXPECTED_CHANNELS
+# With ROBOTS (a,b,...): one publisher per robot at once (--robot), a fleet on one bus; lcm-spy
+# must decode every channel of every robot (EXPECTED_CHANNELS each).
+#   spy_test.sh CLASSPATH PUBLISHER TYPES EXPECTED_CHANNELS [ROBOTS]
 set -euo pipefail
 [[ "${DBHG_NETNS:-}" == 1 ]] || { echo "spy_test.sh: run me through tools/netns-run" >&2; exit 2; }
-classpath=$1 publisher=$2 types=$3 channels=$4
+classpath=$1 publisher=$2 types=$3 channels=$4 robots=${5:-}
+[[ -z "$robots" ]] || channels=$((channels * $(tr ',' '\n' <<<"$robots" | wc -l)))
 url="udpm://239.255.76.67:7667?ttl=0"
 work=$(mktemp -d)
 pids=()
@@ -22,7 +25,16 @@ pids+=($probe)
 for _ in $(seq 300); do [[ -e "$work/ready" ]] && break; sleep 0.1; done
 [[ -e "$work/ready" ]] || { echo "lcm-spy did not start"; cat "$work/probe.log"; exit 1; }
 
-"$publisher" --lcm-url "$url" --rounds 5 --interval-ms 300
+if [[ -z "$robots" ]]; then
+  "$publisher" --lcm-url "$url" --rounds 5 --interval-ms 300
+else
+  publishers=()
+  for r in ${robots//,/ }; do
+    "$publisher" --lcm-url "$url" --robot "$r" --rounds 5 --interval-ms 300 &
+    publishers+=($!)
+  done
+  for p in "${publishers[@]}"; do wait "$p"; done
+fi
 status=0
 wait "$probe" || status=$?
 cat "$work/probe.log"

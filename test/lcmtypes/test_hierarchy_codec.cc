@@ -208,7 +208,7 @@ TEST_CASE("codec: the full-capacity hierarchy is the largest message and one dat
   CHECK(totals.gates == core::kMaxGates);
   const std::vector<std::uint8_t> bytes = dbhg::samples::HierarchyBytes();
   CHECK(bytes.size() == dbhg::bus::kMaxHierarchyBytes);
-  CHECK(bytes.size() + sizeof(dbhg::bus::kChannelHierarchy) + 8 < 65499);
+  CHECK(bytes.size() + dbhg::bus::kMaxChannelName + 1 + 8 < 65499);
   const auto back = Decode(bytes);
   REQUIRE(back->status == DecodeStatus::kOk);
   CheckSame(*full, *back->desc);
@@ -231,7 +231,12 @@ TEST_CASE("codec: a small hierarchy is a small datagram", "[lcmtypes][codec]") {
   leaf->parent = 0;
   leaf->type.Assign("release");
   leaf->name.Assign("Release");
-  d.conditions.emplace()->name.Assign("carrying");
+  auto* carrying = d.conditions.emplace();
+  if (leaf == nullptr || carrying == nullptr) {  // (so -Wnull-dereference sees no null path)
+    FAIL("the capacities hold two nodes and a condition");
+    return;
+  }
+  carrying->name.Assign("carrying");
   leaf->gates.push({0, true});
   std::string error;
   const auto bytes = dbhg::bus::EncodeHierarchy({}, d, &error);

@@ -61,6 +61,7 @@ constexpr char kUsage[] =
     "  --connect-timeout-s S   give up the P2OS handshake after S s (default 10)\n"
     "  --duration S            stop after S s (default: until SIGINT/SIGTERM)\n"
     "  --lcm-url URL           default udpm://239.255.76.67:7667?ttl=0\n"
+    "  --robot NAME            robot namespace of the channels (docs/CONTRACTS.md)\n"
     "  --quiet                 no progress on stderr\n"
     "Exit status: 0 done, 1 runtime failure (no robot, lost robot), 2 bad input.\n";
 
@@ -203,6 +204,7 @@ class FramePublisher {
 }  // namespace
 
 int main(int argc, char** argv) {
+  dbhg::bus::TakeRobotOption(&argc, argv, "p2at_bridge");  // --robot NAME (channels.h)
   const Args args = ParseArgs(argc, argv);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);

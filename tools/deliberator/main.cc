@@ -53,6 +53,7 @@ constexpr char kUsage[] =
     "charge\n"
     "                       (applied by the sequencer); predictive: the power MDP's policy\n"
     "  --lcm-url URL        LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
+    "  --robot NAME         robot namespace of the channels (docs/CONTRACTS.md)\n"
     "  --json-summary PATH  write the machine-readable summary there at the end\n"
     "  --op-id-base N       op_ids start at N (+1000 x the first frame in lockstep; default:\n"
     "                       from the wall clock in real time, 1 in lockstep)\n"
@@ -439,6 +440,7 @@ int Run(const Options& o) {
 }  // namespace dbhg::deliberator
 
 int main(int argc, char** argv) {
+  dbhg::bus::TakeRobotOption(&argc, argv, "dbhg_deliberator");  // --robot NAME (channels.h)
   try {
     const auto options = dbhg::deliberator::ParseArgs(argc, argv);
     return dbhg::deliberator::Run(options);

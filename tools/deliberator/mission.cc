@@ -111,7 +111,10 @@ void Mission::OnStatus(const StatusView& status, double wall_s) {
   status_seen_ = true;
   last_status_wall_s_ = wall_s;
   if (!power_seen_) now_s_ = status.time_s;
-  ClockKnown();
+  // A status stamped 0 left a sequencer that had no clock yet (0 is "no time yet",
+  // docs/CONTRACTS.md; across a lossy link its first P2AT_POWER may be lost): the clock is known
+  // from the first real stamp.
+  if (power_seen_ || status.time_s > 0.0) ClockKnown();
   if (!available_known_ || status.available != available_) {
     available_ = status.available;
     available_known_ = true;

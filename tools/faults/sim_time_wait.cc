@@ -17,7 +17,7 @@
 namespace {
 
 constexpr char kUsage[] =
-    "usage: dbhg_sim_time_wait --at-s T [--lcm-url URL] [--wall-timeout-s S]\n"
+    "usage: dbhg_sim_time_wait --at-s T [--lcm-url URL] [--wall-timeout-s S] [--robot NAME]\n"
     "\n"
     "Exits 0 as soon as a P2AT_FRAME with header.utime >= T s arrives, printing\n"
     "'frame=K t_s=T'; exits 1 after S s of wall time without one (default 600).\n"
@@ -40,6 +40,7 @@ double Number(const std::string& flag, const char* text) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  dbhg::bus::TakeRobotOption(&argc, argv, "dbhg_sim_time_wait");  // --robot NAME (channels.h)
   double at_s = -1.0;
   double timeout_s = 600.0;
   std::string url = dbhg::bus::kDefaultLcmUrl;

@@ -5,7 +5,7 @@
 
 # Starts the simulator on pseudo-terminals and the bridge on them; appends both to pids.
 start_sim_and_bridge() {
-  "$(exe p2at_sim)" --lcm-url "$url" --world "$world" --seed "$seed" --serial-pty "${sim_args[@]}" \
+  "$(exe p2at_sim)" --lcm-url "$url" "${robot[@]}" --world "$world" --seed "$seed" --serial-pty "${sim_args[@]}" \
     >"$out/sim.out" 2>"$out/sim.log" &
   pids+=($!)
   local i
@@ -25,7 +25,7 @@ start_sim_and_bridge() {
   pose=$(python3 -c 'import math, sys, yaml
 s = yaml.safe_load(open(sys.argv[1]))["start"]
 print("%g,%g,%g" % (s["x_m"], s["y_m"], math.radians(s["theta_deg"])))' "$world")
-  "$(exe p2at_bridge)" --lcm-url "$url" --port "$p2os" --laser-port "$lms" --start-pose "$pose" \
+  "$(exe p2at_bridge)" --lcm-url "$url" "${robot[@]}" --port "$p2os" --laser-port "$lms" --start-pose "$pose" \
     >"$out/bridge.log" 2>&1 &
   pids+=($!)
 }

@@ -4,7 +4,10 @@
 #   run_trial.sh --out DIR --world WORLD.yaml --plan PLAN.yaml --strategy S --seed N
 #                [--behaviors LIB.yaml]... [--realtime] [--until-delivered N] [--until-op NAME]
 #                [--until-sim-s T] [--timeout-s S] [--sim-arg ARG]... [--two-hosts] [--bridge]
-#                [--quiet] [--kill NAME@T] [--controller-arg ARG]...
+#                [--quiet] [--kill NAME@T] [--controller-arg ARG]... [--sequencer-arg ARG]...
+#                [--robot NAME]
+# --robot NAME: every process takes --robot NAME, its channels NAME/... (a fleet on one bus,
+# docs/CONTRACTS.md); several trials with different robots may share one namespace.
 # --kill NAME@T (lockstep): kill -9 NAME (controller, sequencer or deliberator) when the sim
 # clock reaches T s, then start it again with the same arguments (tools/lib/trial_kill.sh).
 # --two-hosts (inside tools/twohost-run): the robot's side (p2at_sim, ubf_controller and the
@@ -17,7 +20,8 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 out="" world="" plan="" strategy=none seed=1 realtime=0 quiet=0 timeout_s=300 two_hosts=0 bridge=0
-behaviors=() until_args=() sim_args=() controller_args=() kill_spec=""
+behaviors=() until_args=() sim_args=() controller_args=() sequencer_args=() kill_spec=""
+robot=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --out) out=$2; shift 2 ;;
@@ -31,6 +35,8 @@ while [[ $# -gt 0 ]]; do
     --timeout-s) timeout_s=$2; shift 2 ;;
     --sim-arg) sim_args+=("$2"); shift 2 ;;
     --controller-arg) controller_args+=("$2"); shift 2 ;;
+    --sequencer-arg) sequencer_args+=("$2"); shift 2 ;;
+    --robot) robot=(--robot "$2"); shift 2 ;;
     --kill) kill_spec=$2; shift 2 ;;
     --two-hosts) two_hosts=1; shift ;;
     --quiet) quiet=1; shift ;;
@@ -102,13 +108,14 @@ start_controller() {  # with --kill, the controller keeps its pose correction in
   # An odometry jump of more than 0.5 m is a glitch the estimate does not follow (the P2AT
   # makes 0.07 m per message at most; docs/RELIABILITY.md).
   "${on_b[@]}" "${pin_rest[@]}" "$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" --max-odometry-step-m 0.5 \
-    "${controller_args[@]}" "${keep[@]}" >>"$out/controller.log" 2>&1 &
+    "${robot[@]}" "${controller_args[@]}" "${keep[@]}" >>"$out/controller.log" 2>&1 &
 }
 start_sequencer() {
-  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_sequencer)" --lcm-url "$url" "${behaviors[@]}" "${qmode[@]}" >>"$out/sequencer.log" 2>&1 &
+  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_sequencer)" --lcm-url "$url" "${robot[@]}" "${behaviors[@]}" "${qmode[@]}" \
+    "${sequencer_args[@]}" >>"$out/sequencer.log" 2>&1 &
 }
 start_deliberator() {  # --quiet only; keeps where the mission stands in a state file
-  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
+  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" "${robot[@]}" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
     --state-file "$out/deliberator.state" --json-summary "$out/deliberator.json" >>"$out/deliberator.log" 2>&1 &
 }
 : >"$out/controller.log"
@@ -120,7 +127,7 @@ echo "$!" >"$out/controller.pid"
 start_sequencer
 pids+=($!)
 echo "$!" >"$out/sequencer.pid"
-"${on_b[@]}" "${pin_rest[@]}" "$(exe dbhg_recorder)" --lcm-url "$url" --out "$out" --wall-timeout-s "$timeout_s" "${rmode[@]}" "${until_args[@]}" >"$out/recorder.log" 2>&1 &
+"${on_b[@]}" "${pin_rest[@]}" "$(exe dbhg_recorder)" --lcm-url "$url" "${robot[@]}" --out "$out" --wall-timeout-s "$timeout_s" "${rmode[@]}" "${until_args[@]}" >"$out/recorder.log" 2>&1 &
 recorder=$!
 pids+=($recorder)
 # Real time has no roll call: give the subscribers a moment before the robot and the OPs.
@@ -129,7 +136,7 @@ if [[ $bridge == 1 ]]; then
   source "$(dirname "${BASH_SOURCE[0]}")/bridge_trial.sh"
   start_sim_and_bridge
 else
-  "${on_b[@]}" "${pin_sim[@]}" "$(exe p2at_sim)" --lcm-url "$url" --world "$world" --seed "$seed" "${mode[@]}" "${smode[@]}" "${sim_args[@]}" >"$out/sim.log" 2>&1 &
+  "${on_b[@]}" "${pin_sim[@]}" "$(exe p2at_sim)" --lcm-url "$url" "${robot[@]}" --world "$world" --seed "$seed" "${mode[@]}" "${smode[@]}" "${sim_args[@]}" >"$out/sim.log" 2>&1 &
   pids+=($!)
 fi
 [[ $realtime == 1 ]] && sleep 0.3
@@ -140,10 +147,10 @@ if [[ -n "$kill_spec" ]]; then
   rm -f "$out/deliberator.state"
   start_deliberator
 elif [[ $quiet == 1 ]]; then
-  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
+  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" "${robot[@]}" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
     --json-summary "$out/deliberator.json" >"$out/deliberator.log" 2>&1 &
 else
-  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
+  "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" "${robot[@]}" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
     --json-summary "$out/deliberator.json" > >(tee "$out/deliberator.log") 2>&1 &
 fi
 deliberator=$!

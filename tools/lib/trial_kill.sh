@@ -13,7 +13,7 @@ kill_and_restart() {
        return 2 ;;
   esac
   local seen
-  seen=$("$(exe dbhg_sim_time_wait)" --lcm-url "$url" --at-s "$at" --wall-timeout-s "$timeout_s") ||
+  seen=$("$(exe dbhg_sim_time_wait)" --lcm-url "$url" "${robot[@]}" --at-s "$at" --wall-timeout-s "$timeout_s") ||
     { echo "event=not_killed why=\"no frame at $at s\"" >>"$out/kill.log"; return 0; }
   local pid
   pid=$(cat "$out/$name.pid")
@@ -28,7 +28,7 @@ kill_and_restart() {
   # republishes it every 200 ms; the first frame heard now is that one.
   sleep 0.3
   local stalled
-  stalled=$("$(exe dbhg_sim_time_wait)" --lcm-url "$url" --at-s 0 --wall-timeout-s 5) || stalled="frame=-1 t_s=-1"
+  stalled=$("$(exe dbhg_sim_time_wait)" --lcm-url "$url" "${robot[@]}" --at-s 0 --wall-timeout-s 5) || stalled="frame=-1 t_s=-1"
   echo "event=killed process=$name pid=$pid at_s=$at seen_${seen// / seen_} stalled_${stalled// / stalled_}" >>"$out/kill.log"
   "start_$name"
   local new=$!
