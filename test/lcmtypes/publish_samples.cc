@@ -15,13 +15,12 @@
 namespace {
 
 void Usage(std::FILE* out) {
-  std::fprintf(
-      out,
-      "usage: dbhg_publish_samples [--lcm-url URL] [--rounds N] [--interval-ms MS]\n"
-      "                            [--robot NAME]\n"
-      "Publishes one test-pattern message on each of the %d channels, N rounds (default 1)\n"
-      "MS apart (default 200). Default URL: %s\n",
-      dbhg::samples::kChannelCount, dbhg::bus::kDefaultLcmUrl);
+  std::fprintf(out,
+               "usage: dbhg_publish_samples [--lcm-url URL] [--rounds N] [--interval-ms MS]\n"
+               "                            [--robot NAME]\n"
+               "Publishes one test-pattern message on each of the %d channels, N rounds (default 1)\n"
+               "MS apart (default 200). Default URL: %s\n",
+               dbhg::samples::kChannelCount, dbhg::bus::kDefaultLcmUrl);
 }
 
 bool ParseInt(const char* s, int* out) {

@@ -42,24 +42,23 @@ struct Options {
 };
 
 void Usage(std::FILE* f) {
-  std::fprintf(
-      f,
-      "usage: dbhg_recorder --out DIR [--lcm-url URL] [--until-sim-s T] [--until-delivered N]\n"
-      "                     [--until-op NAME] [--until-ops-done N] [--wall-timeout-s S]\n"
-      "                     [--stuck-s S] [--realtime] [--lockstep] [--bus-log FILE]\n"
-      "                     [--until-left PARTICIPANT] [--robot NAME]\n"
-      "Records SIM_TRUTH, P2AT_ODOMETRY, P2AT_POWER, UBF_HIERARCHY, UBF_STATUS and DBHG_STATUS\n"
-      "into DIR/trajectory.csv, power.csv, switches.csv, ops.csv and DIR/summary.json.\n"
-      "Ends on SIGINT/SIGTERM, or when a --until condition holds (exit 0), or after\n"
-      "--wall-timeout-s of wall time (exit 3). Times are the messages' stamps: sim time in\n"
-      "lockstep; with --realtime (stamps from the wall clock) they count from the first\n"
-      "message received.\n"
-      "  --lockstep        take part in the simulator's lockstep as `recorder`: the run\n"
-      "                    waits for it; it ends one frame after its end condition, so\n"
-      "                    that every output of the last frame is recorded\n"
-      "  --bus-log FILE    write every message of every channel to FILE (lcm-logger\n"
-      "                    format, stamped with the receive time)\n"
-      "  --until-left P    end when lockstep participant P has left (e.g. deliberator)\n");
+  std::fprintf(f,
+               "usage: dbhg_recorder --out DIR [--lcm-url URL] [--until-sim-s T] [--until-delivered N]\n"
+               "                     [--until-op NAME] [--until-ops-done N] [--wall-timeout-s S]\n"
+               "                     [--stuck-s S] [--realtime] [--lockstep] [--bus-log FILE]\n"
+               "                     [--until-left PARTICIPANT] [--robot NAME]\n"
+               "Records SIM_TRUTH, P2AT_ODOMETRY, P2AT_POWER, UBF_HIERARCHY, UBF_STATUS and DBHG_STATUS\n"
+               "into DIR/trajectory.csv, power.csv, switches.csv, ops.csv and DIR/summary.json.\n"
+               "Ends on SIGINT/SIGTERM, or when a --until condition holds (exit 0), or after\n"
+               "--wall-timeout-s of wall time (exit 3). Times are the messages' stamps: sim time in\n"
+               "lockstep; with --realtime (stamps from the wall clock) they count from the first\n"
+               "message received.\n"
+               "  --lockstep        take part in the simulator's lockstep as `recorder`: the run\n"
+               "                    waits for it; it ends one frame after its end condition, so\n"
+               "                    that every output of the last frame is recorded\n"
+               "  --bus-log FILE    write every message of every channel to FILE (lcm-logger\n"
+               "                    format, stamped with the receive time)\n"
+               "  --until-left P    end when lockstep participant P has left (e.g. deliberator)\n");
 }
 
 bool ParseDouble(const char* s, double* out) {
