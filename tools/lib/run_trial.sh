@@ -5,7 +5,9 @@
 #                [--behaviors LIB.yaml]... [--realtime] [--until-delivered N] [--until-op NAME]
 #                [--until-sim-s T] [--timeout-s S] [--sim-arg ARG]... [--two-hosts] [--bridge]
 #                [--quiet] [--kill NAME@T] [--controller-arg ARG]... [--sequencer-arg ARG]...
-#                [--robot NAME]
+#                [--robot NAME] [--rt-priority N]
+# --rt-priority N (real time): the robot's side at SCHED_FIFO priority N, as on the robot's own
+# PC: ubf_controller --rt-priority N, and p2at_sim (standing in for the hardware) under chrt.
 # --robot NAME: every process takes --robot NAME, its channels NAME/... (a fleet on one bus,
 # docs/CONTRACTS.md); several trials with different robots may share one namespace.
 # --kill NAME@T (lockstep): kill -9 NAME (controller, sequencer or deliberator) when the sim
@@ -21,7 +23,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 out="" world="" plan="" strategy=none seed=1 realtime=0 quiet=0 timeout_s=300 two_hosts=0 bridge=0
 behaviors=() until_args=() sim_args=() controller_args=() sequencer_args=() kill_spec=""
-robot=()
+robot=() rt=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --out) out=$2; shift 2 ;;
@@ -37,6 +39,7 @@ while [[ $# -gt 0 ]]; do
     --controller-arg) controller_args+=("$2"); shift 2 ;;
     --sequencer-arg) sequencer_args+=("$2"); shift 2 ;;
     --robot) robot=(--robot "$2"); shift 2 ;;
+    --rt-priority) rt=("$2"); controller_args+=(--rt-priority "$2"); shift 2 ;;
     --kill) kill_spec=$2; shift 2 ;;
     --two-hosts) two_hosts=1; shift ;;
     --quiet) quiet=1; shift ;;
@@ -46,6 +49,7 @@ while [[ $# -gt 0 ]]; do
 done
 [[ -n "$out" && -n "$world" && -n "$plan" ]] || { echo "run_trial.sh: --out, --world and --plan are required" >&2; exit 2; }
 [[ $bridge == 0 || $realtime == 1 ]] || { echo "run_trial.sh: --bridge needs --realtime" >&2; exit 2; }
+[[ ${#rt[@]} == 0 || $realtime == 1 ]] || { echo "run_trial.sh: --rt-priority needs --realtime" >&2; exit 2; }
 [[ ${#behaviors[@]} -gt 0 ]] || behaviors=(--behaviors "$DBHG_ROOT/behaviors/lib.yaml")
 build_dir=${build_dir:-$DBHG_ROOT/build}
 exe() {
@@ -65,6 +69,7 @@ if [[ $realtime == 0 && $two_hosts == 0 ]]; then
     pin_rest=(taskset -c "$dbhg_rest_cpus")
   fi
 fi
+[[ ${#rt[@]} == 0 ]] || pin_sim=(chrt -f "${rt[0]}")  # real time only: nothing pinned
 if [[ $two_hosts == 1 ]]; then
   [[ -n "${DBHG_HOST_A:-}" && -n "${DBHG_HOST_B:-}" ]] ||
     { echo "run_trial.sh: --two-hosts runs inside tools/twohost-run" >&2; exit 2; }
