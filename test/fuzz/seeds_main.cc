@@ -29,21 +29,21 @@ namespace {
 
 // The fuzz target of each channel's type (test/fuzz/targets.cc).
 const std::map<std::string, std::string> kTargetOfChannel = {
-    {dbhg::bus::kChannelOdometry, "lcm_odometry_t"},
-    {dbhg::bus::kChannelSonar, "lcm_sonar_t"},
-    {dbhg::bus::kChannelLaser, "lcm_laser_t"},
-    {dbhg::bus::kChannelBlobs, "lcm_blobs_t"},
-    {dbhg::bus::kChannelGripper, "lcm_gripper_t"},
-    {dbhg::bus::kChannelBumpers, "lcm_bumpers_t"},
-    {dbhg::bus::kChannelFrame, "lcm_frame_t"},
-    {dbhg::bus::kChannelCmd, "lcm_cmd_t"},
-    {dbhg::bus::kChannelDeviceCmd, "lcm_device_cmd_t"},
-    {dbhg::bus::kChannelPower, "lcm_power_t"},
-    {dbhg::bus::kChannelTruth, "lcm_truth_t"},
-    {dbhg::bus::kChannelHierarchy, "lcm_ubf_hierarchy_t"},
-    {dbhg::bus::kChannelUbfStatus, "lcm_ubf_status_t"},
-    {dbhg::bus::kChannelOp, "lcm_op_t"},
-    {dbhg::bus::kChannelDbhgStatus, "lcm_dbhg_status_t"},
+    {dbhg::bus::kChannelOdometry.name(), "lcm_odometry_t"},
+    {dbhg::bus::kChannelSonar.name(), "lcm_sonar_t"},
+    {dbhg::bus::kChannelLaser.name(), "lcm_laser_t"},
+    {dbhg::bus::kChannelBlobs.name(), "lcm_blobs_t"},
+    {dbhg::bus::kChannelGripper.name(), "lcm_gripper_t"},
+    {dbhg::bus::kChannelBumpers.name(), "lcm_bumpers_t"},
+    {dbhg::bus::kChannelFrame.name(), "lcm_frame_t"},
+    {dbhg::bus::kChannelCmd.name(), "lcm_cmd_t"},
+    {dbhg::bus::kChannelDeviceCmd.name(), "lcm_device_cmd_t"},
+    {dbhg::bus::kChannelPower.name(), "lcm_power_t"},
+    {dbhg::bus::kChannelTruth.name(), "lcm_truth_t"},
+    {dbhg::bus::kChannelHierarchy.name(), "lcm_ubf_hierarchy_t"},
+    {dbhg::bus::kChannelUbfStatus.name(), "lcm_ubf_status_t"},
+    {dbhg::bus::kChannelOp.name(), "lcm_op_t"},
+    {dbhg::bus::kChannelDbhgStatus.name(), "lcm_dbhg_status_t"},
 };
 
 fs::path g_out;

@@ -223,7 +223,6 @@ inline std::unique_ptr<core::HierarchyDescription> FullHierarchy(std::int64_t se
   };
   for (int i = 0; i < core::kMaxNodes; ++i) {
     core::NodeDescription* n = d.nodes.emplace();
-    if (n == nullptr) break;  // never at kMaxNodes (so -Wnull-dereference sees no null path)
     n->kind = i == 0 ? core::NodeKind::kArbiter : core::NodeKind::kBehavior;
     n->parent = i == 0 ? -1 : 0;
     n->type.Assign(Name31(i == 0 ? "utility_fusion" : "around_obstacle", i));

@@ -231,12 +231,7 @@ TEST_CASE("codec: a small hierarchy is a small datagram", "[lcmtypes][codec]") {
   leaf->parent = 0;
   leaf->type.Assign("release");
   leaf->name.Assign("Release");
-  auto* carrying = d.conditions.emplace();
-  if (leaf == nullptr || carrying == nullptr) {  // (so -Wnull-dereference sees no null path)
-    FAIL("the capacities hold two nodes and a condition");
-    return;
-  }
-  carrying->name.Assign("carrying");
+  d.conditions.emplace()->name.Assign("carrying");
   leaf->gates.push({0, true});
   std::string error;
   const auto bytes = dbhg::bus::EncodeHierarchy({}, d, &error);
