@@ -4,7 +4,7 @@
 # in lockstep at the same time in one namespace, on one LCM group. Each must complete its mission
 # and give exactly what it gives alone: the same messages on every one of its channels
 # (bus.lcmlog, byte for byte) and the same recorder files. A recorder without a robot, as lcm-spy
-# would, hears both robots' channels and nothing else. Bad robot names exit 2 in every process.
+# would, hears both robots' channels and nothing else (LCM's own LCM_SELF_TEST aside). Bad robot names exit 2 in every process.
 # Run through tools/netns-run by ctest.
 #   fleet_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
@@ -46,8 +46,27 @@ completed() {  # completed OUT: the Traverse OP completed
 sys.exit(0 if any(o['name']=='Traverse' and o['status']=='complete' for o in s['ops']) else 1)" \
     "$1/summary.json" || { echo "fleet_test: $1: Traverse did not complete"; cat "$1/summary.json"; exit 1; }
 }
-same() {  # same A B
-  "$compare" "$1/bus.lcmlog" "$2/bus.lcmlog" || { echo "fleet_test: $1 and $2: the bus traffic differs"; exit 1; }
+same() {  # same ROBOT A B
+  # NAME/ACK carries three participants' acknowledgements: the order in which they answer one
+  # frame is the scheduler's (two stacks share the CPUs), so that channel is compared as the set
+  # of acknowledgements each participant sent (below), every other one message by message.
+  local r=$1
+  shift
+  "$compare" "$1/bus.lcmlog" "$2/bus.lcmlog" --ignore "$r/ACK" ||
+    { echo "fleet_test: $1 and $2: the bus traffic differs"; exit 1; }
+  python3 - "$1/bus.lcmlog" "$2/bus.lcmlog" "$r/ACK" <<'PY' || { echo "fleet_test: $1 and $2: $r/ACK differs"; exit 1; }
+import struct, sys
+def acks(path, channel):
+    data, pos, seen = open(path, "rb").read(), 0, set()
+    while pos < len(data):
+        _, _, _, clen, dlen = struct.unpack_from(">IqqII", data, pos)
+        if data[pos + 28:pos + 28 + clen].decode() == channel:
+            seen.add(data[pos + 28 + clen:pos + 28 + clen + dlen])
+        pos += 28 + clen + dlen
+    return seen
+a, b = acks(sys.argv[1], sys.argv[3]), acks(sys.argv[2], sys.argv[3])
+sys.exit(0 if a == b and a else 1)
+PY
   for f in trajectory.csv power.csv switches.csv ops.csv summary.json; do
     cmp "$1/$f" "$2/$f" || { echo "fleet_test: $1 and $2: $f differs"; exit 1; }
   done
@@ -74,7 +93,7 @@ spy=""
 for r in a b; do
   completed "$work/${r}_alone"
   completed "$work/${r}_fleet"
-  same "$work/${r}_alone" "$work/${r}_fleet"
+  same "$r" "$work/${r}_alone" "$work/${r}_fleet"
 done
 python3 - "$work" <<'EOF'
 import struct, sys
@@ -87,6 +106,7 @@ def channels(path):
     return seen
 w = sys.argv[1]
 a, b, spy = (channels("%s/%s/bus.lcmlog" % (w, d)) for d in ("a_fleet", "b_fleet", "spy"))
+spy.discard("LCM_SELF_TEST")  # LCM's own, sent by every process once as it opens the bus
 assert all(c.startswith("a/") for c in a) and all(c.startswith("b/") for c in b), (a, b)
 assert len(a) >= 14 and len(b) >= 14, (sorted(a), sorted(b))
 assert spy == a | b, ("the whole bus", sorted(spy ^ (a | b)))
