@@ -413,16 +413,18 @@ TEST_CASE("a stuck OP times out in sim time", "[mission]") {
   }
 }
 
-TEST_CASE("in real time an OP sent before the first stamp counts from that stamp", "[mission]") {
-  // Strategy none sends its first OP at once, before any message has given the clock; the
-  // stamps that then arrive are the wall clock's (about 1.8e9 s). The OP's timeout counts from
-  // the first of them, not from 0 (which timed the first Find/Get out at once).
+// Strategy none sends its first OP at once, before any message has given the clock; `before`
+// runs against the sequencer before the stamps of the wall clock (about 1.8e9 s) arrive. The
+// OP's timeout must count from the first of them, not from 0 (which timed Find/Get out at once).
+void CheckFirstOpTimedFromFirstStamp(
+    const std::function<void(Mission*, ScriptedSequencer*)>& before) {
   const Plan plan = CollectPlan();
   auto strategy = MakeStrategy(StrategyKind::kNone, plan);
   Mission mission(plan, strategy.get(), 1, 0.0);
   ScriptedSequencer seq([](const OpMessage&) { return ScriptedSequencer::Verdict::kComplete; });
   seq.Receive(mission.Step(0.0));
   REQUIRE(seq.received.size() == 1);
+  before(&mission, &seq);
   seq.time_s = 1.8e9;
   RunMission(&mission, &seq, 100, 0.0);
   REQUIRE(mission.records().size() >= 2);
@@ -431,24 +433,18 @@ TEST_CASE("in real time an OP sent before the first stamp counts from that stamp
   CHECK(mission.phase() == Mission::Phase::kComplete);
 }
 
+TEST_CASE("in real time an OP sent before the first stamp counts from that stamp", "[mission]") {
+  CheckFirstOpTimedFromFirstStamp([](Mission*, ScriptedSequencer*) {});
+}
+
 TEST_CASE("a status stamped 0 (no clock yet) does not fix the clock", "[mission]") {
-  // Across a lossy link (results/link): the sequencer's first DBHG_STATUS left before any
+  // Across a lossy link (docs/LINKS.md): the sequencer's first DBHG_STATUS left before any
   // P2AT_POWER had reached it, stamped 0 ("no time yet", docs/CONTRACTS.md). Taken as the clock,
-  // the first real stamp (1.8e9 s) then timed the first Find/Get out at once.
-  const Plan plan = CollectPlan();
-  auto strategy = MakeStrategy(StrategyKind::kNone, plan);
-  Mission mission(plan, strategy.get(), 1, 0.0);
-  ScriptedSequencer seq([](const OpMessage&) { return ScriptedSequencer::Verdict::kComplete; });
-  seq.Receive(mission.Step(0.0));
-  REQUIRE(seq.received.size() == 1);
-  mission.OnStatus(seq.Status(), 0.05);  // seq.time_s is still 0
-  seq.Receive(mission.Step(0.05));
-  seq.time_s = 1.8e9;
-  RunMission(&mission, &seq, 100, 0.0);
-  REQUIRE(mission.records().size() >= 2);
-  CHECK(mission.records()[0].outcome == Outcome::kComplete);
-  CHECK(mission.records()[0].sent_time_s > 1.0e9);
-  CHECK(mission.phase() == Mission::Phase::kComplete);
+  // the first real stamp then timed the first Find/Get out at once.
+  CheckFirstOpTimedFromFirstStamp([](Mission* mission, ScriptedSequencer* seq) {
+    mission->OnStatus(seq->Status(), 0.05);  // seq->time_s is still 0
+    seq->Receive(mission->Step(0.05));
+  });
 }
 
 TEST_CASE("an OP is resent with the same op_id until the sequencer shows it", "[mission]") {
