@@ -45,12 +45,23 @@ add_test(NAME lcmtypes.lcm_spy_decodes_authenticated
 add_test(NAME lcmtypes.java_decodes_authenticated_log
   COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/log_test.sh ${check_cp}
           $<TARGET_FILE:dbhg_publish_samples> ${type_list} ${channel_count} --key)
+# A fleet on one bus: lcm-spy decodes every channel of two robots (ROBOT/SHORT names).
+add_test(NAME lcmtypes.lcm_spy_decodes_fleet
+  COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/spy_test.sh ${check_cp}
+          $<TARGET_FILE:dbhg_publish_samples> ${type_list} ${channel_count} "" a,b)
 set_tests_properties(lcmtypes.lcm_spy_decodes_every_channel lcmtypes.java_decodes_cpp_log
   lcmtypes.lcm_spy_decodes_authenticated lcmtypes.java_decodes_authenticated_log
-  PROPERTIES LABELS "lcmtypes;netns;java" TIMEOUT 120)
+  lcmtypes.lcm_spy_decodes_fleet PROPERTIES LABELS "lcmtypes;netns;java" TIMEOUT 120)
 
 # tools/bench --only auth: the cost of signing and verifying (docs/SECURITY.md).
 add_executable(bench_auth bench_auth.cc)
 target_link_libraries(bench_auth PRIVATE dbhg::hierarchy_codec dbhg::bus)
 target_include_directories(bench_auth PRIVATE ${PROJECT_SOURCE_DIR})
 dbhg_target_warnings(bench_auth)
+
+# The channel names of a robot (--robot): its own executable, since SetRobot is once a process.
+add_executable(channels_tests test_channels.cc)
+target_link_libraries(channels_tests PRIVATE dbhg::bus dbhg_catch_main)
+target_include_directories(channels_tests PRIVATE ${PROJECT_SOURCE_DIR})
+dbhg_target_warnings(channels_tests)
+catch_discover_tests(channels_tests PROPERTIES LABELS "lcmtypes")

@@ -17,7 +17,7 @@ namespace {
 void Usage(std::FILE* out) {
   std::fprintf(out,
                "usage: dbhg_publish_samples [--lcm-url URL] [--rounds N] [--interval-ms MS]\n"
-               "                            [--key F]\n"
+               "                            [--key F] [--robot NAME]\n"
                "Publishes one test-pattern message on each of the %d channels, N rounds (default 1)\n"
                "MS apart (default 200). Default URL: %s. --key F: DBHG_OP, UBF_HIERARCHY,\n"
                "P2AT_CMD and P2AT_DEVICE_CMD carry the trailer of docs/SECURITY.md\n",
@@ -35,6 +35,7 @@ bool ParseInt(const char* s, int* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  dbhg::bus::TakeRobotOption(&argc, argv, "dbhg_publish_samples");  // --robot NAME
   std::string url = dbhg::bus::kDefaultLcmUrl;
   int rounds = 1;
   int interval_ms = 200;

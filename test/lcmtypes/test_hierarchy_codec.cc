@@ -208,7 +208,7 @@ TEST_CASE("codec: the full-capacity hierarchy is the largest message and one dat
   CHECK(totals.gates == core::kMaxGates);
   const std::vector<std::uint8_t> bytes = dbhg::samples::HierarchyBytes();
   CHECK(bytes.size() == dbhg::bus::kMaxHierarchyBytes);
-  CHECK(bytes.size() + sizeof(dbhg::bus::kChannelHierarchy) + 8 < 65499);
+  CHECK(bytes.size() + dbhg::bus::kMaxChannelName + 1 + 8 < 65499);
   const auto back = Decode(bytes);
   REQUIRE(back->status == DecodeStatus::kOk);
   CheckSame(*full, *back->desc);
