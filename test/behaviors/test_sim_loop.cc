@@ -151,9 +151,9 @@ class Loop {
   int winner() const { return last_winner_; }
   /// Every condition of the running hierarchy holds.
   bool AllHold() {
-    const core::ConditionSet& cs = slot_.hierarchy()->conditions();
-    bool all = cs.size() > 0;
-    for (int i = 0; i < cs.size(); ++i) all &= cs.value(i) == core::ConditionValue::kTrue;
+    const int count = loop_->status().condition_count;
+    bool all = count > 0;
+    for (int i = 0; i < count; ++i) all &= loop_->condition(i) == core::ConditionValue::kTrue;
     return all;
   }
 
