@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -65,8 +66,13 @@ Figures Measure(const auth::KeyRing& ring, const char* channel, const std::strin
   out.resize(size + auth::kTrailerBytes);
   Figures f;
   f.bytes = out.size();
-  // Every datagram signed beforehand, so that each verification sees a new counter.
+  // Every datagram signed beforehand, so that each verification sees a new counter; each body
+  // differs in its last 4 bytes (a signer gives a repeated body its last trailer again, auth.h).
   std::vector<std::vector<std::uint8_t>> signed_msgs(kSamples, out);
+  for (std::size_t i = 0; i < signed_msgs.size() && size >= 4; ++i) {
+    const auto tag = static_cast<std::uint32_t>(i);
+    std::memcpy(signed_msgs[i].data() + size - 4, &tag, sizeof tag);
+  }
   auth::Signer signer(ring.keys[0], auth::CounterMode::kClock);
   f.sign = Time([&](int i) {
     signer.Sign(channel, signed_msgs[static_cast<std::size_t>(i)].data(), size);
