@@ -176,7 +176,10 @@ void Controller::OnPower(const dbhg::power_t& m) noexcept {
 }
 
 void Controller::Reject(std::int64_t id, core::RejectReason reason, const char* detail) noexcept {
-  last_rejected_id_ = id;
+  // A message whose id is not positive has no id anyone dispatched: it is reported as 0, never
+  // as the negative number it carried (UBF_STATUS's receivers drop a negative id, and the
+  // sequencer could not match it anyway). Found by fuzz_lcm_ubf_hierarchy_t.
+  last_rejected_id_ = id > 0 ? id : 0;
   reject_reason_ = reason;
   reject_detail_.Assign(detail == nullptr ? "" : detail);
   ++rejected_;
