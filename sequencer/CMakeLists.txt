@@ -13,7 +13,7 @@ target_link_libraries(dbhg_sequencer_lib PUBLIC dbhg::core dbhg::objectives yaml
 dbhg_target_warnings(dbhg_sequencer_lib)
 
 add_executable(dbhg_plan apps/dbhg_plan.cc)
-target_link_libraries(dbhg_plan PRIVATE dbhg::sequencer)
+target_link_libraries(dbhg_plan PRIVATE dbhg::sequencer dbhg::cli)
 dbhg_target_warnings(dbhg_plan)
 
 # The executive side: Resource Manager, Behavior Executive, LCM conversions, --script runner,
@@ -27,7 +27,7 @@ target_sources(dbhg_sequencer_lib PRIVATE
 target_link_libraries(dbhg_sequencer_lib PUBLIC dbhg::bus dbhg::hierarchy_codec)
 
 add_executable(dbhg_sequencer apps/dbhg_sequencer.cc apps/sequencer_node.cc)
-target_link_libraries(dbhg_sequencer PRIVATE dbhg::sequencer dbhg::bus)
+target_link_libraries(dbhg_sequencer PRIVATE dbhg::sequencer dbhg::bus dbhg::cli)
 dbhg_target_warnings(dbhg_sequencer)
 
 # Guard, run when this directory is done (so it also sees targets added further down): nothing

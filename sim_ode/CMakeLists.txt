@@ -25,15 +25,15 @@ target_link_libraries(dbhg_sim PUBLIC dbhg::lcmtypes dbhg::wire PkgConfig::ODE E
 dbhg_target_warnings(dbhg_sim)
 
 add_executable(p2at_sim p2at_sim_main.cc serial_pty_mode.cc)
-target_link_libraries(p2at_sim PRIVATE dbhg::sim dbhg::bus)
+target_link_libraries(p2at_sim PRIVATE dbhg::sim dbhg::bus dbhg::cli)
 dbhg_target_warnings(p2at_sim)
 
 # A scripted lockstep commander for tests, benchmarks and pictures.
 add_executable(p2at_drive p2at_drive_main.cc)
-target_link_libraries(p2at_drive PRIVATE dbhg::sim dbhg::bus)
+target_link_libraries(p2at_drive PRIVATE dbhg::sim dbhg::bus dbhg::cli)
 dbhg_target_warnings(p2at_drive)
 
 # Log to plot data: world geometry and trajectories as JSON for tools/plot_run.py.
 add_executable(sim_log_extract sim_log_extract_main.cc)
-target_link_libraries(sim_log_extract PRIVATE dbhg::sim)
+target_link_libraries(sim_log_extract PRIVATE dbhg::sim dbhg::cli)
 dbhg_target_warnings(sim_log_extract)

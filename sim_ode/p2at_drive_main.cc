@@ -15,14 +15,14 @@
 #include <vector>
 
 #include "lcmtypes/bus/bus.h"
-#include "sim_ode/cli.h"
+#include "common/cli.h"
 #include "lcmtypes/bus/lcm_log.h"
 #include "sim_ode/world.h"
 
 namespace {
 
-constexpr char kUsage[] =
-    "Usage: p2at_drive [--script wander|straight|spin|stop] [--velocity V] [--rotation W]\n"
+constexpr char kAbout[] =
+    "usage: p2at_drive [--script wander|straight|spin|stop] [--velocity V] [--rotation W]\n"
     "                  [--frames N] [--drop-frame K]... [--device T:DEV=on|off]...\n"
     "                  [--gripper T:open|close|up|down|stop]... [--record FILE]\n"
     "                  [--idle-timeout S] [--timeout S] [--lcm-url URL]\n"
@@ -31,19 +31,30 @@ constexpr char kUsage[] =
     "--frames N stops after answering N frames; --drop-frame K ignores frame K once (the\n"
     "simulator republishes it); --device and --gripper act when a frame at sim time >= T s\n"
     "arrives; --record writes every channel, once per frame, to an LCM log. Exits 0 when done or\n"
-    "when no frame came for --idle-timeout (3 s) after the first, 1 on --timeout (120 s).\n";
-
-[[noreturn]] void BadInput(const std::string& what) { dbhg::sim::cli::BadInput("p2at_drive", what); }
-
-double Number(const std::string& flag, const std::string& text) {
-  return dbhg::sim::cli::Number("p2at_drive", flag, text);
-}
+    "when no frame came for --idle-timeout (3 s) after the first, 1 on --timeout (120 s).";
 
 struct Timed {
   double at_s;
   std::string what;
   bool done = false;
 };
+
+[[noreturn]] void BadInput(const std::string& what) { dbhg::cli::Fail("p2at_drive", what); }
+
+// --device and --gripper: T:ACTION with T a number of seconds.
+Timed ParseTimed(const std::string& v) {
+  const auto colon = v.find(':');
+  return Timed{std::strtod(v.substr(0, colon).c_str(), nullptr), v.substr(colon + 1)};
+}
+
+std::string CheckTimed(const std::string& v) {
+  const auto colon = v.find(':');
+  if (colon == std::string::npos ||
+      !dbhg::cli::Number(-1e12, 1e12)(v.substr(0, colon)).empty()) {
+    return "expects T:ACTION, got '" + v + "'";
+  }
+  return "";
+}
 
 std::int64_t NowMs() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -64,47 +75,36 @@ int main(int argc, char** argv) {
   std::string record;
   double idle_timeout_s = 3.0;
   double timeout_s = 120.0;
-  std::string url = dbhg::bus::kDefaultLcmUrl;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) BadInput(flag + " needs a value");
-      return argv[++i];
-    };
-    if (flag == "--help" || flag == "-h") {
-      std::cout << kUsage;
-      return 0;
-    } else if (flag == "--script") {
-      script = value();
-      if (script != "wander" && script != "straight" && script != "spin" && script != "stop") {
-        BadInput("--script must be wander, straight, spin or stop");
-      }
-    } else if (flag == "--velocity") {
-      velocity = Number(flag, value());
-    } else if (flag == "--rotation") {
-      rotation = Number(flag, value());
-    } else if (flag == "--frames") {
-      max_frames = static_cast<long long>(Number(flag, value()));
-    } else if (flag == "--drop-frame") {
-      drop.insert(static_cast<long long>(Number(flag, value())));
-    } else if (flag == "--device" || flag == "--gripper") {
-      const std::string v = value();
-      const auto colon = v.find(':');
-      if (colon == std::string::npos) BadInput(flag + " expects T:ACTION, got '" + v + "'");
-      Timed t{Number(flag, v.substr(0, colon)), v.substr(colon + 1)};
-      (flag == "--device" ? device_events : gripper_events).push_back(t);
-    } else if (flag == "--record") {
-      record = value();
-    } else if (flag == "--idle-timeout") {
-      idle_timeout_s = Number(flag, value());
-    } else if (flag == "--timeout") {
-      timeout_s = Number(flag, value());
-    } else if (flag == "--lcm-url") {
-      url = value();
-    } else {
-      BadInput("unknown argument '" + flag + "'");
-    }
-  }
+  std::string url;
+  std::vector<long long> drop_frames;
+  std::vector<std::string> devices, grippers;
+  dbhg::cli::Program program("p2at_drive", kAbout);
+  CLI::App& app = program.app();
+  const auto any = dbhg::cli::Number(-1e12, 1e12);
+  app.add_option("--script", script, "wander, straight, spin or stop (default wander)")
+      ->check(CLI::IsMember({"wander", "straight", "spin", "stop"}));
+  app.add_option("--velocity", velocity, "straight: forward speed [m/s] (default 0.5)")
+      ->check(any);
+  app.add_option("--rotation", rotation, "spin: turn rate [rad/s] (default 1.0)")->check(any);
+  app.add_option("--frames", max_frames, "stop after answering N frames");
+  app.add_option("--drop-frame", drop_frames, "ignore frame K once (repeatable)")
+      ->allow_extra_args(false);
+  app.add_option("--device", devices, "T:DEV=on|off: switch a device at sim time T s")
+      ->allow_extra_args(false)
+      ->check(CLI::Validator(CheckTimed, "T:DEV=on|off"));
+  app.add_option("--gripper", grippers, "T:open|close|up|down|stop: a gripper command at T s")
+      ->allow_extra_args(false)
+      ->check(CLI::Validator(CheckTimed, "T:ACTION"));
+  app.add_option("--record", record, "write every channel, once per frame, to an LCM log");
+  app.add_option("--idle-timeout", idle_timeout_s,
+                 "exit 0 when no frame came for S s after the first (default 3)")
+      ->check(any);
+  app.add_option("--timeout", timeout_s, "exit 1 after S s (default 120)")->check(any);
+  program.AddLcmUrl(&url);
+  if (auto rc = program.Parse(argc, argv)) return *rc;
+  drop.insert(drop_frames.begin(), drop_frames.end());
+  for (const auto& v : devices) device_events.push_back(ParseTimed(v));
+  for (const auto& v : grippers) gripper_events.push_back(ParseTimed(v));
 
   std::string error;
   auto bus = dbhg::bus::Bus::Open(url, &error);

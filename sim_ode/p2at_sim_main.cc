@@ -40,8 +40,8 @@ using dbhg::sim::Simulator;
 std::atomic<bool> g_stop{false};
 void OnSignal(int /*sig*/) { g_stop = true; }
 
-constexpr char kUsage[] =
-    "Usage: p2at_sim --world WORLD.yaml [--lockstep|--realtime] [--lockstep-with NAMES]\n"
+constexpr char kAbout[] =
+    "usage: p2at_sim --world WORLD.yaml [--lockstep|--realtime] [--lockstep-with NAMES]\n"
     "                [--seed N] [--duration S]\n"
     "                [--lcm-url URL] [--fail DEVICE@T[:UNTIL]]... [--noise KEY=V[,KEY=V]]\n"
     "                [--stall DEV@T[:U]]... [--repeat DEV@T[:U]]... [--odometry-jump M@T]...\n"
@@ -51,42 +51,9 @@ constexpr char kUsage[] =
     "Simulates a Pioneer P2AT (ODE) in WORLD.yaml and publishes P2AT_ODOMETRY, P2AT_SONAR,\n"
     "P2AT_LASER, P2AT_BLOBS, P2AT_GRIPPER, P2AT_BUMPERS, P2AT_POWER, SIM_TRUTH and P2AT_FRAME\n"
     "every 100 ms frame; obeys P2AT_CMD and P2AT_DEVICE_CMD.\n"
-    "  --lockstep          (default) wait for the P2AT_CMD answering each frame, republish a\n"
-    "                      frame after 200 ms of wall time without one\n"
-    "  --lockstep-with N,.. lockstep: the participants that must acknowledge each frame before\n"
-    "                      the next (default: controller). `controller` answers with P2AT_CMD,\n"
-    "                      every other name with LOCKSTEP_ACK (docs/CONTRACTS.md); a silent one\n"
-    "                      is named on stderr every 3 s of wall time\n"
-    "  --realtime          step on the wall clock, apply the newest command\n"
-    "  --seed N            noise seed (default 1); the same seed gives the same lockstep run\n"
-    "  --duration S        stop after S simulated seconds (default: run until SIGINT/SIGTERM)\n"
-    "  --lcm-url URL       default udpm://239.255.76.67:7667?ttl=0\n"
-    "  --fail DEV@T[:U]    device fails at T s (until U s); DEV: encoders sonar laser camera\n"
-    "                      gripper bumpers motors. Adds to the world file's faults\n"
-    "  --stall DEV@T[:U]   sensor DEV reports publishing but its channel is silent from T (to U)\n"
-    "  --repeat DEV@T[:U]  sensor DEV repeats its data of T (fresh headers) from T (to U)\n"
-    "  --odometry-jump M@T odometry's pose jumps M metres along its heading at T s, and stays\n"
-    "                      displaced (sim_ode/sensor_faults.h)\n"
-    "  --noise K=V,...     noise levels: sonar_m laser_m odometry_scale odometry_slip blob_px\n"
-    "                      blob_range_frac power_scale battery_pct (0 switches one off)\n"
-    "  --laser-readings N  181 (1 deg, 10 Hz) or 361 (0.5 deg, 5 Hz)\n"
-    "  --battery-capacity-wh WH, --battery-initial-pct PCT   override the world's battery\n"
-    "  --devices-off LIST  devices switched off at start (comma separated)\n"
-    "  --log FILE          write every message published (republications excluded) to an LCM log\n"
-    "  --hold-until CHAN   lockstep: hold the clock at 0 s (frame 0 republished, devices\n"
-    "                      switchable) until the first message on channel CHAN, e.g. DBHG_OP,\n"
-    "                      so that a run's time starts with its first objective\n"
-    "  --serial-pty        real time, the robot as a P2OS device and the laser as an LMS200\n"
-    "                      on pseudo-terminals (docs/ROBOT.md); prints 'p2os: PATH' and\n"
-    "                      'lms200: PATH' first; LCM keeps P2AT_BLOBS and SIM_TRUTH only\n"
-    "  --quiet             no progress on stderr\n"
-    "Exit status: 0 done, 1 runtime failure, 2 bad input.\n";
+    "Exit status: 0 done, 1 runtime failure, 2 bad input.";
 
-[[noreturn]] void BadInput(const std::string& what) { dbhg::sim::cli::BadInput("p2at_sim", what); }
-
-double ParseNumber(const std::string& flag, const std::string& text) {
-  return dbhg::sim::cli::Number("p2at_sim", flag, text);
-}
+[[noreturn]] void BadInput(const std::string& what) { dbhg::cli::Fail("p2at_sim", what); }
 
 struct Args {
   std::string world;
@@ -109,90 +76,120 @@ struct Args {
   bool lockstep_given = false;
 };
 
-Args ParseArgs(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) BadInput(flag + " needs a value");
-      return argv[++i];
-    };
-    if (flag == "--help" || flag == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else if (flag == "--world") {
-      a.world = value();
-    } else if (flag == "--lockstep") {
-      a.lockstep = true;
-      a.lockstep_given = true;
-    } else if (flag == "--realtime") {
-      a.lockstep = false;
-    } else if (flag == "--seed") {
-      const std::string v = value();
-      char* end = nullptr;
-      const unsigned long long s = std::strtoull(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || v[0] == '-')
-        BadInput("--seed expects a non-negative integer, got '" + v + "'");
-      a.seed = s;
-    } else if (flag == "--duration") {
-      a.duration_s = ParseNumber(flag, value());
-      if (a.duration_s <= 0.0) BadInput("--duration must be > 0 seconds");
-    } else if (flag == "--lcm-url") {
-      a.lcm_url = value();
-    } else if (flag == "--fail") {
-      a.faults.push_back(value());
-    } else if (flag == "--stall" || flag == "--repeat" || flag == "--odometry-jump") {
-      using K = dbhg::sim::SensorFaultSpec::Kind;
-      const K kind = flag == "--stall"    ? K::kStall
-                     : flag == "--repeat" ? K::kRepeat
-                                          : K::kOdometryJump;
-      try {
-        a.sensor_faults.push_back(dbhg::sim::ParseSensorFault(kind, value()));
-      } catch (const dbhg::sim::WorldError& e) {
-        BadInput(e.what());
-      }
-    } else if (flag == "--noise") {
-      a.noise += (a.noise.empty() ? "" : ",") + value();
-    } else if (flag == "--laser-readings") {
-      const double n = ParseNumber(flag, value());
-      if (n != 181.0 && n != 361.0) BadInput("--laser-readings must be 181 or 361");
-      a.laser_readings = static_cast<int>(n);
-    } else if (flag == "--battery-capacity-wh") {
-      a.capacity_wh = ParseNumber(flag, value());
-      if (a.capacity_wh <= 0.0) BadInput("--battery-capacity-wh must be > 0");
-    } else if (flag == "--battery-initial-pct") {
-      a.initial_pct = ParseNumber(flag, value());
-      if (a.initial_pct < 0.0 || a.initial_pct > 100.0)
-        BadInput("--battery-initial-pct must be within 0..100");
-    } else if (flag == "--devices-off") {
-      a.devices_off = value();
-    } else if (flag == "--log") {
-      a.log = value();
-    } else if (flag == "--hold-until") {
-      a.hold_until = value();
-      if (a.hold_until.empty() || a.hold_until.size() > 15)
-        BadInput("--hold-until expects a channel name of 1 to 15 characters");
-    } else if (flag == "--lockstep-with") {
-      a.lockstep_with.clear();
-      std::stringstream in(value());
-      std::string name;
-      while (std::getline(in, name, ',')) {
-        if (name.empty() || name.size() > 31) {
-          BadInput("--lockstep-with expects participant names of 1 to 31 characters");
-        }
-        for (const auto& seen : a.lockstep_with) {
-          if (seen == name) BadInput("--lockstep-with names '" + name + "' twice");
-        }
-        a.lockstep_with.push_back(name);
-      }
-      if (a.lockstep_with.empty()) BadInput("--lockstep-with needs at least one participant");
-    } else if (flag == "--quiet") {
-      a.quiet = true;
-    } else if (flag == "--serial-pty") {
-      a.serial_pty = true;
-    } else {
-      BadInput("unknown argument '" + flag + "'");
+// --lockstep-with: participant names of 1 to 31 characters, none twice.
+std::string CheckParticipants(const std::string& list) {
+  std::vector<std::string> names;
+  std::stringstream in(list);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    if (name.empty() || name.size() > 31) return "participant names of 1 to 31 characters";
+    for (const auto& seen : names) {
+      if (seen == name) return "names '" + name + "' twice";
     }
+    names.push_back(name);
+  }
+  return names.empty() ? "needs at least one participant" : "";
+}
+
+Args ParseArgs(int argc, char** argv) {
+  using K = dbhg::sim::SensorFaultSpec::Kind;
+  Args a;
+  std::string lockstep_with;
+  std::vector<std::string> noise, stalls, repeats, jumps;
+  bool realtime = false;
+  dbhg::cli::Program program("p2at_sim", kAbout);
+  CLI::App& app = program.app();
+  app.add_option("--world", a.world, "the world file (sim_ode/worlds/)");
+  CLI::Option* lockstep =
+      app.add_flag("--lockstep", a.lockstep_given,
+                   "(default) wait for the P2AT_CMD answering each frame, republish a frame "
+                   "after 200 ms of wall time without one");
+  app.add_option("--lockstep-with", lockstep_with,
+                 "lockstep: the participants that must acknowledge each frame before the next "
+                 "(default: controller). `controller` answers with P2AT_CMD, every other name "
+                 "with LOCKSTEP_ACK (docs/CONTRACTS.md); a silent one is named on stderr every "
+                 "3 s of wall time")
+      ->check(CLI::Validator(CheckParticipants, "N,.."));
+  app.add_flag("--realtime", realtime, "step on the wall clock, apply the newest command")
+      ->excludes(lockstep);
+  app.add_option("--seed", a.seed,
+                 "noise seed (default 1); the same seed gives the same lockstep run")
+      ->check(CLI::Validator(
+          [](const std::string& v) -> std::string {
+            const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
+            return digits ? "" : "expects a non-negative integer, got '" + v + "'";
+          },
+          "N"));
+  app.add_option("--duration", a.duration_s,
+                 "stop after S simulated seconds (default: run until SIGINT/SIGTERM)")
+      ->check(dbhg::cli::Number(0.0, 1e12, /*lo_open=*/true));
+  program.AddLcmUrl(&a.lcm_url);
+  app.add_option("--fail", a.faults,
+                 "DEV@T[:U]: device fails at T s (until U s); DEV: encoders sonar laser camera "
+                 "gripper bumpers motors. Adds to the world file's faults")
+      ->allow_extra_args(false);
+  app.add_option("--stall", stalls,
+                 "DEV@T[:U]: sensor DEV reports publishing but its channel is silent from T "
+                 "(to U)")
+      ->allow_extra_args(false);
+  app.add_option("--repeat", repeats,
+                 "DEV@T[:U]: sensor DEV repeats its data of T (fresh headers) from T (to U)")
+      ->allow_extra_args(false);
+  app.add_option("--odometry-jump", jumps,
+                 "M@T: odometry's pose jumps M metres along its heading at T s, and stays "
+                 "displaced (sim_ode/sensor_faults.h)")
+      ->allow_extra_args(false);
+  app.add_option("--noise", noise,
+                 "K=V,...: noise levels: sonar_m laser_m odometry_scale odometry_slip blob_px "
+                 "blob_range_frac power_scale battery_pct (0 switches one off)")
+      ->allow_extra_args(false);
+  app.add_option("--laser-readings", a.laser_readings,
+                 "181 (1 deg, 10 Hz) or 361 (0.5 deg, 5 Hz)")
+      ->check(CLI::IsMember({181, 361}));
+  app.add_option("--battery-capacity-wh", a.capacity_wh, "override the world's battery capacity")
+      ->check(dbhg::cli::Number(0.0, 1e9, /*lo_open=*/true));
+  app.add_option("--battery-initial-pct", a.initial_pct,
+                 "override the world's initial charge")
+      ->check(dbhg::cli::Number(0.0, 100.0));
+  app.add_option("--devices-off", a.devices_off,
+                 "devices switched off at start (comma separated)");
+  app.add_option("--log", a.log,
+                 "write every message published (republications excluded) to an LCM log");
+  app.add_option("--hold-until", a.hold_until,
+                 "CHAN: lockstep: hold the clock at 0 s (frame 0 republished, devices "
+                 "switchable) until the first message on channel CHAN, e.g. DBHG_OP, so that a "
+                 "run's time starts with its first objective")
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            return v.empty() || v.size() > 15 ? "expects a channel name of 1 to 15 characters"
+                                              : "";
+          },
+          "CHAN"));
+  app.add_flag("--serial-pty", a.serial_pty,
+               "real time, the robot as a P2OS device and the laser as an LMS200 on "
+               "pseudo-terminals (docs/ROBOT.md); prints 'p2os: PATH' and 'lms200: PATH' "
+               "first; LCM keeps P2AT_BLOBS and SIM_TRUTH only");
+  app.add_flag("--quiet", a.quiet, "no progress on stderr");
+  if (auto rc = program.Parse(argc, argv)) std::exit(*rc);
+
+  a.lockstep = !realtime;
+  if (!lockstep_with.empty()) {
+    a.lockstep_with.clear();
+    std::stringstream in(lockstep_with);
+    std::string name;
+    while (std::getline(in, name, ',')) a.lockstep_with.push_back(name);
+  }
+  for (const auto& n : noise) a.noise += (a.noise.empty() ? "" : ",") + n;
+  const std::pair<K, const std::vector<std::string>*> sensor_faults[] = {
+      {K::kStall, &stalls}, {K::kRepeat, &repeats}, {K::kOdometryJump, &jumps}};
+  try {
+    for (const auto& [kind, specs] : sensor_faults) {
+      for (const auto& spec : *specs) {
+        a.sensor_faults.push_back(dbhg::sim::ParseSensorFault(kind, spec));
+      }
+    }
+  } catch (const dbhg::sim::WorldError& e) {
+    BadInput(e.what());
   }
   if (a.world.empty()) BadInput("--world WORLD.yaml is required");
   if (a.serial_pty && (a.lockstep_given || !a.hold_until.empty() || !a.log.empty()))

@@ -12,6 +12,7 @@
 
 #include <lcm/lcm.h>
 
+#include "common/cli.h"
 #include "dbhg/odometry_t.hpp"
 #include "dbhg/power_t.hpp"
 #include "dbhg/truth_t.hpp"
@@ -19,15 +20,14 @@
 
 namespace {
 
-constexpr char kUsage[] =
-    "Usage: sim_log_extract --log RUN.lcmlog [--world WORLD.yaml] [--out OUT.json]\n"
+constexpr char kAbout[] =
+    "usage: sim_log_extract --log RUN.lcmlog [--world WORLD.yaml] [--out OUT.json]\n"
     "Writes {\"world\": {...}, \"truth\": [[t, x, y, theta], ...], \"odometry\": [...],\n"
     "\"charge\": [[t, pct], ...], \"final\": {...}} (to stdout without --out).\n"
-    "Republished frames are counted once. Exit 2 on bad input.\n";
+    "Republished frames are counted once.";
 
 [[noreturn]] void BadInput(const std::string& what) {
-  std::cerr << "sim_log_extract: " << what << "\n(see sim_log_extract --help)\n";
-  std::exit(2);
+  dbhg::cli::Fail("sim_log_extract", what);
 }
 
 std::string Num(double v) {
@@ -36,6 +36,7 @@ std::string Num(double v) {
   std::snprintf(buf, sizeof(buf), "%.4f", v);
   return buf;
 }
+
 
 std::string Escape(const std::string& s) {
   std::string out;
@@ -91,24 +92,12 @@ std::string WorldJson(const dbhg::sim::WorldSpec& w) {
 
 int main(int argc, char** argv) {
   std::string log_path, world_path, out_path;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (i + 1 >= argc) BadInput(a + " needs a value");
-    const std::string v = argv[++i];
-    if (a == "--log") {
-      log_path = v;
-    } else if (a == "--world") {
-      world_path = v;
-    } else if (a == "--out") {
-      out_path = v;
-    } else {
-      BadInput("unknown argument '" + a + "'");
-    }
-  }
+  dbhg::cli::Program program("sim_log_extract", kAbout);
+  CLI::App& app = program.app();
+  app.add_option("--log", log_path, "the run's LCM log (required)");
+  app.add_option("--world", world_path, "the world file, for its geometry");
+  app.add_option("--out", out_path, "write the JSON here (default: stdout)");
+  if (auto rc = program.Parse(argc, argv)) return *rc;
   if (log_path.empty()) BadInput("--log is required");
   std::string world_json = "null";
   if (!world_path.empty()) {

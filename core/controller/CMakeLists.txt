@@ -13,5 +13,5 @@ target_link_libraries(dbhg_controller PUBLIC dbhg::core dbhg::bus dbhg::hierarch
 dbhg_target_warnings(dbhg_controller)
 
 add_executable(ubf_controller main.cc)
-target_link_libraries(ubf_controller PRIVATE dbhg::controller dbhg::behaviors)
+target_link_libraries(ubf_controller PRIVATE dbhg::controller dbhg::behaviors dbhg::cli)
 dbhg_target_warnings(ubf_controller)

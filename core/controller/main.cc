@@ -16,6 +16,7 @@
 #include <sys/mman.h>
 
 #include "behaviors/registry.h"
+#include "common/cli.h"
 #include "core/controller/controller_node.h"
 #include "core/controller/replay.h"
 #include "lcmtypes/bus/channels.h"
@@ -26,54 +27,17 @@ std::atomic<bool> g_stop{false};
 
 void OnSignal(int /*signal*/) { g_stop.store(true); }
 
-constexpr char kUsage[] =
+constexpr char kAbout[] =
     "usage: ubf_controller [options]\n"
     "  Runs the active behavior hierarchy (from UBF_HIERARCHY; the built-in AllStop until one\n"
-    "  arrives) on the P2AT's sensor channels and publishes P2AT_CMD and UBF_STATUS.\n"
-    "options:\n"
-    "  --lcm-url URL         LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
-    "  --period-ms N         real-time tick period, 1..10000 ms (default 100)\n"
-    "  --lockstep            tick once per P2AT_FRAME (sim time) instead of on the clock\n"
-    "  --stale-limit-s X     needed data older than X s stops the robot, 0 < X <= 60 (default "
-    "0.5)\n"
-    "  --no-laser-odometry   use the wheel odometry as it comes (default: corrected by matching\n"
-    "                        each laser scan against the last keyframe, docs/RUNTIME.md)\n"
-    "  --ticks N             exit after N ticks (default: run until SIGINT/SIGTERM)\n"
-    "  --rt-priority N       run SCHED_FIFO at priority 1..99 with memory locked (needs\n"
-    "                        CAP_SYS_NICE and CAP_IPC_LOCK; default: ordinary scheduling)\n"
-    "  --max-odometry-step-m M  an odometry message more than M m from the one before is a\n"
-    "                        glitch the pose estimate does not follow (default 0: off)\n"
-    "  --state-file PATH     keep the laser odometry's correction in PATH (saved at every\n"
-    "                        status); started with an existing PATH, take it up (a restart\n"
-    "                        keeps its pose estimate; core/controller/pose_state.h)\n"
-    "  --replay LOG          feed a recorded run's inputs into a fresh controller and check\n"
-    "                        every P2AT_CMD and UBF_STATUS against the recorded ones: exit 0\n"
-    "                        \"N outputs reproduced\", 1 naming the first divergence (no bus)\n"
-    "  --list-behaviors      print the behavior implementations compiled in, one a line, and exit\n"
-    "  --list-predicates     print the condition predicates compiled in, one a line, and exit\n"
-    "  --help                this text\n";
-
-[[noreturn]] void Bad(const std::string& message) {
-  std::fprintf(stderr, "ubf_controller: %s\n(see ubf_controller --help)\n", message.c_str());
-  std::exit(2);
-}
-
-double ParseNumber(const std::string& flag, const char* text) {
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || errno != 0 || !std::isfinite(v)) {
-    Bad(flag + ": '" + text + "' is not a number");
-  }
-  return v;
-}
+    "  arrives) on the P2AT's sensor channels and publishes P2AT_CMD and UBF_STATUS.";
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using dbhg::controller::ControllerConfig;
   using dbhg::controller::Mode;
-  std::string url = dbhg::bus::kDefaultLcmUrl;
+  std::string url;
   ControllerConfig config;
   std::int64_t max_ticks = 0;
   bool list_behaviors = false;
@@ -81,55 +45,51 @@ int main(int argc, char** argv) {
   int rt_priority = 0;
   std::string replay;
   std::string state_file;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) Bad(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (arg == "--lcm-url") {
-      url = value();
-      if (url.empty()) Bad("--lcm-url: empty URL");
-    } else if (arg == "--period-ms") {
-      const double ms = ParseNumber(arg, value());
-      if (ms < 1.0 || ms > 10000.0 || ms != std::floor(ms))
-        Bad("--period-ms: an integer in 1..10000");
-      config.period_us = static_cast<std::int64_t>(ms) * 1000;
-    } else if (arg == "--lockstep") {
-      config.mode = Mode::kLockstep;
-    } else if (arg == "--stale-limit-s") {
-      const double s = ParseNumber(arg, value());
-      if (!(s > 0.0) || s > 60.0) Bad("--stale-limit-s: a number with 0 < X <= 60");
-      config.stale_limit_us = static_cast<std::int64_t>(std::llround(s * 1e6));
-    } else if (arg == "--no-laser-odometry") {
-      config.laser_odometry.enabled = false;
-    } else if (arg == "--ticks") {
-      const double n = ParseNumber(arg, value());
-      if (n < 1.0 || n != std::floor(n) || n > 1e15) Bad("--ticks: a positive integer");
-      max_ticks = static_cast<std::int64_t>(n);
-    } else if (arg == "--rt-priority") {
-      const double p = ParseNumber(arg, value());
-      if (p < 1.0 || p > 99.0 || p != std::floor(p)) Bad("--rt-priority: an integer in 1..99");
-      rt_priority = static_cast<int>(p);
-    } else if (arg == "--replay") {
-      replay = value();
-    } else if (arg == "--max-odometry-step-m") {
-      const double m = ParseNumber(arg, value());
-      if (!(m >= 0.0) || m > 100.0) Bad("--max-odometry-step-m: a number with 0 <= X <= 100");
-      config.laser_odometry.max_odometry_step_m = m;
-    } else if (arg == "--state-file") {
-      state_file = value();
-    } else if (arg == "--list-behaviors") {
-      list_behaviors = true;
-    } else if (arg == "--list-predicates") {
-      list_predicates = true;
-    } else {
-      Bad("unknown option '" + arg + "'");
-    }
-  }
+  std::int64_t period_ms = config.period_us / 1000;
+  double stale_limit_s = static_cast<double>(config.stale_limit_us) / 1e6;
+  bool lockstep = false;
+  bool no_laser_odometry = false;
+
+  dbhg::cli::Program program("ubf_controller", kAbout);
+  CLI::App& app = program.app();
+  program.AddLcmUrl(&url);
+  app.add_option("--period-ms", period_ms, "real-time tick period, 1..10000 ms (default 100)")
+      ->check(dbhg::cli::Integer(1, 10000));
+  app.add_flag("--lockstep", lockstep,
+               "tick once per P2AT_FRAME (sim time) instead of on the clock");
+  app.add_option("--stale-limit-s", stale_limit_s,
+                 "needed data older than X s stops the robot, 0 < X <= 60 (default 0.5)")
+      ->check(dbhg::cli::Number(0.0, 60.0, /*lo_open=*/true));
+  app.add_flag("--no-laser-odometry", no_laser_odometry,
+               "use the wheel odometry as it comes (default: corrected by matching each laser "
+               "scan against the last keyframe, docs/RUNTIME.md)");
+  app.add_option("--ticks", max_ticks, "exit after N ticks (default: run until SIGINT/SIGTERM)")
+      ->check(dbhg::cli::Integer(1, 1'000'000'000'000'000));
+  app.add_option("--rt-priority", rt_priority,
+                 "run SCHED_FIFO at priority 1..99 with memory locked (needs CAP_SYS_NICE and "
+                 "CAP_IPC_LOCK; default: ordinary scheduling)")
+      ->check(dbhg::cli::Integer(1, 99));
+  app.add_option("--max-odometry-step-m", config.laser_odometry.max_odometry_step_m,
+                 "an odometry message more than M m from the one before is a glitch the pose "
+                 "estimate does not follow (default 0: off)")
+      ->check(dbhg::cli::Number(0.0, 100.0));
+  app.add_option("--state-file", state_file,
+                 "keep the laser odometry's correction in PATH (saved at every status); started "
+                 "with an existing PATH, take it up (a restart keeps its pose estimate; "
+                 "core/controller/pose_state.h)");
+  app.add_option("--replay", replay,
+                 "feed a recorded run's inputs into a fresh controller and check every P2AT_CMD "
+                 "and UBF_STATUS against the recorded ones: exit 0 \"N outputs reproduced\", 1 "
+                 "naming the first divergence (no bus)");
+  app.add_flag("--list-behaviors", list_behaviors,
+               "print the behavior implementations compiled in, one a line, and exit");
+  app.add_flag("--list-predicates", list_predicates,
+               "print the condition predicates compiled in, one a line, and exit");
+  if (auto rc = program.Parse(argc, argv)) return *rc;
+  config.period_us = period_ms * 1000;
+  config.stale_limit_us = static_cast<std::int64_t>(std::llround(stale_limit_s * 1e6));
+  if (lockstep) config.mode = Mode::kLockstep;
+  if (no_laser_odometry) config.laser_odometry.enabled = false;
 
   auto registry = std::make_unique<dbhg::core::Registry>();
   if (!dbhg::behaviors::RegisterAll(registry.get())) {
@@ -171,11 +131,11 @@ int main(int argc, char** argv) {
   }
   std::string error;
   auto node = dbhg::controller::ControllerNode::Create(url, registry.get(), config, &error);
-  if (node == nullptr) Bad("--lcm-url: " + error);
+  if (node == nullptr) program.Fail("--lcm-url: " + error);
   dbhg::controller::PoseStateFile pose_state;
   if (!state_file.empty()) {
     std::optional<dbhg::core::Pose2> saved;
-    if (!pose_state.Open(state_file, &saved, &error)) Bad("--state-file: " + error);
+    if (!pose_state.Open(state_file, &saved, &error)) program.Fail("--state-file: " + error);
     if (saved) {
       node->controller().laser_odometry().Restore(*saved);
       std::fprintf(stderr, "ubf_controller: pose correction from %s: x %.3f m, y %.3f m, theta %.4f rad\n",

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/cli.h"
 #include "sequencer/json_writer.h"
 #include "sequencer/library_loader.h"
 #include "sequencer/planner.h"
@@ -21,45 +22,21 @@ namespace {
 using dbhg::core::DataSource;
 namespace seq = dbhg::sequencer;
 
-constexpr char kUsage[] =
+constexpr char kAbout[] =
     "usage: dbhg_plan --behaviors LIB.yaml [--behaviors ADDON.yaml ...] --op OP.yaml\n"
     "                 [--without DATA[,DATA...]] [--json | --dot | --table]\n"
     "       dbhg_plan --behaviors LIB.yaml [...] --list\n"
     "\n"
     "Plans each OP of OP.yaml offline (no bus) with DBHG: viable behaviors, partial-order plan,\n"
     "arbitration, hierarchy and validation.\n"
-    "  --behaviors FILE  a library file (DESIGN.md section 11); repeat for add-ons\n"
-    "  --op FILE         an objectives-plan file (top-level key 'ops')\n"
-    "  --without LIST    data sources not available: position, odometry, sonar, laser,\n"
-    "                    blobfinder, gripper, bumpers (comma separated; repeatable)\n"
-    "  --json            {\"ops\":[{\"name\",\"status\",\"arbiter\",\"behaviors\",\"hierarchy\",\n"
-    "                    \"ordering\",\"links\",\"composite\",\"explanation\",...}]}\n"
-    "  --dot             Graphviz of the hierarchies (render with: dot -Tpng)\n"
-    "  --table           the paper's Table 6: every OP under Both, Laser, Neither, Sonar\n"
-    "                    (with --json: {\"table\":[{\"op\",\"sensors\",\"status\",...}]})\n"
-    "  --list            print the library as loaded, as JSON\n"
-    "Exit status: 0 every OP planned, 1 an OP failed, 2 bad input.\n";
+    "Exit status: 0 every OP planned, 1 an OP failed, 2 bad input.";
 
-[[noreturn]] void BadInput(const std::string& message) {
-  std::cerr << "dbhg_plan: " << message << "\n(run dbhg_plan --help for usage)\n";
-  std::exit(2);
-}
-
-std::vector<DataSource> ParseDataList(const std::string& list) {
-  std::vector<DataSource> out;
-  std::stringstream in(list);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (item.empty()) continue;
-    const auto d = dbhg::core::ParseDataSource(item);
-    if (!d) {
-      BadInput("--without: '" + item +
-               "' is not a data source; valid: position, odometry, sonar, laser, blobfinder, "
-               "gripper, bumpers");
-    }
-    out.push_back(*d);
-  }
-  return out;
+// One item of --without (the option splits its values at commas).
+std::string CheckDataSource(const std::string& item) {
+  if (item.empty() || dbhg::core::ParseDataSource(item)) return "";
+  return "'" + item +
+         "' is not a data source; valid: position, odometry, sonar, laser, blobfinder, gripper, "
+         "bumpers";
 }
 
 std::vector<seq::PlanResult> PlanAll(const seq::Library& library, const std::vector<seq::Op>& ops,
@@ -151,42 +128,38 @@ int PrintTable(const seq::Library& library, const std::vector<seq::Op>& ops, boo
 int main(int argc, char** argv) {
   std::vector<std::string> library_paths;
   std::string op_path;
-  std::vector<DataSource> without;
+  std::vector<std::string> without_lists;
   bool json = false, dot = false, list = false, table = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) BadInput(std::string(name) + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      std::cout << kUsage;
-      return 0;
-    } else if (arg == "--behaviors") {
-      library_paths.push_back(value("--behaviors"));
-    } else if (arg == "--op") {
-      if (!op_path.empty()) BadInput("--op given twice");
-      op_path = value("--op");
-    } else if (arg == "--without") {
-      for (auto d : ParseDataList(value("--without"))) without.push_back(d);
-    } else if (arg == "--json") {
-      json = true;
-    } else if (arg == "--dot") {
-      dot = true;
-    } else if (arg == "--list") {
-      list = true;
-    } else if (arg == "--table") {
-      table = true;
-    } else {
-      BadInput("unknown argument '" + arg +
-               "'; valid: --behaviors, --op, --without, --json, --dot, --table, --list, --help");
-    }
+  dbhg::cli::Program program("dbhg_plan", kAbout);
+  CLI::App& app = program.app();
+  app.add_option("--behaviors", library_paths,
+                 "a library file (DESIGN.md section 11); repeat for add-ons")
+      ->allow_extra_args(false);
+  app.add_option("--op", op_path, "an objectives-plan file (top-level key 'ops')");
+  app.add_option("--without", without_lists,
+                 "data sources not available: position, odometry, sonar, laser, blobfinder, "
+                 "gripper, bumpers (comma separated; repeatable)")
+      ->allow_extra_args(false)
+      ->delimiter(',')
+      ->check(CLI::Validator(CheckDataSource, "DATA[,DATA...]"));
+  app.add_flag("--json", json,
+               "{\"ops\":[{\"name\",\"status\",\"arbiter\",\"behaviors\",\"hierarchy\",\"ordering\","
+               "\"links\",\"composite\",\"explanation\",...}]}");
+  app.add_flag("--dot", dot, "Graphviz of the hierarchies (render with: dot -Tpng)");
+  app.add_flag("--table", table,
+               "the paper's Table 6: every OP under Both, Laser, Neither, Sonar (with --json: "
+               "{\"table\":[{\"op\",\"sensors\",\"status\",...}]})");
+  app.add_flag("--list", list, "print the library as loaded, as JSON");
+  if (auto rc = program.Parse(argc, argv)) return *rc;
+  std::vector<DataSource> without;
+  for (const auto& item : without_lists) {
+    if (!item.empty()) without.push_back(*dbhg::core::ParseDataSource(item));
   }
-  if (library_paths.empty()) BadInput("--behaviors LIB.yaml is required");
-  if (json && dot) BadInput("--json and --dot cannot be combined");
-  if (table && dot) BadInput("--table and --dot cannot be combined");
-  if (table && !without.empty()) BadInput("--table chooses the sensors itself; drop --without");
-  if (!list && op_path.empty()) BadInput("--op OP.yaml is required (or --list)");
+  if (library_paths.empty()) program.Fail("--behaviors LIB.yaml is required");
+  if (json && dot) program.Fail("--json and --dot cannot be combined");
+  if (table && dot) program.Fail("--table and --dot cannot be combined");
+  if (table && !without.empty()) program.Fail("--table chooses the sensors itself; drop --without");
+  if (!list && op_path.empty()) program.Fail("--op OP.yaml is required (or --list)");
 
   seq::Library library;
   std::vector<seq::Op> ops;

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "common/cli.h"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/lcm_log.h"
 #include "lcmtypes/bus/lockstep.h"
@@ -36,7 +37,7 @@ using dbhg::sequencer::ExecutiveOptions;
 volatile std::sig_atomic_t g_stop = 0;
 void OnSignal(int /*signal*/) { g_stop = 1; }
 
-constexpr char kUsage[] =
+constexpr char kAbout[] =
     "usage: dbhg_sequencer --behaviors LIB.yaml [--behaviors ADDON.yaml ...]\n"
     "                      [--script EVENTS.yaml | --replay BUS.lcmlog] [--lcm-url URL]\n"
     "                      [--resend-ms N]\n"
@@ -46,41 +47,10 @@ constexpr char kUsage[] =
     "The DBHG Behavior Executive. Live (no --script): reads DBHG_OP, P2AT_POWER, UBF_STATUS;\n"
     "sends UBF_HIERARCHY, P2AT_DEVICE_CMD, DBHG_STATUS; logs its decisions as JSON lines on\n"
     "stdout. With --script: runs the same executive over the script's timeline, no bus, and\n"
-    "prints the dispatch log (format: docs/EXECUTIVE.md).\n"
-    "  --behaviors FILE        behavior library; repeat for add-ons (required)\n"
-    "  --script FILE           run a script instead of the bus\n"
-    "  --replay LOG            feed a recorded run's inputs (DBHG_OP, UBF_STATUS, P2AT_POWER,\n"
-    "                          by frame in lockstep) into a fresh executive and check every\n"
-    "                          output against the recorded one: exit 0 \"N outputs reproduced\",\n"
-    "                          1 naming the first divergence (give the run's options, --id-base\n"
-    "                          included, or it is taken from the first recorded id)\n"
-    "  --lcm-url URL           default udpm://239.255.76.67:7667?ttl=0\n"
-    "  --resend-ms N           resend a hierarchy or device command until echoed (default 250)\n"
-    "  --switch-on-timeout-s S a device switched on must publish within S (default 5)\n"
-    "  --status-period-ms N    DBHG_STATUS at least this often (default 1000)\n"
-    "  --keep-on DEVICE        never switch DEVICE off (sonar, laser, camera, gripper, bumpers)\n"
-    "  --lockstep              take part in the simulator's lockstep as `sequencer`: act once\n"
-    "                          per P2AT_FRAME on what arrived since the last, on sim time, and\n"
-    "                          acknowledge on LOCKSTEP_ACK (docs/CONTRACTS.md)\n"
-    "  --id-base N             hierarchy and request ids start at N (+1000 x the first lockstep\n"
-    "                          frame); default: the start time in microseconds (real time), 1\n"
-    "                          (lockstep)\n"
-    "  --quiet                 no log lines on stdout (live only)\n";
+    "prints the dispatch log (format: docs/EXECUTIVE.md).";
 
 [[noreturn]] void BadInput(const std::string& message) {
-  std::cerr << "dbhg_sequencer: " << message << "\n(see dbhg_sequencer --help)\n";
-  std::exit(2);
-}
-
-long ParseLong(const std::string& flag, const std::string& text, long min, long max) {
-  try {
-    std::size_t used = 0;
-    const long value = std::stol(text, &used);
-    if (used == text.size() && value >= min && value <= max) return value;
-  } catch (const std::exception&) {
-  }
-  BadInput(flag + " '" + text + "': expected an integer in [" + std::to_string(min) + ", " +
-           std::to_string(max) + "]");
+  dbhg::cli::Fail("dbhg_sequencer", message);
 }
 
 std::int64_t MonotonicMicros() {
@@ -304,52 +274,62 @@ int Main(int argc, char** argv) {
   std::vector<std::string> libraries;
   std::string script_path;
   std::string replay_path;
-  std::string url = dbhg::bus::kDefaultLcmUrl;
+  std::string url;
   dbhg::sequencer::NodeOptions node_options;
   ExecutiveOptions& options = node_options.executive;
-  std::int64_t& status_period_us = node_options.status_period_us;
   bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) BadInput(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "-h" || arg == "--help") {
-      std::cout << kUsage;
-      return 0;
-    } else if (arg == "--behaviors") {
-      libraries.push_back(value());
-    } else if (arg == "--script") {
-      script_path = value();
-    } else if (arg == "--replay") {
-      replay_path = value();
-    } else if (arg == "--lcm-url") {
-      url = value();
-    } else if (arg == "--resend-ms") {
-      options.resend_period_us = ParseLong(arg, value(), 1, 60'000) * 1000;
-    } else if (arg == "--switch-on-timeout-s") {
-      options.switch_on_timeout_us = ParseLong(arg, value(), 1, 600) * 1'000'000;
-    } else if (arg == "--status-period-ms") {
-      status_period_us = ParseLong(arg, value(), 10, 60'000) * 1000;
-    } else if (arg == "--keep-on") {
-      const std::string name = value();
-      const auto device = dbhg::sequencer::ParseDevice(name);
-      if (!device || !dbhg::sequencer::Switchable(*device)) {
-        BadInput("--keep-on '" + name +
-                 "': valid devices are sonar, laser, camera, gripper, bumpers");
-      }
-      options.keep_on.insert(*device);
-    } else if (arg == "--lockstep") {
-      node_options.lockstep = true;
-    } else if (arg == "--id-base") {
-      node_options.id_base = ParseLong(arg, value(), 1, 4'000'000'000'000'000'000L);
-    } else if (arg == "--quiet") {
-      quiet = true;
-    } else {
-      BadInput("unknown argument '" + arg + "'");
-    }
-  }
+  std::int64_t resend_ms = options.resend_period_us / 1000;
+  std::int64_t switch_on_timeout_s = options.switch_on_timeout_us / 1'000'000;
+  std::int64_t status_period_ms = node_options.status_period_us / 1000;
+  std::vector<std::string> keep_on;
+  std::int64_t id_base = 0;
+
+  dbhg::cli::Program program("dbhg_sequencer", kAbout);
+  CLI::App& app = program.app();
+  app.add_option("--behaviors", libraries, "behavior library; repeat for add-ons (required)")
+      ->allow_extra_args(false);
+  app.add_option("--script", script_path, "run a script instead of the bus");
+  app.add_option("--replay", replay_path,
+                 "feed a recorded run's inputs (DBHG_OP, UBF_STATUS, P2AT_POWER, by frame in "
+                 "lockstep) into a fresh executive and check every output against the recorded "
+                 "one: exit 0 \"N outputs reproduced\", 1 naming the first divergence (give the "
+                 "run's options, --id-base included, or it is taken from the first recorded id)");
+  program.AddLcmUrl(&url);
+  app.add_option("--resend-ms", resend_ms,
+                 "resend a hierarchy or device command until echoed (default 250)")
+      ->check(dbhg::cli::Integer(1, 60'000));
+  app.add_option("--switch-on-timeout-s", switch_on_timeout_s,
+                 "a device switched on must publish within S (default 5)")
+      ->check(dbhg::cli::Integer(1, 600));
+  app.add_option("--status-period-ms", status_period_ms,
+                 "DBHG_STATUS at least this often (default 1000)")
+      ->check(dbhg::cli::Integer(10, 60'000));
+  app.add_option("--keep-on", keep_on,
+                 "never switch DEVICE off (sonar, laser, camera, gripper, bumpers); repeatable")
+      ->allow_extra_args(false)
+      ->check(CLI::Validator(
+          [](const std::string& name) -> std::string {
+            const auto device = dbhg::sequencer::ParseDevice(name);
+            if (device && dbhg::sequencer::Switchable(*device)) return "";
+            return "'" + name + "': valid devices are sonar, laser, camera, gripper, bumpers";
+          },
+          "DEVICE"));
+  app.add_flag("--lockstep", node_options.lockstep,
+               "take part in the simulator's lockstep as `sequencer`: act once per P2AT_FRAME "
+               "on what arrived since the last, on sim time, and acknowledge on LOCKSTEP_ACK "
+               "(docs/CONTRACTS.md)");
+  CLI::Option* id_base_option =
+      app.add_option("--id-base", id_base,
+                     "hierarchy and request ids start at N (+1000 x the first lockstep frame); "
+                     "default: the start time in microseconds (real time), 1 (lockstep)")
+          ->check(dbhg::cli::Integer(1, 4'000'000'000'000'000'000LL));
+  app.add_flag("--quiet", quiet, "no log lines on stdout (live only)");
+  if (auto rc = program.Parse(argc, argv)) return *rc;
+  options.resend_period_us = resend_ms * 1000;
+  options.switch_on_timeout_us = switch_on_timeout_s * 1'000'000;
+  node_options.status_period_us = status_period_ms * 1000;
+  for (const auto& name : keep_on) options.keep_on.insert(*dbhg::sequencer::ParseDevice(name));
+  if (*id_base_option) node_options.id_base = id_base;
   if (libraries.empty()) BadInput("--behaviors LIB.yaml is required");
 
   dbhg::sequencer::Library library;

@@ -29,16 +29,16 @@ set_tests_properties(core.zero_allocation PROPERTIES
 
 # Benchmarks (tools/bench runs them from a Release build; not ctest tests).
 add_executable(bench_controller bench_controller.cc)
-target_link_libraries(bench_controller PRIVATE dbhg::controller dbhg::behaviors)
+target_link_libraries(bench_controller PRIVATE dbhg::controller dbhg::behaviors dbhg::cli)
 dbhg_target_warnings(bench_controller)
 
 add_executable(bench_lcm bench_lcm.cc)
-target_link_libraries(bench_lcm PRIVATE dbhg::controller)
+target_link_libraries(bench_lcm PRIVATE dbhg::controller dbhg::cli)
 target_compile_definitions(bench_lcm PRIVATE DBHG_UBF_CONTROLLER="$<TARGET_FILE:ubf_controller>")
 add_dependencies(bench_lcm ubf_controller)
 dbhg_target_warnings(bench_lcm)
 
 # bench_rt: the real-time loop at 1 ms under stress-ng, without and with SCHED_FIFO.
 add_executable(bench_rt bench_rt.cc)
-target_link_libraries(bench_rt PRIVATE dbhg::controller dbhg::behaviors Threads::Threads)
+target_link_libraries(bench_rt PRIVATE dbhg::controller dbhg::behaviors dbhg::cli Threads::Threads)
 dbhg_target_warnings(bench_rt)

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "behaviors/registry.h"
+#include "common/cli.h"
 #include "core/controller/controller.h"
 #include "core/controller/convert.h"
 #include "core/hierarchy.h"
@@ -249,21 +250,13 @@ dbhg::core::HierarchyDescription RealFindGet(std::int64_t id) {
 
 int main(int argc, char** argv) {
   int ticks = 50'000;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--ticks") == 0 && i + 1 < argc) {
-      ticks = std::atoi(argv[++i]);
-    } else if (std::strcmp(argv[i], "--help") == 0) {
-      std::puts("usage: bench_controller [--ticks N]  (N >= 1000, default 50000)");
-      return 0;
-    } else {
-      std::fprintf(stderr, "bench_controller: unknown option '%s' (see --help)\n", argv[i]);
-      return 2;
-    }
-  }
-  if (ticks < 1000) {
-    std::fprintf(stderr, "bench_controller: --ticks must be >= 1000\n");
-    return 2;
-  }
+  dbhg::cli::Program program("bench_controller",
+                             "usage: bench_controller [--ticks N]\n"
+                             "The controller's tick on the Find/Get hierarchy, and a trivial tree.");
+  program.app()
+      .add_option("--ticks", ticks, "ticks to measure (>= 1000, default 50000)")
+      ->check(dbhg::cli::Integer(1000, 1'000'000'000));
+  if (auto rc = program.Parse(argc, argv)) return *rc;
 
   auto registry = std::make_unique<dbhg::core::Registry>();
   if (!dbhg::behaviors::RegisterAll(registry.get())) {

@@ -22,6 +22,7 @@
 #include <sched.h>
 #include <unistd.h>
 
+#include "common/cli.h"
 #include "core/controller/convert.h"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
@@ -39,10 +40,7 @@ double Percentile(std::vector<double> v, double q) {
   return v[k];
 }
 
-[[noreturn]] void Bad(const char* message) {
-  std::fprintf(stderr, "bench_lcm: %s (see --help)\n", message);
-  std::exit(2);
-}
+[[noreturn]] void Bad(const std::string& message) { dbhg::cli::Fail("bench_lcm", message); }
 
 volatile std::sig_atomic_t g_echo_stop = 0;
 
@@ -96,44 +94,27 @@ int RunEcho(const std::string& url, bool rt) {
 
 int main(int argc, char** argv) {
   std::string controller_path = DBHG_UBF_CONTROLLER;
-  std::string url = "udpm://239.255.76.67:7667?ttl=0";
+  std::string url;
   int frames = 5000;
   int blocks = 5;
   bool rt = false;
   bool echo_mode = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help") {
-      std::puts(
-          "usage: bench_lcm [--controller PATH] [--frames N (>= 100, default 5000 each)]\n"
-          "                 [--blocks B (default 5)] [--lcm-url URL] [--rt]\n"
-          "Times sensor frame to P2AT_CMD from ubf_controller --lockstep and from a bare echo,\n"
-          "in B alternating blocks each. Run it inside tools/netns-run.");
-      return 0;
-    }
-    if (a == "--rt") {
-      rt = true;
-      continue;
-    }
-    if (a == "--echo") {
-      echo_mode = true;
-      continue;
-    }
-    if (i + 1 >= argc) Bad("an option needs a value");
-    if (a == "--controller") {
-      controller_path = argv[++i];
-    } else if (a == "--frames") {
-      frames = std::atoi(argv[++i]);
-      if (frames < 100) Bad("--frames must be >= 100");
-    } else if (a == "--blocks") {
-      blocks = std::atoi(argv[++i]);
-      if (blocks < 1 || blocks > 100) Bad("--blocks must be within 1..100");
-    } else if (a == "--lcm-url") {
-      url = argv[++i];
-    } else {
-      Bad("unknown option");
-    }
-  }
+  dbhg::cli::Program program(
+      "bench_lcm",
+      "usage: bench_lcm [--controller PATH] [--frames N] [--blocks B] [--lcm-url URL] [--rt]\n"
+      "Times sensor frame to P2AT_CMD from ubf_controller --lockstep and from a bare echo,\n"
+      "in B alternating blocks each. Run it inside tools/netns-run.");
+  CLI::App& app = program.app();
+  app.add_option("--controller", controller_path, "the ubf_controller to time");
+  app.add_option("--frames", frames, "frames per block (>= 100, default 5000)")
+      ->check(dbhg::cli::Integer(100, 1'000'000'000));
+  app.add_option("--blocks", blocks, "alternating blocks (1..100, default 5)")
+      ->check(dbhg::cli::Integer(1, 100));
+  program.AddLcmUrl(&url);
+  app.add_flag("--rt", rt, "run SCHED_FIFO (needs CAP_SYS_NICE)");
+  app.add_flag("--echo", echo_mode, "be the bare echo (the benchmark starts itself so)")
+      ->group("");
+  if (auto rc = program.Parse(argc, argv)) return *rc;
   if (echo_mode) return RunEcho(url, rt);
   if (std::getenv("DBHG_NETNS") == nullptr) {
     std::fprintf(stderr, "bench_lcm: run me inside tools/netns-run (DBHG_NETNS is not set)\n");

@@ -24,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/cli.h"
 #include "behaviors/registry.h"
 #include "core/controller/controller_node.h"
 #include "lcmtypes/bus/bus.h"
@@ -31,10 +32,7 @@
 
 namespace {
 
-[[noreturn]] void Bad(const std::string& what) {
-  std::fprintf(stderr, "bench_rt: %s (see --help)\n", what.c_str());
-  std::exit(2);
-}
+[[noreturn]] void Bad(const std::string& what) { dbhg::cli::Fail("bench_rt", what); }
 
 struct Figures {
   std::uint64_t ticks = 0;
@@ -113,39 +111,26 @@ int main(int argc, char** argv) {
   int rt_priority = 50;
   bool stress = true;
   std::string only;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::puts(
-          "usage: bench_rt [--ticks N (default 100000)] [--period-us P (default 1000)]\n"
-          "                [--rt-priority N (default 50)] [--no-stress] [--only plain|rt]\n"
-          "The controller's real-time loop under `stress-ng --cpu 2`, without and with\n"
-          "SCHED_FIFO: tick lateness p50/p99/max and deadline misses. Run it inside\n"
-          "tools/netns-run.");
-      return 0;
-    }
-    if (a == "--no-stress") {
-      stress = false;
-      continue;
-    }
-    if (i + 1 >= argc) Bad(a + " needs a value");
-    const char* v = argv[++i];
-    if (a == "--ticks") {
-      ticks = std::atol(v);
-      if (ticks < 1000) Bad("--ticks must be >= 1000");
-    } else if (a == "--period-us") {
-      period_us = std::atol(v);
-      if (period_us < 100 || period_us > 1'000'000) Bad("--period-us must be within 100..1e6");
-    } else if (a == "--rt-priority") {
-      rt_priority = std::atoi(v);
-      if (rt_priority < 1 || rt_priority > 99) Bad("--rt-priority must be within 1..99");
-    } else if (a == "--only") {
-      only = v;
-      if (only != "plain" && only != "rt") Bad("--only: plain or rt");
-    } else {
-      Bad("unknown argument '" + a + "'");
-    }
-  }
+  bool no_stress = false;
+  dbhg::cli::Program program(
+      "bench_rt",
+      "usage: bench_rt [--ticks N] [--period-us P] [--rt-priority N] [--no-stress]\n"
+      "                [--only plain|rt]\n"
+      "The controller's real-time loop under `stress-ng --cpu 2`, without and with\n"
+      "SCHED_FIFO: tick lateness p50/p99/max and deadline misses. Run it inside\n"
+      "tools/netns-run.");
+  CLI::App& app = program.app();
+  app.add_option("--ticks", ticks, "ticks per run (>= 1000, default 100000)")
+      ->check(dbhg::cli::Integer(1000, 1'000'000'000));
+  app.add_option("--period-us", period_us, "tick period (100..1e6, default 1000)")
+      ->check(dbhg::cli::Integer(100, 1'000'000));
+  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority (1..99, default 50)")
+      ->check(dbhg::cli::Integer(1, 99));
+  app.add_flag("--no-stress", no_stress, "no stress-ng load");
+  app.add_option("--only", only, "run only the plain or the rt loop")
+      ->check(CLI::IsMember({"plain", "rt"}));
+  if (auto rc = program.Parse(argc, argv)) return *rc;
+  stress = !no_stress;
   if (std::getenv("DBHG_NETNS") == nullptr) Bad("run me inside tools/netns-run");
   auto registry = std::make_unique<dbhg::core::Registry>();
   if (!dbhg::behaviors::RegisterAll(registry.get())) Bad("RegisterAll failed");

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "common/cli.h"
 #include "test/integration/stack.h"
 
 namespace {
@@ -26,35 +27,7 @@ using dbhg::integration::Stack;
 using dbhg::integration::StackOptions;
 using dbhg::integration::WallNowS;
 
-void Usage(std::FILE* f) {
-  std::fprintf(f,
-               "usage: bench_stack [--runs N] [--sim-s S] [--strategy S] [--seed N] [--out DIR]\n"
-               "  --runs N      runs, the figure is their median (default 3)\n"
-               "  --sim-s S     simulated seconds per run (default 150)\n"
-               "  --strategy S  the deliberator's strategy (default none)\n"
-               "  --seed N      the simulator's seed of the first run, +1 per run (default 1)\n"
-               "  --out DIR     keep logs and the recorder's files there (default: a scratch\n"
-               "                directory, removed after a successful run, kept after a failure)\n"
-               "Runs inside tools/netns-run. Executables: this build's, or those under\n"
-               "$DBHG_BUILD_DIR. Last stdout line: {\"stack_realtime_factor\": X}\n");
-}
-
-[[noreturn]] void Bad(const std::string& what) {
-  std::fprintf(stderr, "bench_stack: %s\n", what.c_str());
-  Usage(stderr);
-  std::exit(2);
-}
-
-double ParseNumber(const std::string& flag, const char* text, double min, double max) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !(v >= min && v <= max)) {
-    std::ostringstream what;
-    what << flag << ": expected a number in [" << min << ", " << max << "], got '" << text << "'";
-    Bad(what.str());
-  }
-  return v;
-}
+[[noreturn]] void Bad(const std::string& what) { dbhg::cli::Fail("bench_stack", what); }
 
 }  // namespace
 
@@ -64,30 +37,24 @@ int main(int argc, char** argv) {
   std::string strategy = "none";
   int seed = 1;
   std::string out;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (a == "-h" || a == "--help") {
-      Usage(stdout);
-      return 0;
-    } else if (a == "--runs" && has_value) {
-      runs = static_cast<int>(ParseNumber(a, argv[++i], 1, 100));
-    } else if (a == "--sim-s" && has_value) {
-      sim_s = ParseNumber(a, argv[++i], 1, 3600);
-    } else if (a == "--strategy" && has_value) {
-      strategy = argv[++i];
-      if (strategy != "none" && strategy != "strict" && strategy != "lenient" &&
-          strategy != "predictive") {
-        Bad("--strategy: one of none, strict, lenient, predictive; got '" + strategy + "'");
-      }
-    } else if (a == "--seed" && has_value) {
-      seed = static_cast<int>(ParseNumber(a, argv[++i], 0, 1e9));
-    } else if (a == "--out" && has_value) {
-      out = argv[++i];
-    } else {
-      Bad("unknown or incomplete argument '" + a + "'");
-    }
-  }
+  dbhg::cli::Program program(
+      "bench_stack",
+      "usage: bench_stack [--runs N] [--sim-s S] [--strategy S] [--seed N] [--out DIR]\n"
+      "Runs inside tools/netns-run. Executables: this build's, or those under\n"
+      "$DBHG_BUILD_DIR. Last stdout line: {\"stack_realtime_factor\": X}");
+  CLI::App& app = program.app();
+  app.add_option("--runs", runs, "runs, the figure is their median (default 3)")
+      ->check(dbhg::cli::Integer(1, 100));
+  app.add_option("--sim-s", sim_s, "simulated seconds per run (default 150)")
+      ->check(dbhg::cli::Number(1, 3600));
+  app.add_option("--strategy", strategy, "the deliberator's strategy (default none)")
+      ->check(CLI::IsMember({"none", "strict", "lenient", "predictive"}));
+  app.add_option("--seed", seed, "the simulator's seed of the first run, +1 per run (default 1)")
+      ->check(dbhg::cli::Integer(0, 1'000'000'000));
+  app.add_option("--out", out,
+                 "keep logs and the recorder's files there (default: a scratch directory, "
+                 "removed after a successful run, kept after a failure)");
+  if (auto rc = program.Parse(argc, argv)) return *rc;
   const bool scratch = out.empty();
   if (scratch) {
     char tmpl[] = "/tmp/bench_stack.XXXXXX";

@@ -21,7 +21,7 @@ catch_discover_tests(sequencer_tests PROPERTIES LABELS sequencer)
 
 # The plan benchmark (tools/bench --only plan runs it): last stdout line is the JSON figures.
 add_executable(bench_plan bench_plan.cc)
-target_link_libraries(bench_plan PRIVATE dbhg::sequencer)
+target_link_libraries(bench_plan PRIVATE dbhg::sequencer dbhg::cli)
 target_include_directories(bench_plan PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(bench_plan PRIVATE
   DBHG_SEQ_FIXTURES="${DBHG_FIXTURES_DIR}/sequencer")

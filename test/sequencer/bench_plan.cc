@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "common/cli.h"
 #include "sequencer/library_loader.h"
 #include "sequencer/planner.h"
 #include "test/sequencer/generated_library.h"
@@ -76,19 +77,15 @@ int main(int argc, char** argv) {
   std::string library_path = std::string(DBHG_SEQ_FIXTURES) + "/paper_lib.yaml";
   std::string ops_path = std::string(DBHG_SEQ_FIXTURES) + "/table5.yaml";
   std::string plot_path;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--help") {
-      std::cout << "usage: bench_plan [--behaviors LIB.yaml] [--op OPS.yaml] [--plot PATH.png]\n"
-                   "Prints the plan figures as JSON on the last line.\n";
-      return 0;
-    } else if ((arg == "--behaviors" || arg == "--op" || arg == "--plot") && i + 1 < argc) {
-      (arg == "--behaviors" ? library_path : arg == "--op" ? ops_path : plot_path) = argv[++i];
-    } else {
-      std::cerr << "bench_plan: bad argument '" << arg << "' (see --help)\n";
-      return 2;
-    }
-  }
+  dbhg::cli::Program program("bench_plan",
+                             "usage: bench_plan [--behaviors LIB.yaml] [--op OPS.yaml] "
+                             "[--plot PATH.png]\n"
+                             "Prints the plan figures as JSON on the last line.");
+  CLI::App& app = program.app();
+  app.add_option("--behaviors", library_path, "the library (default: the paper's)");
+  app.add_option("--op", ops_path, "the OPs (default: Table 5)");
+  app.add_option("--plot", plot_path, "draw the scaling curve there");
+  if (auto rc = program.Parse(argc, argv)) return *rc;
 
   seq::Library library;
   std::vector<seq::Op> ops;

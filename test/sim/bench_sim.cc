@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "lcmtypes/bus/bus.h"
+#include "common/cli.h"
 #include "sim_ode/simulator.h"
 #include "sim_ode/world.h"
 
@@ -54,35 +55,19 @@ int main(int argc, char** argv) {
   int runs = 5;
   double seconds = 150.0;
   std::string publish_url;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << "Usage: bench_sim [--world W.yaml] [--runs N] [--seconds S] [--lcm-url URL]\n"
-                   "Prints {\"sim_realtime_factor\": median} as its last line.\n";
-      return 0;
-    }
-    if (i + 1 >= argc) {
-      std::cerr << "bench_sim: " << a << " needs a value\n";
-      return 2;
-    }
-    const std::string v = argv[++i];
-    if (a == "--world") {
-      world_path = v;
-    } else if (a == "--runs") {
-      runs = std::atoi(v.c_str());
-    } else if (a == "--seconds") {
-      seconds = std::atof(v.c_str());
-    } else if (a == "--publish" || a == "--lcm-url") {
-      publish_url = v;
-    } else {
-      std::cerr << "bench_sim: unknown argument " << a << "\n";
-      return 2;
-    }
-  }
-  if (runs < 1 || seconds <= 0.0) {
-    std::cerr << "bench_sim: --runs must be >= 1 and --seconds > 0\n";
-    return 2;
-  }
+  dbhg::cli::Program program("bench_sim",
+                             "usage: bench_sim [--world W.yaml] [--runs N] [--seconds S] "
+                             "[--lcm-url URL]\n"
+                             "Prints {\"sim_realtime_factor\": median} as its last line.");
+  CLI::App& app = program.app();
+  app.add_option("--world", world_path, "the world (default: power.yaml)");
+  app.add_option("--runs", runs, "runs, the figure is their median (default 5)")
+      ->check(dbhg::cli::Integer(1, 1000));
+  app.add_option("--seconds", seconds, "simulated seconds per run (default 150)")
+      ->check(dbhg::cli::Number(0.0, 1e6, /*lo_open=*/true));
+  app.add_option("--lcm-url,--publish", publish_url,
+                 "also publish every frame on this LCM URL (default: no bus)");
+  if (auto rc = program.Parse(argc, argv)) return *rc;
   dbhg::sim::WorldSpec world;
   try {
     world = dbhg::sim::LoadWorld(world_path);

@@ -6,5 +6,5 @@ target_link_libraries(dbhg_bridge PUBLIC dbhg::wire dbhg::lcmtypes dbhg::sim)
 dbhg_target_warnings(dbhg_bridge)
 
 add_executable(p2at_bridge main.cc)
-target_link_libraries(p2at_bridge PRIVATE dbhg_bridge dbhg::bus)
+target_link_libraries(p2at_bridge PRIVATE dbhg_bridge dbhg::bus dbhg::cli)
 dbhg_target_warnings(p2at_bridge)

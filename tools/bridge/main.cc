@@ -36,8 +36,8 @@ using dbhg::sim::RealtimeUs;
 std::atomic<bool> g_stop{false};
 void OnSignal(int /*sig*/) { g_stop = true; }
 
-constexpr char kUsage[] =
-    "Usage: p2at_bridge --port DEV [--laser-port DEV] [--baud N] [--laser-baud N]\n"
+constexpr char kAbout[] =
+    "usage: p2at_bridge --port DEV [--laser-port DEV] [--baud N] [--laser-baud N]\n"
     "                   [--laser-readings 181|361] [--laser-power-digout N|none]\n"
     "                   [--start-pose X,Y,THETA] [--cmd-timeout-s S] [--battery-capacity-wh WH]\n"
     "                   [--devices-off DEV[,DEV]] [--connect-timeout-s S] [--duration S]\n"
@@ -47,30 +47,9 @@ constexpr char kUsage[] =
     "telegrams on --laser-port. Publishes P2AT_ODOMETRY, P2AT_SONAR, P2AT_LASER, P2AT_GRIPPER,\n"
     "P2AT_BUMPERS, P2AT_POWER and P2AT_FRAME once per SIP (100 ms) as p2at_sim --realtime does;\n"
     "obeys P2AT_CMD and P2AT_DEVICE_CMD; watches P2AT_BLOBS to report the camera.\n"
-    "  --port DEV              the robot's serial port, e.g. /dev/ttyS0 (required)\n"
-    "  --laser-port DEV        the laser's serial port, e.g. /dev/ttyS1 (none: laser failed)\n"
-    "  --baud N                P2OS line speed (default 9600)\n"
-    "  --laser-baud N          LMS200 speed after start-up: 9600 19200 38400 500000 (38400)\n"
-    "  --laser-readings N      181 (1 deg) or 361 (0.5 deg) beams (default 181)\n"
-    "  --laser-power-digout N  digital output 0-7 that powers the laser (default 0), or none\n"
-    "  --start-pose X,Y,TH     the robot's world pose at start [m, m, rad] (default 0,0,0)\n"
-    "  --cmd-timeout-s S       no P2AT_CMD for S s: the bridge stops the motors (default 0.5;\n"
-    "                          the firmware's own watchdog is 2 s)\n"
-    "  --battery-capacity-wh WH  reported capacity (default 259: three 12 V 7.2 Ah)\n"
-    "  --devices-off LIST      devices off at start: sonar laser camera gripper bumpers motors\n"
-    "  --connect-timeout-s S   give up the P2OS handshake after S s (default 10)\n"
-    "  --duration S            stop after S s (default: until SIGINT/SIGTERM)\n"
-    "  --lcm-url URL           default udpm://239.255.76.67:7667?ttl=0\n"
-    "  --quiet                 no progress on stderr\n"
-    "Exit status: 0 done, 1 runtime failure (no robot, lost robot), 2 bad input.\n";
+    "Exit status: 0 done, 1 runtime failure (no robot, lost robot), 2 bad input.";
 
-[[noreturn]] void BadInput(const std::string& what) {
-  dbhg::sim::cli::BadInput("p2at_bridge", what);
-}
-
-double Number(const std::string& flag, const std::string& text) {
-  return dbhg::sim::cli::Number("p2at_bridge", flag, text);
-}
+[[noreturn]] void BadInput(const std::string& what) { dbhg::cli::Fail("p2at_bridge", what); }
 
 struct Args {
   std::string port;
@@ -85,82 +64,93 @@ struct Args {
   BridgeConfig config;
 };
 
-int Baud(const std::string& flag, const std::string& text) {
-  const double b = Number(flag, text);
-  if (!dbhg::wire::SupportedBaud(static_cast<int>(b)) || b != static_cast<int>(b)) {
-    BadInput(flag + ": unsupported speed '" + text + "' (9600 19200 38400 57600 115200 500000)");
+// A line speed the serial port supports.
+std::string CheckBaud(const std::string& text) {
+  if (dbhg::cli::Integer(1, 1'000'000)(text).empty() &&
+      dbhg::wire::SupportedBaud(std::stoi(text))) {
+    return "";
   }
-  return static_cast<int>(b);
+  return "unsupported speed '" + text + "' (9600 19200 38400 57600 115200 500000)";
 }
 
 Args ParseArgs(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) BadInput(flag + " needs a value");
-      return argv[++i];
-    };
-    if (flag == "--help" || flag == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else if (flag == "--port") {
-      a.port = value();
-    } else if (flag == "--laser-port") {
-      a.laser_port = value();
-    } else if (flag == "--baud") {
-      a.baud = Baud(flag, value());
-    } else if (flag == "--laser-baud") {
-      a.laser_baud = Baud(flag, value());
-      if (a.laser_baud == 57600 || a.laser_baud == 115200)
-        BadInput("--laser-baud: the LMS200 offers 9600, 19200, 38400 or 500000");
-    } else if (flag == "--laser-readings") {
-      const double n = Number(flag, value());
-      if (n != 181.0 && n != 361.0) BadInput("--laser-readings must be 181 or 361");
-      a.laser_readings = static_cast<int>(n);
-    } else if (flag == "--laser-power-digout") {
-      const std::string v = value();
-      if (v == "none") {
-        a.config.laser_digout = -1;
-      } else {
-        const double n = Number(flag, v);
-        if (n < 0 || n > 7 || n != static_cast<int>(n))
-          BadInput("--laser-power-digout expects 0..7 or none, got '" + v + "'");
-        a.config.laser_digout = static_cast<int>(n);
-      }
-    } else if (flag == "--start-pose") {
-      std::stringstream in(value());
-      std::string part;
-      std::vector<double> v;
-      while (std::getline(in, part, ',')) v.push_back(Number(flag, part));
-      if (v.size() != 3) BadInput("--start-pose expects X,Y,THETA");
-      a.config.start_x_m = v[0];
-      a.config.start_y_m = v[1];
-      a.config.start_theta_rad = v[2];
-    } else if (flag == "--cmd-timeout-s") {
-      a.config.cmd_timeout_s = Number(flag, value());
-      if (a.config.cmd_timeout_s <= 0.0 || a.config.cmd_timeout_s >= 2.0)
-        BadInput("--cmd-timeout-s must be > 0 and below the firmware's 2 s");
-    } else if (flag == "--battery-capacity-wh") {
-      a.config.capacity_wh = Number(flag, value());
-      if (a.config.capacity_wh <= 0.0) BadInput("--battery-capacity-wh must be > 0");
-    } else if (flag == "--devices-off") {
-      const auto off = dbhg::sim::cli::SwitchableDevices("p2at_bridge", flag, value());
-      for (int d = 0; d < dbhg::sim::kDeviceCount; ++d) {
-        if (off[d]) a.config.initially_on[d] = false;
-      }
-    } else if (flag == "--connect-timeout-s") {
-      a.connect_timeout_s = Number(flag, value());
-      if (a.connect_timeout_s <= 0.0) BadInput("--connect-timeout-s must be > 0");
-    } else if (flag == "--duration") {
-      a.duration_s = Number(flag, value());
-      if (a.duration_s <= 0.0) BadInput("--duration must be > 0 seconds");
-    } else if (flag == "--lcm-url") {
-      a.lcm_url = value();
-    } else if (flag == "--quiet") {
-      a.quiet = true;
-    } else {
-      BadInput("unknown argument '" + flag + "'");
+  std::string digout, start_pose, devices_off;
+  dbhg::cli::Program program("p2at_bridge", kAbout);
+  CLI::App& app = program.app();
+  const auto positive = dbhg::cli::Number(0.0, 1e12, /*lo_open=*/true);
+  app.add_option("--port", a.port, "the robot's serial port, e.g. /dev/ttyS0 (required)");
+  app.add_option("--laser-port", a.laser_port,
+                 "the laser's serial port, e.g. /dev/ttyS1 (none: laser failed)");
+  app.add_option("--baud", a.baud, "P2OS line speed (default 9600)")
+      ->check(CLI::Validator(CheckBaud, "N"));
+  app.add_option("--laser-baud", a.laser_baud,
+                 "LMS200 speed after start-up: 9600 19200 38400 500000 (38400)")
+      ->check(CLI::Validator(CheckBaud, "N"))
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            return v == "57600" || v == "115200" ? "the LMS200 offers 9600, 19200, 38400 or 500000"
+                                                 : "";
+          },
+          ""));
+  app.add_option("--laser-readings", a.laser_readings,
+                 "181 (1 deg) or 361 (0.5 deg) beams (default 181)")
+      ->check(CLI::IsMember({181, 361}));
+  app.add_option("--laser-power-digout", digout,
+                 "digital output 0-7 that powers the laser (default 0), or none")
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            return v == "none" || dbhg::cli::Integer(0, 7)(v).empty()
+                       ? ""
+                       : "expects 0..7 or none, got '" + v + "'";
+          },
+          "N|none"));
+  app.add_option("--start-pose", start_pose,
+                 "the robot's world pose at start [m, m, rad] (default 0,0,0)")
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            std::stringstream in(v);
+            std::string part;
+            int n = 0;
+            while (std::getline(in, part, ',')) {
+              if (!dbhg::cli::Number(-1e12, 1e12)(part).empty()) return "expects X,Y,THETA";
+              ++n;
+            }
+            return n == 3 ? "" : "expects X,Y,THETA";
+          },
+          "X,Y,TH"));
+  app.add_option("--cmd-timeout-s", a.config.cmd_timeout_s,
+                 "no P2AT_CMD for S s: the bridge stops the motors (default 0.5; the firmware's "
+                 "own watchdog is 2 s, and S stays below it)")
+      ->check(dbhg::cli::Number(0.0, 2.0, /*lo_open=*/true, /*hi_open=*/true));
+  app.add_option("--battery-capacity-wh", a.config.capacity_wh,
+                 "reported capacity (default 259: three 12 V 7.2 Ah)")
+      ->check(positive);
+  app.add_option("--devices-off", devices_off,
+                 "devices off at start: sonar laser camera gripper bumpers motors");
+  app.add_option("--connect-timeout-s", a.connect_timeout_s,
+                 "give up the P2OS handshake after S s (default 10)")
+      ->check(positive);
+  app.add_option("--duration", a.duration_s, "stop after S s (default: until SIGINT/SIGTERM)")
+      ->check(positive);
+  program.AddLcmUrl(&a.lcm_url);
+  app.add_flag("--quiet", a.quiet, "no progress on stderr");
+  if (auto rc = program.Parse(argc, argv)) std::exit(*rc);
+
+  if (!digout.empty()) a.config.laser_digout = digout == "none" ? -1 : std::stoi(digout);
+  if (!start_pose.empty()) {
+    std::stringstream in(start_pose);
+    std::string part;
+    std::vector<double> v;
+    while (std::getline(in, part, ',')) v.push_back(std::stod(part));
+    a.config.start_x_m = v[0];
+    a.config.start_y_m = v[1];
+    a.config.start_theta_rad = v[2];
+  }
+  if (!devices_off.empty()) {
+    const auto off = dbhg::sim::cli::SwitchableDevices("p2at_bridge", "--devices-off", devices_off);
+    for (int d = 0; d < dbhg::sim::kDeviceCount; ++d) {
+      if (off[d]) a.config.initially_on[d] = false;
     }
   }
   if (a.port.empty()) BadInput("--port DEV is required");

@@ -13,5 +13,5 @@ target_link_libraries(dbhg_deliberator_lib PUBLIC dbhg::objectives yaml-cpp)
 dbhg_target_warnings(dbhg_deliberator_lib)
 
 add_executable(dbhg_deliberator main.cc)
-target_link_libraries(dbhg_deliberator PRIVATE dbhg::deliberator dbhg::bus)
+target_link_libraries(dbhg_deliberator PRIVATE dbhg::deliberator dbhg::bus dbhg::cli)
 dbhg_target_warnings(dbhg_deliberator)

@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "dbhg/device_t.hpp"
+#include "common/cli.h"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/lockstep.h"
 #include "tools/deliberator/mission.h"
@@ -34,7 +35,7 @@ namespace {
 volatile std::sig_atomic_t g_signal = 0;
 void OnSignal(int sig) { g_signal = sig; }
 
-constexpr char kUsage[] =
+constexpr char kAbout[] =
     "usage: dbhg_deliberator --plan PLAN.yaml --strategy none|strict|lenient|predictive\n"
     "                        [--lcm-url URL] [--json-summary PATH] [--op-id-base N]\n"
     "                        [--max-wall-s S] [--lockstep] [--state-file PATH]\n"
@@ -47,45 +48,14 @@ constexpr char kUsage[] =
     "for each to complete; after a failure it decides again (never resending the same OP while\n"
     "the resources are unchanged) or reports the mission failed. Progress: one key=value line per\n"
     "event on stdout.\n"
-    "\n"
-    "  --plan PATH          plan file (DESIGN.md section 11 OPs plus a `deliberator:` section)\n"
-    "  --strategy NAME      none: all sensors; strict: sonar only; lenient: both until 15 % "
-    "charge\n"
-    "                       (applied by the sequencer); predictive: the power MDP's policy\n"
-    "  --lcm-url URL        LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
-    "  --json-summary PATH  write the machine-readable summary there at the end\n"
-    "  --op-id-base N       op_ids start at N (+1000 x the first frame in lockstep; default:\n"
-    "                       from the wall clock in real time, 1 in lockstep)\n"
-    "  --lockstep           take part in the simulator's lockstep as `deliberator`: act once\n"
-    "                       per P2AT_FRAME, timers on sim time, acknowledge on LOCKSTEP_ACK\n"
-    "  --max-wall-s S       give up after S seconds of wall time (default: no limit)\n"
-    "  --state-file PATH    keep where the mission stands in PATH (rewritten as it changes); a\n"
-    "                       deliberator started with an existing PATH takes the mission up\n"
-    "                       there (after a crash: no delivered target is repeated)\n"
-    "  --print-policy       solve the predictive MDP offline, print its policy, exit (no bus)\n"
-    "  --capacity-wh WH     battery capacity for --print-policy (default: the plan's)\n"
-    "  --objective NAME     objective for --print-policy (default: the plan's)\n"
-    "  --json               with --print-policy: the policy as JSON\n"
-    "Exit: 0 mission complete, 1 mission failed, 2 bad input.\n";
+    "Exit: 0 mission complete, 1 mission failed, 2 bad input.";
 
-[[noreturn]] void BadInput(const std::string& message) {
-  std::cerr << "dbhg_deliberator: " << message << "\n(--help for usage)\n";
-  std::exit(2);
-}
-
-double ParseNumber(const std::string& flag, const char* text) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !(v == v)) {
-    BadInput(flag + ": expected a number, got '" + text + "'");
-  }
-  return v;
-}
+[[noreturn]] void BadInput(const std::string& message) { cli::Fail("dbhg_deliberator", message); }
 
 struct Options {
   std::string plan;
   std::string strategy;
-  std::string lcm_url = bus::kDefaultLcmUrl;
+  std::string lcm_url;
   std::string json_summary;
   std::string state_file;
   std::optional<std::int64_t> op_id_base;
@@ -99,51 +69,43 @@ struct Options {
 
 Options ParseArgs(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) BadInput(arg + ": missing value");
-      return argv[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else if (arg == "--plan") {
-      o.plan = value();
-    } else if (arg == "--strategy") {
-      o.strategy = value();
-    } else if (arg == "--lcm-url") {
-      o.lcm_url = value();
-    } else if (arg == "--json-summary") {
-      o.json_summary = value();
-    } else if (arg == "--op-id-base") {
-      const double v = ParseNumber(arg, value());
-      if (v < 1 || v > 9e15) BadInput("--op-id-base: must be in [1, 9e15]");
-      o.op_id_base = static_cast<std::int64_t>(v);
-    } else if (arg == "--max-wall-s") {
-      o.max_wall_s = ParseNumber(arg, value());
-      if (o.max_wall_s < 0) BadInput("--max-wall-s: must be >= 0");
-    } else if (arg == "--state-file") {
-      o.state_file = value();
-    } else if (arg == "--lockstep") {
-      o.lockstep = true;
-    } else if (arg == "--print-policy") {
-      o.print_policy = true;
-    } else if (arg == "--capacity-wh") {
-      o.capacity_wh = ParseNumber(arg, value());
-      if (o.capacity_wh <= 0) BadInput("--capacity-wh: must be > 0");
-    } else if (arg == "--objective") {
-      o.objective = value();
-      if (o.objective != "charge" && o.objective != "spudd_costs") {
-        BadInput("--objective: unknown objective '" + o.objective +
-                 "'; valid: charge, spudd_costs");
-      }
-    } else if (arg == "--json") {
-      o.json = true;
-    } else {
-      BadInput("unknown argument '" + arg + "'");
-    }
-  }
+  std::int64_t op_id_base = 0;
+  cli::Program program("dbhg_deliberator", kAbout);
+  CLI::App& app = program.app();
+  app.add_option("--plan", o.plan,
+                 "plan file (DESIGN.md section 11 OPs plus a `deliberator:` section)");
+  app.add_option("--strategy", o.strategy,
+                 "none: all sensors; strict: sonar only; lenient: both until 15 % charge "
+                 "(applied by the sequencer); predictive: the power MDP's policy");
+  program.AddLcmUrl(&o.lcm_url);
+  app.add_option("--json-summary", o.json_summary,
+                 "write the machine-readable summary there at the end");
+  CLI::Option* id_base =
+      app.add_option("--op-id-base", op_id_base,
+                     "op_ids start at N (+1000 x the first frame in lockstep; default: from the "
+                     "wall clock in real time, 1 in lockstep)")
+          ->check(cli::Integer(1, 9'000'000'000'000'000LL));
+  app.add_flag("--lockstep", o.lockstep,
+               "take part in the simulator's lockstep as `deliberator`: act once per "
+               "P2AT_FRAME, timers on sim time, acknowledge on LOCKSTEP_ACK");
+  app.add_option("--max-wall-s", o.max_wall_s,
+                 "give up after S seconds of wall time (default: no limit)")
+      ->check(cli::Number(0.0, 1e12));
+  app.add_option("--state-file", o.state_file,
+                 "keep where the mission stands in PATH (rewritten as it changes); a deliberator "
+                 "started with an existing PATH takes the mission up there (after a crash: no "
+                 "delivered target is repeated)");
+  app.add_flag("--print-policy", o.print_policy,
+               "solve the predictive MDP offline, print its policy, exit (no bus)");
+  app.add_option("--capacity-wh", o.capacity_wh,
+                 "battery capacity for --print-policy (default: the plan's)")
+      ->check(cli::Number(0.0, 1e12, /*lo_open=*/true));
+  app.add_option("--objective", o.objective,
+                 "objective for --print-policy (default: the plan's): charge, spudd_costs")
+      ->check(CLI::IsMember({"charge", "spudd_costs"}));
+  app.add_flag("--json", o.json, "with --print-policy: the policy as JSON");
+  if (auto rc = program.Parse(argc, argv)) std::exit(*rc);
+  if (*id_base) o.op_id_base = op_id_base;
   if (o.plan.empty()) BadInput("--plan is required");
   if (!o.print_policy && o.strategy.empty()) BadInput("--strategy is required");
   return o;

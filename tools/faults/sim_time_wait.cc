@@ -10,62 +10,38 @@
 #include <iostream>
 #include <string>
 
+#include "common/cli.h"
 #include "dbhg/frame_t.hpp"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/channels.h"
 
 namespace {
 
-constexpr char kUsage[] =
+constexpr char kAbout[] =
     "usage: dbhg_sim_time_wait --at-s T [--lcm-url URL] [--wall-timeout-s S]\n"
     "\n"
     "Exits 0 as soon as a P2AT_FRAME with header.utime >= T s arrives, printing\n"
     "'frame=K t_s=T'; exits 1 after S s of wall time without one (default 600).\n"
-    "Exit: 0 reached, 1 timed out or bus failure, 2 bad input.\n";
-
-[[noreturn]] void Bad(const std::string& what) {
-  std::cerr << "dbhg_sim_time_wait: " << what << "\n(--help for usage)\n";
-  std::exit(2);
-}
-
-double Number(const std::string& flag, const char* text) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !(v >= 0.0) || v > 1e9) {
-    Bad(flag + ": expected a number >= 0, got '" + text + "'");
-  }
-  return v;
-}
+    "Exit: 0 reached, 1 timed out or bus failure, 2 bad input.";
 
 }  // namespace
 
 int main(int argc, char** argv) {
   double at_s = -1.0;
   double timeout_s = 600.0;
-  std::string url = dbhg::bus::kDefaultLcmUrl;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (i + 1 >= argc) Bad(arg == "--at-s" || arg == "--lcm-url" || arg == "--wall-timeout-s"
-                               ? arg + ": missing value"
-                               : "unknown argument '" + arg + "'");
-    if (arg == "--at-s") {
-      at_s = Number(arg, argv[++i]);
-    } else if (arg == "--wall-timeout-s") {
-      timeout_s = Number(arg, argv[++i]);
-    } else if (arg == "--lcm-url") {
-      url = argv[++i];
-    } else {
-      Bad("unknown argument '" + arg + "'");
-    }
-  }
-  if (at_s < 0.0) Bad("--at-s is required");
+  std::string url;
+  dbhg::cli::Program program("dbhg_sim_time_wait", kAbout);
+  CLI::App& app = program.app();
+  app.add_option("--at-s", at_s, "the sim time to wait for [s] (required)")
+      ->check(dbhg::cli::Number(0.0, 1e9));
+  app.add_option("--wall-timeout-s", timeout_s, "give up after S s of wall time (default 600)")
+      ->check(dbhg::cli::Number(0.0, 1e9));
+  program.AddLcmUrl(&url);
+  if (auto rc = program.Parse(argc, argv)) return *rc;
+  if (at_s < 0.0) program.Fail("--at-s is required");
   std::string error;
   auto bus = dbhg::bus::Bus::Open(url, &error);
-  if (!bus) Bad("--lcm-url '" + url + "': " + error);
+  if (!bus) program.Fail("--lcm-url '" + url + "': " + error);
   const auto at_us = static_cast<std::int64_t>(at_s * 1e6);
   bool reached = false;
   dbhg::bus::Subscriber<dbhg::frame_t> sub(bus.get(), dbhg::bus::kChannelFrame,

@@ -30,43 +30,25 @@
 #include <string>
 #include <vector>
 
+#include "common/cli.h"
+
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 void OnSignal(int) { g_stop = 1; }
 
-[[noreturn]] void Bad(const std::string& what) {
-  std::fprintf(stderr, "dbhg_linkemu: %s (see --help)\n", what.c_str());
-  std::exit(2);
-}
+[[noreturn]] void Bad(const std::string& what) { dbhg::cli::Fail("dbhg_linkemu", what); }
 
 [[noreturn]] void Fail(const std::string& what) {
   std::fprintf(stderr, "dbhg_linkemu: %s: %s\n", what.c_str(), std::strerror(errno));
   std::exit(1);
 }
 
-constexpr char kUsage[] =
+constexpr char kAbout[] =
     "usage: dbhg_linkemu --a IFACE --b IFACE [--group ADDR] [--port N] [--loss P]\n"
     "                    [--delay-ms D] [--jitter-ms J] [--seed N] [--mtu BYTES] [--stats FILE]\n"
     "Forwards every datagram of the multicast group (default 239.255.76.67) and port (default\n"
-    "7667, LCM's) between interfaces A and B, each direction with the same impairment:\n"
-    "  --loss P       each IP fragment lost with probability P (0..1, default 0); a datagram of\n"
-    "                 n fragments arrives with probability (1-P)^n\n"
-    "  --delay-ms D   one-way delay (default 0)\n"
-    "  --jitter-ms J  added to each datagram's delay, uniform in [-J, J] (default 0; datagrams\n"
-    "                 may overtake each other, as with netem)\n"
-    "  --seed N       the random draws (default 1)\n"
-    "  --mtu BYTES    the link's MTU for the fragment count (default 1500)\n"
-    "  --stats FILE   write the counts there as JSON when stopped\n";
-
-double Number(const std::string& flag, const char* text, double lo, double hi) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !(v >= lo && v <= hi)) {
-    Bad(flag + " expects a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
-  return v;
-}
+    "7667, LCM's) between interfaces A and B, each direction with the same impairment.";
 
 using Clock = std::chrono::steady_clock;
 
@@ -156,38 +138,29 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   int mtu = 1500;
   std::string stats;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (i + 1 >= argc) Bad(a + " needs a value");
-    const char* v = argv[++i];
-    if (a == "--a") {
-      sides[0].iface = v;
-    } else if (a == "--b") {
-      sides[1].iface = v;
-    } else if (a == "--group") {
-      group_text = v;
-    } else if (a == "--port") {
-      port = static_cast<int>(Number(a, v, 1, 65535));
-    } else if (a == "--loss") {
-      loss = Number(a, v, 0.0, 1.0);
-    } else if (a == "--delay-ms") {
-      delay_ms = Number(a, v, 0.0, 10000.0);
-    } else if (a == "--jitter-ms") {
-      jitter_ms = Number(a, v, 0.0, 10000.0);
-    } else if (a == "--seed") {
-      seed = static_cast<std::uint64_t>(Number(a, v, 0, 1e15));
-    } else if (a == "--mtu") {
-      mtu = static_cast<int>(Number(a, v, 576, 65535));
-    } else if (a == "--stats") {
-      stats = v;
-    } else {
-      Bad("unknown argument '" + a + "'");
-    }
-  }
+  dbhg::cli::Program program("dbhg_linkemu", kAbout);
+  CLI::App& app = program.app();
+  app.add_option("--a", sides[0].iface, "interface A (required)");
+  app.add_option("--b", sides[1].iface, "interface B (required)");
+  app.add_option("--group", group_text, "the multicast group (default 239.255.76.67)");
+  app.add_option("--port", port, "the UDP port (default 7667)")
+      ->check(dbhg::cli::Integer(1, 65535));
+  app.add_option("--loss", loss,
+                 "each IP fragment lost with probability P (0..1, default 0); a datagram of n "
+                 "fragments arrives with probability (1-P)^n")
+      ->check(dbhg::cli::Number(0.0, 1.0));
+  app.add_option("--delay-ms", delay_ms, "one-way delay (default 0)")
+      ->check(dbhg::cli::Number(0.0, 10000.0));
+  app.add_option("--jitter-ms", jitter_ms,
+                 "added to each datagram's delay, uniform in [-J, J] (default 0; datagrams may "
+                 "overtake each other, as with netem)")
+      ->check(dbhg::cli::Number(0.0, 10000.0));
+  app.add_option("--seed", seed, "the random draws (default 1)")
+      ->check(dbhg::cli::Integer(0, 1'000'000'000'000'000));
+  app.add_option("--mtu", mtu, "the link's MTU for the fragment count (default 1500)")
+      ->check(dbhg::cli::Integer(576, 65535));
+  app.add_option("--stats", stats, "write the counts there as JSON when stopped");
+  if (auto rc = program.Parse(argc, argv)) return *rc;
   if (sides[0].iface.empty() || sides[1].iface.empty()) Bad("--a and --b are required");
   if (jitter_ms > delay_ms) Bad("--jitter-ms must not exceed --delay-ms");
   in_addr group{};

@@ -11,44 +11,35 @@
 #include <string>
 #include <vector>
 
+#include "common/cli.h"
 #include "lcmtypes/bus/lcm_log.h"
 
 namespace {
 
-int Usage(std::FILE* f, int rc) {
-  std::fprintf(f,
-               "usage: dbhg_lcmlog_compare A.lcmlog B.lcmlog [--ignore CHANNEL]...\n"
-               "Compares two logs of lockstep runs channel by channel: the same messages in the\n"
-               "same order, byte for byte (republications and frame 0 dropped; receive times and\n"
-               "the interleaving of channels are not compared).\n"
-               "Exit: 0 identical, 1 different (each differing channel named), 2 bad input.\n");
-  return rc;
-}
+constexpr char kAbout[] =
+    "usage: dbhg_lcmlog_compare A.lcmlog B.lcmlog [--ignore CHANNEL]...\n"
+    "Compares two logs of lockstep runs channel by channel: the same messages in the\n"
+    "same order, byte for byte (republications and frame 0 dropped; receive times and\n"
+    "the interleaving of channels are not compared).\n"
+    "Exit: 0 identical, 1 different (each differing channel named), 2 bad input.";
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> paths;
-  std::set<std::string> ignore;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") return Usage(stdout, 0);
-    if (a == "--ignore" && i + 1 < argc) {
-      ignore.insert(argv[++i]);
-    } else if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "dbhg_lcmlog_compare: unknown argument '%s'\n", a.c_str());
-      return Usage(stderr, 2);
-    } else {
-      paths.push_back(a);
-    }
-  }
-  if (paths.size() != 2) return Usage(stderr, 2);
+  std::vector<std::string> ignored;
+  dbhg::cli::Program program("dbhg_lcmlog_compare", kAbout);
+  CLI::App& app = program.app();
+  app.add_option("logs", paths, "the two logs")->expected(2)->required();
+  app.add_option("--ignore", ignored, "leave CHANNEL out of the comparison (repeatable)")
+      ->allow_extra_args(false);
+  if (auto rc = program.Parse(argc, argv)) return *rc;
+  const std::set<std::string> ignore(ignored.begin(), ignored.end());
   std::vector<dbhg::bus::LogEvent> events[2];
   for (int i = 0; i < 2; ++i) {
     std::string error;
     if (!dbhg::bus::ReadLog(paths[static_cast<std::size_t>(i)], &events[i], &error)) {
-      std::fprintf(stderr, "dbhg_lcmlog_compare: %s\n", error.c_str());
-      return 2;
+      program.Fail(error);
     }
   }
   const dbhg::bus::Traffic a = dbhg::bus::CanonicalTraffic(events[0]);

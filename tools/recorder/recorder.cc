@@ -17,6 +17,7 @@
 
 #include <memory>
 
+#include "common/cli.h"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/lcm_log.h"
 #include "lcmtypes/bus/lockstep.h"
@@ -41,31 +42,17 @@ struct Options {
   std::string until_left;  // stop when this lockstep participant has left
 };
 
-void Usage(std::FILE* f) {
-  std::fprintf(f,
-               "usage: dbhg_recorder --out DIR [--lcm-url URL] [--until-sim-s T] [--until-delivered N]\n"
-               "                     [--until-op NAME] [--until-ops-done N] [--wall-timeout-s S]\n"
-               "                     [--stuck-s S] [--realtime] [--lockstep] [--bus-log FILE]\n"
-               "                     [--until-left PARTICIPANT]\n"
-               "Records SIM_TRUTH, P2AT_ODOMETRY, P2AT_POWER, UBF_HIERARCHY, UBF_STATUS and DBHG_STATUS\n"
-               "into DIR/trajectory.csv, power.csv, switches.csv, ops.csv and DIR/summary.json.\n"
-               "Ends on SIGINT/SIGTERM, or when a --until condition holds (exit 0), or after\n"
-               "--wall-timeout-s of wall time (exit 3). Times are the messages' stamps: sim time in\n"
-               "lockstep; with --realtime (stamps from the wall clock) they count from the first\n"
-               "message received.\n"
-               "  --lockstep        take part in the simulator's lockstep as `recorder`: the run\n"
-               "                    waits for it; it ends one frame after its end condition, so\n"
-               "                    that every output of the last frame is recorded\n"
-               "  --bus-log FILE    write every message of every channel to FILE (lcm-logger\n"
-               "                    format, stamped with the receive time)\n"
-               "  --until-left P    end when lockstep participant P has left (e.g. deliberator)\n");
-}
-
-bool ParseDouble(const char* s, double* out) {
-  char* end = nullptr;
-  *out = std::strtod(s, &end);
-  return end != s && *end == '\0' && std::isfinite(*out);
-}
+constexpr char kAbout[] =
+    "usage: dbhg_recorder --out DIR [--lcm-url URL] [--until-sim-s T] [--until-delivered N]\n"
+    "                     [--until-op NAME] [--until-ops-done N] [--wall-timeout-s S]\n"
+    "                     [--stuck-s S] [--realtime] [--lockstep] [--bus-log FILE]\n"
+    "                     [--until-left PARTICIPANT]\n"
+    "Records SIM_TRUTH, P2AT_ODOMETRY, P2AT_POWER, UBF_HIERARCHY, UBF_STATUS and DBHG_STATUS\n"
+    "into DIR/trajectory.csv, power.csv, switches.csv, ops.csv and DIR/summary.json.\n"
+    "Ends on SIGINT/SIGTERM, or when a --until condition holds (exit 0), or after\n"
+    "--wall-timeout-s of wall time (exit 3). Times are the messages' stamps: sim time in\n"
+    "lockstep; with --realtime (stamps from the wall clock) they count from the first\n"
+    "message received.";
 
 std::string JsonString(const std::string& s) {
   std::string r = "\"";
@@ -363,59 +350,36 @@ class Recorder {
 
 int main(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool v = i + 1 < argc;
-    double d = 0;
-    if (a == "-h" || a == "--help") {
-      Usage(stdout);
-      return 0;
-    } else if (a == "--lcm-url" && v) {
-      o.url = argv[++i];
-    } else if (a == "--out" && v) {
-      o.out = argv[++i];
-    } else if (a == "--until-sim-s" && v && ParseDouble(argv[i + 1], &d) && d > 0) {
-      o.until_sim_s = d;
-      ++i;
-    } else if (a == "--until-delivered" && v && ParseDouble(argv[i + 1], &d) && d >= 1) {
-      o.until_delivered = static_cast<int>(d);
-      ++i;
-    } else if (a == "--until-op" && v) {
-      o.until_op = argv[++i];
-    } else if (a == "--until-ops-done" && v && ParseDouble(argv[i + 1], &d) && d >= 1) {
-      o.until_ops_done = static_cast<int>(d);
-      ++i;
-    } else if (a == "--wall-timeout-s" && v && ParseDouble(argv[i + 1], &d) && d > 0) {
-      o.wall_timeout_s = d;
-      ++i;
-    } else if (a == "--realtime") {
-      o.realtime = true;
-    } else if (a == "--lockstep") {
-      o.lockstep = true;
-    } else if (a == "--bus-log" && v) {
-      o.bus_log = argv[++i];
-    } else if (a == "--until-left" && v) {
-      o.until_left = argv[++i];
-    } else if (a == "--stuck-s" && v && ParseDouble(argv[i + 1], &d) && d > 0) {
-      o.stuck_s = d;
-      ++i;
-    } else {
-      std::fprintf(stderr, "dbhg_recorder: bad argument '%s'\n", argv[i]);
-      Usage(stderr);
-      return 2;
-    }
-  }
-  if (o.out.empty()) {
-    std::fprintf(stderr, "dbhg_recorder: --out DIR is required\n");
-    Usage(stderr);
-    return 2;
-  }
+  dbhg::cli::Program program("dbhg_recorder", kAbout);
+  CLI::App& app = program.app();
+  const auto positive = dbhg::cli::Number(0.0, 1e12, /*lo_open=*/true);
+  app.add_option("--out", o.out, "the output directory (required)");
+  program.AddLcmUrl(&o.url);
+  app.add_option("--until-sim-s", o.until_sim_s, "end at sim time T s")->check(positive);
+  app.add_option("--until-delivered", o.until_delivered, "end after N targets delivered")
+      ->check(dbhg::cli::Integer(1, 1'000'000'000));
+  app.add_option("--until-op", o.until_op, "end when the OP NAME completes");
+  app.add_option("--until-ops-done", o.until_ops_done, "end after N OPs done")
+      ->check(dbhg::cli::Integer(1, 1'000'000'000));
+  app.add_option("--wall-timeout-s", o.wall_timeout_s, "give up after S s of wall time (exit 3)")
+      ->check(positive);
+  app.add_option("--stuck-s", o.stuck_s, "the robot counts as stuck after S s without progress")
+      ->check(positive);
+  app.add_flag("--realtime", o.realtime, "stamps come from the wall clock");
+  app.add_flag("--lockstep", o.lockstep,
+               "take part in the simulator's lockstep as `recorder`: the run waits for it; it "
+               "ends one frame after its end condition, so that every output of the last frame "
+               "is recorded");
+  app.add_option("--bus-log", o.bus_log,
+                 "write every message of every channel to FILE (lcm-logger format, stamped with "
+                 "the receive time)");
+  app.add_option("--until-left", o.until_left,
+                 "end when lockstep participant P has left (e.g. deliberator)");
+  if (auto rc = program.Parse(argc, argv)) return *rc;
+  if (o.out.empty()) program.Fail("--out DIR is required");
   std::string error;
   auto bus = dbhg::bus::Bus::Open(o.url, &error);
-  if (bus == nullptr) {
-    std::fprintf(stderr, "dbhg_recorder: %s\n", error.c_str());
-    return 2;
-  }
+  if (bus == nullptr) program.Fail("--lcm-url: " + error);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   Recorder rec(o, bus.get());

@@ -1,0 +1,10 @@
+# Helpers every program shares, each its own small library so a layer takes only what it needs:
+#   dbhg::cli   the command line on CLI11 (--help, --lcm-url, exit 2 on bad input)
+find_package(CLI11 2.1 REQUIRED)
+
+add_library(dbhg_cli STATIC cli.cc)
+add_library(dbhg::cli ALIAS dbhg_cli)
+target_include_directories(dbhg_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dbhg_cli PUBLIC CLI11::CLI11)
+dbhg_target_warnings(dbhg_cli)
+
