@@ -8,3 +8,10 @@ target_include_directories(dbhg_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dbhg_cli PUBLIC CLI11::CLI11)
 dbhg_target_warnings(dbhg_cli)
 
+#   dbhg::json  JSON text on nlohmann-json (escaping, deterministic key order)
+find_package(nlohmann_json 3.10 REQUIRED)
+add_library(dbhg_json INTERFACE)
+add_library(dbhg::json ALIAS dbhg_json)
+target_include_directories(dbhg_json INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(dbhg_json INTERFACE nlohmann_json::nlohmann_json)
+

@@ -10,6 +10,7 @@ add_library(dbhg_sequencer_lib STATIC
 add_library(dbhg::sequencer ALIAS dbhg_sequencer_lib)
 target_include_directories(dbhg_sequencer_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dbhg_sequencer_lib PUBLIC dbhg::core dbhg::objectives yaml-cpp)
+target_link_libraries(dbhg_sequencer_lib PRIVATE dbhg::json)
 dbhg_target_warnings(dbhg_sequencer_lib)
 
 add_executable(dbhg_plan apps/dbhg_plan.cc)

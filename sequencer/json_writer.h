@@ -11,7 +11,7 @@
 
 namespace dbhg::sequencer::json {
 
-/// A quoted, escaped JSON string.
+/// A quoted, escaped JSON string (common/json.h, on nlohmann-json).
 std::string Quote(std::string_view text);
 
 /// A JSON number: integers without a fraction, others with up to 15 significant digits.

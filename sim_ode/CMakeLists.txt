@@ -35,5 +35,5 @@ dbhg_target_warnings(p2at_drive)
 
 # Log to plot data: world geometry and trajectories as JSON for tools/plot_run.py.
 add_executable(sim_log_extract sim_log_extract_main.cc)
-target_link_libraries(sim_log_extract PRIVATE dbhg::sim dbhg::cli)
+target_link_libraries(sim_log_extract PRIVATE dbhg::sim dbhg::cli dbhg::json)
 dbhg_target_warnings(sim_log_extract)

@@ -13,6 +13,7 @@
 #include <lcm/lcm.h>
 
 #include "common/cli.h"
+#include "common/json.h"
 #include "dbhg/odometry_t.hpp"
 #include "dbhg/power_t.hpp"
 #include "dbhg/truth_t.hpp"
@@ -38,18 +39,9 @@ std::string Num(double v) {
 }
 
 
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) >= 0x20) out += c;
-  }
-  return out;
-}
-
 std::string WorldJson(const dbhg::sim::WorldSpec& w) {
   std::ostringstream o;
-  o << "{\"name\": \"" << Escape(w.name) << "\", \"start\": [" << Num(w.start.x_m) << ", "
+  o << "{\"name\": " << dbhg::json::Quote(w.name) << ", \"start\": [" << Num(w.start.x_m) << ", "
     << Num(w.start.y_m) << ", " << Num(w.start.theta_rad) << "]";
   if (w.goal) o << ", \"goal\": [" << Num(w.goal->x) << ", " << Num(w.goal->y) << "]";
   o << ", \"walls\": [";
@@ -75,7 +67,7 @@ std::string WorldJson(const dbhg::sim::WorldSpec& w) {
     const auto& t = w.targets[i];
     char rgb[16];
     std::snprintf(rgb, sizeof(rgb), "#%06X", static_cast<unsigned>(t.color_rgb) & 0xFFFFFFU);
-    o << (i ? ", " : "") << "{\"name\": \"" << Escape(t.name) << "\", \"x\": " << Num(t.position.x)
+    o << (i ? ", " : "") << "{\"name\": " << dbhg::json::Quote(t.name) << ", \"x\": " << Num(t.position.x)
       << ", \"y\": " << Num(t.position.y) << ", \"radius\": " << Num(t.radius_m)
       << ", \"color\": \"" << rgb << "\"}";
   }

@@ -3,6 +3,7 @@
 // battery on P2AT_POWER at 100x real time. [cli]: the command line, no bus.
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -308,13 +309,20 @@ TEST_CASE("bus: predictive collection decides again after a FAILED and completes
   CHECK(Count(out, "event=complete ") == 6);
   CHECK(Count(out, "event=failed ") == 1);
   CHECK(Count(out, "event=mission_complete") == 1);
-  const std::string json = ReadFile(summary);
+  const auto json = nlohmann::json::parse(ReadFile(summary));
   std::remove(summary.c_str());
-  CHECK_THAT(json, Catch::Contains("\"result\":\"complete\""));
-  CHECK(Count(json, "\"outcome\":\"complete\"") == 6);
-  CHECK(Count(json, "\"outcome\":\"failed\"") == 1);
-  CHECK_THAT(json, Catch::Contains("\"explanation\":[\"GRAB_OBJECT: no viable achiever (fake)\"]"));
-  CHECK_THAT(json, Catch::Contains("\"converged\":true"));
+  CHECK(json.at("result") == "complete");
+  int complete = 0;
+  std::vector<nlohmann::json> failed;
+  for (const auto& op : json.at("ops")) {
+    if (op.at("outcome") == "complete") ++complete;
+    if (op.at("outcome") == "failed") failed.push_back(op);
+  }
+  CHECK(complete == 6);
+  REQUIRE(failed.size() == 1);
+  CHECK(failed[0].at("explanation") ==
+        nlohmann::json::array({"GRAB_OBJECT: no viable achiever (fake)"}));
+  CHECK(json.at("mdp").at("converged") == true);
 }
 
 TEST_CASE("bus: strict gets stuck at the second target and reports the mission failed", "[bus]") {
@@ -338,11 +346,14 @@ TEST_CASE("bus: strict gets stuck at the second target and reports the mission f
     CHECK(seq.ops[i].policy == op_t::POLICY_STRICT);
     CHECK_FALSE(AllowsLaser(seq.ops[i]));
   }
-  const std::string json = ReadFile(summary);
+  const auto json = nlohmann::json::parse(ReadFile(summary));
   std::remove(summary.c_str());
-  CHECK_THAT(json, Catch::Contains("\"result\":\"failed\""));
-  CHECK_THAT(json, Catch::Contains("\"outcome\":\"timeout\""));
-  CHECK_THAT(json, Catch::Contains("\"targets_completed\":1"));
+  CHECK(json.at("result") == "failed");
+  const auto& ops = json.at("ops");
+  CHECK(std::count_if(ops.begin(), ops.end(), [](const nlohmann::json& op) {
+          return op.at("outcome") == "timeout";
+        }) == 1);
+  CHECK(json.at("targets_completed") == 1);
   CHECK_THAT(child.out(), Catch::Contains("event=mission_failed"));
 }
 

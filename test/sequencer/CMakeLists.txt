@@ -10,7 +10,7 @@ add_executable(sequencer_tests
   test_validation_arbiters.cc
   test_objectives.cc)
 # The controller library too: the large-hierarchy test hands the planner's result to it.
-target_link_libraries(sequencer_tests PRIVATE dbhg::sequencer dbhg::controller dbhg_catch_main)
+target_link_libraries(sequencer_tests PRIVATE dbhg::sequencer dbhg::controller dbhg::json dbhg_catch_main)
 target_compile_definitions(sequencer_tests PRIVATE
   DBHG_SEQ_FIXTURES="${DBHG_FIXTURES_DIR}/sequencer"
   DBHG_PLAN_EXE="$<TARGET_FILE:dbhg_plan>"

@@ -3,13 +3,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -98,8 +101,12 @@ TEST_CASE("dbhg_plan --list prints the merged library", "[dbhg_plan]") {
   REQUIRE(r.status == 0);
   CHECK_THAT(r.out, StartsWith("{\"behaviors\":[{\"name\":\"LaserAroundObstacle\","
                                "\"implementation\":\"around_obstacle\""));
-  CHECK_THAT(r.out, Contains("{\"name\":\"VFH\",\"implementation\":\"vfh\""));
-  CHECK_THAT(r.out, Contains("\"goals\":[\"XY_LOCATION\",\"AVOID_OBSTACLE_TARGET\"]"));
+  const auto behaviors = nlohmann::json::parse(r.out).at("behaviors");
+  const auto vfh = std::find_if(behaviors.begin(), behaviors.end(),
+                                [](const nlohmann::json& b) { return b.at("name") == "VFH"; });
+  REQUIRE(vfh != behaviors.end());
+  CHECK(vfh->at("implementation") == "vfh");
+  CHECK(vfh->at("goals") == nlohmann::json::array({"XY_LOCATION", "AVOID_OBSTACLE_TARGET"}));
 }
 
 TEST_CASE("dbhg_plan --table answers Table 6's layout", "[dbhg_plan]") {
@@ -155,29 +162,37 @@ TEST_CASE("the shipped library answers Table 6 (robust cells only)", "[dbhg_plan
 TEST_CASE("the paper fixture's Table 6, every cell (docs/TABLE6.md)", "[dbhg_plan]") {
   const auto t = Plan(kLib + " " + kOps + " --table --json");
   REQUIRE(t.status == 0);
-  auto cell = [&](const std::string& op, const std::string& sensors, const std::string& rest) {
-    CHECK_THAT(t.out, Contains("{\"op\":\"" + op + "\",\"sensors\":\"" + sensors + "\"," + rest));
+  const auto table = nlohmann::json::parse(t.out).at("table");
+  using Names = std::vector<std::string>;
+  auto cell = [&](const std::string& op, const std::string& sensors, const std::string& status,
+                  const std::string& arbiter = "", const Names& behaviors = {}) {
+    INFO(op << " under " << sensors);
+    int found = 0;
+    for (const auto& c : table) {
+      if (c.at("op") != op || c.at("sensors") != sensors) continue;
+      ++found;
+      CHECK(c.at("status") == status);
+      if (status != "ok") continue;
+      CHECK(c.at("arbiter") == arbiter);
+      CHECK(c.at("behaviors").get<Names>() == behaviors);
+    }
+    CHECK(found == 1);
   };
-  cell("Find/Get", "Both", "\"status\":\"ok\",\"arbiter\":\"utility_fusion\",\"behaviors\":["
-                           "\"LocateTarget\",\"Release\",\"Grab\",\"LaserApproachTarget\","
-                           "\"LaserWallFollow\",\"SonarWallFollow\"]");
-  cell("Find/Get", "Laser", "\"status\":\"ok\",\"arbiter\":\"utility_fusion\",\"behaviors\":["
-                            "\"LocateTarget\",\"Release\",\"Grab\",\"LaserApproachTarget\","
-                            "\"LaserWallFollow\"]");
-  cell("Find/Get", "Neither", "\"status\":\"failed\"");
-  cell("Find/Get", "Sonar", "\"status\":\"ok\",\"arbiter\":\"utility_fusion\",\"behaviors\":["
-                            "\"LocateTarget\",\"Release\",\"Grab\",\"SonarApproachTarget\","
-                            "\"SonarWallFollow\"]");
-  cell("Deliver", "Both", "\"status\":\"ok\",\"arbiter\":\"utility_fusion\",\"behaviors\":["
-                          "\"LaserAroundObstacle\",\"SonarAroundObstacle\",\"GoToXYT\","
-                          "\"Release\"]");
-  cell("Deliver", "Laser", "\"status\":\"ok\",\"arbiter\":\"utility_fusion\",\"behaviors\":["
-                           "\"LaserAroundObstacle\",\"GoToXYT\",\"Release\"]");
-  cell("Deliver", "Neither", "\"status\":\"failed\"");
-  cell("Deliver", "Sonar", "\"status\":\"ok\",\"arbiter\":\"utility_fusion\",\"behaviors\":["
-                           "\"Release\",\"SonarAroundObstacle\",\"GoToXYT\"]");
+  cell("Find/Get", "Both", "ok", "utility_fusion",
+       {"LocateTarget", "Release", "Grab", "LaserApproachTarget", "LaserWallFollow",
+        "SonarWallFollow"});
+  cell("Find/Get", "Laser", "ok", "utility_fusion",
+       {"LocateTarget", "Release", "Grab", "LaserApproachTarget", "LaserWallFollow"});
+  cell("Find/Get", "Neither", "failed");
+  cell("Find/Get", "Sonar", "ok", "utility_fusion",
+       {"LocateTarget", "Release", "Grab", "SonarApproachTarget", "SonarWallFollow"});
+  cell("Deliver", "Both", "ok", "utility_fusion",
+       {"LaserAroundObstacle", "SonarAroundObstacle", "GoToXYT", "Release"});
+  cell("Deliver", "Laser", "ok", "utility_fusion", {"LaserAroundObstacle", "GoToXYT", "Release"});
+  cell("Deliver", "Neither", "failed");
+  cell("Deliver", "Sonar", "ok", "utility_fusion", {"Release", "SonarAroundObstacle", "GoToXYT"});
   for (const char* sensors : {"Both", "Laser", "Neither", "Sonar"}) {
-    cell("Drop", sensors, "\"status\":\"ok\",\"arbiter\":\"highest_activation\",\"behaviors\":["
-                          "\"Release\"]");
+    cell("Drop", sensors, "ok", "highest_activation", {"Release"});
   }
+  CHECK(table.size() == 12);
 }

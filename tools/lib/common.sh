@@ -7,7 +7,7 @@ DBHG_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 DBHG_PACKAGES=(
   g++ cmake ninja-build pkg-config
   liblcm-dev liblcm-bin liblcm-java libglib2.0-dev
-  libeigen3-dev libode-dev libyaml-cpp-dev catch2 libcli11-dev
+  libeigen3-dev libode-dev libyaml-cpp-dev catch2 libcli11-dev nlohmann-json3-dev
   openjdk-17-jdk-headless libjchart2d-java xvfb junit4 libhamcrest-java
   iproute2 util-linux procps stress-ng
   clang-14 libfuzzer-14-dev

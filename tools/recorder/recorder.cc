@@ -18,6 +18,7 @@
 #include <memory>
 
 #include "common/cli.h"
+#include "common/json.h"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/lcm_log.h"
 #include "lcmtypes/bus/lockstep.h"
@@ -54,15 +55,7 @@ constexpr char kAbout[] =
     "lockstep; with --realtime (stamps from the wall clock) they count from the first\n"
     "message received.";
 
-std::string JsonString(const std::string& s) {
-  std::string r = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') r += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    r += c;
-  }
-  return r + "\"";
-}
+std::string JsonString(const std::string& s) { return dbhg::json::Quote(s); }
 
 const char* ItemStatusName(int s) {
   switch (s) {
