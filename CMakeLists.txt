@@ -4,7 +4,8 @@ project(dbhg VERSION 0.1.0 LANGUAGES C CXX)
 # Dynamic Behavior Hierarchy Generation (Peterson, Duffy, Hooper 2011) for a Pioneer P2AT.
 # One folder per layer, one target per folder, each with a dbhg:: alias:
 #   lcmtypes/  dbhg::lcmtypes, dbhg::bus   LCM types, Java jar, real-time transport
-#   common/    dbhg::cli                   what every program shares: the command line (CLI11)
+#   common/    dbhg::cli, dbhg::json,      what every layer shares: the command line (CLI11),
+#              dbhg::geometry              JSON text (nlohmann-json), pi, angles and poses
 #   objectives/ dbhg::objectives           power policy, OP item status, executive state (shared)
 #   core/      dbhg::core                  UBF runtime (no LCM, YAML or ODE)
 #   core/controller/                       ubf_controller (the only part of core that sees LCM)

@@ -18,7 +18,7 @@ namespace dbhg::behaviors {
 
 // P2AT geometry and limits (ARIA's p2at.p): robot frame x forward, y left, origin at the
 // centre of rotation.
-inline constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 inline constexpr double kBodyLengthM = 0.626;
 inline constexpr double kBodyWidthM = 0.505;
 inline constexpr double kFrontM = 0.313;  ///< centre of rotation to the front bumper

@@ -15,3 +15,7 @@ add_library(dbhg::json ALIAS dbhg_json)
 target_include_directories(dbhg_json INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(dbhg_json INTERFACE nlohmann_json::nlohmann_json)
 
+#   dbhg::geometry  pi, angle wrapping, 2-D poses (header-only, std only)
+add_library(dbhg_geometry INTERFACE)
+add_library(dbhg::geometry ALIAS dbhg_geometry)
+target_include_directories(dbhg_geometry INTERFACE ${PROJECT_SOURCE_DIR})

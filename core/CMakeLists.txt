@@ -8,7 +8,7 @@ add_library(dbhg_core STATIC
   reject.cc)
 add_library(dbhg::core ALIAS dbhg_core)
 target_include_directories(dbhg_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dbhg_core PUBLIC Eigen3::Eigen)
+target_link_libraries(dbhg_core PUBLIC dbhg::geometry Eigen3::Eigen)
 dbhg_target_warnings(dbhg_core)
 
 add_subdirectory(controller)

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "common/geometry.h"
 #include "core/visit_grid.h"
 #include "core/vocabulary.h"
 
@@ -16,11 +17,8 @@ namespace dbhg::core {
 /// Stamp of data never received.
 inline constexpr std::int64_t kNever = -1;
 
-struct Pose2 {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double theta_rad = 0.0;
-};
+/// [m, m, rad] (common/geometry.h).
+using geometry::Pose2;
 
 /// Wheel-encoder odometry; serves the data sources `position` and `odometry`.
 struct OdometryData {

@@ -70,7 +70,7 @@ add_library(dbhg_bus STATIC bus/bus.cc bus/validate.cc bus/input_guard.cc bus/lo
   bus/lcm_log.cc bus/replay.cc)
 add_library(dbhg::bus ALIAS dbhg_bus)
 target_include_directories(dbhg_bus PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dbhg_bus PUBLIC dbhg::lcmtypes Threads::Threads)
+target_link_libraries(dbhg_bus PUBLIC dbhg::lcmtypes dbhg::geometry Threads::Threads)
 dbhg_target_warnings(dbhg_bus)
 
 # The UBF_HIERARCHY codec: core::HierarchyDescription to and from the wire, allocation free.

@@ -20,7 +20,7 @@ add_library(dbhg_sim STATIC
   world.cc)
 add_library(dbhg::sim ALIAS dbhg_sim)
 target_include_directories(dbhg_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dbhg_sim PUBLIC dbhg::lcmtypes dbhg::wire PkgConfig::ODE Eigen3::Eigen
+target_link_libraries(dbhg_sim PUBLIC dbhg::lcmtypes dbhg::wire dbhg::geometry PkgConfig::ODE Eigen3::Eigen
   PRIVATE yaml-cpp)
 dbhg_target_warnings(dbhg_sim)
 

@@ -6,10 +6,12 @@
 
 #include <array>
 
+#include "common/geometry.h"
+
 namespace dbhg::sim::p2at {
 
-inline constexpr double kPi = 3.14159265358979323846;
-inline constexpr double kDeg = kPi / 180.0;
+using geometry::kPi;
+inline constexpr double kDeg = geometry::kDegToRad;
 
 // Body and drive.
 inline constexpr double kLengthM = 0.626;                    // ref robot.length_mm

@@ -16,11 +16,7 @@ namespace {
 
 using p2at::kPi;
 
-double WrapAngle(double a) {
-  while (a > kPi) a -= 2 * kPi;
-  while (a <= -kPi) a += 2 * kPi;
-  return a;
-}
+using geometry::WrapAngle;
 
 double Approach(double value, double target, double max_step) {
   return value + std::clamp(target - value, -max_step, max_step);

@@ -15,11 +15,7 @@ namespace lms = wire::lms200;
 
 int Round(double v) { return static_cast<int>(std::lround(v)); }
 
-double WrapAngle(double a) {
-  while (a > p2at::kPi) a -= 2 * p2at::kPi;
-  while (a <= -p2at::kPi) a += 2 * p2at::kPi;
-  return a;
-}
+using geometry::WrapAngle;
 
 std::uint8_t GripSwitches(const Gripper& g) {
   namespace b = p2os::grip_bits;

@@ -11,8 +11,7 @@
 namespace dbhg::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
+using geometry::kDegToRad;
 
 constexpr std::array<const char*, kDeviceCount> kDeviceNames = {
     "encoders", "sonar", "laser", "camera", "gripper", "bumpers", "motors", "controller_pc"};

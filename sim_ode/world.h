@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "common/geometry.h"
+
 namespace dbhg::sim {
 
 /// Device ids, the same numbers as `dbhg::device_t`.
@@ -35,11 +37,8 @@ struct Vec2 {
   double y = 0.0;
 };
 
-struct Pose2 {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double theta_rad = 0.0;
-};
+/// [m, m, rad] (common/geometry.h).
+using geometry::Pose2;
 
 struct WallSpec {
   Vec2 from;

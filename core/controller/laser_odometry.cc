@@ -6,10 +6,6 @@
 namespace dbhg::controller {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-double Wrap(double a) noexcept { return std::remainder(a, 2.0 * kPi); }
-
 // Solves the symmetric positive definite 3x3 system H x = b (Cholesky). False when H is not
 // positive definite.
 bool Solve3(const double (&h)[3][3], const double (&b)[3], double (&x)[3]) noexcept {
@@ -51,8 +47,8 @@ double FastAtan2(double y, double x) noexcept {
   const double t = (ax > ay ? ay : ax) / hi;
   const double t2 = t * t;
   double a = t * (0.9998660 + t2 * (-0.3302995 + t2 * (0.1801410 + t2 * (-0.0851330 + t2 * 0.0208351))));
-  if (ay > ax) a = 0.5 * kPi - a;
-  if (x < 0.0) a = kPi - a;
+  if (ay > ax) a = 0.5 * geometry::kPi - a;
+  if (x < 0.0) a = geometry::kPi - a;
   return y < 0.0 ? -a : a;
 }
 
@@ -62,19 +58,6 @@ bool ValidRange(const core::LaserData& l, int i) noexcept {
 }
 
 }  // namespace
-
-core::Pose2 Compose(const core::Pose2& a, const core::Pose2& b) noexcept {
-  const double c = std::cos(a.theta_rad);
-  const double s = std::sin(a.theta_rad);
-  return core::Pose2{a.x_m + c * b.x_m - s * b.y_m, a.y_m + s * b.x_m + c * b.y_m,
-                     Wrap(a.theta_rad + b.theta_rad)};
-}
-
-core::Pose2 Invert(const core::Pose2& a) noexcept {
-  const double c = std::cos(a.theta_rad);
-  const double s = std::sin(a.theta_rad);
-  return core::Pose2{-c * a.x_m - s * a.y_m, s * a.x_m - c * a.y_m, Wrap(-a.theta_rad)};
-}
 
 void LaserOdometry::Reset() noexcept {
   correction_ = core::Pose2{};
@@ -186,7 +169,7 @@ bool LaserOdometry::Match(const core::Pose2& guess, core::Pose2* result) noexcep
     const double c = std::cos(th);
     const double s = std::sin(th);
     double h[3][3] = {{w, 0.0, 0.0}, {0.0, w, 0.0}, {0.0, 0.0, w}};
-    double g[3] = {w * (x - guess.x_m), w * (y - guess.y_m), w * Wrap(th - guess.theta_rad)};
+    double g[3] = {w * (x - guess.x_m), w * (y - guess.y_m), w * geometry::WrapAngle(th - guess.theta_rad)};
     pairs = 0;
     sum_e2 = 0.0;
     for (int i = 0; i < scan_.count; ++i) {
@@ -195,7 +178,7 @@ bool LaserOdometry::Match(const core::Pose2& guess, core::Pose2* result) noexcep
       const double px = x + c * qx - s * qy;  // in the keyframe's frame
       const double py = y + s * qx + c * qy;
       const double bearing = FastAtan2(py - key_mount_y_m_, px - key_mount_x_m_) - key_mount_yaw_rad_;
-      const int centre = static_cast<int>(std::lround(Wrap(bearing - static_cast<double>(key_angle_min_rad_)) / inc));
+      const int centre = static_cast<int>(std::lround(geometry::WrapAngle(bearing - static_cast<double>(key_angle_min_rad_)) / inc));
       int best = -1;
       double best2 = max_pair2;
       for (int j = std::max(0, centre - kWindow); j <= std::min(key_count_ - 1, centre + kWindow); ++j) {
@@ -229,14 +212,14 @@ bool LaserOdometry::Match(const core::Pose2& guess, core::Pose2* result) noexcep
     if (!Solve3(h, rhs, step)) return false;
     x += step[0];
     y += step[1];
-    th = Wrap(th + step[2]);
+    th = geometry::WrapAngle(th + step[2]);
     if (std::abs(step[0]) + std::abs(step[1]) < 1e-5 && std::abs(step[2]) < 1e-5) break;
   }
   if (pairs < config_.min_pairs) return false;
   if (static_cast<double>(pairs) < config_.min_pair_fraction * scan_.count) return false;
   if (std::sqrt(sum_e2 / pairs) > config_.max_residual_m) return false;
   if (std::hypot(x - guess.x_m, y - guess.y_m) > config_.max_step_m) return false;
-  if (std::abs(Wrap(th - guess.theta_rad)) > config_.max_step_rad) return false;
+  if (std::abs(geometry::WrapAngle(th - guess.theta_rad)) > config_.max_step_rad) return false;
   *result = core::Pose2{x, y, th};
   return true;
 }

@@ -122,9 +122,8 @@ class LaserOdometry {
   std::int64_t rejects_ = 0;
 };
 
-/// a * b for rigid transforms written as poses (b expressed in a's frame).
-core::Pose2 Compose(const core::Pose2& a, const core::Pose2& b) noexcept;
-/// The inverse transform.
-core::Pose2 Invert(const core::Pose2& a) noexcept;
+// Rigid transforms written as poses (common/geometry.h).
+using geometry::Compose;
+using geometry::Invert;
 
 }  // namespace dbhg::controller

@@ -8,9 +8,11 @@
 
 #include <cstdint>
 
+#include "common/geometry.h"
+
 namespace dbhg::bus::limits {
 
-inline constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
 // Time. A stamp may go back by at most kStampBackToleranceUs against the last one accepted from
 // the same sender (one channel has one sender), may leap ahead of it by at most kStampLeapUs,

@@ -14,7 +14,7 @@ namespace dbhg::test::laser_scene {
 
 using controller::Compose;
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
 struct Segment {
   double x0, y0, x1, y1;

@@ -11,7 +11,7 @@
 
 namespace dbhg::sim::test {
 
-inline constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
 /// A world from YAML text, with all noise off unless `keep_noise`.
 inline WorldSpec MakeWorld(const std::string& yaml, bool keep_noise = false) {

@@ -21,11 +21,7 @@ constexpr std::int64_t kLaserGraceUs = 5 * kSecondUs;
 constexpr std::int64_t kStreamGraceUs = 2 * kSecondUs;
 constexpr std::int64_t kFreshUs = kSecondUs;  // data newer than this: the device is publishing
 
-double WrapAngle(double a) {
-  while (a > p2at::kPi) a -= 2 * p2at::kPi;
-  while (a <= -p2at::kPi) a += 2 * p2at::kPi;
-  return a;
-}
+using geometry::WrapAngle;
 
 void Stamp(dbhg::header_t* h, std::int64_t utime, std::int64_t frame, std::int64_t* seq) {
   h->utime = utime;
