@@ -149,7 +149,9 @@ TEST_CASE("Validate on a hand-built problem: sequence order is required", "[vali
   early.vote_max = 1;
   early.rank = 1;
   early.controls = dbhg::core::Bit(dbhg::core::Control::kCamera);
-  h.conditions.emplace()->name.Assign("ready");
+  dbhg::core::ConditionDescription* cond_ready = h.conditions.emplace();
+  REQUIRE(cond_ready != nullptr);
+  cond_ready->name.Assign("ready");
   early.gates.push({0, true});  // waits for `ready`, which Late adds
   h.nodes.push(early);
   dbhg::core::NodeDescription late = early;
@@ -169,7 +171,9 @@ TEST_CASE("Validate on a hand-built problem: sequence order is required", "[vali
   CHECK_THAT(explanation[0], Contains("goal LATE (seq 2) is reached at round 1, before an earlier "
                                       "sequence step"));
   // Gating Late on Early's completion fixes it.
-  h.conditions.emplace()->name.Assign("early-done");
+  dbhg::core::ConditionDescription* cond_early_done = h.conditions.emplace();
+  REQUIRE(cond_early_done != nullptr);
+  cond_early_done->name.Assign("early-done");
   h.nodes[2].gates.clear();
   h.nodes[2].gates.push({1, true});
   p.behaviors[1].adds = {"late-done"};
