@@ -44,8 +44,11 @@ std::unique_ptr<core::HierarchyDescription> TwoBehaviors() {
   b.params.Clear();
   b.gates.clear();
   h.nodes.push(b);
-  h.conditions.emplace()->name.Assign("not-carrying");
+  core::ConditionDescription* cond_not_carrying = h.conditions.emplace();
+  REQUIRE(cond_not_carrying != nullptr);
+  cond_not_carrying->name.Assign("not-carrying");
   core::ConditionDescription* x = h.conditions.emplace();
+  REQUIRE(x != nullptr);
   x->name.Assign("desired-x-location");
   x->params.AddNumber("x", 5.5);
   h.data_mask = core::Bit(core::DataSource::kSonar) | core::Bit(core::DataSource::kPosition);
