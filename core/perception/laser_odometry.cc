@@ -32,19 +32,6 @@ double FastAtan2(double y, double x) noexcept {
 
 }  // namespace
 
-core::Pose2 Compose(const core::Pose2& a, const core::Pose2& b) noexcept {
-  const double c = std::cos(a.theta_rad);
-  const double s = std::sin(a.theta_rad);
-  return core::Pose2{a.x_m + c * b.x_m - s * b.y_m, a.y_m + s * b.x_m + c * b.y_m,
-                     Wrap(a.theta_rad + b.theta_rad)};
-}
-
-core::Pose2 Invert(const core::Pose2& a) noexcept {
-  const double c = std::cos(a.theta_rad);
-  const double s = std::sin(a.theta_rad);
-  return core::Pose2{-c * a.x_m - s * a.y_m, s * a.x_m - c * a.y_m, Wrap(-a.theta_rad)};
-}
-
 void LaserOdometry::Reset() noexcept {
   correction_ = core::Pose2{};
   map_.Clear();
