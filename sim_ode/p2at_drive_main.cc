@@ -22,7 +22,7 @@
 namespace {
 
 constexpr char kAbout[] =
-    "usage: p2at_drive [--script wander|straight|spin|stop] [--velocity V] [--rotation W]\n"
+    "Usage: p2at_drive [--script wander|straight|spin|stop] [--velocity V] [--rotation W]\n"
     "                  [--frames N] [--drop-frame K]... [--device T:DEV=on|off]...\n"
     "                  [--gripper T:open|close|up|down|stop]... [--record FILE]\n"
     "                  [--idle-timeout S] [--timeout S] [--lcm-url URL] [--robot NAME]\n"

@@ -41,7 +41,7 @@ std::atomic<bool> g_stop{false};
 void OnSignal(int /*sig*/) { g_stop = true; }
 
 constexpr char kAbout[] =
-    "usage: p2at_sim --world WORLD.yaml [--lockstep|--realtime] [--lockstep-with NAMES]\n"
+    "Usage: p2at_sim --world WORLD.yaml [--lockstep|--realtime] [--lockstep-with NAMES]\n"
     "                [--seed N] [--duration S]\n"
     "                [--lcm-url URL] [--fail DEVICE@T[:UNTIL]]... [--noise KEY=V[,KEY=V]]\n"
     "                [--stall DEV@T[:U]]... [--repeat DEV@T[:U]]... [--odometry-jump M@T]...\n"

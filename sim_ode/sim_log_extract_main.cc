@@ -22,7 +22,7 @@
 namespace {
 
 constexpr char kAbout[] =
-    "usage: sim_log_extract --log RUN.lcmlog [--world WORLD.yaml] [--out OUT.json]\n"
+    "Usage: sim_log_extract --log RUN.lcmlog [--world WORLD.yaml] [--out OUT.json]\n"
     "Writes {\"world\": {...}, \"truth\": [[t, x, y, theta], ...], \"odometry\": [...],\n"
     "\"charge\": [[t, pct], ...], \"final\": {...}} (to stdout without --out).\n"
     "Republished frames are counted once.";

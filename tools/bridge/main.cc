@@ -37,7 +37,7 @@ std::atomic<bool> g_stop{false};
 void OnSignal(int /*sig*/) { g_stop = true; }
 
 constexpr char kAbout[] =
-    "usage: p2at_bridge --port DEV [--laser-port DEV] [--baud N] [--laser-baud N]\n"
+    "Usage: p2at_bridge --port DEV [--laser-port DEV] [--baud N] [--laser-baud N]\n"
     "                   [--laser-readings 181|361] [--laser-power-digout N|none]\n"
     "                   [--start-pose X,Y,THETA] [--cmd-timeout-s S] [--battery-capacity-wh WH]\n"
     "                   [--devices-off DEV[,DEV]] [--connect-timeout-s S] [--duration S]\n"
