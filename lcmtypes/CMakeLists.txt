@@ -71,7 +71,8 @@ add_library(dbhg_bus STATIC bus/bus.cc bus/channels.cc bus/validate.cc bus/input
   bus/lockstep.cc bus/lcm_log.cc bus/replay.cc bus/auth.cc)
 add_library(dbhg::bus ALIAS dbhg_bus)
 target_include_directories(dbhg_bus PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dbhg_bus PUBLIC dbhg::lcmtypes Threads::Threads PRIVATE PkgConfig::SODIUM)
+target_link_libraries(dbhg_bus PUBLIC dbhg::lcmtypes dbhg::geometry Threads::Threads
+  PRIVATE PkgConfig::SODIUM)
 dbhg_target_warnings(dbhg_bus)
 
 # The UBF_HIERARCHY codec: core::HierarchyDescription to and from the wire, allocation free.
