@@ -226,8 +226,14 @@ int FuzzHierarchy(const std::uint8_t* d, std::size_t n) {
   switch (bus::DecodeHierarchy(d, n, &envelope, desc.get(), &error)) {
     case bus::DecodeStatus::kOk:
       TheController().OnHierarchy(envelope, *desc);
-      Tick(envelope.utime, envelope.frame);  // a staged hierarchy is swapped in and ticked
-      Tick(envelope.utime, envelope.frame);
+      // A staged hierarchy is swapped in and ticked at the next frames. Ticks come from
+      // P2AT_FRAME, whose stamps passed their own check, never from a hierarchy's stamp (a
+      // negative one made this target tick at a negative time: a harness artifact).
+      for (int i = 0; i < 2; ++i) {
+        static std::int64_t frame = 0;
+        ++frame;
+        Tick(frame * 100'000, frame);
+      }
       break;
     case bus::DecodeStatus::kRejected:
       TheController().OnInvalidHierarchy(desc->id, error);
