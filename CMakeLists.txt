@@ -5,7 +5,8 @@ project(dbhg VERSION 0.1.0 LANGUAGES C CXX)
 # One folder per layer, one target per folder, each with a dbhg:: alias:
 #   lcmtypes/  dbhg::lcmtypes, dbhg::bus   LCM types, Java jar, real-time transport
 #   common/    dbhg::cli, dbhg::json,      what every layer shares: the command line (CLI11),
-#              dbhg::geometry              JSON text (nlohmann-json), pi, angles and poses
+#              dbhg::geometry, dbhg::yaml  JSON text (nlohmann-json), pi, angles and poses, YAML
+#                                          reading with one error format (yaml-cpp)
 #   objectives/ dbhg::objectives           the plan format: OP model, YAML loading, DBHG_OP/STATUS
 #   core/      dbhg::core                  UBF runtime (no LCM, YAML or ODE)
 #   core/controller/                       ubf_controller (the only part of core that sees LCM)

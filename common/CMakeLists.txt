@@ -1,5 +1,6 @@
 # Helpers every program shares, each its own small library so a layer takes only what it needs:
 #   dbhg::cli   the command line on CLI11 (--help, --lcm-url, exit 2 on bad input)
+#   dbhg::yaml  YAML reading on yaml-cpp with one error format (FILE:LINE:COLUMN: FIELD: message)
 find_package(CLI11 2.1 REQUIRED)
 
 add_library(dbhg_cli STATIC cli.cc)
@@ -19,3 +20,10 @@ target_link_libraries(dbhg_json INTERFACE nlohmann_json::nlohmann_json)
 add_library(dbhg_geometry INTERFACE)
 add_library(dbhg::geometry ALIAS dbhg_geometry)
 target_include_directories(dbhg_geometry INTERFACE ${PROJECT_SOURCE_DIR})
+
+#   dbhg::yaml (yaml-cpp is found by the top-level CMakeLists.txt)
+add_library(dbhg_yaml STATIC yaml_reader.cc)
+add_library(dbhg::yaml ALIAS dbhg_yaml)
+target_include_directories(dbhg_yaml PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dbhg_yaml PUBLIC yaml-cpp)
+dbhg_target_warnings(dbhg_yaml)

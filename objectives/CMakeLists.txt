@@ -6,9 +6,8 @@
 add_library(dbhg_objectives STATIC
   objectives.cc
   plan_file.cc
-  plan_msg.cc
-  yaml_reader.cc)
+  plan_msg.cc)
 add_library(dbhg::objectives ALIAS dbhg_objectives)
 target_include_directories(dbhg_objectives PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dbhg_objectives PUBLIC dbhg::lcmtypes yaml-cpp)
+target_link_libraries(dbhg_objectives PUBLIC dbhg::lcmtypes dbhg::yaml)
 dbhg_target_warnings(dbhg_objectives)

@@ -4,6 +4,7 @@
 // field path and a mark for every error: "FILE:LINE:COLUMN: FIELD: problem; valid: ...".
 
 #include <algorithm>
+#include <limits>
 #include <set>
 #include <string>
 #include <utility>
@@ -11,15 +12,15 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "common/yaml_reader.h"
 #include "core/vocabulary.h"
 #include "objectives/plan.h"
 #include "objectives/source_mark.h"
 
 namespace dbhg::objectives {
 
-SourceMark MarkOf(const std::string& file, const YAML::Node& node);
-/// "a, b, c".
-std::string Join(const std::vector<std::string>& items);
+using yaml::Join;
+using yaml::MarkOf;
 
 template <typename Array>
 std::string JoinNames(const Array& names) {
@@ -31,40 +32,12 @@ std::string JoinNames(const Array& names) {
   return out;
 }
 
-// Reads one YAML document with field paths and marks for every error.
-class Reader {
+// The values of the plan format and the behavior library on top of the common reader: names
+// that travel in 32-byte fields, parameters, data sources and controls.
+class Reader : public yaml::Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
-                         const std::string& message) const {
-    throw LoadError(MarkOf(file_, node), field, message);
-  }
-
-  const std::string& file() const { return file_; }
-
-  // A map whose keys are all in `allowed` (each at most once); `required` must be present.
-  void CheckMap(const YAML::Node& node, const std::string& field,
-                const std::vector<std::string>& allowed,
-                const std::vector<std::string>& required) const {
-    if (!node.IsMap()) Fail(node, field, "expected a map with keys " + Join(allowed));
-    std::set<std::string> seen;
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      if (!it->first.IsScalar()) Fail(it->first, field, "keys must be plain names");
-      const std::string key = it->first.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        Fail(it->first, field + "." + key, "unknown key '" + key + "'; valid: " + Join(allowed));
-      }
-      if (!seen.insert(key).second) {
-        Fail(it->first, field + "." + key, "key '" + key + "' given twice");
-      }
-    }
-    for (const auto& key : required) {
-      if (seen.count(key) == 0) {
-        Fail(node, field + "." + key, "missing required key '" + key + "'");
-      }
-    }
-  }
+  using yaml::Reader::Integer;
+  explicit Reader(std::string file) : yaml::Reader(std::move(file)) {}
 
   std::string Name(const YAML::Node& node, const std::string& field) const {
     if (!node.IsScalar() || node.Scalar().empty()) Fail(node, field, "expected a non-empty name");
@@ -96,39 +69,6 @@ class Reader {
       out.push_back(std::move(name));
     }
     return out;
-  }
-
-  double Number(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) Fail(node, field, "expected a number");
-    try {
-      return node.as<double>();
-    } catch (const YAML::Exception&) {
-      Fail(node, field, "'" + node.Scalar() + "' is not a number");
-    }
-  }
-
-  int Integer(const YAML::Node& node, const std::string& field, int min_value) const {
-    if (!node.IsScalar()) Fail(node, field, "expected an integer");
-    int value = 0;
-    try {
-      value = node.as<int>();
-    } catch (const YAML::Exception&) {
-      Fail(node, field, "'" + node.Scalar() + "' is not an integer");
-    }
-    if (value < min_value) {
-      Fail(node, field, std::to_string(value) + " is out of range; valid: integers >= " +
-                            std::to_string(min_value));
-    }
-    return value;
-  }
-
-  bool Bool(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) Fail(node, field, "expected true or false");
-    try {
-      return node.as<bool>();
-    } catch (const YAML::Exception&) {
-      Fail(node, field, "'" + node.Scalar() + "' is not a boolean; valid: true, false");
-    }
   }
 
   ParamMap Params(const YAML::Node& node, const std::string& field) const {
@@ -183,13 +123,22 @@ class Reader {
     return out;
   }
 
- private:
-  std::string file_;
+  /// An integer >= min_value.
+  int Integer(const YAML::Node& node, const std::string& field, int min_value) const {
+    const long value = Integer(node, field, std::numeric_limits<int>::min(),
+                               std::numeric_limits<int>::max());
+    if (value < min_value) {
+      Fail(node, field, std::to_string(value) + " is out of range; valid: integers >= " +
+                            std::to_string(min_value));
+    }
+    return static_cast<int>(value);
+  }
 };
 
+using yaml::ReadFile;
 /// The document in `text`; a syntax error is a LoadError at its mark.
-YAML::Node ParseYaml(const std::string& text, const std::string& file);
-/// The whole file; a LoadError when it cannot be read.
-std::string ReadFile(const std::string& path);
+inline YAML::Node ParseYaml(const std::string& text, const std::string& file) {
+  return yaml::Parse(text, file);
+}
 
 }  // namespace dbhg::objectives

@@ -22,43 +22,10 @@ namespace {
 
 using objectives::Join;
 
-class Reader {
+// The script's values on top of the plan format's reader (names, parameters, numbers).
+class Reader : public objectives::Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
-                         const std::string& message) const {
-    throw LoadError(objectives::MarkOf(file_, node), field, message);
-  }
-
-  void CheckMap(const YAML::Node& node, const std::string& field,
-                const std::vector<std::string>& allowed) const {
-    if (!node.IsMap()) Fail(node, field, "expected a map; valid keys: " + Join(allowed));
-    std::set<std::string> seen;
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      const std::string key = it->first.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        Fail(it->first, field + "." + key, "unknown key '" + key + "'; valid: " + Join(allowed));
-      }
-      if (!seen.insert(key).second) Fail(it->first, field + "." + key, "key given twice");
-    }
-  }
-
-  double Number(const YAML::Node& node, const std::string& field, double min, double max) const {
-    if (!node.IsScalar()) Fail(node, field, "expected a number");
-    double value = 0.0;
-    try {
-      value = node.as<double>();
-    } catch (const YAML::Exception&) {
-      Fail(node, field, "'" + node.Scalar() + "' is not a number");
-    }
-    if (!std::isfinite(value) || value < min || value > max) {
-      std::ostringstream valid;
-      valid << "a number in [" << min << ", " << max << "]";
-      Fail(node, field, "'" + node.Scalar() + "' out of range; valid: " + valid.str());
-    }
-    return value;
-  }
+  explicit Reader(std::string file) : objectives::Reader(std::move(file)) {}
 
   std::int64_t Micros(const YAML::Node& node, const std::string& field, double max_s) const {
     return static_cast<std::int64_t>(std::llround(Number(node, field, 0.0, max_s) * 1e6));
@@ -150,27 +117,6 @@ class Reader {
     return out;
   }
 
-  ParamMap Params(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsMap()) Fail(node, field, "expected a map of name: number or symbol");
-    ParamMap out;
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      const std::string name = String(it->first, field);
-      // A copy: `it->second` lives in the iterator's proxy, a temporary (a reference dangles).
-      const YAML::Node v = it->second;
-      if (!v.IsScalar()) Fail(v, field + "." + name, "expected a number or a symbol");
-      ParamValue value;
-      try {
-        value.number = v.as<double>();
-        value.is_text = false;
-      } catch (const YAML::Exception&) {
-        value.is_text = true;
-        value.text = v.Scalar();
-      }
-      out[name] = value;
-    }
-    return out;
-  }
-
   Task TaskAt(const YAML::Node& node, const std::string& field) const {
     CheckMap(node, field, {"goal", "seq", "rank", "maintain", "params"});
     if (!node["goal"]) Fail(node, field, "a task needs a goal");
@@ -204,8 +150,8 @@ class Reader {
       const std::string name = String(node["name"], field + ".name");
       std::string path = String(node["from"], field + ".from");
       if (!path.empty() && path[0] != '/') {
-        const auto slash = file_.find_last_of('/');
-        if (slash != std::string::npos) path = file_.substr(0, slash + 1) + path;
+        const auto slash = file().find_last_of('/');
+        if (slash != std::string::npos) path = file().substr(0, slash + 1) + path;
       }
       bool found = false;
       for (Op& candidate : LoadOps(path)) {
@@ -349,7 +295,7 @@ class Reader {
 
   Script Load(const YAML::Node& root) const {
     Script script;
-    script.file = file_;
+    script.file = file();
     CheckMap(root, "script", {"settings", "robot", "events"});
     if (const YAML::Node s = root["settings"]) {
       CheckMap(s, "settings",
@@ -399,9 +345,6 @@ class Reader {
     }
     return script;
   }
-
- private:
-  std::string file_;
 };
 
 // ---------------------------------------------------------------- the scripted robot
@@ -688,22 +631,11 @@ class ScriptedRobot : public ExecutiveOutput {
 }  // namespace
 
 Script LoadScriptFromString(const std::string& yaml_text, const std::string& file_label) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    SourceMark mark{file_label, e.mark.line + 1, e.mark.column + 1};
-    throw LoadError(mark, "script", std::string("not valid YAML: ") + e.msg);
-  }
-  return Reader(file_label).Load(root);
+  return Reader(file_label).Load(yaml::Parse(yaml_text, file_label));
 }
 
 Script LoadScript(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw LoadError(SourceMark{path, 0, 0}, "script", "cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return LoadScriptFromString(text.str(), path);
+  return LoadScriptFromString(yaml::ReadFile(path), path);
 }
 
 std::string LogEntryToJson(const LogEntry& e) {

@@ -21,7 +21,7 @@ add_library(dbhg_sim STATIC
 add_library(dbhg::sim ALIAS dbhg_sim)
 target_include_directories(dbhg_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dbhg_sim PUBLIC dbhg::lcmtypes dbhg::wire dbhg::geometry PkgConfig::ODE Eigen3::Eigen
-  PRIVATE yaml-cpp)
+  PRIVATE dbhg::yaml)
 dbhg_target_warnings(dbhg_sim)
 
 add_executable(p2at_sim p2at_sim_main.cc serial_pty_mode.cc)

@@ -8,6 +8,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "common/yaml_reader.h"
+
 namespace dbhg::sim {
 namespace {
 
@@ -16,53 +18,15 @@ using geometry::kDegToRad;
 constexpr std::array<const char*, kDeviceCount> kDeviceNames = {
     "encoders", "sonar", "laser", "camera", "gripper", "bumpers", "motors", "controller_pc"};
 
-// Everything the loader reads goes through here so that every error carries the position.
-class Reader {
+// Everything the loader reads goes through here so that every error carries the position
+// (common/yaml_reader.h: "FILE:LINE:COLUMN: FIELD: message").
+class Reader : public yaml::Reader {
  public:
-  explicit Reader(std::string origin) : origin_(std::move(origin)) {}
-
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
-                         const std::string& what) const {
-    std::ostringstream out;
-    out << origin_;
-    const YAML::Mark mark = node.Mark();
-    if (mark.line >= 0) out << ":" << mark.line + 1 << ":" << mark.column + 1;
-    out << ": field '" << field << "': " << what;
-    throw WorldError(out.str());
-  }
-
-  void RequireMap(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsMap()) Fail(node, field, "must be a mapping");
-  }
-
-  void CheckKeys(const YAML::Node& node, const std::string& field,
-                 std::initializer_list<const char*> valid) const {
-    RequireMap(node, field);
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      bool known = false;
-      for (const char* v : valid) known = known || key == v;
-      if (!known) {
-        std::string list;
-        for (const char* v : valid) list += std::string(list.empty() ? "" : ", ") + v;
-        Fail(kv.first, Join(field, key), "unknown key; valid keys are: " + list);
-      }
-    }
-  }
+  using yaml::Reader::Number;
+  explicit Reader(std::string origin) : yaml::Reader(std::move(origin)) {}
 
   static std::string Join(const std::string& field, const std::string& key) {
-    return field.empty() ? key : field + "." + key;
-  }
-
-  double Number(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) Fail(node, field, "must be a number");
-    const std::string text = node.Scalar();
-    char* end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
-    if (text.empty() || end == nullptr || *end != '\0' || !std::isfinite(v)) {
-      Fail(node, field, "must be a finite number (got '" + text + "')");
-    }
-    return v;
+    return Field(field, key);
   }
 
   double Number(const YAML::Node& parent, const char* key, const std::string& field,
@@ -100,11 +64,6 @@ class Reader {
     return Vec2{Number(node[0], field + "[0]"), Number(node[1], field + "[1]")};
   }
 
-  std::string String(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) Fail(node, field, "must be a string");
-    return node.Scalar();
-  }
-
   bool OnOff(const YAML::Node& node, const std::string& field) const {
     const std::string s = node.IsScalar() ? node.Scalar() : std::string();
     if (s == "on" || s == "true") return true;
@@ -112,10 +71,6 @@ class Reader {
     Fail(node, field, "must be on or off");
   }
 
-  const std::string& origin() const { return origin_; }
-
- private:
-  std::string origin_;
 };
 
 std::string Index(const std::string& list, std::size_t i) {
@@ -123,7 +78,7 @@ std::string Index(const std::string& list, std::size_t i) {
 }
 
 void ReadStart(const Reader& r, const YAML::Node& node, WorldSpec* w) {
-  r.CheckKeys(node, "start", {"x_m", "y_m", "theta_deg"});
+  r.CheckMap(node, "start", {"x_m", "y_m", "theta_deg"});
   w->start.x_m = r.Number(node, "x_m", "start", 0.0);
   w->start.y_m = r.Number(node, "y_m", "start", 0.0);
   w->start.theta_rad = r.Number(node, "theta_deg", "start", 0.0) * kDegToRad;
@@ -134,7 +89,7 @@ void ReadWalls(const Reader& r, const YAML::Node& node, WorldSpec* w) {
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string f = Index("walls", i);
     const YAML::Node n = node[i];
-    r.CheckKeys(n, f, {"from", "to", "thickness_m", "height_m"});
+    r.CheckMap(n, f, {"from", "to", "thickness_m", "height_m"});
     WallSpec wall;
     wall.from = r.Point(n, "from", f + ".from");
     wall.to = r.Point(n, "to", f + ".to");
@@ -152,7 +107,7 @@ void ReadBoxes(const Reader& r, const YAML::Node& node, WorldSpec* w) {
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string f = Index("boxes", i);
     const YAML::Node n = node[i];
-    r.CheckKeys(n, f, {"center", "size", "yaw_deg", "height_m"});
+    r.CheckMap(n, f, {"center", "size", "yaw_deg", "height_m"});
     BoxSpec box;
     box.center = r.Point(n, "center", f + ".center");
     const Vec2 size = r.Point(n, "size", f + ".size");
@@ -171,7 +126,7 @@ void ReadCylinders(const Reader& r, const YAML::Node& node, WorldSpec* w) {
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string f = Index("cylinders", i);
     const YAML::Node n = node[i];
-    r.CheckKeys(n, f, {"center", "radius_m", "height_m"});
+    r.CheckMap(n, f, {"center", "radius_m", "height_m"});
     CylinderSpec c;
     c.center = r.Point(n, "center", f + ".center");
     c.radius_m = r.Positive(n, "radius_m", f, c.radius_m);
@@ -186,7 +141,7 @@ void ReadTargets(const Reader& r, const YAML::Node& node, WorldSpec* w) {
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string f = Index("targets", i);
     const YAML::Node n = node[i];
-    r.CheckKeys(n, f, {"name", "position", "color", "radius_m", "height_m"});
+    r.CheckMap(n, f, {"name", "position", "color", "radius_m", "height_m"});
     TargetSpec t;
     t.name = n["name"] ? r.String(n["name"], f + ".name") : "target" + std::to_string(i);
     t.position = r.Point(n, "position", f + ".position");
@@ -209,7 +164,7 @@ void ReadTargets(const Reader& r, const YAML::Node& node, WorldSpec* w) {
 }
 
 void ReadDelivery(const Reader& r, const YAML::Node& n, WorldSpec* w) {
-  r.CheckKeys(n, "delivery", {"center", "size"});
+  r.CheckMap(n, "delivery", {"center", "size"});
   AreaSpec a;
   a.center = r.Point(n, "center", "delivery.center");
   if (n["size"]) {
@@ -223,7 +178,7 @@ void ReadDelivery(const Reader& r, const YAML::Node& n, WorldSpec* w) {
 }
 
 void ReadBattery(const Reader& r, const YAML::Node& n, WorldSpec* w) {
-  r.CheckKeys(n, "battery", {"capacity_wh", "initial_pct"});
+  r.CheckMap(n, "battery", {"capacity_wh", "initial_pct"});
   w->battery.capacity_wh = r.Positive(n, "capacity_wh", "battery", w->battery.capacity_wh);
   w->battery.initial_pct = r.Number(n, "initial_pct", "battery", w->battery.initial_pct);
   if (w->battery.initial_pct < 0.0 || w->battery.initial_pct > 100.0) {
@@ -232,7 +187,7 @@ void ReadBattery(const Reader& r, const YAML::Node& n, WorldSpec* w) {
 }
 
 void ReadNoise(const Reader& r, const YAML::Node& n, WorldSpec* w) {
-  r.CheckKeys(n, "noise",
+  r.CheckMap(n, "noise",
               {"sonar_m", "laser_m", "odometry_scale", "odometry_slip", "blob_px",
                "blob_range_frac", "power_scale", "battery_pct"});
   NoiseSpec& s = w->noise;
@@ -263,7 +218,7 @@ void ReadFaults(const Reader& r, const YAML::Node& node, WorldSpec* w) {
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string f = Index("faults", i);
     const YAML::Node n = node[i];
-    r.CheckKeys(n, f, {"device", "at_s", "until_s"});
+    r.CheckMap(n, f, {"device", "at_s", "until_s"});
     if (!n["device"]) r.Fail(n, f + ".device", "is required");
     FaultSpec fault;
     fault.device = ReadDevice(r, n["device"], f + ".device");
@@ -277,7 +232,7 @@ void ReadFaults(const Reader& r, const YAML::Node& node, WorldSpec* w) {
 }
 
 void ReadDevices(const Reader& r, const YAML::Node& n, WorldSpec* w) {
-  r.CheckKeys(n, "devices", {"sonar", "laser", "camera", "gripper", "bumpers", "motors"});
+  r.CheckMap(n, "devices", {"sonar", "laser", "camera", "gripper", "bumpers", "motors"});
   for (const auto& kv : n) {
     const std::string key = kv.first.as<std::string>();
     const Device d = *ParseDevice(key);
@@ -287,9 +242,9 @@ void ReadDevices(const Reader& r, const YAML::Node& n, WorldSpec* w) {
 
 WorldSpec Parse(const YAML::Node& root, const Reader& r) {
   WorldSpec w;
-  w.path = r.origin();
+  w.path = r.file();
   if (!root.IsMap()) r.Fail(root, "(top level)", "a world file is a mapping");
-  r.CheckKeys(root, "",
+  r.CheckMap(root, "",
               {"name", "description", "start", "goal", "walls", "boxes", "cylinders", "targets",
                "delivery", "battery", "noise", "faults", "devices", "laser", "stuck"});
   w.name = root["name"] ? r.String(root["name"], "name") : std::string("world");
@@ -305,7 +260,7 @@ WorldSpec Parse(const YAML::Node& root, const Reader& r) {
   if (root["faults"]) ReadFaults(r, root["faults"], &w);
   if (root["devices"]) ReadDevices(r, root["devices"], &w);
   if (const YAML::Node laser = root["laser"]) {
-    r.CheckKeys(laser, "laser", {"readings"});
+    r.CheckMap(laser, "laser", {"readings"});
     const double n = r.Number(laser, "readings", "laser", 181);
     if (n != 181.0 && n != 361.0) {
       r.Fail(laser["readings"], "laser.readings",
@@ -314,7 +269,7 @@ WorldSpec Parse(const YAML::Node& root, const Reader& r) {
     w.laser_readings = static_cast<int>(n);
   }
   if (const YAML::Node stuck = root["stuck"]) {
-    r.CheckKeys(stuck, "stuck", {"window_s", "distance_m"});
+    r.CheckMap(stuck, "stuck", {"window_s", "distance_m"});
     w.stuck.window_s = r.Positive(stuck, "window_s", "stuck", w.stuck.window_s);
     if (w.stuck.window_s > 60.0) r.Fail(stuck["window_s"], "stuck.window_s", "must be <= 60");
     w.stuck.distance_m = r.Positive(stuck, "distance_m", "stuck", w.stuck.distance_m);
@@ -359,33 +314,24 @@ bool ParseColor(const std::string& text, std::int32_t* rgb) {
 }
 
 WorldSpec ParseWorld(const std::string& yaml_text, const std::string& origin) {
-  const Reader r(origin);
-  YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    std::ostringstream out;
-    out << origin << ":" << e.mark.line + 1 << ":" << e.mark.column + 1
-        << ": YAML syntax error: " << e.msg;
-    throw WorldError(out.str());
-  }
-  try {
-    return Parse(root, r);
-  } catch (const WorldError&) {
-    throw;
+    const Reader r(origin);
+    return Parse(yaml::Parse(yaml_text, origin), r);
+  } catch (const yaml::Error& e) {
+    throw WorldError(e.what());
   } catch (const YAML::Exception& e) {
-    std::ostringstream out;
-    out << origin << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": " << e.msg;
-    throw WorldError(out.str());
+    throw WorldError(yaml::Error(yaml::Mark{origin, e.mark.line + 1, e.mark.column + 1},
+                                 "(document)", e.msg)
+                         .what());
   }
 }
 
 WorldSpec LoadWorld(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw WorldError(path + ": cannot open the world file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return ParseWorld(buffer.str(), path);
+  try {
+    return ParseWorld(yaml::ReadFile(path), path);
+  } catch (const yaml::Error& e) {
+    throw WorldError(e.what());
+  }
 }
 
 FaultSpec ParseFaultOverride(const std::string& text) {

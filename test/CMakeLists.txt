@@ -15,6 +15,7 @@ target_compile_definitions(dbhg_test_planned PRIVATE
   DBHG_PLANS_DIR="${PROJECT_SOURCE_DIR}/tools/plans")
 dbhg_target_warnings(dbhg_test_planned)
 
+add_subdirectory(common)
 add_subdirectory(lcmtypes)
 add_subdirectory(core)
 add_subdirectory(behaviors)

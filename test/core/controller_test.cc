@@ -42,16 +42,18 @@ core::Registry& Reg() {
 }
 
 // root highest_activation { slow (vote 2), fast (vote 4, gated on x-above 1) }, needs odometry.
-core::HierarchyDescription Desc(std::int64_t id) {
-  core::HierarchyDescription d;
-  d.id = id;
-  d.name.Assign("Test/OP");
-  d.data_mask = core::Bit(core::DataSource::kOdometry);
-  d.nodes.push(Arbiter("highest_activation", -1));
-  d.nodes.push(Leaf(0, 1, {{"vote", 2}, {"v", 0.3}, {"w", 0.1}}, kV | kW));
-  d.nodes.push(Leaf(0, 1, {{"vote", 4}, {"v", 0.6}}, kV | kW));
-  d.conditions.push(Cond("x-above", {{"x", 1.0}}));
-  d.nodes[2].gates.push({0, true});
+// On the heap: a description at the controller's capacities is about 1 MB, and ASan gives every
+// temporary its own stack slot, so a test case holding several by value overflows the stack.
+std::unique_ptr<core::HierarchyDescription> Desc(std::int64_t id) {
+  auto d = std::make_unique<core::HierarchyDescription>();
+  d->id = id;
+  d->name.Assign("Test/OP");
+  d->data_mask = core::Bit(core::DataSource::kOdometry);
+  d->nodes.push(Arbiter("highest_activation", -1));
+  d->nodes.push(Leaf(0, 1, {{"vote", 2}, {"v", 0.3}, {"w", 0.1}}, kV | kW));
+  d->nodes.push(Leaf(0, 1, {{"vote", 4}, {"v", 0.6}}, kV | kW));
+  d->conditions.push(Cond("x-above", {{"x", 1.0}}));
+  d->nodes[2].gates.push({0, true});
   return d;
 }
 
@@ -105,7 +107,7 @@ TEST_CASE("controller: AllStop until a hierarchy arrives, then the swap at the n
   CHECK(o.status.winner[0] == -1);
 
   c.OnOdometry(Odometry(100'000, 0.0), 0);
-  c.OnHierarchy({}, Desc(5));
+  c.OnHierarchy({}, *Desc(5));
   CHECK(c.running_id() == 0);  // staged, not yet running
   c.Tick(100'000, 100'000, 1, &o.cmd, &o.status);
   CHECK(o.status.state == S::STATE_RUNNING);
@@ -157,7 +159,7 @@ TEST_CASE("controller: a rejected hierarchy leaves the running one, with its rea
   Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
   Out o;
   c.OnOdometry(Odometry(0, 0.0), 0);
-  c.OnHierarchy({}, Desc(5));
+  c.OnHierarchy({}, *Desc(5));
   c.Tick(0, 0, 0, &o.cmd, &o.status);
   REQUIRE(o.status.hierarchy_id == 5);
 
@@ -171,32 +173,32 @@ TEST_CASE("controller: a rejected hierarchy leaves the running one, with its rea
     INFO(bus::GetName(o.status.reject_detail));
     CHECK(bus::GetName(o.status.reject_detail).find(fragment) != std::string_view::npos);
   };
-  core::HierarchyDescription d = Desc(8);
+  core::HierarchyDescription d = *Desc(8);
   d.nodes[1].type.Assign("moonwalk");
   expect(d, S::REJECT_UNKNOWN_BEHAVIOR, "moonwalk");
-  d = Desc(9);
+  d = *Desc(9);
   d.conditions[0].name.Assign("target-visible");
   expect(d, S::REJECT_UNKNOWN_PREDICATE, "target-visible");
-  d = Desc(10);
+  d = *Desc(10);
   d.nodes[2].parent = 2;
   expect(d, S::REJECT_SHAPE, "cycle");
   // An id used before (not the running one) is refused.
-  c.OnHierarchy({}, Desc(11));
+  c.OnHierarchy({}, *Desc(11));
   c.Tick(0, 0, 0, &o.cmd, &o.status);
   REQUIRE(o.status.hierarchy_id == 11);
-  c.OnHierarchy({}, Desc(5));
+  c.OnHierarchy({}, *Desc(5));
   c.Tick(0, 0, 0, &o.cmd, &o.status);
   CHECK(o.status.hierarchy_id == 11);
   CHECK(o.status.last_rejected_id == 5);
   CHECK(o.status.reject_reason == S::REJECT_DUPLICATE_ID);
   // The running id again is an idempotent resend: not a rejection.
   const std::int64_t rejected = o.status.hierarchies_rejected;
-  c.OnHierarchy({}, Desc(11));
+  c.OnHierarchy({}, *Desc(11));
   c.Tick(0, 0, 0, &o.cmd, &o.status);
   CHECK(o.status.hierarchies_rejected == rejected);
   CHECK(o.status.hierarchy_id == 11);
   // Over capacity in the decoder is reported as a capacity rejection.
-  dbhg::ubf_hierarchy_t big = test::ToLcm(Desc(12));
+  dbhg::ubf_hierarchy_t big = test::ToLcm(*Desc(12));
   big.node_count = core::kMaxNodes + 1;
   big.nodes.resize(static_cast<std::size_t>(big.node_count), big.nodes.back());
   const std::vector<std::uint8_t> bytes = test::Encode(big);
@@ -216,7 +218,7 @@ TEST_CASE("controller: a rejected hierarchy leaves the running one, with its rea
   c.Tick(0, 0, 0, &o.cmd, &o.status);
   CHECK(o.status.last_rejected_id == 12);
   CHECK(o.status.hierarchy_id == 11);
-  c.OnHierarchy({}, Desc(13));  // staged: runs from the next tick
+  c.OnHierarchy({}, *Desc(13));  // staged: runs from the next tick
   c.OnInvalidHierarchy(13, why);
   c.Tick(0, 0, 0, &o.cmd, &o.status);
   CHECK(o.status.last_rejected_id == 12);
@@ -227,7 +229,7 @@ TEST_CASE("controller: stale needed data stops the robot within 3 ticks, in sim 
           "[controller]") {
   Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
   Out o;
-  core::HierarchyDescription d = Desc(5);
+  core::HierarchyDescription d = *Desc(5);
   d.data_mask = core::Bit(core::DataSource::kOdometry) | core::Bit(core::DataSource::kLaser);
   c.OnHierarchy({}, d);
   dbhg::laser_t laser{};
@@ -285,7 +287,7 @@ TEST_CASE("controller: stale needed data stops the robot within 3 ticks, in sim 
     CHECK(o.cmd.stale_stop);
   }
   SECTION("data the hierarchy does not need is not watched") {
-    core::HierarchyDescription other = Desc(6);  // odometry only
+    core::HierarchyDescription other = *Desc(6);  // odometry only
     c.OnHierarchy({}, other);
     c.OnOdometry(Odometry(1'300'000, 0.0), 0);
     c.Tick(1'300'000, 1'300'000, 13, &o.cmd, &o.status);
@@ -348,7 +350,7 @@ struct MemqRig {
 TEST_CASE("node: lockstep ticks once per frame; a repeated frame gets the same command",
           "[controller]") {
   MemqRig rig(Mode::kLockstep);
-  rig.hier_pub->Publish({}, Desc(21));
+  rig.hier_pub->Publish({}, *Desc(21));
   rig.Drain();
   rig.Frame(0);
   REQUIRE(rig.cmds.size() == 1);
@@ -379,7 +381,7 @@ TEST_CASE("node: lockstep ticks once per frame; a repeated frame gets the same c
 TEST_CASE("node: a hierarchy over capacity on the bus is rejected with its reason",
           "[controller]") {
   MemqRig rig(Mode::kLockstep);
-  dbhg::ubf_hierarchy_t big = test::ToLcm(Desc(31));
+  dbhg::ubf_hierarchy_t big = test::ToLcm(*Desc(31));
   big.node_count = core::kMaxNodes + 1;
   big.nodes.resize(static_cast<std::size_t>(big.node_count), big.nodes.back());
   rig.raw_hier_pub->Publish(big);
@@ -464,7 +466,7 @@ TEST_CASE("controller: where the robot has been outlives the hierarchy, and the 
           "[controller]") {
   Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
   Out o;
-  c.OnHierarchy({}, Desc(5));
+  c.OnHierarchy({}, *Desc(5));
   std::int64_t t = 100'000;
   double last_x = 0.0;
   for (int i = 0; i <= 30; ++i, t += 100'000) {
@@ -479,7 +481,7 @@ TEST_CASE("controller: where the robot has been outlives the hierarchy, and the 
   CHECK(visited >= 7 * 3);
   // The next OP's hierarchy, then the hierarchy cleared: the grid is the controller's, not the
   // hierarchy's.
-  c.OnHierarchy({}, Desc(6));
+  c.OnHierarchy({}, *Desc(6));
   c.Tick(t, t, t / 100'000, &o.cmd, &o.status);
   REQUIRE(c.running_id() == 6);
   CHECK(c.state().visits.VisitedCells() == visited);
@@ -561,7 +563,7 @@ TEST_CASE("controller: in lockstep a frame's perception runs after its command a
 TEST_CASE("node: every lockstep frame's phases are recorded; the status carries none of them",
           "[controller]") {
   MemqRig rig(Mode::kLockstep);
-  rig.hier_pub->Publish({}, Desc(41));
+  rig.hier_pub->Publish({}, *Desc(41));
   rig.Drain();
   for (int k = 0; k < 3; ++k) rig.Frame(k);
   rig.Frame(2, 1);  // a republication: no tick, no frame recorded

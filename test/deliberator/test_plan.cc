@@ -162,7 +162,7 @@ TEST_CASE("errors name file, line, column, field and what is valid", "[plan]") {
                       Catch::Contains("success.laser") && Catch::Contains("missing"));
   }
   SECTION("no deliberator section") {
-    CHECK_THROWS_WITH(ParsePlan(kHeader, "n.yaml"), Catch::Contains("'deliberator'"));
+    CHECK_THROWS_WITH(ParsePlan(kHeader, "n.yaml"), Catch::Contains("n.yaml:1:1: deliberator: missing"));
   }
   SECTION("broken YAML") {
     CHECK_THROWS_WITH(ParsePlan("ops: [", "y.yaml"), Catch::StartsWith("y.yaml:"));

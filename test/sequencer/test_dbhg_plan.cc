@@ -64,7 +64,7 @@ TEST_CASE("dbhg_plan --help and bad input", "[dbhg_plan]") {
 
   const auto missing = Plan("--behaviors /nonexistent.yaml " + kOps, true);
   CHECK(missing.status == 2);
-  CHECK_THAT(missing.out, Contains("/nonexistent.yaml:0:0: (file): cannot open"));
+  CHECK_THAT(missing.out, Contains("/nonexistent.yaml: (file): cannot open"));
 
   // A library error stops with its location (the OP file is not a library).
   const auto wrong = Plan("--behaviors " + kFixtures + "/table5.yaml " + kOps, true);

@@ -197,7 +197,7 @@ TEST_CASE("a missing file is an error naming it", "[library]") {
     seq::LoadLibrary({"/nonexistent/lib.yaml"});
     FAIL("loaded a missing file");
   } catch (const seq::LoadError& e) {
-    CHECK_THAT(e.what(), Contains("/nonexistent/lib.yaml:0:0: (file): cannot open"));
+    CHECK_THAT(e.what(), Contains("/nonexistent/lib.yaml: (file): cannot open"));
   }
 }
 

@@ -9,59 +9,28 @@
 #include <yaml-cpp/yaml.h>
 
 #include "objectives/plan_file.h"
+#include "common/yaml_reader.h"
 #include "objectives/yaml_reader.h"
 
 namespace dbhg::deliberator {
 namespace {
 
-// Every message reads "file:line:column: field 'a.b[2].c': what is wrong; what is valid".
-class Reader {
+// Every message reads "FILE:LINE:COLUMN: FIELD: what is wrong; what is valid"
+// (common/yaml_reader.h); these are the plan's own values and ranges with their units.
+class Reader : public yaml::Reader {
  public:
-  explicit Reader(std::string path) : path_(std::move(path)) {}
-  const std::string& path() const { return path_; }
+  using yaml::Reader::Integer;
+  using yaml::Reader::Number;
+  explicit Reader(std::string path) : yaml::Reader(std::move(path)) {}
+  const std::string& path() const { return file(); }
 
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
-                         const std::string& what) const {
-    std::ostringstream out;
-    out << path_;
-    if (node.IsDefined() && node.Mark().line >= 0) {
-      out << ":" << node.Mark().line + 1 << ":" << node.Mark().column + 1;
-    }
-    out << ": field '" << field << "': " << what;
-    throw PlanError(out.str());
-  }
-
-  void RequireMap(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsMap()) Fail(node, field, "must be a mapping");
-  }
   void RequireSeq(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsSequence()) Fail(node, field, "must be a list");
+    RequireSequence(node, field);
   }
   // Rejects keys outside `valid`, so a typo never silently drops a setting.
   void OnlyKeys(const YAML::Node& node, const std::string& field,
                 const std::vector<std::string>& valid) const {
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      if (std::find(valid.begin(), valid.end(), key) == valid.end()) {
-        std::string list;
-        for (const auto& v : valid) list += (list.empty() ? "" : ", ") + v;
-        Fail(kv.first, field + "." + key, "unknown key; valid keys: " + list);
-      }
-    }
-  }
-
-  std::string String(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsDefined()) Fail(node, field, "missing (a string is required)");
-    if (!node.IsScalar()) Fail(node, field, "must be a string");
-    return node.as<std::string>();
-  }
-  double Number(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsDefined()) Fail(node, field, "missing (a number is required)");
-    double v = 0.0;
-    if (!node.IsScalar() || !YAML::convert<double>::decode(node, v) || !std::isfinite(v)) {
-      Fail(node, field, "must be a finite number");
-    }
-    return v;
+    CheckMap(node, field, valid);
   }
   double Number(const YAML::Node& node, const std::string& field, double lo, double hi,
                 const char* range_text) const {
@@ -76,22 +45,7 @@ class Reader {
     return Number(node, field + "." + key, lo, hi, range_text);
   }
   int Integer(const YAML::Node& node, const std::string& field, int lo, int hi) const {
-    if (!node.IsDefined()) Fail(node, field, "missing (an integer is required)");
-    int v = 0;
-    if (!node.IsScalar() || !YAML::convert<int>::decode(node, v)) {
-      Fail(node, field, "must be an integer");
-    }
-    if (v < lo || v > hi) {
-      Fail(node, field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    }
-    return v;
-  }
-  bool Bool(const YAML::Node& node, const std::string& field) const {
-    bool v = false;
-    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, v)) {
-      Fail(node, field, "must be true or false");
-    }
-    return v;
+    return static_cast<int>(Integer(node, field, static_cast<long>(lo), static_cast<long>(hi)));
   }
 
   std::vector<core::DataSource> DataList(const YAML::Node& node, const std::string& field) const {
@@ -114,9 +68,6 @@ class Reader {
     if (set.empty()) Fail(node, field, "must name at least one data source");
     return {set.begin(), set.end()};
   }
-
- private:
-  std::string path_;
 };
 
 PowerPolicy ParsePolicyName(const Reader& r, const YAML::Node& node, const std::string& field) {
@@ -347,14 +298,7 @@ void ParseDeliberator(const Reader& r, const YAML::Node& node, Plan* plan) {
 
 Plan ParsePlanOrThrow(const std::string& text, const std::string& path) {
   Reader r(path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    std::ostringstream out;
-    out << path << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": " << e.msg;
-    throw PlanError(out.str());
-  }
+  const YAML::Node root = yaml::Parse(text, path);
   Plan plan;
   plan.path = path;
   if (!root.IsMap()) r.Fail(root, "(top level)", "must be a mapping with keys ops and deliberator");
@@ -381,17 +325,17 @@ Plan ParsePlanOrThrow(const std::string& text, const std::string& path) {
 Plan ParsePlan(const std::string& text, const std::string& path) {
   try {
     return ParsePlanOrThrow(text, path);
-  } catch (const objectives::LoadError& e) {
+  } catch (const yaml::Error& e) {
     throw PlanError(e.what());
   }
 }
 
 Plan LoadPlan(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw PlanError(path + ": cannot open the plan file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParsePlan(text.str(), path);
+  try {
+    return ParsePlan(yaml::ReadFile(path), path);
+  } catch (const yaml::Error& e) {
+    throw PlanError(e.what());
+  }
 }
 
 const char* StrategyName(StrategyKind kind) {
