@@ -343,18 +343,32 @@ void Executive::OnStatus(std::int64_t now_us, const ControllerStatus& status) {
     // The pending hierarchy still belongs to the head item unless a reset cancelled it.
     const bool ours = !pending_.clear && state_ == ExecState::kDispatching && !queue_.empty() &&
                       Head().hierarchy_id == pending_.hierarchy_id;
-    if (!pending_.clear && status.last_rejected_id == pending_.hierarchy_id) {
-      pending_echo_ = false;
-      if (ours) {
-        std::vector<std::string> why = {
-            "controller rejected hierarchy " + std::to_string(status.last_rejected_id) +
-            " (reason " + std::to_string(status.reject_reason) + "): " + status.reject_detail};
-        FailHead(now_us, "rejected", std::move(why));
+    const bool echoed =
+        pending_.clear ? status.hierarchy_id == 0 : status.hierarchy_id == pending_.hierarchy_id;
+    // A rejection is believed when the resend is rejected too. A hierarchy the controller cannot
+    // run is refused every time it arrives; a damaged copy (the datagram mangled on a noisy or
+    // hostile bus, the original lost) is refused once, and the intact resend runs. A controller
+    // that runs the hierarchy has it, whatever it refused under the same id.
+    if (!pending_.clear && !echoed && status.last_rejected_id == pending_.hierarchy_id) {
+      const std::string why = "controller rejected hierarchy " +
+                              std::to_string(status.last_rejected_id) + " (reason " +
+                              std::to_string(status.reject_reason) + "): " + status.reject_detail;
+      if (!ours) {
+        pending_echo_ = false;
+      } else if (!reject_seen_) {
+        reject_seen_ = true;
+        rejections_at_reject_ = status.hierarchies_rejected;
+        Log(now_us, "rejected_once", &Head(), {why, "resending it to confirm"});
+        last_send_us_ = now_us;
+        ++total_resends_;
+        output_->SendHierarchy(pending_);
+        return;
+      } else if (status.hierarchies_rejected != rejections_at_reject_) {  // a restart resets it
+        pending_echo_ = false;
+        FailHead(now_us, "rejected", {why + " (again, after a resend)"});
         return;
       }
     }
-    const bool echoed =
-        pending_.clear ? status.hierarchy_id == 0 : status.hierarchy_id == pending_.hierarchy_id;
     if (pending_echo_ && echoed) {
       pending_echo_ = false;
       running_mask_ = pending_.clear ? 0 : pending_.hierarchy.data_mask;
@@ -514,6 +528,7 @@ void Executive::Dispatch(std::int64_t now_us) {
   pending_ = std::move(d);
   pending_echo_ = true;
   resends_ = 0;
+  reject_seen_ = false;
   last_send_us_ = now_us;
   last_stale_logged_ = -1;
   all_stop_statuses_ = 0;
@@ -530,6 +545,7 @@ void Executive::SendAllStop(std::int64_t now_us) {
   pending_ = std::move(d);
   pending_echo_ = true;
   resends_ = 0;
+  reject_seen_ = false;
   all_stop_id_ = pending_.hierarchy_id;
   dispatched_id_ = 0;
   last_send_us_ = now_us;

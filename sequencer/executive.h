@@ -14,6 +14,8 @@
 // - Every queued item is planned ahead (over the state the items before it are expected to
 //   leave) so an item that cannot be planned shows PLAN_FAILED early; the head is replanned over
 //   the conditions the controller reports when it is reached.
+// - A rejection of the dispatched id is believed when the resend is rejected too (a damaged copy
+//   is refused once; what the controller cannot run is refused every time).
 // - A failure (no plan, a rejected hierarchy, a lost device with no alternative) marks the item
 //   FAILED, dispatches AllStop and waits: a resource change replans it (and dispatches it when it
 //   now plans), a new OP retires it.
@@ -52,6 +54,7 @@ struct ControllerStatus {
   std::int64_t hierarchy_id = 0;              ///< running hierarchy, 0 for AllStop
   std::vector<std::int8_t> condition_values;  ///< in the running hierarchy's condition order
   std::int64_t last_rejected_id = 0;
+  std::int64_t hierarchies_rejected = 0;  ///< the controller's count: a new rejection raises it
   int reject_reason = 0;
   std::string reject_detail;
 };
@@ -193,6 +196,8 @@ class Executive {
   HierarchyDispatch pending_;  // what is being dispatched (resent until echoed)
   bool pending_echo_ = false;
   int resends_ = 0;
+  bool reject_seen_ = false;                ///< the pending hierarchy was rejected once
+  std::int64_t rejections_at_reject_ = 0;  ///< the controller's rejection count then
   std::int64_t total_resends_ = 0;
   std::int64_t last_send_us_ = 0;
   std::int64_t all_stop_id_ = 0;

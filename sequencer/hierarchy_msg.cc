@@ -150,6 +150,7 @@ ControllerStatus FromMessage(const dbhg::ubf_status_t& m) {
       std::max(0, std::min<int>(m.condition_count, dbhg::ubf_hierarchy_t::MAX_CONDITIONS));
   s.condition_values.assign(m.condition_value, m.condition_value + count);
   s.last_rejected_id = m.last_rejected_id;
+  s.hierarchies_rejected = m.hierarchies_rejected;
   s.reject_reason = m.reject_reason;
   s.reject_detail = std::string(bus::GetName(m.reject_detail));
   return s;

@@ -273,7 +273,8 @@ class Reader : public objectives::Reader {
     } else if (node["reject"]) {
       event.kind = ScriptEvent::Kind::kReject;
       const YAML::Node& r = node["reject"];
-      CheckMap(r, field + ".reject", {"reason", "detail"});
+      CheckMap(r, field + ".reject", {"reason", "detail", "damaged"});
+      event.reject_damaged = r["damaged"] && Bool(r["damaged"], field + ".reject.damaged");
       if (r["reason"]) {
         event.reject_reason =
             static_cast<int>(Integer(r["reason"], field + ".reject.reason", 1, 9));
@@ -433,12 +434,15 @@ class ScriptedRobot : public ExecutiveOutput {
     deliveries_ = std::move(later);
     for (const auto& d : due) {
       const HierarchyDispatch& h = d.dispatch;
-      if (reject_armed_) {
-        reject_armed_ = false;
-        last_rejected_id_ = h.hierarchy_id;
-        reject_reason_ = reject_reason_armed_;
-        reject_detail_ = reject_detail_armed_;
-        Note("controller rejects hierarchy " + std::to_string(h.hierarchy_id));
+      // What a controller refuses it refuses every time (a resend of that id is refused again).
+      if (reject_armed_ || rejected_ids_.count(h.hierarchy_id) != 0) {
+        const bool once = reject_armed_ && reject_damaged_armed_;
+        if (reject_armed_) {
+          reject_armed_ = false;
+          reject_reason_ = reject_reason_armed_;
+          reject_detail_ = reject_detail_armed_;
+        }
+        Reject(h.hierarchy_id, once);
         continue;
       }
       if (h.clear) {
@@ -536,12 +540,12 @@ class ScriptedRobot : public ExecutiveOutput {
           reject_armed_ = true;
           reject_reason_armed_ = e.reject_reason;
           reject_detail_armed_ = e.reject_detail;
+          reject_damaged_armed_ = e.reject_damaged;
           Note("the controller will reject the next hierarchy");
         } else {
-          last_rejected_id_ = current_id_;
           reject_reason_ = e.reject_reason;
           reject_detail_ = e.reject_detail;
-          Note("controller rejects hierarchy " + std::to_string(current_id_));
+          Reject(current_id_, e.reject_damaged);
           ControllerStatus status = BaseStatus();
           status.hierarchy_id = running_id_;
           executive->OnStatus(now_us_, status);
@@ -551,6 +555,8 @@ class ScriptedRobot : public ExecutiveOutput {
         running_id_ = 0;
         running_conditions_.clear();
         last_rejected_id_ = 0;
+        rejections_ = 0;
+        rejected_ids_.clear();
         reject_reason_ = 0;
         reject_detail_.clear();
         Note("the controller restarts (AllStop)");
@@ -596,9 +602,19 @@ class ScriptedRobot : public ExecutiveOutput {
     HierarchyDispatch dispatch;
   };
 
+  // A damaged copy is refused once; a hierarchy the controller cannot run, every time.
+  void Reject(std::int64_t id, bool damaged_copy) {
+    last_rejected_id_ = id;
+    ++rejections_;
+    if (!damaged_copy) rejected_ids_.insert(id);
+    Note("controller rejects " + std::string(damaged_copy ? "a damaged copy of " : "") +
+         "hierarchy " + std::to_string(id));
+  }
+
   ControllerStatus BaseStatus() const {
     ControllerStatus s;
     s.last_rejected_id = last_rejected_id_;
+    s.hierarchies_rejected = rejections_;
     s.reject_reason = reject_reason_;
     s.reject_detail = reject_detail_;
     return s;
@@ -615,11 +631,14 @@ class ScriptedRobot : public ExecutiveOutput {
   std::int64_t running_id_ = 0;
   std::vector<std::string> running_conditions_;
   std::int64_t last_rejected_id_ = 0;
+  std::int64_t rejections_ = 0;
+  std::set<std::int64_t> rejected_ids_;
   int reject_reason_ = 0;
   std::string reject_detail_;
   bool reject_armed_ = false;
   int reject_reason_armed_ = 0;
   std::string reject_detail_armed_;
+  bool reject_damaged_armed_ = false;
   std::array<DeviceState, kDeviceCount> state_{};
   std::array<std::int64_t, kDeviceCount> publish_at_{};
   std::array<bool, kDeviceCount> muted_{};

@@ -51,6 +51,7 @@ struct ScriptEvent {
   // kReject
   int reject_reason = 0;
   std::string reject_detail;
+  bool reject_damaged = false;  ///< a damaged copy: refused once, its resend runs
   // kDropHierarchies
   int count = 0;
 };

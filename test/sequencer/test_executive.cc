@@ -215,15 +215,33 @@ TEST_CASE("resend until echoed, and a rejected hierarchy fails its OP", "[execut
   const ScriptRun run = Run("reject_resend.yaml");
   const auto resends = Events(run, "resend", 1);
   CHECK(resends.size() == 2);  // two lost, the third copy arrives
+  // The first rejection is confirmed by a resend; the second fails the OP.
+  const auto once = Events(run, "rejected_once", 1);
+  REQUIRE(once.size() == 1);
   const auto rejected = Events(run, "rejected", 1);
   REQUIRE(rejected.size() == 1);
+  CHECK(rejected[0].time_us > once[0].time_us);
   CHECK(rejected[0].detail[0].find("no predicate for not-carrying") != std::string::npos);
+  CHECK(rejected[0].detail[0].find("again, after a resend") != std::string::npos);
   CHECK(FinalStatus(run, 1) == ItemStatus::kFailed);
   CHECK(FinalStatus(run, 2) == ItemStatus::kComplete);
-  // The same hierarchy id was sent three times, then AllStop under a new id.
+  // The same hierarchy id was sent four times (two lost, one refused, its confirming resend
+  // refused), then AllStop under a new id.
   int copies = 0;
   for (const auto& h : run.hierarchies) copies += h.hierarchy_id == 5000 ? 1 : 0;
-  CHECK(copies == 3);
+  CHECK(copies == 4);
+}
+
+TEST_CASE("a damaged copy refused once does not fail its OP: the resend runs", "[executive]") {
+  const ScriptRun run = Run("reject_damaged.yaml");
+  const auto once = Events(run, "rejected_once", 1);
+  REQUIRE(once.size() == 1);
+  CHECK(once[0].detail[0].find("parameter index 4 of 4") != std::string::npos);
+  CHECK(Events(run, "rejected", 1).empty());
+  const auto running = Events(run, "running", 1);
+  REQUIRE(running.size() == 1);
+  CHECK(running[0].time_us >= once[0].time_us);
+  CHECK(FinalStatus(run, 1) == ItemStatus::kComplete);
 }
 
 TEST_CASE("power policies and a device that never publishes", "[executive]") {
