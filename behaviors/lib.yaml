@@ -47,7 +47,7 @@ behaviors:
     implementation: around_obstacle
     params: {sensor: sonar, threshold_m: 0.6, vote_close: 4}
     initial:
-      active: []                        # paper: not-carrying (see docs/BEHAVIORS.md)
+      active: []                        # paper: not-carrying; not restored (docs/LIBRARY.md)
       passive: [threshold-min]
     post:
       add: [avoid-obstacle-target]
@@ -61,7 +61,7 @@ behaviors:
     implementation: around_obstacle
     params: {sensor: laser, threshold_m: 0.6, vote_close: 7}
     initial:
-      active: []                        # paper: not-carrying (see docs/BEHAVIORS.md)
+      active: []                        # paper: not-carrying; not restored (docs/LIBRARY.md)
       passive: [threshold-min]
     post:
       add: [avoid-obstacle-target]
@@ -114,7 +114,7 @@ behaviors:
     # follows the least-visited open direction over a visited grid kept on odometry.
     implementation: coverage_explore
     params: {sensor: sonar, look_m: 4.0, open_m: 0.7, max_speed_m_s: 0.6, vote: 2}
-    initial: {active: [], passive: []}
+    initial: {active: [not-carrying], passive: []}   # searches only empty-handed (docs/LIBRARY.md)
     post:
       add: [moving]
       delete: []
@@ -128,7 +128,7 @@ behaviors:
     # Votes 3, above the sonar explorer's 2: with both in Find/Get the better-sighted one drives
     # (at equal votes the tie went to the earlier child, the sonar one, and the laser never drove).
     params: {sensor: laser, look_m: 4.0, open_m: 0.7, max_speed_m_s: 0.6, vote: 3}
-    initial: {active: [], passive: []}
+    initial: {active: [not-carrying], passive: []}   # searches only empty-handed (docs/LIBRARY.md)
     post:
       add: [moving]
       delete: []
@@ -177,7 +177,7 @@ behaviors:
   - name: SonarApproachTarget
     implementation: approach_target
     params: {sensor: sonar, color: yellow}
-    initial: {active: [], passive: [target-visible]}
+    initial: {active: [not-carrying], passive: [target-visible]}   # approaches only empty-handed
     post:
       add: [target-visible, target-in-gripper]
       delete: []
@@ -189,7 +189,7 @@ behaviors:
   - name: LaserApproachTarget
     implementation: approach_target
     params: {sensor: laser, color: yellow}
-    initial: {active: [], passive: [target-visible]}
+    initial: {active: [not-carrying], passive: [target-visible]}   # approaches only empty-handed
     post:
       add: [target-visible, target-in-gripper]
       delete: []
@@ -247,7 +247,9 @@ behaviors:
 
   - name: Release
     implementation: release
-    initial: {active: [], passive: []}   # acts until its adds hold (see docs/BEHAVIORS.md)
+    # Releases only what it carries: in one OP it is linked to Grab's `carrying` (docs/LIBRARY.md);
+    # it acts until its adds hold (see docs/BEHAVIORS.md).
+    initial: {active: [carrying], passive: []}
     post:
       add: [not-carrying, gripper-open, lift-down]
       delete: [carrying, lift-up]

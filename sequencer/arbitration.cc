@@ -15,7 +15,10 @@ core::ControlMask MaskOf(const BehaviorDesc& desc) {
 bool ChildBefore(const PlannedBehavior& a, const PlannedBehavior& b) {
   if (a.rank != b.rank) return a.rank > b.rank;
   if (a.desc->vote_max != b.desc->vote_max) return a.desc->vote_max > b.desc->vote_max;
-  if (a.seq != b.seq) return a.seq < b.seq;
+  // A later sequence step first: its behaviors are gated on the steps before it, so when one of
+  // them votes those steps are done and it is its turn (one OP for a whole collection: Release,
+  // step 3, over Grab, step 1, which would lift the target again as Release lowers it).
+  if (a.seq != b.seq) return a.seq > b.seq;
   return a.order_key < b.order_key;
 }
 

@@ -168,6 +168,11 @@ void Executive::PlanItem(Item* item, const std::set<std::string>& state) {
         fits = fits && MonitorCondition(name, params, &plan.hierarchy, &error) >= 0;
       }
     }
+    for (const auto& step : plan.step_completion) {
+      for (const auto& term : step) {
+        fits = fits && MonitorCondition(term.first, params, &plan.hierarchy, &error) >= 0;
+      }
+    }
     if (!fits || !CheckFits(plan.hierarchy, item->op.name, &error)) {
       plan.status = PlanStatus::kFailed;
       plan.explanation.push_back("the hierarchy does not fit UBF_HIERARCHY: " + error);
@@ -409,11 +414,16 @@ void Executive::OnStatus(std::int64_t now_us, const ControllerStatus& status) {
       belief_[std::string(running.conditions[i].name.view())] = (v == kCondTrue);
     }
   }
-  if (CompletionHolds(status)) CompleteHead(now_us);
+  if (CompletionHolds(now_us, status)) CompleteHead(now_us);
 }
 
-bool Executive::CompletionHolds(const ControllerStatus& status) const {
-  const Item& head = queue_.front();
+// The plan's sequence steps are seen complete in order, each latched when a status shows it:
+// what an earlier step made true may be gone by the time the last one is done (one OP for a
+// whole collection: Find/Get's `target-visible` once Drop's release puts the target in the bin).
+// The OP is complete once the last step is. A plan without steps (made by hand) is judged on the
+// composite's net adds and deletes, as the paper's monitor does (3.3.3).
+bool Executive::CompletionHolds(std::int64_t now_us, const ControllerStatus& status) {
+  Item& head = queue_.front();
   const core::HierarchyDescription& h = head.plan.hierarchy;
   auto value = [&](const std::string& name) -> std::int8_t {
     for (std::size_t i = 0; i < h.conditions.size(); ++i) {
@@ -421,13 +431,28 @@ bool Executive::CompletionHolds(const ControllerStatus& status) const {
     }
     return kCondUnknown;
   };
-  for (const auto& c : head.plan.composite.adds) {
-    if (value(c) != kCondTrue) return false;
+  auto holds = [&](const std::vector<std::pair<std::string, bool>>& terms) {
+    for (const auto& [c, v] : terms) {
+      if (value(c) != (v ? kCondTrue : kCondFalse)) return false;
+    }
+    return true;
+  };
+  const auto& steps = head.plan.step_completion;
+  if (steps.empty()) {
+    std::vector<std::pair<std::string, bool>> terms;
+    for (const auto& c : head.plan.composite.adds) terms.emplace_back(c, true);
+    for (const auto& c : head.plan.composite.deletes) terms.emplace_back(c, false);
+    return holds(terms);
   }
-  for (const auto& c : head.plan.composite.deletes) {
-    if (value(c) != kCondFalse) return false;
+  while (head.steps_done < steps.size() && holds(steps[head.steps_done])) {
+    ++head.steps_done;
+    if (steps.size() > 1 && head.steps_done < steps.size()) {
+      Log(now_us, "step_complete", &head,
+          {"sequence step " + std::to_string(head.steps_done) + " of " +
+           std::to_string(steps.size()) + " complete"});
+    }
   }
-  return true;
+  return head.steps_done >= steps.size();
 }
 
 void Executive::Tick(std::int64_t now_us) {

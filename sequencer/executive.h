@@ -116,6 +116,7 @@ struct Item {
   std::set<core::DataSource> planned_with;  ///< the data its plan assumed
   std::int64_t hierarchy_id = 0;            ///< last dispatched for it, 0 when none
   std::vector<std::string> explanation;     ///< plan explanation, or why it failed
+  std::size_t steps_done = 0;               ///< sequence steps seen complete, in order
 };
 
 class Executive {
@@ -171,7 +172,7 @@ class Executive {
   void CompleteHead(std::int64_t now_us);
   void Retire(Item item);
   void OnResourceChange(std::int64_t now_us);
-  bool CompletionHolds(const ControllerStatus& status) const;
+  bool CompletionHolds(std::int64_t now_us, const ControllerStatus& status);
   void Log(std::int64_t now_us, const std::string& event, const Item* item,
            std::vector<std::string> detail = {}, std::int64_t hierarchy_id = -1);
   std::int64_t NextHierarchyId() { return next_hierarchy_id_++; }

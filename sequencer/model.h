@@ -107,6 +107,10 @@ struct PlanResult {
   /// What is dispatched: the core's one hierarchy model (DESIGN.md section 3).
   core::HierarchyDescription hierarchy;
   std::vector<CausalLink> links;  ///< the plan's causal links, deterministic order
+  /// Each non-maintain sequence step's completion (the adds true, the deletes false common to its
+  /// tasks' achievers), in sequence order: the executive's monitor sees them reached in this
+  /// order before the OP is complete (DESIGN.md section 12; docs/SEQUENCER.md).
+  std::vector<std::vector<std::pair<std::string, bool>>> step_completion;
   std::vector<LeftOut> left_out;  ///< behaviors of the OP's goals (or links) left out
   ValidationReport validation;
 };

@@ -57,6 +57,19 @@ std::vector<std::pair<std::string, bool>> MergeTerms(
   return out;
 }
 
+// The net effect of several sequence steps: each step's terms merged (MergeTerms), then applied
+// in step order, a later step's term on a condition replacing an earlier one's (STRIPS
+// progression: Drop's `carrying` false overrides Find/Get's `carrying` true). `steps` maps a
+// sequence number to that step's terms.
+std::vector<std::pair<std::string, bool>> NetTerms(
+    const std::map<int, std::vector<std::pair<std::string, bool>>>& steps) {
+  std::map<std::string, bool> net;
+  for (const auto& [seq, terms] : steps) {
+    for (const auto& [c, v] : MergeTerms(terms)) net[c] = v;
+  }
+  return {net.begin(), net.end()};
+}
+
 struct Link {
   int producer;  // kInit or a viable index
   std::string condition;
@@ -131,12 +144,19 @@ class Planner {
         for (const auto& c : b->adds) changed |= establishable_.insert(c).second;
       }
     }
-    // The OP's goal conditions: what non-maintain tasks' viable achievers all add.
+    // The OP's goal conditions: what non-maintain tasks' viable achievers all add, unless a task
+    // of a later sequence step deletes it again (the net effect, NetTerms).
+    std::map<int, std::vector<std::pair<std::string, bool>>> goal_steps;
     for (const auto& t : op.tasks) {
       if (t.maintain) continue;
       const auto it = achievers_.find(t.goal);
       if (it == achievers_.end()) continue;
-      for (const auto& c : CommonAdds(it->second)) goal_conditions_.insert(c);
+      auto& terms = goal_steps[t.seq];
+      for (const auto& c : CommonAdds(it->second)) terms.emplace_back(c, true);
+      for (const auto& c : CommonDeletes(it->second)) terms.emplace_back(c, false);
+    }
+    for (const auto& [c, v] : NetTerms(goal_steps)) {
+      if (v) goal_conditions_.insert(c);
     }
   }
 
@@ -156,6 +176,19 @@ class Planner {
     for (int i : indices) {
       std::set<std::string> next;
       for (const auto& c : viable_[i]->adds) {
+        if (common.count(c) != 0) next.insert(c);
+      }
+      common = std::move(next);
+    }
+    return common;
+  }
+
+  std::set<std::string> CommonDeletes(const std::vector<int>& indices) const {
+    std::set<std::string> common(viable_[indices.front()]->deletes.begin(),
+                                 viable_[indices.front()]->deletes.end());
+    for (int i : indices) {
+      std::set<std::string> next;
+      for (const auto& c : viable_[i]->deletes) {
         if (common.count(c) != 0) next.insert(c);
       }
       common = std::move(next);
@@ -499,20 +532,38 @@ PlanResult Planner::Run() {
     planned_of[s] = static_cast<int>(planned.size());
     planned.push_back(std::move(p));
   }
+  // Gates: a conjunction, evaluated live and not latched (DESIGN.md section 12), so two rules
+  // keep a gate from closing on the behavior's own progress:
+  // - no term on a condition the behavior itself adds or deletes: its own action would close
+  //   its gate half-way (Release, linked to Grab's `carrying`, deletes `carrying`; gated on it
+  //   it would stop as soon as the paddles open);
+  // - an ordering predecessor that is a maintain behavior gives no term: it serves its task for
+  //   the whole OP and has no completion (WallFollow ordered before Grab, as Grab deletes the
+  //   `not-carrying` it needs, must not gate Grab on `moving`).
   for (int s : state.steps) {
     auto& gates = planned[planned_of[s]].gates;
-    auto add_gate = [&gates](const std::string& c, bool v) {
+    const BehaviorDesc* self = viable_[s];
+    auto add_gate = [&gates, self](const std::string& c, bool v) {
+      if (Contains(self->adds, c) || Contains(self->deletes, c)) return;
       if (!Contains(gates, std::make_pair(c, v))) gates.emplace_back(c, v);
     };
     for (const auto& c : viable_[s]->initial_active) add_gate(c, true);
     for (const auto& [a, b] : state.orderings) {
-      if (b != s) continue;
+      if (b != s || planned[planned_of[a]].maintain) continue;
       for (const auto& c : viable_[a]->adds) add_gate(c, true);
     }
+    // The completion of the step before (the non-maintain tasks of the largest earlier seq).
+    // Not of every earlier step: those were the gates of the step before, and once it is done
+    // what they required may be gone (Find/Get's `target-visible` when Drop's release puts the
+    // target in the bin), which would close a live gate half-way.
     const int seq = planned[planned_of[s]].seq;
+    int before = 0;
+    for (const auto& t : op_.tasks) {
+      if (!t.maintain && t.seq < seq) before = std::max(before, t.seq);
+    }
     std::vector<std::pair<std::string, bool>> earlier;
     for (std::size_t ti = 0; ti < op_.tasks.size(); ++ti) {
-      if (op_.tasks[ti].maintain || op_.tasks[ti].seq >= seq) continue;
+      if (op_.tasks[ti].maintain || op_.tasks[ti].seq != before) continue;
       earlier.insert(earlier.end(), completion[ti].terms.begin(), completion[ti].terms.end());
     }
     for (const auto& [c, v] : MergeTerms(earlier)) add_gate(c, v);
@@ -523,12 +574,14 @@ PlanResult Planner::Run() {
   std::set<std::string> net_adds, net_deletes, active, passive;
   std::set<core::DataSource> data;
   std::set<core::Control> controls;
+  std::map<int, std::vector<std::pair<std::string, bool>>> step_terms;
   for (std::size_t ti = 0; ti < op_.tasks.size(); ++ti) {
     if (!Contains(composite.goals, op_.tasks[ti].goal)) composite.goals.push_back(op_.tasks[ti].goal);
     if (op_.tasks[ti].maintain) continue;
-    for (const auto& [c, v] : completion[ti].terms) (v ? net_adds : net_deletes).insert(c);
+    auto& terms = step_terms[op_.tasks[ti].seq];
+    terms.insert(terms.end(), completion[ti].terms.begin(), completion[ti].terms.end());
   }
-  for (const auto& c : net_adds) net_deletes.erase(c);
+  for (const auto& [c, v] : NetTerms(step_terms)) (v ? net_adds : net_deletes).insert(c);
   for (const auto& k : state.links) {
     if (k.producer == kInit) active.insert(k.condition);
   }
@@ -618,6 +671,7 @@ PlanResult Planner::Run() {
   for (auto& [seq, step] : steps) {
     step.completion = MergeTerms(step.completion);
     problem.steps.push_back(step);
+    result.step_completion.push_back(step.completion);
   }
   for (const auto& c : composite.adds) problem.completion.emplace_back(c, true);
   for (const auto& c : composite.deletes) problem.completion.emplace_back(c, false);

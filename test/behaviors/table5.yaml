@@ -2,6 +2,7 @@
 # by test_behaviors_plan.
 ops:
   - name: Find/Get
+    state: [not-carrying]   # each collection starts empty-handed
     tasks:
       - {goal: EXPLORE, seq: 1, rank: 1, maintain: true}
       - {goal: VISUAL_TRACK_OBJECT, seq: 1, rank: 1, params: {color: yellow}}
@@ -11,6 +12,7 @@ ops:
       - {goal: AVOID_OBSTACLE_TARGET, seq: 1, rank: 2, maintain: true}
       - {goal: GOTO_XYT, seq: 1, rank: 1, params: {x: 5.5, y: -5.5, theta: 0.0}}
   - name: Drop
+    state: [carrying]       # Drop follows the grab and the delivery
     tasks:
       - {goal: RELEASE_OBJECT, seq: 1, rank: 1}
   - name: Hallway

@@ -83,17 +83,19 @@ TEST_CASE("disjoint controls: utility_fusion over groups, lone members sit under
   REQUIRE(groups.size() == 3);
   dbhg::core::HierarchyDescription h;
   CHECK(Build(plan, {}, &h) == "utility_fusion");
-  // Child order: rank, vote, seq, description order. LocateTarget (vote 5, seq 1) leads.
-  CHECK(Names(h) == std::vector<std::string>{"root", "LocateTarget", "group-2", "ApproachTarget",
-                                             "WallFollow", "group-3", "Grab", "Release"});
+  // Child order: rank, vote, seq (the later step first), description order. ApproachTarget
+  // (vote 5, seq 2) leads; LocateTarget (vote 5, seq 1) comes after the seq-2 groups.
+  CHECK(Names(h) == std::vector<std::string>{"root", "group-1", "ApproachTarget", "WallFollow",
+                                             "group-2", "Grab", "Release", "LocateTarget"});
+  CHECK(h.nodes[1].type == "highest_activation");
   CHECK(h.nodes[1].parent == 0);
-  CHECK(h.nodes[2].type == "highest_activation");
-  CHECK(h.nodes[2].parent == 0);
-  CHECK(h.nodes[3].parent == 2);
-  CHECK(h.nodes[4].parent == 2);
-  CHECK(h.nodes[5].parent == 0);
-  CHECK(h.nodes[6].parent == 5);
-  CHECK(h.nodes[2].controls == (dbhg::core::Bit(Control::kVelocity) |
+  CHECK(h.nodes[2].parent == 1);
+  CHECK(h.nodes[3].parent == 1);
+  CHECK(h.nodes[4].parent == 0);
+  CHECK(h.nodes[5].parent == 4);
+  CHECK(h.nodes[6].parent == 4);
+  CHECK(h.nodes[7].parent == 0);
+  CHECK(h.nodes[1].controls == (dbhg::core::Bit(Control::kVelocity) |
                                 dbhg::core::Bit(Control::kRotationVelocity)));
   // Pre-order: every parent comes before its children.
   for (std::size_t i = 1; i < h.nodes.size(); ++i) {

@@ -77,7 +77,8 @@ TEST_CASE("dbhg_plan --json: every OP planned exits 0, deterministic", "[dbhg_pl
   REQUIRE(a.status == 0);
   CHECK_THAT(a.out, StartsWith("{\"ops\":[{\"name\":\"Find/Get\",\"status\":\"ok\","
                                "\"arbiter\":\"utility_fusion\",\"behaviors\":["));
-  CHECK_THAT(a.out, Contains("\"ordering\":[[\"LocateTarget\",\"LaserApproachTarget\"],[\"Release\",\"Grab\"]"));
+  CHECK_THAT(a.out, Contains("\"ordering\":[[\"Release\",\"Grab\"],[\"LaserApproachTarget\",\"Grab\"],"
+                             "[\"LocateTarget\",\"LaserApproachTarget\"]]"));
   CHECK_THAT(a.out, Contains("{\"name\":\"Drop\",\"status\":\"ok\",\"arbiter\":"
                              "\"highest_activation\",\"behaviors\":[\"Release\"]"));
   CHECK_THAT(a.out, Contains("\"composite\":{"));
@@ -147,7 +148,9 @@ TEST_CASE("the shipped library answers Table 6 (robust cells only)", "[dbhg_plan
   // Loads with no error (exit 0 on --list), and the cells every library must agree on: Drop
   // needs only the gripper; with neither range sensor nothing explores or avoids.
   REQUIRE(Plan("--behaviors " + shipped + " --list").status == 0);
-  const auto t = Plan("--behaviors " + shipped + " " + kOps + " --table --json");
+  // The shipped plan file: its Find/Get starts `not-carrying` (the explorers' active condition)
+  // and its Drop `carrying` (Release's), which the paper's Table 5 fixture does not state.
+  const auto t = Plan("--behaviors " + shipped + " --op " + DBHG_SHIPPED_PLAN + " --table --json");
   REQUIRE(t.status == 0);
   for (const char* sensors : {"Both", "Laser", "Neither", "Sonar"}) {
     CHECK_THAT(t.out, Contains(std::string("{\"op\":\"Drop\",\"sensors\":\"") + sensors +
@@ -179,13 +182,13 @@ TEST_CASE("the paper fixture's Table 6, every cell (docs/TABLE6.md)", "[dbhg_pla
     CHECK(found == 1);
   };
   cell("Find/Get", "Both", "ok", "utility_fusion",
-       {"LocateTarget", "Release", "Grab", "LaserApproachTarget", "LaserWallFollow",
-        "SonarWallFollow"});
+       {"Release", "Grab", "LaserApproachTarget", "LaserWallFollow", "SonarWallFollow",
+        "LocateTarget"});
   cell("Find/Get", "Laser", "ok", "utility_fusion",
-       {"LocateTarget", "Release", "Grab", "LaserApproachTarget", "LaserWallFollow"});
+       {"Release", "Grab", "LaserApproachTarget", "LaserWallFollow", "LocateTarget"});
   cell("Find/Get", "Neither", "failed");
   cell("Find/Get", "Sonar", "ok", "utility_fusion",
-       {"LocateTarget", "Release", "Grab", "SonarApproachTarget", "SonarWallFollow"});
+       {"Release", "Grab", "SonarApproachTarget", "SonarWallFollow", "LocateTarget"});
   cell("Deliver", "Both", "ok", "utility_fusion",
        {"LaserAroundObstacle", "SonarAroundObstacle", "GoToXYT", "Release"});
   cell("Deliver", "Laser", "ok", "utility_fusion", {"LaserAroundObstacle", "GoToXYT", "Release"});

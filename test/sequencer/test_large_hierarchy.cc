@@ -138,8 +138,10 @@ TEST_CASE("a 2,000-behavior library's plan is planned, sent and accepted by the 
   // Far beyond the 32 nodes, 32 conditions and 8 gates a node the message used to hold.
   CHECK(stats.nodes == 159);
   CHECK(stats.conditions == 117);
-  CHECK(stats.max_gates == 43);
-  CHECK(core::CountWireTotals(plan.hierarchy).gates == 3170);
+  // Gates from the step before only, none on a behavior's own adds or deletes (docs/SEQUENCER.md;
+  // 43 and 3,170 when every earlier step gated).
+  CHECK(stats.max_gates == 11);
+  CHECK(core::CountWireTotals(plan.hierarchy).gates == 1326);
 
   seq::HierarchyDispatch dispatch;
   dispatch.hierarchy_id = 4242;

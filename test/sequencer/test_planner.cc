@@ -119,10 +119,12 @@ TEST_CASE("Find/Get: causal links from the active conditions, one achiever each"
   CHECK(Node(r, "Release").seq == 2);
   CHECK(Node(r, "LaserApproachTarget").seq == 2);
   CHECK(Node(r, "LocateTarget").seq == 1);
-  // Gates: active conditions, predecessors' adds, earlier steps' completion.
+  // Gates: active conditions, predecessors' adds, the step before's completion; never a
+  // condition the behavior itself changes (Grab closes the paddles: gated on `gripper-open` or
+  // on Release's `not-carrying` it would stop half-way).
   CHECK(HasGate(r, "Grab", "at-target", true));
-  CHECK(HasGate(r, "Grab", "gripper-open", true));
-  CHECK(HasGate(r, "Grab", "not-carrying", true));     // Release's add (predecessor)
+  CHECK_FALSE(HasGate(r, "Grab", "gripper-open", true));  // its own active condition, deleted
+  CHECK_FALSE(HasGate(r, "Grab", "not-carrying", true));  // Release's add, which Grab deletes
   CHECK(HasGate(r, "Grab", "target-located", true));   // seq 1 completion
   CHECK(HasGate(r, "Release", "target-located", true));
   CHECK(Node(r, "LocateTarget").gates.empty());

@@ -4,6 +4,7 @@
 # The model behind `deliberator:` and the source of every figure: docs/DELIBERATOR.md.
 ops:
   - name: Find/Get
+    state: [not-carrying]   # each collection starts empty-handed
     tasks:
       - {goal: EXPLORE, seq: 1, rank: 1, maintain: true}
       - {goal: VISUAL_TRACK_OBJECT, seq: 1, rank: 1, params: {color: yellow}}
@@ -13,6 +14,7 @@ ops:
       - {goal: AVOID_OBSTACLE_TARGET, seq: 1, rank: 2, maintain: true}
       - {goal: GOTO_XYT, seq: 1, rank: 1, params: {x: 5.5, y: -5.5, theta: 0.0}}
   - name: Drop
+    state: [carrying]       # Drop follows the grab and the delivery
     tasks:
       - {goal: RELEASE_OBJECT, seq: 1, rank: 1}
 
@@ -31,16 +33,17 @@ deliberator:
   # OP cycle) succeeds with each predictive option. Paper 4.2: the first target "can be traversed
   # using sonar" (1.0 with either); the second: 0.9 with the LiDAR, 0.3 with sonar.
   # duration_s: a successful cycle (half of the paper's ~150 s); failure_s: a failed one, which
-  # lasts until the deliberator gives up (the Find/Get timeout: where strict gets stuck).
+  # lasts until the deliberator gives up: op_timeout_s's Find/Get above (200 s), the OP where
+  # strict gets stuck. Keep the two equal (test/deliberator/test_plan.cc checks it).
   targets:
     - name: first
       success: {sonar: 1.0, laser: 1.0}
       duration_s: 75
-      failure_s: 150
+      failure_s: 200
     - name: second
       success: {sonar: 0.3, laser: 0.9}
       duration_s: 75
-      failure_s: 150
+      failure_s: 200
 
   strategies:
     # Paper 4.2 a-c. Lenient's 15 % rule is the sequencer's Resource Manager's (policy lenient).
