@@ -874,9 +874,19 @@ std::string PlanResultsToDot(const std::vector<PlanResult>& results) {
       for (std::size_t i = 0; i < h.nodes.size(); ++i) {
         if (h.nodes[i].kind == core::NodeKind::kBehavior) index[h.nodes[i].name.c_str()] = i;
       }
+      // Orderings: a causal link's is labelled with its condition (blue), the others (threats
+      // resolved by ordering) "before".
       for (const auto& [a, b] : r.ordering) {
+        std::string conditions;
+        for (const auto& link : r.links) {
+          if (link.producer != a || link.consumer != b) continue;
+          conditions += (conditions.empty() ? "" : ", ") + link.condition;
+        }
         out << "    " << prefix << index[a] << " -> " << prefix << index[b]
-            << " [style=dashed, color=gray40, constraint=false, label=\"before\"];\n";
+            << " [style=dashed, constraint=false, "
+            << (conditions.empty() ? std::string("color=gray40, label=\"before\"")
+                                   : "color=blue, fontcolor=blue, label=" + DotQuote(conditions))
+            << "];\n";
       }
     }
     out << "  }\n";

@@ -35,6 +35,17 @@ target_compile_definitions(test_behaviors_sim_vfh PRIVATE
 dbhg_target_warnings(test_behaviors_sim_vfh)
 catch_discover_tests(test_behaviors_sim_vfh TEST_PREFIX "behaviors sim vfh: " PROPERTIES LABELS behaviors)
 
+# The collection of one target as one OP (tools/plans/collect_one.yaml), planned and run closed
+# loop on the power world.
+add_executable(test_behaviors_sim_collect_one test_sim_collect_one.cc)
+target_link_libraries(test_behaviors_sim_collect_one PRIVATE dbhg::behaviors dbhg::controller
+                      dbhg_test_planned dbhg::sim dbhg_catch_main)
+target_compile_definitions(test_behaviors_sim_collect_one PRIVATE
+  DBHG_WORLDS_DIR="${PROJECT_SOURCE_DIR}/sim_ode/worlds")
+dbhg_target_warnings(test_behaviors_sim_collect_one)
+catch_discover_tests(test_behaviors_sim_collect_one TEST_PREFIX "behaviors sim one op: "
+                     PROPERTIES LABELS behaviors)
+
 # lib.yaml against the sequencer's planner, through dbhg_plan's command line (Table 6).
 if(TARGET dbhg_plan)
   add_executable(test_behaviors_plan test_plan.cc)

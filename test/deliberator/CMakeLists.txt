@@ -8,6 +8,7 @@ add_executable(deliberator_tests
 target_link_libraries(deliberator_tests PRIVATE dbhg::deliberator dbhg::bus dbhg::json dbhg_catch_main)
 target_compile_definitions(deliberator_tests PRIVATE
   DBHG_COLLECT_PLAN="${PROJECT_SOURCE_DIR}/tools/plans/collect.yaml"
+  DBHG_COLLECT_ONE_PLAN="${PROJECT_SOURCE_DIR}/tools/plans/collect_one.yaml"
   DBHG_DELIBERATOR_EXE="$<TARGET_FILE:dbhg_deliberator>")
 add_dependencies(deliberator_tests dbhg_deliberator)
 dbhg_target_warnings(deliberator_tests)

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <string>
 
 #include "objectives/plan_file.h"
 #include "tools/deliberator/plan.h"
@@ -74,6 +75,26 @@ TEST_CASE("collect.yaml is Table 5 with the deliberator's settings", "[plan]") {
   CHECK(Has(d.predictive[1].allowed, core::DataSource::kSonar));  // Table 6a needs the sonar
   CHECK(d.mdp.objective == Objective::kCharge);
   CHECK(d.mdp.max_attempts == 3);
+  // The MDP's failed attempt lasts until the deliberator gives up on Find/Get (the OP where a
+  // stuck search ends): the model's failure_s is that timeout, not a figure of its own.
+  for (const auto& target : d.targets) {
+    INFO(target.name);
+    CHECK(target.failure_s == Approx(plan.ops[0].timeout_s));
+  }
+}
+
+TEST_CASE("collect_one.yaml: the cycle as one OP, failure_s its timeout", "[plan]") {
+  const Plan plan = LoadPlan(DBHG_COLLECT_ONE_PLAN);
+  REQUIRE(plan.ops.size() == 1);
+  REQUIRE(plan.ops[0].tasks.size() == 6);
+  CHECK(plan.ops[0].tasks[0].seq == 1);
+  CHECK(plan.ops[0].tasks[4].seq == 2);
+  CHECK(plan.ops[0].tasks[5].goal == "RELEASE_OBJECT");
+  CHECK(plan.ops[0].tasks[5].seq == 3);
+  CHECK(plan.ops[0].state.count("not-carrying") == 1);
+  for (const auto& target : plan.deliberator.targets) {
+    CHECK(target.failure_s == Approx(plan.ops[0].timeout_s));
+  }
 }
 
 TEST_CASE("the deliberator reads the OPs as dbhg_plan and the sequencer do", "[plan]") {

@@ -15,7 +15,7 @@ target_compile_definitions(sequencer_tests PRIVATE
   DBHG_SEQ_FIXTURES="${DBHG_FIXTURES_DIR}/sequencer"
   DBHG_PLAN_EXE="$<TARGET_FILE:dbhg_plan>"
   DBHG_SHIPPED_LIBRARY="${PROJECT_SOURCE_DIR}/behaviors/lib.yaml"
-  DBHG_SHIPPED_PLAN="${PROJECT_SOURCE_DIR}/tools/plans/collect.yaml")
+  DBHG_PLANS_DIR="${PROJECT_SOURCE_DIR}/tools/plans")
 add_dependencies(sequencer_tests dbhg_plan)
 dbhg_target_warnings(sequencer_tests)
 catch_discover_tests(sequencer_tests PROPERTIES LABELS sequencer)

@@ -127,6 +127,8 @@ TEST_CASE("dbhg_plan --dot renders with Graphviz", "[dbhg_plan]") {
   CHECK_THAT(r.out, StartsWith("digraph dbhg {"));
   CHECK_THAT(r.out, Contains("label=\"Find/Get\""));
   CHECK_THAT(r.out, Contains("label=\"Grab\\n(grab, rank 1, seq 2)\\nwhen at-target\\n"));
+  // Orderings: the causal link's labelled with its condition, a threat's "before".
+  CHECK_THAT(r.out, Contains("color=blue, fontcolor=blue, label=\"at-target\"]"));
   // graphviz is one of the packages tools/test installs.
   REQUIRE(std::system("command -v dot >/dev/null 2>&1") == 0);
   const auto dir = std::filesystem::temp_directory_path();
@@ -150,7 +152,8 @@ TEST_CASE("the shipped library answers Table 6 (robust cells only)", "[dbhg_plan
   REQUIRE(Plan("--behaviors " + shipped + " --list").status == 0);
   // The shipped plan file: its Find/Get starts `not-carrying` (the explorers' active condition)
   // and its Drop `carrying` (Release's), which the paper's Table 5 fixture does not state.
-  const auto t = Plan("--behaviors " + shipped + " --op " + DBHG_SHIPPED_PLAN + " --table --json");
+  const auto t =
+      Plan("--behaviors " + shipped + " --op " + DBHG_PLANS_DIR + "/collect.yaml --table --json");
   REQUIRE(t.status == 0);
   for (const char* sensors : {"Both", "Laser", "Neither", "Sonar"}) {
     CHECK_THAT(t.out, Contains(std::string("{\"op\":\"Drop\",\"sensors\":\"") + sensors +

@@ -422,3 +422,97 @@ TEST_CASE("PlanOp never throws: an OP with no tasks fails with a reason", "[plan
   CHECK_THAT(AllExplanation(none), Contains("goal RELEASE_OBJECT (seq 1, rank 1) has no viable "
                                             "achiever: no behavior in the library has this goal"));
 }
+
+// The collection of one target as one OP (tools/plans/collect_one.yaml, issue 13): Table 5's
+// Find/Get, Deliver and Drop as sequence steps 1, 2 and 3, planned with the shipped library. The
+// parts are linked by conditions and ordered by gates; each assertion fails if that linking does.
+TEST_CASE("one OP for a collection: Grab's carrying links to Release, the threat is ordered",
+          "[planner]") {
+  const auto lib = seq::LoadLibrary({DBHG_SHIPPED_LIBRARY});
+  const auto ops = seq::LoadOps(std::string(DBHG_PLANS_DIR) + "/collect_one.yaml");
+  REQUIRE(ops.size() == 1);
+  const auto r = seq::PlanOp(lib, ops[0], seq::OfflineContext(ops[0], {}));
+  INFO(AllExplanation(r));
+  REQUIRE(r.status == seq::PlanStatus::kOk);
+  CHECK(r.validation.passed);
+  // The causal link: Grab (step 1) produces `carrying`, Release (step 3) needs it.
+  CHECK(HasLink(r, "Grab", "carrying", "Release"));
+  CHECK(HasOrdering(r, "Grab", "Release"));
+  // The threat: Grab deletes `not-carrying`, which the initial state gives the explorers and the
+  // approachers; a condition of the initial state has no producer, so Grab comes after them.
+  for (const char* b : {"WallFollow", "LaserWallFollow", "SonarApproachTarget",
+                        "LaserApproachTarget"}) {
+    INFO(b);
+    CHECK(HasLink(r, "", "not-carrying", b));
+    CHECK(HasOrdering(r, b, "Grab"));
+    CHECK(HasGate(r, b, "not-carrying", true));
+  }
+  CHECK(r.links.size() == 5);
+  // Gates. Grab: the approachers' adds (target in the gripper), not the explorers' `moving`
+  // (a maintain predecessor has no completion).
+  CHECK(HasGate(r, "Grab", "target-in-gripper", true));
+  CHECK(HasGate(r, "Grab", "target-visible", true));
+  CHECK_FALSE(HasGate(r, "Grab", "moving", true));
+  // Deliver's behaviors (step 2) open on Find/Get's completion: the target held, lift up.
+  for (const char* b : {"GoToXYT", "LaserAroundObstacle", "SonarAroundObstacle"}) {
+    INFO(b);
+    CHECK(Node(r, b).seq == 2);
+    CHECK(HasGate(r, b, "carrying", true));
+    CHECK(HasGate(r, b, "lift-up", true));
+    CHECK(HasGate(r, b, "not-carrying", false));
+  }
+  // Release (step 3) opens on Deliver's completion (the goal pose, stopped) and on nothing it
+  // changes itself (`carrying`, its linked condition, and Grab's adds), nor on Find/Get's
+  // `target-visible`, gone once the target is in the bin.
+  CHECK(Node(r, "Release").seq == 3);
+  for (const char* c : {"desired-x-location", "desired-y-location", "desired-theta", "all-stop"}) {
+    CHECK(HasGate(r, "Release", c, true));
+  }
+  CHECK(Node(r, "Release").gates.size() == 4);
+  // Release, the later step, comes before Grab on the shared gripper: it wins their ties.
+  std::vector<std::string> gripper;
+  for (const auto& b : r.behaviors) {
+    if (b == "Grab" || b == "Release") gripper.push_back(b);
+  }
+  CHECK(gripper == std::vector<std::string>{"Release", "Grab"});
+  // The monitor's steps, and the composite's net effect: the target dropped, at the goal pose.
+  REQUIRE(r.step_completion.size() == 3);
+  auto first = r.step_completion[0];
+  std::sort(first.begin(), first.end());
+  CHECK(first == std::vector<std::pair<std::string, bool>>{
+                     {"carrying", true}, {"gripper-open", false}, {"lift-down", false},
+                     {"lift-up", true}, {"not-carrying", false}, {"target-visible", true}});
+  auto last = r.step_completion[2];
+  std::sort(last.begin(), last.end());
+  CHECK(last == std::vector<std::pair<std::string, bool>>{
+                    {"carrying", false}, {"gripper-open", true}, {"lift-down", true},
+                    {"lift-up", false}, {"not-carrying", true}});
+  CHECK(Has(r.composite.adds, "not-carrying"));
+  CHECK(Has(r.composite.deletes, "carrying"));
+  CHECK_FALSE(Has(r.composite.adds, "carrying"));
+  CHECK(Has(r.composite.adds, "desired-x-location"));
+}
+
+TEST_CASE("later steps: gated on the step before, a later delete overrides an earlier add",
+          "[planner]") {
+  // A makes p (step 1), B needs p (step 2), C (step 3) deletes p on its way to q: a threat to
+  // the link A -p-> B, and p is no goal at the end (C's delete is the net effect).
+  const std::string lib = B("A", "[]", "[]", "[p]", "[]", "[]", "[GA]") +
+                          B("B", "[p]", "[]", "[r]", "[]", "[]", "[GB]", "[gripper]") +
+                          B("C", "[]", "[]", "[q]", "[p]", "[]", "[GC]", "[camera]");
+  const auto r = PlanText(lib,
+                          "ops:\n  - name: O\n    tasks:\n      - {goal: GA, seq: 1}\n"
+                          "      - {goal: GB, seq: 2}\n      - {goal: GC, seq: 3}\n");
+  INFO(AllExplanation(r));
+  REQUIRE(r.status == seq::PlanStatus::kOk);
+  CHECK(HasLink(r, "A", "p", "B"));
+  CHECK(HasOrdering(r, "B", "C"));                 // the threat, after the consumer
+  CHECK_FALSE(HasOrdering(r, "C", "A"));
+  CHECK(HasGate(r, "B", "p", true));               // its active condition, step 1's completion
+  CHECK(HasGate(r, "C", "r", true));               // step 2's completion, B's add
+  CHECK_FALSE(HasGate(r, "C", "p", true));         // step 1's (not the step before), its delete
+  CHECK(r.composite.deletes == std::vector<std::string>{"p"});  // C's delete over A's add
+  CHECK(r.composite.adds == std::vector<std::string>{"q", "r"});
+  REQUIRE(r.step_completion.size() == 3);
+  CHECK(r.step_completion[0] == std::vector<std::pair<std::string, bool>>{{"p", true}});
+}
