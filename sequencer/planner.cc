@@ -170,30 +170,25 @@ class Planner {
     return true;
   }
 
-  std::set<std::string> CommonAdds(const std::vector<int>& indices) const {
-    std::set<std::string> common(viable_[indices.front()]->adds.begin(),
-                                 viable_[indices.front()]->adds.end());
+  // The conditions every behavior of `indices` lists in `field` (its adds or its deletes).
+  std::set<std::string> Common(const std::vector<int>& indices,
+                               std::vector<std::string> BehaviorDesc::*field) const {
+    const auto& first = viable_[indices.front()]->*field;
+    std::set<std::string> common(first.begin(), first.end());
     for (int i : indices) {
       std::set<std::string> next;
-      for (const auto& c : viable_[i]->adds) {
+      for (const auto& c : viable_[i]->*field) {
         if (common.count(c) != 0) next.insert(c);
       }
       common = std::move(next);
     }
     return common;
   }
-
+  std::set<std::string> CommonAdds(const std::vector<int>& indices) const {
+    return Common(indices, &BehaviorDesc::adds);
+  }
   std::set<std::string> CommonDeletes(const std::vector<int>& indices) const {
-    std::set<std::string> common(viable_[indices.front()]->deletes.begin(),
-                                 viable_[indices.front()]->deletes.end());
-    for (int i : indices) {
-      std::set<std::string> next;
-      for (const auto& c : viable_[i]->deletes) {
-        if (common.count(c) != 0) next.insert(c);
-      }
-      common = std::move(next);
-    }
-    return common;
+    return Common(indices, &BehaviorDesc::deletes);
   }
 
   const std::string& NameOf(int index) const {

@@ -95,22 +95,15 @@ TEST_CASE("progress: Table 5's cycle runs to completion, one hierarchy per OP", 
 TEST_CASE("one OP for the whole cycle: its sequence steps are seen complete in order",
           "[executive]") {
   const ScriptRun run = Run("one_op.yaml");
-  INFO("explanation: " << [&] {
-    std::string all;
-    for (const auto& e : run.log) all += e.event + " " + (e.detail.empty() ? "" : e.detail[0]) + "; ";
-    return all;
-  }());
   REQUIRE(Events(run, "dispatch").size() == 1);
   // Step 1 (Find/Get) once carrying (t = 3), step 2 (Deliver) at the goal pose (t = 5); Drop's
   // "not carrying", true since t = 0, completes the OP only after them (t = 7), although
   // Find/Get's target-centered is gone by then.
-  const auto steps = Events(run, "step_complete", 1);
-  REQUIRE(steps.size() == 2);
-  CHECK(steps[0].time_us == Us(3.0));
-  CHECK(steps[1].time_us == Us(5.0));
-  const auto complete = Events(run, "complete", 1);
-  REQUIRE(complete.size() == 1);
-  CHECK(complete[0].time_us == Us(7.0));
+  std::vector<std::int64_t> steps, complete;
+  for (const auto& e : Events(run, "step_complete", 1)) steps.push_back(e.time_us);
+  for (const auto& e : Events(run, "complete", 1)) complete.push_back(e.time_us);
+  CHECK(steps == std::vector<std::int64_t>{Us(3.0), Us(5.0)});
+  CHECK(complete == std::vector<std::int64_t>{Us(7.0)});
   CHECK(FinalStatus(run, 1) == ItemStatus::kComplete);
 }
 
