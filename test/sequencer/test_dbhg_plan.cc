@@ -77,7 +77,8 @@ TEST_CASE("dbhg_plan --json: every OP planned exits 0, deterministic", "[dbhg_pl
   REQUIRE(a.status == 0);
   CHECK_THAT(a.out, StartsWith("{\"ops\":[{\"name\":\"Find/Get\",\"status\":\"ok\","
                                "\"arbiter\":\"utility_fusion\",\"behaviors\":["));
-  CHECK_THAT(a.out, Contains("\"ordering\":[[\"Release\",\"Grab\"],[\"LaserApproachTarget\",\"Grab\"],"
+  CHECK_THAT(a.out, Contains("\"ordering\":[[\"Release\",\"Grab\"],"
+                             "[\"LaserApproachTarget\",\"Grab\"],"
                              "[\"LocateTarget\",\"LaserApproachTarget\"]]"));
   CHECK_THAT(a.out, Contains("{\"name\":\"Drop\",\"status\":\"ok\",\"arbiter\":"
                              "\"highest_activation\",\"behaviors\":[\"Release\"]"));
