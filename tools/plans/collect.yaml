@@ -4,6 +4,7 @@
 # The model behind `deliberator:` and the source of every figure: docs/DELIBERATOR.md.
 ops:
   - name: Find/Get
+    state: [not-carrying]   # each collection starts empty-handed
     tasks:
       - {goal: EXPLORE, seq: 1, rank: 1, maintain: true}
       - {goal: VISUAL_TRACK_OBJECT, seq: 1, rank: 1, params: {color: yellow}}
@@ -13,6 +14,7 @@ ops:
       - {goal: AVOID_OBSTACLE_TARGET, seq: 1, rank: 2, maintain: true}
       - {goal: GOTO_XYT, seq: 1, rank: 1, params: {x: 5.5, y: -5.5, theta: 0.0}}
   - name: Drop
+    state: [carrying]       # Drop follows the grab and the delivery
     tasks:
       - {goal: RELEASE_OBJECT, seq: 1, rank: 1}
 
@@ -31,24 +33,25 @@ deliberator:
   # OP cycle) succeeds with each predictive option. Paper 4.2: the first target "can be traversed
   # using sonar" (1.0 with either); the second: 0.9 with the LiDAR, 0.3 with sonar.
   # duration_s: a successful cycle (half of the paper's ~150 s); failure_s: a failed one, which
-  # lasts until the deliberator gives up (the Find/Get timeout: where strict gets stuck).
+  # lasts until the deliberator gives up: op_timeout_s's Find/Get above (200 s), the OP where
+  # strict gets stuck. Keep the two equal (test/deliberator/test_plan.cc checks it).
   targets:
     - name: first
       success: {sonar: 1.0, laser: 1.0}
       duration_s: 75
-      failure_s: 150
+      failure_s: 200
     - name: second
       success: {sonar: 0.3, laser: 0.9}
       duration_s: 75
-      failure_s: 150
+      failure_s: 200
 
   strategies:
     # Paper 4.2 a-c. Lenient's 15 % rule is the sequencer's Resource Manager's (policy lenient).
     none:    {policy: none,    allowed: [position, odometry, sonar, laser, blobfinder, gripper, bumpers]}
     strict:  {policy: strict,  allowed: [position, odometry, sonar, blobfinder, gripper, bumpers]}
     lenient: {policy: lenient, allowed: [position, odometry, sonar, laser, blobfinder, gripper, bumpers]}
-    # Paper 4.2 d: the MDP's actions. "laser" keeps the sonar too: Table 6a fails Find/Get with
-    # the laser alone. draw_w: Table 4 (sonar 0.7 W; laser 20 W plus the sonar). spudd_cost: the
+    # Paper 4.2 d: the MDP's actions. "laser" keeps the sonar too: LaserWallFollow declares it
+    # (Table 6a's Laser cell, docs/TABLE6.md item 1). draw_w: Table 4 (sonar 0.7 W; laser 20 W plus the sonar). spudd_cost: the
     # paper's SPUDD costs (used only by objective spudd_costs; see docs/DELIBERATOR.md).
     predictive:
       options:
