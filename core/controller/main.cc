@@ -193,12 +193,10 @@ int main(int argc, char** argv) {
                  static_cast<long long>(node->last_status().deadline_misses));
   }
   std::fprintf(stderr,
-               "ubf_controller: stopped after %lld ticks (scans matched %lld, rejected %lld; map "
-               "%lld/%lld; sonar to map %lld/%lld; tick p50 %.1f us, p99 %.1f us, max %.1f us)\n",
+               "ubf_controller: stopped after %lld ticks (scans matched %lld, rejected %lld; tick "
+               "p50 %.1f us, p99 %.1f us, max %.1f us)\n",
                static_cast<long long>(c.ticks()), static_cast<long long>(lo.matches()),
-               static_cast<long long>(lo.rejects()), static_cast<long long>(lo.map_matches()),
-               static_cast<long long>(lo.map_rejects()), static_cast<long long>(lo.sonar_matches()),
-               static_cast<long long>(lo.sonar_rejects()), static_cast<double>(c.tick_us_p50()),
+               static_cast<long long>(lo.rejects()), static_cast<double>(c.tick_us_p50()),
                static_cast<double>(c.tick_us_p99()), static_cast<double>(c.tick_us_max()));
   if (auth != nullptr) std::fputs(auth->Report().c_str(), stderr);
   // Per frame, each phase's wall time (in lockstep the status carries none of it).

@@ -38,8 +38,6 @@ void LaserOdometry::Reset() noexcept {
   have_odometry_ = false;
   have_keyframe_ = false;
   last_scan_us_ = -1;
-  sonar_count_.fill(0);
-  sonar_next_ = 0;
 }
 
 core::Pose2 LaserOdometry::Correct(const core::Pose2& odometry) noexcept {
@@ -257,75 +255,6 @@ bool LaserOdometry::OnScan(const core::LaserData& laser, std::int64_t stamp_us) 
     SetKeyframe(laser, stamp_us);
   }
   return ok;
-}
-
-bool LaserOdometry::OnSonar(const core::SonarData& sonar, std::int64_t stamp_us) noexcept {
-  const SonarMatchConfig& cfg = config_.sonar;
-  if (!config_.enabled || !cfg.enabled || !have_odometry_) return false;
-  const int window = std::clamp(cfg.window, 1, SonarMatchConfig::kMaxWindow);
-  // This message's readings into the ring, the transducers' poses in the odometry frame.
-  sonar_next_ %= window;
-  const auto slot = static_cast<std::size_t>(sonar_next_);
-  sonar_next_ = (sonar_next_ + 1) % window;
-  const std::size_t first = slot * static_cast<std::size_t>(core::SonarData::kCapacity);
-  const double far = std::min(cfg.max_range_m, static_cast<double>(sonar.max_range_m) - 1e-3);
-  int count = 0;
-  for (int i = 0; i < std::clamp(sonar.count, 0, core::SonarData::kCapacity); ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const double r = static_cast<double>(sonar.range_m[k]);
-    if (!std::isfinite(r) || r <= static_cast<double>(sonar.min_range_m) || r >= far) continue;
-    const core::Pose2 t = Compose(odometry_, core::Pose2{static_cast<double>(sonar.x_m[k]),
-                                                         static_cast<double>(sonar.y_m[k]),
-                                                         static_cast<double>(sonar.yaw_rad[k])});
-    sonar_odo_[first + static_cast<std::size_t>(count)] = SonarReading{t.x_m, t.y_m, t.theta_rad, r};
-    ++count;
-  }
-  sonar_count_[slot] = count;
-  const bool laser_quiet = last_scan_us_ < 0 || stamp_us - last_scan_us_ > cfg.laser_quiet_us;
-  if (!laser_quiet) return false;
-  // The ring carried into the robot's present frame by the odometry.
-  const core::Pose2 to_robot = Invert(odometry_);
-  int n = 0;
-  for (int m = 0; m < window; ++m) {
-    const std::size_t base = static_cast<std::size_t>(m) * core::SonarData::kCapacity;
-    for (int i = 0; i < sonar_count_[static_cast<std::size_t>(m)]; ++i) {
-      const SonarReading& o = sonar_odo_[base + static_cast<std::size_t>(i)];
-      const core::Pose2 t = Compose(to_robot, core::Pose2{o.x_m, o.y_m, o.yaw_rad});
-      sonar_robot_[static_cast<std::size_t>(n)] = SonarReading{t.x_m, t.y_m, t.theta_rad, o.range_m};
-      ++n;
-    }
-  }
-  bool accepted = false;
-  if (map_.anchored()) {
-    ScanMatch m;
-    if (map_.MatchReadings(sonar_robot_.data(), n, static_cast<double>(sonar.cone_rad),
-                           Compose(correction_, odometry_), cfg.limits, &m)) {
-      correction_ = Compose(m.pose, Invert(odometry_));
-      ++sonar_matches_;
-      accepted = true;
-    } else {
-      ++sonar_rejects_;
-    }
-  }
-  if (cfg.insert) {
-    // The latest readings' arcs, on unmapped ground only.
-    int arc = 0;
-    const double cone = static_cast<double>(sonar.cone_rad);
-    const std::size_t latest = static_cast<std::size_t>(n - count);
-    for (int i = 0; i < count; ++i) {
-      const SonarReading& rd = sonar_robot_[latest + static_cast<std::size_t>(i)];
-      if (rd.range_m > cfg.max_insert_range_m) continue;
-      for (int k = 0; k < ScanMap::kArcSamples && arc < ScanMap::kMaxPoints; ++k) {
-        const double a = rd.yaw_rad + cone * (static_cast<double>(k) / (ScanMap::kArcSamples - 1) - 0.5);
-        sonar_px_[static_cast<std::size_t>(arc)] = rd.x_m + rd.range_m * std::cos(a);
-        sonar_py_[static_cast<std::size_t>(arc)] = rd.y_m + rd.range_m * std::sin(a);
-        ++arc;
-      }
-    }
-    map_.InsertPoints(sonar_px_.data(), sonar_py_.data(), arc, Compose(correction_, odometry_),
-                      cfg.max_insert_range_m + 0.5);
-  }
-  return accepted;
 }
 
 }  // namespace dbhg::perception

@@ -29,23 +29,6 @@
 
 namespace dbhg::perception {
 
-/// Matching the sonar ring against the map while the laser is quiet (off, failed or refused):
-/// the returns of the last `window` sonar messages, carried to the present by the odometry,
-/// are matched against the map (ScanMap::MatchPoints) from the estimate, with a strong prior
-/// and small steps (a sonar return is a cone's nearest echo, not a beam's); and the latest
-/// message's short returns extend the map where it holds nothing yet, so that the robot keeps
-/// to the walls it saw with either sensor. docs/RUNTIME.md gives the reasoning and figures.
-struct SonarMatchConfig {
-  bool enabled = true;
-  static constexpr int kMaxWindow = 20;
-  int window = 10;                          ///< sonar messages matched together
-  double max_range_m = 3.0;                 ///< longer readings are not used
-  std::int64_t laser_quiet_us = 1'000'000;  ///< only when no scan came for this long
-  bool insert = true;                       ///< extend the map with sonar returns
-  double max_insert_range_m = 2.0;
-  MatchLimits limits{8, 30.0, 0.03, 0.01, 12, 0.45};
-};
-
 struct LaserOdometryConfig {
   bool enabled = true;
   int stride = 2;                       ///< every stride-th beam of a scan is matched
@@ -69,7 +52,6 @@ struct LaserOdometryConfig {
   /// found: the estimate does not drift on ground seen before. false: keyframe matching only.
   bool scan_to_map = true;
   ScanMapConfig map;
-  SonarMatchConfig sonar;
 };
 
 class LaserOdometry {
@@ -85,11 +67,6 @@ class LaserOdometry {
   /// correction; returns true when the match was accepted.
   bool OnScan(const core::LaserData& laser, std::int64_t stamp_us) noexcept;
 
-  /// A sonar message arrives, taken at the last odometry pose given to Correct(). While the
-  /// laser is quiet, matches the ring against the map (SonarMatchConfig) and updates the
-  /// correction; returns true when the match was accepted.
-  bool OnSonar(const core::SonarData& sonar, std::int64_t stamp_us) noexcept;
-
   /// Forgets the keyframe and the correction.
   void Reset() noexcept;
   /// Takes up a correction saved by an earlier process (core/controller/pose_state.h).
@@ -104,9 +81,6 @@ class LaserOdometry {
   std::int64_t map_matches() const noexcept { return map_matches_; }
   std::int64_t map_rejects() const noexcept { return map_rejects_; }
   const ScanMap& map() const noexcept { return map_; }
-  /// Sonar matches accepted and refused (SonarMatchConfig).
-  std::int64_t sonar_matches() const noexcept { return sonar_matches_; }
-  std::int64_t sonar_rejects() const noexcept { return sonar_rejects_; }
   std::int64_t rejects() const noexcept { return rejects_; }
   /// Odometry messages whose jump the estimate did not follow (max_odometry_step_m).
   std::int64_t odometry_jumps() const noexcept { return odometry_jumps_; }
@@ -161,17 +135,6 @@ class LaserOdometry {
   ScanMap map_;
   std::int64_t map_matches_ = 0;
   std::int64_t map_rejects_ = 0;
-
-  // The sonar ring's returns of the last messages, in the odometry frame (a ring of messages).
-  static constexpr int kSonarPoints = SonarMatchConfig::kMaxWindow * core::SonarData::kCapacity;
-  std::array<SonarReading, kSonarPoints> sonar_odo_{};
-  std::array<int, SonarMatchConfig::kMaxWindow> sonar_count_{};
-  int sonar_next_ = 0;
-  std::array<SonarReading, kSonarPoints> sonar_robot_{};  // the ring in the robot frame
-  std::array<double, ScanMap::kMaxPoints> sonar_px_{};  // the latest readings' arcs
-  std::array<double, ScanMap::kMaxPoints> sonar_py_{};
-  std::int64_t sonar_matches_ = 0;
-  std::int64_t sonar_rejects_ = 0;
 };
 
 // Rigid transforms written as poses (common/geometry.h).

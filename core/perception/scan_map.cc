@@ -50,25 +50,7 @@ void ScanMap::Splat(double x_m, double y_m) noexcept {
   }
 }
 
-int ScanMap::ToPoints(const core::LaserData& laser) noexcept {
-  const int n = std::clamp(laser.count, 0, core::LaserData::kCapacity);
-  int count = 0;
-  for (int i = 0; i < n; i += std::max(1, config_.stride)) {
-    if (!ValidRange(laser, i)) continue;
-    Point(laser, i, &points_x_[static_cast<std::size_t>(count)],
-          &points_y_[static_cast<std::size_t>(count)]);
-    ++count;
-  }
-  return count;
-}
-
 void ScanMap::Insert(const core::LaserData& laser, const core::Pose2& pose) noexcept {
-  const int n = ToPoints(laser);
-  InsertPoints(points_x_.data(), points_y_.data(), n, pose, config_.max_insert_range_m);
-}
-
-void ScanMap::InsertPoints(const double* x, const double* y, int n, const core::Pose2& pose,
-                           double max_range_m) noexcept {
   if (!splat_ready_) {
     const double reach = (kReach + 0.5) * kCellM * std::sqrt(2.0);
     splat_scale_ = kTable / (reach * reach);
@@ -87,16 +69,18 @@ void ScanMap::InsertPoints(const double* x, const double* y, int n, const core::
   }
   const double c = std::cos(pose.theta_rad);
   const double s = std::sin(pose.theta_rad);
-  n = std::clamp(n, 0, kMaxPoints);
-  const double max2 = max_range_m * max_range_m;
+  const int n = std::clamp(laser.count, 0, core::LaserData::kCapacity);
+  const double max2 = config_.max_insert_range_m * config_.max_insert_range_m;
   // Only returns on ground the map does not hold yet are splatted, judged against the map as it
   // was before this scan: a surface is mapped once, from the first view of it, and a later view
   // that is a few centimetres off (the estimate's own error) does not widen it. A map that took
   // every view would grow a plateau as wide as the drift, on which any pose fits, and follow it.
   std::size_t fresh = 0;
-  for (int i = 0; i < n; ++i) {
-    const double px = x[i];
-    const double py = y[i];
+  for (int i = 0; i < n; i += std::max(1, config_.stride)) {
+    if (!ValidRange(laser, i)) continue;
+    double px = 0.0;
+    double py = 0.0;
+    Point(laser, i, &px, &py);
     if (px * px + py * py > max2) continue;
     const double wx = pose.x_m + c * px - s * py;
     const double wy = pose.y_m + s * px + c * py;
@@ -139,24 +123,17 @@ double ScanMap::Likelihood(double x_m, double y_m) const noexcept {
 
 bool ScanMap::Match(const core::LaserData& laser, const core::Pose2& guess,
                     ScanMatch* out) noexcept {
-  const MatchLimits limits{config_.max_iterations, config_.prior_weight, config_.max_step_m,
-                           config_.max_step_rad,   config_.min_points,   config_.min_fit};
-  const int n = ToPoints(laser);
-  return MatchPoints(points_x_.data(), points_y_.data(), n, guess, limits, out);
-}
-
-bool ScanMap::MatchPoints(const double* px, const double* py, int n, const core::Pose2& guess,
-                          const MatchLimits& limits, ScanMatch* out) noexcept {
   *out = ScanMatch{guess, 0, 0.0};
   if (!anchored_) return false;
-  n = std::clamp(n, 0, kMaxPoints);
-  const double w = limits.prior_weight;
+  const int n = std::clamp(laser.count, 0, core::LaserData::kCapacity);
+  const int stride = std::max(1, config_.stride);
+  const double w = config_.prior_weight;
   double x = guess.x_m;
   double y = guess.y_m;
   double th = guess.theta_rad;
   int on_map = 0;
   double sum_m = 0.0;
-  for (int it = 0; it <= limits.max_iterations; ++it) {
+  for (int it = 0; it <= config_.max_iterations; ++it) {
     const double c = std::cos(th);
     const double s = std::sin(th);
     double h[3][3];
@@ -164,9 +141,11 @@ bool ScanMap::MatchPoints(const double* px, const double* py, int n, const core:
     detail::BeginNormalEquations(w, x, y, th, guess, h, g);
     on_map = 0;
     sum_m = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const double qx = px[i];
-      const double qy = py[i];
+    for (int i = 0; i < n; i += stride) {
+      if (!ValidRange(laser, i)) continue;
+      double qx = 0.0;
+      double qy = 0.0;
+      Point(laser, i, &qx, &qy);
       const double rx = c * qx - s * qy;  // the point rotated into the map frame
       const double ry = s * qx + c * qy;
       double gx = 0.0;
@@ -180,7 +159,7 @@ bool ScanMap::MatchPoints(const double* px, const double* py, int n, const core:
       const double r = 1.0 - m;
       detail::AddResidual(jac, r, h, g);
     }
-    if (it == limits.max_iterations) break;  // the last pass only scores the solution
+    if (it == config_.max_iterations) break;  // the last pass only scores the solution
     double rhs[3] = {-g[0], -g[1], -g[2]};
     double step[3] = {0.0, 0.0, 0.0};
     if (!Solve3(h, rhs, step)) return false;
@@ -188,87 +167,15 @@ bool ScanMap::MatchPoints(const double* px, const double* py, int n, const core:
     y += step[1];
     th = Wrap(th + step[2]);
     if (std::abs(step[0]) + std::abs(step[1]) < 1e-4 && std::abs(step[2]) < 1e-4) {
-      it = limits.max_iterations - 1;  // converged: one more pass to score it
+      it = config_.max_iterations - 1;  // converged: one more pass to score it
     }
   }
   out->pose = core::Pose2{x, y, th};
   out->points = on_map;
   out->fit = on_map > 0 ? sum_m / on_map : 0.0;
-  if (on_map < limits.min_points || out->fit < limits.min_fit) return false;
-  if (std::hypot(x - guess.x_m, y - guess.y_m) > limits.max_step_m) return false;
-  if (std::abs(Wrap(th - guess.theta_rad)) > limits.max_step_rad) return false;
-  return true;
-}
-
-bool ScanMap::MatchReadings(const SonarReading* readings, int n, double cone_rad,
-                            const core::Pose2& guess, const MatchLimits& limits,
-                            ScanMatch* out) noexcept {
-  *out = ScanMatch{guess, 0, 0.0};
-  if (!anchored_) return false;
-  n = std::clamp(n, 0, kMaxPoints);
-  const double w = limits.prior_weight;
-  double x = guess.x_m;
-  double y = guess.y_m;
-  double th = guess.theta_rad;
-  int on_map = 0;
-  double sum_m = 0.0;
-  for (int it = 0; it <= limits.max_iterations; ++it) {
-    const double c = std::cos(th);
-    const double s = std::sin(th);
-    double h[3][3];
-    double g[3];
-    detail::BeginNormalEquations(w, x, y, th, guess, h, g);
-    on_map = 0;
-    sum_m = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const SonarReading& rd = readings[i];
-      // The arc point the map likes best: where the echo most likely came from.
-      double best_m = 0.05;
-      double best_rx = 0.0;
-      double best_ry = 0.0;
-      double best_gx = 0.0;
-      double best_gy = 0.0;
-      for (int k = 0; k < kArcSamples; ++k) {
-        const double a =
-            rd.yaw_rad + cone_rad * (static_cast<double>(k) / (kArcSamples - 1) - 0.5);
-        const double qx = rd.x_m + rd.range_m * std::cos(a);
-        const double qy = rd.y_m + rd.range_m * std::sin(a);
-        const double rx = c * qx - s * qy;
-        const double ry = s * qx + c * qy;
-        double gx = 0.0;
-        double gy = 0.0;
-        const double m = Sample(x + rx, y + ry, &gx, &gy);
-        if (m > best_m) {
-          best_m = m;
-          best_rx = rx;
-          best_ry = ry;
-          best_gx = gx;
-          best_gy = gy;
-        }
-      }
-      if (best_m <= 0.05) continue;
-      ++on_map;
-      sum_m += best_m;
-      const double jac[3] = {-best_gx, -best_gy, -(best_gx * -best_ry + best_gy * best_rx)};
-      detail::AddResidual(jac, 1.0 - best_m, h, g);
-    }
-    if (it == limits.max_iterations) break;
-    double rhs[3] = {-g[0], -g[1], -g[2]};
-    double step[3] = {0.0, 0.0, 0.0};
-    if (!Solve3(h, rhs, step)) return false;
-    x += step[0];
-    y += step[1];
-    th = Wrap(th + step[2]);
-    if (std::abs(step[0]) + std::abs(step[1]) < 1e-4 && std::abs(step[2]) < 1e-4) {
-      it = limits.max_iterations - 1;
-    }
-  }
-  out->pose = core::Pose2{x, y, th};
-  out->points = on_map;
-  out->fit = on_map > 0 ? sum_m / on_map : 0.0;
-  if (on_map < limits.min_points || out->fit < limits.min_fit) return false;
-  if (std::hypot(x - guess.x_m, y - guess.y_m) > limits.max_step_m) return false;
-  if (std::abs(Wrap(th - guess.theta_rad)) > limits.max_step_rad) return false;
+  if (on_map < config_.min_points || out->fit < config_.min_fit) return false;
+  if (std::hypot(x - guess.x_m, y - guess.y_m) > config_.max_step_m) return false;
+  if (std::abs(Wrap(th - guess.theta_rad)) > config_.max_step_rad) return false;
   return true;
 }
 

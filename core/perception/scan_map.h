@@ -43,26 +43,6 @@ struct ScanMapConfig {
   double mapped_likelihood = 0.25;
 };
 
-/// What a match must meet to be accepted (ScanMap::MatchPoints); ScanMapConfig's for a laser
-/// scan, the sonar's own for the sonar ring (laser_odometry.h).
-struct MatchLimits {
-  int max_iterations = 12;
-  double prior_weight = 2.0;
-  double max_step_m = 0.25;
-  double max_step_rad = 0.12;
-  int min_points = 30;
-  double min_fit = 0.55;
-};
-
-/// A sonar transducer's reading: where it sits and points (robot frame) and the echo's range.
-/// The echo is the nearest surface anywhere in the cone, so it lies on an arc of that range.
-struct SonarReading {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double yaw_rad = 0.0;
-  double range_m = 0.0;
-};
-
 struct ScanMatch {
   core::Pose2 pose;  ///< the matched pose (estimate frame)
   int points = 0;    ///< scan points on mapped ground
@@ -85,25 +65,6 @@ class ScanMap {
   /// refused solution, for the caller's statistics).
   bool Match(const core::LaserData& laser, const core::Pose2& guess, ScanMatch* out) noexcept;
 
-  /// The same for points given in the robot frame (at most kMaxPoints; the sonar ring's
-  /// returns): InsertPoints() splats those within max_range_m of the robot's centre that land on
-  /// unmapped ground (the first Insert of either kind centres the map); MatchPoints() matches
-  /// them with `limits`.
-  static constexpr int kMaxPoints = core::LaserData::kCapacity;
-  void InsertPoints(const double* x, const double* y, int n, const core::Pose2& pose,
-                    double max_range_m) noexcept;
-  bool MatchPoints(const double* x, const double* y, int n, const core::Pose2& guess,
-                   const MatchLimits& limits, ScanMatch* out) noexcept;
-
-  /// Matches sonar readings: each reading's echo is taken where its arc (the range, across
-  /// the cone, kArcSamples points) meets the map best at the current solution, then as a point
-  /// of MatchPoints. InsertReadings() splats each reading's arc centre (the axis) within
-  /// max_range_m, on unmapped ground only.
-  static constexpr int kArcSamples = 7;
-  bool MatchReadings(const SonarReading* readings, int n, double cone_rad,
-                     const core::Pose2& guess, const MatchLimits& limits,
-                     ScanMatch* out) noexcept;
-
   /// The likelihood at a world point, 0..1 (bilinear; 0 off the map or before the first Insert).
   double Likelihood(double x_m, double y_m) const noexcept;
 
@@ -119,8 +80,6 @@ class ScanMap {
     return cells_[static_cast<std::size_t>(iy) * kCells + static_cast<std::size_t>(ix)];
   }
   void Splat(double x_m, double y_m) noexcept;
-  /// The scan's returns (every stride-th beam) as robot-frame points in points_x_/points_y_.
-  int ToPoints(const core::LaserData& laser) noexcept;
 
   ScanMapConfig config_;
   bool anchored_ = false;
@@ -130,10 +89,8 @@ class ScanMap {
   /// exp(-d^2 / 2 sigma^2) * 255 over d^2 in [0, kSplatReach^2], kTable steps: no exp per cell.
   static constexpr int kTable = 256;
   std::array<std::uint8_t, kTable> splat_{};
-  std::array<double, kMaxPoints> fresh_x_{};  ///< Insert()'s new returns
-  std::array<double, kMaxPoints> fresh_y_{};
-  std::array<double, kMaxPoints> points_x_{};  ///< a laser scan's returns (robot frame)
-  std::array<double, kMaxPoints> points_y_{};
+  std::array<double, core::LaserData::kCapacity> fresh_x_{};  ///< Insert()'s new returns
+  std::array<double, core::LaserData::kCapacity> fresh_y_{};
   double splat_scale_ = 0.0;  ///< table index per m^2
   bool splat_ready_ = false;
 };
