@@ -29,21 +29,27 @@ core::ConfigureResult GoToXY::DoConfigure(const core::Params& params) noexcept {
     return core::ConfigureResult::Bad("slow_m: a number in [0.05, 10] m");
   }
   if (!ReadNumber(params, "vote", 0.0, 100.0, &c.vote)) return core::ConfigureResult::Bad("vote: a number in [0, 100]");
+  c.final_m = std::max(kFinalApproachM, 2.0 * c.tolerance_m);
+  if (!ReadNumber(params, "final_m", c.tolerance_m, 5.0, &c.final_m)) {
+    return core::ConfigureResult::Bad("final_m: a number in [tolerance_m, 5] m");
+  }
   if (const char* why = ReadSpeedLimits(params, &c.limits)) return core::ConfigureResult::Bad(why);
   config_ = c;
   return core::ConfigureResult::Ok();
 }
 
-bool GoToXY::DriveTo(const core::State& state, core::Action* action) const noexcept {
+bool GoToXY::DriveTo(const core::State& state, double tolerance_m,
+                     core::Action* action) const noexcept {
   const core::Pose2& pose = state.odometry.pose;
   const double dx = config_.x_m - pose.x_m;
   const double dy = config_.y_m - pose.y_m;
   const double dist = std::hypot(dx, dy);
-  if (dist <= config_.tolerance_m) {
+  if (dist <= tolerance_m) {
     action->SetVelocity(0.0);
     action->SetRotationVelocity(0.0);
     return true;
   }
+  if (dist < config_.final_m) return FinalApproach(pose, dx, dy, tolerance_m, action);
   const double err = WrapAngle(std::atan2(dy, dx) - pose.theta_rad);
   const double w = TurnRate(err, config_.k_rot, config_.limits.max_rot_rad_s);
   if (std::abs(err) > config_.turn_first_rad) {
@@ -59,13 +65,39 @@ bool GoToXY::DriveTo(const core::State& state, core::Action* action) const noexc
   return false;
 }
 
+bool GoToXY::FinalApproach(const core::Pose2& pose, double dx, double dy, double tolerance_m,
+                           core::Action* action) const noexcept {
+  // A few decimetres from the goal its bearing swings with every centimetre the pose moves (a
+  // turn in place moves the estimate's centre too), so turning to face it is a limit cycle: the
+  // robot turned back and forth at full rate beside a goal 0.11 m away for 120 s (predictive,
+  // seed 8). Here the goal is split along and across the heading: within 0.6 tolerance across,
+  // the robot creeps straight onto it, forwards or backwards; else it turns, slowly, to face it
+  // or to put it straight behind, whichever is the smaller turn (docs/BEHAVIORS.md).
+  const double c = std::cos(pose.theta_rad);
+  const double s = std::sin(pose.theta_rad);
+  const double along = dx * c + dy * s;
+  const double across = -dx * s + dy * c;
+  const double creep = std::min(kFinalCreepM_S, config_.limits.max_speed_m_s);
+  if (std::abs(across) <= 0.6 * tolerance_m) {
+    action->SetVelocity(std::copysign(creep, along));
+    action->SetRotationVelocity(0.0);
+    return false;
+  }
+  double err = WrapAngle(std::atan2(dy, dx) - pose.theta_rad);
+  if (std::abs(err) > 0.5 * kPi) err = WrapAngle(err + kPi);  // back onto it
+  action->SetVelocity(0.0);
+  action->SetRotationVelocity(
+      TurnRate(err, config_.k_rot, std::min(kFinalRotRad_S, config_.limits.max_rot_rad_s)));
+  return false;
+}
+
 double GoToXY::DoTick(const core::State& state, core::Action* action) noexcept {
   if (!state.Has(core::DataSource::kOdometry)) {
     action->SetVelocity(0.0);
     action->SetRotationVelocity(0.0);
     return config_.vote;
   }
-  DriveTo(state, action);
+  DriveTo(state, config_.tolerance_m, action);
   return config_.vote;
 }
 
@@ -88,7 +120,11 @@ double GoToXYT::DoTick(const core::State& state, core::Action* action) noexcept 
     action->SetRotationVelocity(0.0);
     return config_.vote;
   }
-  if (!DriveTo(state, action)) return config_.vote;
+  // It arrives at half the tolerance and leaves only beyond the whole of it: the final turn
+  // moves the estimate by a few centimetres (the pose is not the centre of rotation), which
+  // must not send it back to the goal's position (docs/BEHAVIORS.md, "The last decimetres").
+  arrived_ = DriveTo(state, arrived_ ? config_.tolerance_m : 0.5 * config_.tolerance_m, action);
+  if (!arrived_) return config_.vote;
   const double err = WrapAngle(theta_rad_ - state.odometry.pose.theta_rad);
   action->SetVelocity(0.0);
   action->SetRotationVelocity(std::abs(err) <= tolerance_rad_ ? 0.0

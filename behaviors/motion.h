@@ -10,8 +10,12 @@ namespace dbhg::behaviors {
 
 /// Drives to (x, y) from odometry: turns in place while the bearing error exceeds
 /// turn_first_rad, then drives with proportional heading correction, slowing inside slow_m,
-/// and stops inside tolerance_m. Votes 3 (configurable `vote`) on every tick; without odometry
-/// it commands a stop. Params: x, y [m] (required), tolerance_m, turn_first_rad, slow_m,
+/// and stops inside tolerance_m. Inside final_m (0.35 m, at least twice the tolerance) it no
+/// longer turns to the goal's bearing: it creeps straight onto the goal, forwards or
+/// backwards, once the goal is within 0.6 tolerance across its heading, and otherwise turns
+/// slowly to face the goal or put it behind (docs/BEHAVIORS.md, "The last decimetres").
+/// Votes 3 (configurable `vote`) on every tick; without odometry it commands a stop.
+/// Params: x, y [m] (required), tolerance_m, turn_first_rad, slow_m, final_m,
 /// max_speed_m_s, max_rot_rad_s, vote.
 class GoToXY : public core::Behavior {
  protected:
@@ -21,6 +25,7 @@ class GoToXY : public core::Behavior {
     double tolerance_m = 0.1;
     double turn_first_rad = 0.35;  // 20 deg: turn first, then drive (paper 4.1)
     double slow_m = 0.8;           // start slowing this far from the goal
+    double final_m = 0.35;         // the last decimetres: no turning to the goal's bearing
     double k_rot = 1.5;            // [1/s] heading gain
     double vote = 3.0;
     SpeedLimits limits;
@@ -28,20 +33,30 @@ class GoToXY : public core::Behavior {
   core::ConfigureResult DoConfigure(const core::Params& params) noexcept override;
   double DoTick(const core::State& state, core::Action* action) noexcept override;
   /// Sets the velocities towards (x, y); @return true when inside the tolerance (stopped).
-  bool DriveTo(const core::State& state, core::Action* action) const noexcept;
+  bool DriveTo(const core::State& state, double tolerance_m, core::Action* action) const noexcept;
+  /// DriveTo() inside final_m; (dx, dy): goal minus pose. Always false (not yet inside).
+  bool FinalApproach(const core::Pose2& pose, double dx, double dy, double tolerance_m,
+                     core::Action* action) const noexcept;
+  static constexpr double kFinalApproachM = 0.35;
+  static constexpr double kFinalCreepM_S = 0.08;
+  static constexpr double kFinalRotRad_S = 0.4;
 
   Config config_;
 };
 
-/// GoToXY, then turns in place to theta [rad] (required) within tolerance_rad.
+/// GoToXY, then turns in place to theta [rad] (required) within tolerance_rad. It takes the
+/// position as reached inside half tolerance_m and as lost only beyond tolerance_m, so that the
+/// turn to theta does not send it back (docs/BEHAVIORS.md, "The last decimetres").
 class GoToXYT final : public GoToXY {
  protected:
   core::ConfigureResult DoConfigure(const core::Params& params) noexcept override;
   double DoTick(const core::State& state, core::Action* action) noexcept override;
+  void DoReset() noexcept override { arrived_ = false; }
 
  private:
   double theta_rad_ = 0.0;
   double tolerance_rad_ = 0.1;
+  bool arrived_ = false;  ///< inside half the tolerance since; left beyond the whole of it
 };
 
 /// Turns in place to theta [rad] (required); votes `vote` (3) until within tolerance_rad, then 0.

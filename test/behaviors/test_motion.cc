@@ -82,6 +82,54 @@ TEST_CASE("GoToXYT reaches x, y and then turns to theta", "[motion]") {
   CHECK(r.vote == 3.0);
 }
 
+// The last decimetres in closed loop (docs/BEHAVIORS.md): a kinematic robot whose pose estimate
+// is not its centre of rotation, as on the stack, where a turn in place moves the estimate by a
+// few centimetres (the scan matches of a turning scan; predictive, seed 8). Here the estimate is
+// the point `lead_m` ahead of the centre. GoToXYT starts 0.1 to 0.3 m from its goal, every 30 deg
+// of bearing, and must end at the pose (x and y within 0.1 m, heading within 0.1 rad, as Deliver's
+// conditions test) and stay stopped there. Before final_m, GoToXYT turned to face a goal that
+// close, arrived, turned to theta, which carried the estimate out of the tolerance again, and
+// turned back: with the old rule most starts of this test circle for
+// the whole minute (27 of the 72 starts with a lead finished).
+int FinishedStarts(double final_m, double lead_m) {
+  int finished = 0;
+  for (const double offset : {0.1, 0.2, 0.3}) {
+    for (int k = 0; k < 12; ++k) {
+      GoToXYT b;
+      REQUIRE(b.Configure(P({{"x", 0.0}, {"y", 0.0}, {"theta", 0.0}, {"final_m", final_m}})).ok());
+      b.Reset();
+      const double bearing = k * M_PI / 6.0;
+      double x = -offset * std::cos(bearing);  // the centre
+      double y = -offset * std::sin(bearing);
+      double th = 1.0 + 0.4 * k;
+      int done_ticks = 0;
+      for (int tick = 0; tick < 600 && done_ticks < 20; ++tick) {
+        const double ex = x + lead_m * std::cos(th);
+        const double ey = y + lead_m * std::sin(th);
+        core::State s = At(ex, ey, th);
+        const TickResult r = TickOnce(&b, s);
+        const double v = r.action.velocity_m_s();
+        const double w = r.action.rotation_velocity_rad_s();
+        const bool at_pose = std::abs(ex) <= 0.1 && std::abs(ey) <= 0.1 &&
+                             std::abs(std::remainder(th, 2 * M_PI)) <= 0.1;
+        done_ticks = at_pose && v == 0.0 && w == 0.0 ? done_ticks + 1 : 0;
+        x += v * 0.1 * std::cos(th + w * 0.05);
+        y += v * 0.1 * std::sin(th + w * 0.05);
+        th += w * 0.1;
+      }
+      if (done_ticks >= 20) ++finished;
+    }
+  }
+  return finished;
+}
+
+TEST_CASE("GoToXYT ends at its pose when turning in place moves the estimate", "[motion]") {
+  // Before the rule (no final approach, no arrival hysteresis) 36, 11 and 9 of the 36 finished.
+  CHECK(FinishedStarts(0.35, 0.0) == 36);
+  CHECK(FinishedStarts(0.35, 0.03) == 36);
+  CHECK(FinishedStarts(0.35, 0.06) == 36);
+}
+
 TEST_CASE("TurnToHeading turns the shorter way and leaves its context at the heading", "[motion]") {
   TurnToHeading b;
   REQUIRE(b.Configure(P({{"theta", 3.0}})).ok());
