@@ -120,12 +120,19 @@ double GoToXYT::DoTick(const core::State& state, core::Action* action) noexcept 
     action->SetRotationVelocity(0.0);
     return config_.vote;
   }
-  // It arrives at half the tolerance and leaves only beyond the whole of it: the final turn
-  // moves the estimate by a few centimetres (the pose is not the centre of rotation), which
-  // must not send it back to the goal's position (docs/BEHAVIORS.md, "The last decimetres").
-  arrived_ = DriveTo(state, arrived_ ? config_.tolerance_m : 0.5 * config_.tolerance_m, action);
-  if (!arrived_) return config_.vote;
-  const double err = WrapAngle(theta_rad_ - state.odometry.pose.theta_rad);
+  // Arrived, it keeps turning to theta while the position stays within twice the tolerance:
+  // the turn moves the estimate by a few centimetres (the pose is not the centre of rotation),
+  // which must not send it back to face the goal. Only at the heading, and outside the
+  // tolerance, does it drive again (docs/BEHAVIORS.md, "The last decimetres").
+  const core::Pose2& pose = state.odometry.pose;
+  const double err = WrapAngle(theta_rad_ - pose.theta_rad);
+  const double dist = std::hypot(config_.x_m - pose.x_m, config_.y_m - pose.y_m);
+  const bool hold = arrived_ && dist <= 2.0 * config_.tolerance_m &&
+                    !(std::abs(err) <= tolerance_rad_ && dist > config_.tolerance_m);
+  if (!hold) {
+    arrived_ = DriveTo(state, 0.75 * config_.tolerance_m, action);
+    if (!arrived_) return config_.vote;
+  }
   action->SetVelocity(0.0);
   action->SetRotationVelocity(std::abs(err) <= tolerance_rad_ ? 0.0
                                                               : TurnRate(err, config_.k_rot, config_.limits.max_rot_rad_s));

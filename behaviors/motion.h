@@ -44,9 +44,9 @@ class GoToXY : public core::Behavior {
   Config config_;
 };
 
-/// GoToXY, then turns in place to theta [rad] (required) within tolerance_rad. It takes the
-/// position as reached inside half tolerance_m and as lost only beyond tolerance_m, so that the
-/// turn to theta does not send it back (docs/BEHAVIORS.md, "The last decimetres").
+/// GoToXY, then turns in place to theta [rad] (required) within tolerance_rad. Once arrived it
+/// keeps turning while the position stays within twice tolerance_m, and drives again only at
+/// the heading and outside tolerance_m (docs/BEHAVIORS.md, "The last decimetres").
 class GoToXYT final : public GoToXY {
  protected:
   core::ConfigureResult DoConfigure(const core::Params& params) noexcept override;
@@ -56,7 +56,7 @@ class GoToXYT final : public GoToXY {
  private:
   double theta_rad_ = 0.0;
   double tolerance_rad_ = 0.1;
-  bool arrived_ = false;  ///< inside half the tolerance since; left beyond the whole of it
+  bool arrived_ = false;  ///< reached the position, now turning to theta
 };
 
 /// Turns in place to theta [rad] (required); votes `vote` (3) until within tolerance_rad, then 0.
