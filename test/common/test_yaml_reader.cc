@@ -2,7 +2,6 @@
 // "FILE:LINE:COLUMN: FIELD: message", with the place of the offending node.
 
 #include <functional>
-#include <regex>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -26,10 +25,27 @@ std::string ErrorOf(const std::function<void()>& load) {
   return "(no error)";
 }
 
+// "FILE:LINE:COLUMN: FIELD: unknown key 'bogus'; valid: ..." (no <regex>: GCC 12 warns inside
+// it under ASan).
+bool HasTheFormat(const std::string& what) {
+  std::size_t at = what.find(':');
+  if (at == std::string::npos || at == 0) return false;
+  for (int number = 0; number < 2; ++number) {
+    const std::size_t start = at + 1;
+    at = what.find(':', start);
+    if (at == std::string::npos || at == start) return false;
+    for (std::size_t i = start; i < at; ++i) {
+      if (what[i] < '0' || what[i] > '9') return false;
+    }
+  }
+  const std::size_t field_end = what.find(": ", at + 2);
+  if (what.compare(at, 2, ": ") != 0 || field_end == std::string::npos) return false;
+  if (what.find(' ', at + 2) < field_end) return false;  // the field is one word
+  return what.compare(field_end, 26, ": unknown key 'bogus'; val") == 0;
+}
+
 TEST_CASE("every loader reports an unknown key as FILE:LINE:COLUMN: FIELD: message",
           "[yaml]") {
-  const std::regex format(
-      R"(^[a-z.]+:[0-9]+:[0-9]+: [A-Za-z0-9_.\[\]]+: unknown key 'bogus'; valid: .+)");
   struct Case {
     const char* loader;
     std::function<void()> load;
@@ -57,7 +73,7 @@ TEST_CASE("every loader reports an unknown key as FILE:LINE:COLUMN: FIELD: messa
     INFO(c.loader);
     const std::string what = ErrorOf(c.load);
     INFO(what);
-    CHECK(std::regex_match(what, format));
+    CHECK(HasTheFormat(what));
     CHECK(what.rfind(c.expected_prefix, 0) == 0);
   }
 }
