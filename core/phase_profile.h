@@ -10,8 +10,6 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
-#include <cstdio>
-#include <string>
 
 #include "core/latency_histogram.h"
 
@@ -90,24 +88,6 @@ class PhaseProfile {
   /// The q-quantile of the phase per frame [us].
   float PercentileUs(Phase p, double q) const noexcept {
     return static_cast<float>(static_cast<double>(histogram(p).Percentile(q)) / 1000.0);
-  }
-  /// {"frames":N,"receive_p50_us":..,"receive_p99_us":..,"receive_max_us":..,...,
-  /// "total_max_us":..}, every phase then the total; allocates (for the end of a run).
-  std::string Json() const {
-    std::string s = "{\"frames\":" + std::to_string(frames());
-    auto add = [&s](const char* name, const DurationHistogram& h) {
-      char part[128];
-      std::snprintf(part, sizeof part, ",\"%s_p50_us\":%.2f,\"%s_p99_us\":%.2f,\"%s_max_us\":%.1f",
-                    name, static_cast<double>(h.Percentile(0.50)) / 1000.0, name,
-                    static_cast<double>(h.Percentile(0.99)) / 1000.0, name,
-                    static_cast<double>(h.max_ns()) / 1000.0);
-      s += part;
-    };
-    for (int i = 0; i < kPhaseCount; ++i) {
-      add(PhaseName(static_cast<Phase>(i)), histograms_[static_cast<std::size_t>(i)]);
-    }
-    add("total", total_);
-    return s + "}";
   }
 
  private:

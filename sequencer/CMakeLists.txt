@@ -14,7 +14,7 @@ target_link_libraries(dbhg_sequencer_lib PRIVATE dbhg::json)
 dbhg_target_warnings(dbhg_sequencer_lib)
 
 add_executable(dbhg_plan apps/dbhg_plan.cc)
-target_link_libraries(dbhg_plan PRIVATE dbhg::sequencer dbhg::cli)
+target_link_libraries(dbhg_plan PRIVATE dbhg::sequencer dbhg::cli dbhg::json)
 dbhg_target_warnings(dbhg_plan)
 
 # The executive side: Resource Manager, Behavior Executive, LCM conversions, --script runner,

@@ -1,53 +1,42 @@
 #include "sequencer/json_writer.h"
 
 #include <cmath>
-#include <cstdio>
-
-#include "common/json.h"
+#include <cstdint>
 
 namespace dbhg::sequencer::json {
 
-std::string Quote(std::string_view text) { return dbhg::json::Quote(text); }
-
-std::string Number(double value) {
-  if (!std::isfinite(value)) return "null";
-  char buffer[32];
+Json Number(double value) {
+  if (!std::isfinite(value)) return nullptr;
   if (value == std::floor(value) && std::fabs(value) < 1e15) {
-    std::snprintf(buffer, sizeof(buffer), "%.0f", value);
-  } else {
-    std::snprintf(buffer, sizeof(buffer), "%.15g", value);
+    return static_cast<std::int64_t>(value);
   }
-  return buffer;
+  return value;
 }
 
-std::string StringArray(const std::vector<std::string>& items) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (i > 0) out += ",";
-    out += Quote(items[i]);
-  }
-  return out + "]";
+std::string NumberText(double value) { return Dump(Number(value)); }
+
+Json StringArray(const std::vector<std::string>& items) {
+  Json out = Json::array();
+  for (const auto& item : items) out.push_back(item);
+  return out;
 }
 
-std::string Params(const ParamMap& params) {
-  std::string out = "{";
-  bool first = true;
+Json Params(const ParamMap& params) {
+  Json out = Json::object();
   for (const auto& [name, value] : params) {
-    if (!first) out += ",";
-    first = false;
-    out += Quote(name) + ":" + (value.is_text ? Quote(value.text) : Number(value.number));
+    out[name] = value.is_text ? Json(value.text) : Number(value.number);
   }
-  return out + "}";
+  return out;
 }
 
-std::string Params(const core::Params& params) {
-  std::string out = "{";
+Json Params(const core::Params& params) {
+  Json out = Json::object();
   for (int i = 0; i < params.size(); ++i) {
     const core::Param& p = params[i];
-    if (i > 0) out += ",";
-    out += Quote(p.name.view()) + ":" + (p.is_text ? Quote(p.text.view()) : Number(p.value));
+    out[std::string(p.name.view())] =
+        p.is_text ? Json(std::string(p.text.view())) : Number(p.value);
   }
-  return out + "}";
+  return out;
 }
 
 }  // namespace dbhg::sequencer::json

@@ -1,27 +1,33 @@
 #pragma once
 
-// A minimal, deterministic JSON writer for dbhg_plan and the executive's logs: no maps with
-// unspecified order, numbers in shortest round-trip form.
+// JSON values of the sequencer's model for dbhg_plan and the executive's logs, on nlohmann-json
+// (common/json.h): objects keep insertion order, so the output is deterministic.
 
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "common/json.h"
 #include "sequencer/model.h"
 
 namespace dbhg::sequencer::json {
 
-/// A quoted, escaped JSON string (common/json.h, on nlohmann-json).
-std::string Quote(std::string_view text);
+using dbhg::json::Dump;
+using dbhg::json::Json;
+using dbhg::json::Quote;
 
-/// A JSON number: integers without a fraction, others with up to 15 significant digits.
-std::string Number(double value);
+/// A JSON number: an integral value below 1e15 as an integer (`1`, not `1.0`), others in
+/// nlohmann's shortest round-trip form, non-finite values as null.
+Json Number(double value);
+
+/// Number(value) as text, for messages ("vote 0.8").
+std::string NumberText(double value);
 
 /// ["a","b",...]
-std::string StringArray(const std::vector<std::string>& items);
+Json StringArray(const std::vector<std::string>& items);
 
 /// {"key":value,...} from a parameter map: numbers as numbers, symbols as strings.
-std::string Params(const ParamMap& params);
-std::string Params(const core::Params& params);
+Json Params(const ParamMap& params);
+Json Params(const core::Params& params);
 
 }  // namespace dbhg::sequencer::json

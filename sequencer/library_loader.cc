@@ -76,7 +76,7 @@ BehaviorDesc ReadBehavior(const Reader& reader, const YAML::Node& node, const st
   b.vote_max = reader.Number(vote["max"], field + ".vote.max");
   if (b.vote_min < 0.0 || b.vote_max < b.vote_min) {
     reader.Fail(vote, field + ".vote",
-                "min " + json::Number(b.vote_min) + ", max " + json::Number(b.vote_max) +
+                "min " + json::NumberText(b.vote_min) + ", max " + json::NumberText(b.vote_max) +
                     " is not a vote range; valid: 0 <= min <= max");
   }
   return b;
@@ -175,26 +175,24 @@ Library LoadLibraryFromString(const std::string& yaml_text, const std::string& f
 }
 
 std::string LibraryToJson(const Library& library) {
-  std::string out = "{\"behaviors\":[";
-  for (std::size_t i = 0; i < library.behaviors.size(); ++i) {
-    const auto& b = library.behaviors[i];
-    if (i > 0) out += ",";
-    out += "{\"name\":" + json::Quote(b.name);
-    out += ",\"implementation\":" + json::Quote(b.implementation);
-    out += ",\"params\":" + json::Params(b.params);
-    out += ",\"initial\":{\"active\":" + json::StringArray(b.initial_active) +
-           ",\"passive\":" + json::StringArray(b.initial_passive) + "}";
-    out += ",\"post\":{\"add\":" + json::StringArray(b.adds) +
-           ",\"delete\":" + json::StringArray(b.deletes) + "}";
-    out += ",\"data\":" + json::StringArray(Names(b.data));
-    out += ",\"goals\":" + json::StringArray(b.goals);
-    out += ",\"controls\":" + json::StringArray(Names(b.controls));
-    out += ",\"vote\":{\"min\":" + json::Number(b.vote_min) +
-           ",\"max\":" + json::Number(b.vote_max) + "}";
-    out += ",\"source\":" + json::Quote(FormatMark(b.mark)) + "}";
+  json::Json behaviors = json::Json::array();
+  for (const auto& b : library.behaviors) {
+    behaviors.push_back(
+        {{"name", b.name},
+         {"implementation", b.implementation},
+         {"params", json::Params(b.params)},
+         {"initial",
+          {{"active", json::StringArray(b.initial_active)},
+           {"passive", json::StringArray(b.initial_passive)}}},
+         {"post", {{"add", json::StringArray(b.adds)}, {"delete", json::StringArray(b.deletes)}}},
+         {"data", json::StringArray(Names(b.data))},
+         {"goals", json::StringArray(b.goals)},
+         {"controls", json::StringArray(Names(b.controls))},
+         {"vote", {{"min", json::Number(b.vote_min)}, {"max", json::Number(b.vote_max)}}},
+         {"source", FormatMark(b.mark)}});
   }
-  out += "],\"warnings\":" + json::StringArray(library.warnings) + "}";
-  return out;
+  return json::Dump(
+      {{"behaviors", std::move(behaviors)}, {"warnings", json::StringArray(library.warnings)}});
 }
 
 }  // namespace dbhg::sequencer

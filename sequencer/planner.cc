@@ -630,47 +630,98 @@ PlanResult Planner::Run() {
   return result;
 }
 
-std::string NodeJson(const core::HierarchyDescription& h, const core::NodeDescription& node) {
+json::Json NodeJson(const core::HierarchyDescription& h, const core::NodeDescription& node) {
   std::vector<std::string> controls;
   for (int c = 0; c < core::kControlCount; ++c) {
     if ((node.controls & (1U << c)) != 0) {
       controls.emplace_back(core::Name(static_cast<core::Control>(c)));
     }
   }
-  std::string out = "{\"kind\":";
-  out += node.kind == core::NodeKind::kArbiter ? "\"arbiter\"" : "\"behavior\"";
-  out += ",\"parent\":" + std::to_string(node.parent);
-  out +=
-      ",\"type\":" + json::Quote(node.type.view()) + ",\"name\":" + json::Quote(node.name.view());
-  out += ",\"rank\":" + std::to_string(node.rank) + ",\"seq\":" + std::to_string(node.seq);
-  out += ",\"vote\":{\"min\":" + json::Number(node.vote_min) +
-         ",\"max\":" + json::Number(node.vote_max) + "}";
-  out += ",\"controls\":" + json::StringArray(controls);
+  json::Json out = {
+      {"kind", node.kind == core::NodeKind::kArbiter ? "arbiter" : "behavior"},
+      {"parent", node.parent},
+      {"type", std::string(node.type.view())},
+      {"name", std::string(node.name.view())},
+      {"rank", node.rank},
+      {"seq", node.seq},
+      {"vote", {{"min", json::Number(node.vote_min)}, {"max", json::Number(node.vote_max)}}},
+      {"controls", json::StringArray(controls)}};
   if (node.kind == core::NodeKind::kBehavior) {
-    out += ",\"params\":" + json::Params(node.params);
-    out += ",\"enable_when\":[";
-    for (std::size_t i = 0; i < node.gates.size(); ++i) {
-      out +=
-          (i > 0 ? "," : "") + std::string("{\"condition\":") +
-          json::Quote(h.conditions[static_cast<std::size_t>(node.gates[i].condition)].name.view()) +
-          ",\"value\":" + (node.gates[i].value ? "true" : "false") + "}";
+    out["params"] = json::Params(node.params);
+    json::Json gates = json::Json::array();
+    for (const auto& gate : node.gates) {
+      gates.push_back(
+          {{"condition",
+            std::string(h.conditions[static_cast<std::size_t>(gate.condition)].name.view())},
+           {"value", gate.value}});
     }
-    out += "]";
+    out["enable_when"] = std::move(gates);
   }
-  return out + "}";
+  return out;
 }
 
-std::string CompositeJson(const CompositeDesc& c) {
-  return "{\"initial\":{\"active\":" + json::StringArray(c.initial_active) +
-         ",\"passive\":" + json::StringArray(c.initial_passive) + "},\"post\":{\"add\":" +
-         json::StringArray(c.adds) + ",\"delete\":" + json::StringArray(c.deletes) +
-         "},\"data\":" + json::StringArray(DataNames(c.data)) +
-         ",\"goals\":" + json::StringArray(c.goals) + ",\"controls\":" + [&] {
-           std::vector<std::string> names;
-           for (auto k : c.controls) names.emplace_back(core::Name(k));
-           return json::StringArray(names);
-         }() + ",\"vote\":{\"min\":" + json::Number(c.vote_min) +
-         ",\"max\":" + json::Number(c.vote_max) + "}}";
+json::Json CompositeJson(const CompositeDesc& c) {
+  std::vector<std::string> controls;
+  for (auto k : c.controls) controls.emplace_back(core::Name(k));
+  return {{"initial",
+           {{"active", json::StringArray(c.initial_active)},
+            {"passive", json::StringArray(c.initial_passive)}}},
+          {"post", {{"add", json::StringArray(c.adds)}, {"delete", json::StringArray(c.deletes)}}},
+          {"data", json::StringArray(DataNames(c.data))},
+          {"goals", json::StringArray(c.goals)},
+          {"controls", json::StringArray(controls)},
+          {"vote", {{"min", json::Number(c.vote_min)}, {"max", json::Number(c.vote_max)}}}};
+}
+
+json::Json PlanResultJson(const PlanResult& r) {
+  json::Json nodes = json::Json::array();
+  for (const auto& node : r.hierarchy.nodes) nodes.push_back(NodeJson(r.hierarchy, node));
+  json::Json conditions = json::Json::array();
+  for (const auto& c : r.hierarchy.conditions) {
+    conditions.push_back(
+        {{"name", std::string(c.name.view())}, {"params", json::Params(c.params)}});
+  }
+  std::vector<core::DataSource> data;
+  for (int i = 0; i < core::kDataSourceCount; ++i) {
+    if ((r.hierarchy.data_mask & (1U << i)) != 0) data.push_back(static_cast<core::DataSource>(i));
+  }
+  json::Json ordering = json::Json::array();
+  for (const auto& [before, after] : r.ordering) ordering.push_back({before, after});
+  json::Json links = json::Json::array();
+  for (const auto& k : r.links) {
+    links.push_back(
+        {{"producer", k.producer.empty() ? json::Json(nullptr) : json::Json(k.producer)},
+         {"condition", k.condition},
+         {"consumer", k.consumer}});
+  }
+  json::Json left_out = json::Json::array();
+  for (const auto& l : r.left_out) {
+    left_out.push_back({{"name", l.name},
+                        {"missing_data", json::StringArray(DataNames(l.missing_data))},
+                        {"reason", l.reason}});
+  }
+  json::Json witness = json::Json::object();
+  for (const auto& [condition, value] : r.validation.witness) witness[condition] = value;
+  return {{"name", r.op_name},
+          {"status", r.status == PlanStatus::kOk ? "ok" : "failed"},
+          {"arbiter", r.arbiter.empty() ? json::Json(nullptr) : json::Json(r.arbiter)},
+          {"behaviors", json::StringArray(r.behaviors)},
+          {"hierarchy",
+           {{"nodes", std::move(nodes)},
+            {"conditions", std::move(conditions)},
+            {"data", json::StringArray(DataNames(data))}}},
+          {"ordering", std::move(ordering)},
+          {"links", std::move(links)},
+          {"composite", CompositeJson(r.composite)},
+          {"left_out", std::move(left_out)},
+          {"validation",
+           {{"ran", r.validation.ran},
+            {"passed", r.validation.passed},
+            {"free_conditions", json::StringArray(r.validation.free_conditions)},
+            {"assignments_tried", r.validation.assignments_tried},
+            {"truncated", r.validation.truncated},
+            {"witness", std::move(witness)}}},
+          {"explanation", json::StringArray(r.explanation)}};
 }
 
 // A Graphviz string: quotes escaped, line breaks as \n.
@@ -707,68 +758,12 @@ PlanContext OfflineContext(const Op& op, const std::vector<core::DataSource>& wi
   return context;
 }
 
-std::string PlanResultToJson(const PlanResult& r) {
-  std::string out = "{\"name\":" + json::Quote(r.op_name);
-  out += ",\"status\":";
-  out += r.status == PlanStatus::kOk ? "\"ok\"" : "\"failed\"";
-  out += ",\"arbiter\":" + (r.arbiter.empty() ? std::string("null") : json::Quote(r.arbiter));
-  out += ",\"behaviors\":" + json::StringArray(r.behaviors);
-  out += ",\"hierarchy\":{\"nodes\":[";
-  for (std::size_t i = 0; i < r.hierarchy.nodes.size(); ++i) {
-    out += (i > 0 ? "," : "") + NodeJson(r.hierarchy, r.hierarchy.nodes[i]);
-  }
-  out += "],\"conditions\":[";
-  for (std::size_t i = 0; i < r.hierarchy.conditions.size(); ++i) {
-    const auto& c = r.hierarchy.conditions[i];
-    out += (i > 0 ? "," : "") + std::string("{\"name\":") + json::Quote(c.name.view()) +
-           ",\"params\":" + json::Params(c.params) + "}";
-  }
-  std::vector<core::DataSource> data;
-  for (int i = 0; i < core::kDataSourceCount; ++i) {
-    if ((r.hierarchy.data_mask & (1U << i)) != 0) data.push_back(static_cast<core::DataSource>(i));
-  }
-  out += "],\"data\":" + json::StringArray(DataNames(data)) + "}";
-  out += ",\"ordering\":[";
-  for (std::size_t i = 0; i < r.ordering.size(); ++i) {
-    out += (i > 0 ? "," : "") + std::string("[") + json::Quote(r.ordering[i].first) + "," +
-           json::Quote(r.ordering[i].second) + "]";
-  }
-  out += "],\"links\":[";
-  for (std::size_t i = 0; i < r.links.size(); ++i) {
-    const auto& k = r.links[i];
-    out += (i > 0 ? "," : "") + std::string("{\"producer\":") +
-           (k.producer.empty() ? std::string("null") : json::Quote(k.producer)) +
-           ",\"condition\":" + json::Quote(k.condition) +
-           ",\"consumer\":" + json::Quote(k.consumer) + "}";
-  }
-  out += "],\"composite\":" + CompositeJson(r.composite);
-  out += ",\"left_out\":[";
-  for (std::size_t i = 0; i < r.left_out.size(); ++i) {
-    const auto& l = r.left_out[i];
-    out += (i > 0 ? "," : "") + std::string("{\"name\":") + json::Quote(l.name) +
-           ",\"missing_data\":" + json::StringArray(DataNames(l.missing_data)) +
-           ",\"reason\":" + json::Quote(l.reason) + "}";
-  }
-  out += "],\"validation\":{\"ran\":" + std::string(r.validation.ran ? "true" : "false") +
-         ",\"passed\":" + (r.validation.passed ? "true" : "false") +
-         ",\"free_conditions\":" + json::StringArray(r.validation.free_conditions) +
-         ",\"assignments_tried\":" + std::to_string(r.validation.assignments_tried) +
-         ",\"truncated\":" + (r.validation.truncated ? "true" : "false") + ",\"witness\":{";
-  for (std::size_t i = 0; i < r.validation.witness.size(); ++i) {
-    out += (i > 0 ? "," : "") + json::Quote(r.validation.witness[i].first) + ":" +
-           (r.validation.witness[i].second ? "true" : "false");
-  }
-  out += "}}";
-  out += ",\"explanation\":" + json::StringArray(r.explanation) + "}";
-  return out;
-}
+std::string PlanResultToJson(const PlanResult& r) { return json::Dump(PlanResultJson(r)); }
 
 std::string PlanResultsToJson(const std::vector<PlanResult>& results) {
-  std::string out = "{\"ops\":[";
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    out += (i > 0 ? "," : "") + PlanResultToJson(results[i]);
-  }
-  return out + "]}";
+  json::Json ops = json::Json::array();
+  for (const auto& r : results) ops.push_back(PlanResultJson(r));
+  return json::Dump({{"ops", std::move(ops)}});
 }
 
 std::string PlanResultsToDot(const std::vector<PlanResult>& results) {

@@ -490,7 +490,7 @@ class ScriptedRobot : public ExecutiveOutput {
         break;
       case ScriptEvent::Kind::kCharge:
         charge_pct_ = e.charge_pct;
-        Note("charge " + json::Number(e.charge_pct) + " %");
+        Note("charge " + json::NumberText(e.charge_pct) + " %");
         if (!script_.auto_robot) Report(executive);
         break;
       case ScriptEvent::Kind::kPower: {
@@ -639,15 +639,15 @@ Script LoadScript(const std::string& path) {
 }
 
 std::string LogEntryToJson(const LogEntry& e) {
-  std::string out = "{\"t\":" + json::Number(static_cast<double>(e.time_us) * 1e-6);
-  out += ",\"event\":" + json::Quote(e.event);
-  out += ",\"hierarchy_id\":" + std::to_string(e.hierarchy_id);
-  out += ",\"op_id\":" + std::to_string(e.op_id);
-  out += ",\"op\":" + json::Quote(e.op);
-  out += ",\"behaviors\":" + json::StringArray(e.behaviors);
-  out += ",\"status\":" + json::Quote(e.status);
-  out += ",\"detail\":" + json::StringArray(e.detail);
-  return out + "}";
+  // time_us / 1e6 is the double nearest the decimal seconds, so it prints as that decimal.
+  return json::Dump({{"t", json::Number(static_cast<double>(e.time_us) / 1e6)},
+                     {"event", e.event},
+                     {"hierarchy_id", e.hierarchy_id},
+                     {"op_id", e.op_id},
+                     {"op", e.op},
+                     {"behaviors", json::StringArray(e.behaviors)},
+                     {"status", e.status},
+                     {"detail", json::StringArray(e.detail)}});
 }
 
 ScriptRun RunScript(const Library& library, const Script& script, const PlanFunction& planner,

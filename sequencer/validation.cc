@@ -278,9 +278,9 @@ class Player {
       if (w >= 0 && w != achiever) {
         return std::string(hn[w].name.view()) + " wins " +
                std::string(core::Name(static_cast<core::Control>(c))) + " (rank " +
-               std::to_string(hn[w].rank) + ", vote " + json::Number(Vote(w, s)) +
+               std::to_string(hn[w].rank) + ", vote " + json::NumberText(Vote(w, s)) +
                (InContext(w, s) ? "" : ", out of context") + ") where " + name + " (rank " +
-               std::to_string(hn[achiever].rank) + ", vote " + json::Number(Vote(achiever, s)) +
+               std::to_string(hn[achiever].rank) + ", vote " + json::NumberText(Vote(achiever, s)) +
                ") must act";
       }
     }

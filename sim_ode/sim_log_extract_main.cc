@@ -7,7 +7,6 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <sstream>
 #include <string>
 
 #include <lcm/lcm.h>
@@ -31,53 +30,50 @@ constexpr char kAbout[] =
   dbhg::cli::Fail("sim_log_extract", what);
 }
 
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.4f", v);
-  return buf;
-}
+using dbhg::json::Json;
 
+// A coordinate to 0.1 mm (four decimals, as before the writer was on nlohmann-json).
+Json Num(double v) { return dbhg::json::Rounded(v, 4); }
 
-std::string WorldJson(const dbhg::sim::WorldSpec& w) {
-  std::ostringstream o;
-  o << "{\"name\": " << dbhg::json::Quote(w.name) << ", \"start\": [" << Num(w.start.x_m) << ", "
-    << Num(w.start.y_m) << ", " << Num(w.start.theta_rad) << "]";
-  if (w.goal) o << ", \"goal\": [" << Num(w.goal->x) << ", " << Num(w.goal->y) << "]";
-  o << ", \"walls\": [";
-  for (std::size_t i = 0; i < w.walls.size(); ++i) {
-    const auto& s = w.walls[i];
-    o << (i ? ", " : "") << "[" << Num(s.from.x) << ", " << Num(s.from.y) << ", " << Num(s.to.x)
-      << ", " << Num(s.to.y) << ", " << Num(s.thickness_m) << "]";
+// Seconds of a frame (frames are 100 ms apart in lockstep and in real time alike).
+Json FrameTime(std::int64_t frame) { return static_cast<double>(frame) / 10.0; }
+
+Json WorldJson(const dbhg::sim::WorldSpec& w) {
+  Json o = {{"name", w.name},
+            {"start", {Num(w.start.x_m), Num(w.start.y_m), Num(w.start.theta_rad)}}};
+  if (w.goal) o["goal"] = {Num(w.goal->x), Num(w.goal->y)};
+  Json walls = Json::array();
+  for (const auto& s : w.walls) {
+    walls.push_back({Num(s.from.x), Num(s.from.y), Num(s.to.x), Num(s.to.y), Num(s.thickness_m)});
   }
-  o << "], \"boxes\": [";
-  for (std::size_t i = 0; i < w.boxes.size(); ++i) {
-    const auto& b = w.boxes[i];
-    o << (i ? ", " : "") << "[" << Num(b.center.x) << ", " << Num(b.center.y) << ", "
-      << Num(b.size_x_m) << ", " << Num(b.size_y_m) << ", " << Num(b.yaw_rad) << "]";
+  o["walls"] = std::move(walls);
+  Json boxes = Json::array();
+  for (const auto& b : w.boxes) {
+    boxes.push_back(
+        {Num(b.center.x), Num(b.center.y), Num(b.size_x_m), Num(b.size_y_m), Num(b.yaw_rad)});
   }
-  o << "], \"cylinders\": [";
-  for (std::size_t i = 0; i < w.cylinders.size(); ++i) {
-    const auto& c = w.cylinders[i];
-    o << (i ? ", " : "") << "[" << Num(c.center.x) << ", " << Num(c.center.y) << ", "
-      << Num(c.radius_m) << "]";
+  o["boxes"] = std::move(boxes);
+  Json cylinders = Json::array();
+  for (const auto& c : w.cylinders) {
+    cylinders.push_back({Num(c.center.x), Num(c.center.y), Num(c.radius_m)});
   }
-  o << "], \"targets\": [";
-  for (std::size_t i = 0; i < w.targets.size(); ++i) {
-    const auto& t = w.targets[i];
+  o["cylinders"] = std::move(cylinders);
+  Json targets = Json::array();
+  for (const auto& t : w.targets) {
     char rgb[16];
     std::snprintf(rgb, sizeof(rgb), "#%06X", static_cast<unsigned>(t.color_rgb) & 0xFFFFFFU);
-    o << (i ? ", " : "") << "{\"name\": " << dbhg::json::Quote(t.name) << ", \"x\": " << Num(t.position.x)
-      << ", \"y\": " << Num(t.position.y) << ", \"radius\": " << Num(t.radius_m)
-      << ", \"color\": \"" << rgb << "\"}";
+    targets.push_back({{"name", t.name},
+                       {"x", Num(t.position.x)},
+                       {"y", Num(t.position.y)},
+                       {"radius", Num(t.radius_m)},
+                       {"color", rgb}});
   }
-  o << "]";
+  o["targets"] = std::move(targets);
   if (w.delivery) {
-    o << ", \"delivery\": [" << Num(w.delivery->center.x) << ", " << Num(w.delivery->center.y)
-      << ", " << Num(w.delivery->size_x_m) << ", " << Num(w.delivery->size_y_m) << "]";
+    o["delivery"] = {Num(w.delivery->center.x), Num(w.delivery->center.y),
+                     Num(w.delivery->size_x_m), Num(w.delivery->size_y_m)};
   }
-  o << "}";
-  return o.str();
+  return o;
 }
 
 }  // namespace
@@ -91,7 +87,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_path, "write the JSON here (default: stdout)");
   if (auto rc = program.Parse(argc, argv)) return *rc;
   if (log_path.empty()) BadInput("--log is required");
-  std::string world_json = "null";
+  Json world_json = nullptr;
   if (!world_path.empty()) {
     try {
       world_json = WorldJson(dbhg::sim::LoadWorld(world_path));
@@ -136,54 +132,48 @@ int main(int argc, char** argv) {
   if (truth.empty() && odometry.empty())
     BadInput("--log '" + log_path + "': no SIM_TRUTH or P2AT_ODOMETRY in it");
 
-  // Time from the frame number (frames are 100 ms apart in lockstep and in real time alike).
-  std::ostringstream o;
-  o << "{\"world\": " << world_json << ",\n \"truth\": [";
-  bool first = true;
+  Json truth_json = Json::array();
   for (const auto& [frame, m] : truth) {
-    o << (first ? "" : ", ") << "[" << Num(static_cast<double>(frame) * 0.1) << ", " << Num(m.x_m)
-      << ", " << Num(m.y_m) << ", " << Num(m.theta_rad) << "]";
-    first = false;
+    truth_json.push_back({FrameTime(frame), Num(m.x_m), Num(m.y_m), Num(m.theta_rad)});
   }
-  o << "],\n \"odometry\": [";
-  first = true;
+  Json odometry_json = Json::array();
   for (const auto& [frame, m] : odometry) {
-    o << (first ? "" : ", ") << "[" << Num(static_cast<double>(frame) * 0.1) << ", " << Num(m.x_m)
-      << ", " << Num(m.y_m) << ", " << Num(m.theta_rad) << "]";
-    first = false;
+    odometry_json.push_back({FrameTime(frame), Num(m.x_m), Num(m.y_m), Num(m.theta_rad)});
   }
-  o << "],\n \"charge\": [";
-  first = true;
-  for (const auto& [frame, pct] : charge) {
-    o << (first ? "" : ", ") << "[" << Num(static_cast<double>(frame) * 0.1) << ", " << Num(pct)
-      << "]";
-    first = false;
-  }
-  o << "],\n \"final\": {";
+  Json charge_json = Json::array();
+  for (const auto& [frame, pct] : charge) charge_json.push_back({FrameTime(frame), Num(pct)});
+  Json final_json = Json::object();
   if (!truth.empty()) {
     const dbhg::truth_t& t = truth.rbegin()->second;
-    o << "\"t\": " << Num(static_cast<double>(truth.rbegin()->first) * 0.1)
-      << ", \"x\": " << Num(t.x_m) << ", \"y\": " << Num(t.y_m)
-      << ", \"theta\": " << Num(t.theta_rad)
-      << ", \"odometry_error_m\": " << Num(t.odometry_error_m)
-      << ", \"path_length_m\": " << Num(t.path_length_m) << ", \"collisions\": " << t.collisions
-      << ", \"delivered\": " << t.delivered << ", \"charge_pct\": " << Num(t.charge_pct)
-      << ", \"stuck\": " << (t.stuck ? "true" : "false") << ", \"targets\": [";
+    Json targets = Json::array();
     for (int i = 0; i < t.target_count && i < 16; ++i) {
-      o << (i ? ", " : "") << "[" << Num(static_cast<double>(t.target_x_m[i])) << ", "
-        << Num(static_cast<double>(t.target_y_m[i])) << ", " << static_cast<int>(t.target_state[i])
-        << "]";
+      targets.push_back({Num(static_cast<double>(t.target_x_m[i])),
+                         Num(static_cast<double>(t.target_y_m[i])),
+                         static_cast<int>(t.target_state[i])});
     }
-    o << "]";
+    final_json = {{"t", FrameTime(truth.rbegin()->first)},
+                  {"x", Num(t.x_m)},
+                  {"y", Num(t.y_m)},
+                  {"theta", Num(t.theta_rad)},
+                  {"odometry_error_m", Num(t.odometry_error_m)},
+                  {"path_length_m", Num(t.path_length_m)},
+                  {"collisions", t.collisions},
+                  {"delivered", t.delivered},
+                  {"charge_pct", Num(t.charge_pct)},
+                  {"stuck", static_cast<bool>(t.stuck)},
+                  {"targets", std::move(targets)}};
   }
-  o << "}, \"undecodable\": " << undecodable << "}\n";
+  const Json o = {{"world", std::move(world_json)},       {"truth", std::move(truth_json)},
+                  {"odometry", std::move(odometry_json)}, {"charge", std::move(charge_json)},
+                  {"final", std::move(final_json)},       {"undecodable", undecodable}};
+  const std::string text = dbhg::json::Dump(o) + "\n";
 
   if (out_path.empty()) {
-    std::cout << o.str();
+    std::cout << text;
   } else {
     std::ofstream out(out_path);
     if (!out) BadInput("--out '" + out_path + "': cannot write");
-    out << o.str();
+    out << text;
   }
   return 0;
 }

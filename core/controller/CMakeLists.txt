@@ -10,6 +10,8 @@ add_library(dbhg_controller STATIC
 add_library(dbhg::controller ALIAS dbhg_controller)
 target_link_libraries(dbhg_controller PUBLIC
   dbhg::core dbhg::perception dbhg::bus dbhg::hierarchy_codec)
+# phase_json.h (header-only): the phase profile as JSON for the process and the benchmarks.
+target_link_libraries(dbhg_controller PUBLIC dbhg::json)
 dbhg_target_warnings(dbhg_controller)
 
 add_executable(ubf_controller main.cc)

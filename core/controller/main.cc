@@ -18,6 +18,7 @@
 #include "behaviors/registry.h"
 #include "common/cli.h"
 #include "core/controller/controller_node.h"
+#include "core/controller/phase_json.h"
 #include "core/controller/replay.h"
 #include "lcmtypes/bus/channels.h"
 
@@ -200,6 +201,7 @@ int main(int argc, char** argv) {
                static_cast<double>(c.tick_us_p99()), static_cast<double>(c.tick_us_max()));
   if (auth != nullptr) std::fputs(auth->Report().c_str(), stderr);
   // Per frame, each phase's wall time (in lockstep the status carries none of it).
-  std::fprintf(stderr, "ubf_controller: phases %s\n", c.phases().Json().c_str());
+  std::fprintf(stderr, "ubf_controller: phases %s\n",
+               dbhg::json::Dump(dbhg::controller::PhasesJson(c.phases())).c_str());
   return rc;
 }

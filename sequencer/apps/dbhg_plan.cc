@@ -83,8 +83,7 @@ int PrintTable(const seq::Library& library, const std::vector<seq::Op>& ops, boo
                                        {"Laser", {DataSource::kSonar}},
                                        {"Neither", {DataSource::kLaser, DataSource::kSonar}},
                                        {"Sonar", {DataSource::kLaser}}};
-  std::string json = "{\"table\":[";
-  bool first = true;
+  seq::json::Json table = seq::json::Json::array();
   for (const auto& op : ops) {
     std::vector<seq::PlanResult> row;
     for (const auto& column : columns) {
@@ -93,16 +92,14 @@ int PrintTable(const seq::Library& library, const std::vector<seq::Op>& ops, boo
     if (as_json) {
       for (std::size_t c = 0; c < columns.size(); ++c) {
         const auto& r = row[c];
-        json += (first ? "" : ",") + std::string("{\"op\":") + seq::json::Quote(op.name) +
-                ",\"sensors\":" + seq::json::Quote(columns[c].label) + ",\"status\":" +
-                (r.status == seq::PlanStatus::kOk ? "\"ok\"" : "\"failed\"") + ",\"arbiter\":" +
-                (r.status == seq::PlanStatus::kOk ? seq::json::Quote(r.arbiter) : "null") +
-                ",\"behaviors\":" +
-                seq::json::StringArray(r.status == seq::PlanStatus::kOk
-                                           ? r.behaviors
-                                           : std::vector<std::string>{}) +
-                ",\"explanation\":" + seq::json::StringArray(r.explanation) + "}";
-        first = false;
+        const bool ok = r.status == seq::PlanStatus::kOk;
+        table.push_back(
+            {{"op", op.name},
+             {"sensors", columns[c].label},
+             {"status", ok ? "ok" : "failed"},
+             {"arbiter", ok ? seq::json::Json(r.arbiter) : seq::json::Json(nullptr)},
+             {"behaviors", seq::json::StringArray(ok ? r.behaviors : std::vector<std::string>{})},
+             {"explanation", seq::json::StringArray(r.explanation)}});
       }
       continue;
     }
@@ -119,7 +116,7 @@ int PrintTable(const seq::Library& library, const std::vector<seq::Op>& ops, boo
     }
     std::printf("\n");
   }
-  if (as_json) std::cout << json << "]}\n";
+  if (as_json) std::cout << seq::json::Dump({{"table", std::move(table)}}) << "\n";
   return 0;
 }
 

@@ -2,7 +2,7 @@
 # the controller benchmarks.
 add_executable(test_core arbiters_test.cc hierarchy_test.cc latency_histogram_test.cc
                          phase_profile_test.cc)
-target_link_libraries(test_core PRIVATE dbhg::core dbhg_catch_main)
+target_link_libraries(test_core PRIVATE dbhg::core dbhg::json dbhg_catch_main)
 dbhg_target_warnings(test_core)
 catch_discover_tests(test_core TEST_PREFIX "core: " PROPERTIES LABELS core)
 

@@ -14,12 +14,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
-#include <string>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "behaviors/registry.h"
 #include "common/cli.h"
+#include "common/json.h"
 #include "core/controller/controller.h"
 #include "core/controller/convert.h"
 #include "core/hierarchy.h"
@@ -272,16 +273,21 @@ int main(int argc, char** argv) {
       "Laser odometry, scans that match (room loop, %lld scans, %lld accepted): OnScan p50 %.2f us, "
       "p99 %.2f us\n",
       static_cast<long long>(match.scans), static_cast<long long>(match.matched), match.p50, match.p99);
-  std::printf(
-      "{\"controller_tick_p50_us\":%.3f,\"controller_tick_p99_us\":%.3f,\"controller_tick_max_us\":"
-      "%.3f,"
-      "\"controller_allocs_per_tick\":%.4f,\"controller_stand_in_tick_p50_us\":%.3f,"
-      "\"controller_stand_in_tick_p99_us\":%.3f,\"controller_stand_in_allocs_per_tick\":%.4f,"
-      "\"controller_trivial_tree_tick_p50_us\":%.4f,\"controller_trivial_tree_allocs\":%llu,"
-      "\"controller_sense_p50_us\":%.3f,\"controller_sense_p99_us\":%.3f,"
-      "\"laser_odometry_match_p50_us\":%.2f,\"laser_odometry_match_p99_us\":%.2f}\n",
-      real.p50, real.p99, real.max, real.allocs_per_tick, stand_in.p50, stand_in.p99,
-      stand_in.allocs_per_tick, t50, static_cast<unsigned long long>(trivial_allocations),
-      real.sense_p50, real.sense_p99, match.p50, match.p99);
+  using dbhg::json::Rounded;
+  const dbhg::json::Json figures = {
+      {"controller_tick_p50_us", Rounded(real.p50, 3)},
+      {"controller_tick_p99_us", Rounded(real.p99, 3)},
+      {"controller_tick_max_us", Rounded(real.max, 3)},
+      {"controller_allocs_per_tick", Rounded(real.allocs_per_tick, 4)},
+      {"controller_stand_in_tick_p50_us", Rounded(stand_in.p50, 3)},
+      {"controller_stand_in_tick_p99_us", Rounded(stand_in.p99, 3)},
+      {"controller_stand_in_allocs_per_tick", Rounded(stand_in.allocs_per_tick, 4)},
+      {"controller_trivial_tree_tick_p50_us", Rounded(t50, 4)},
+      {"controller_trivial_tree_allocs", trivial_allocations},
+      {"controller_sense_p50_us", Rounded(real.sense_p50, 3)},
+      {"controller_sense_p99_us", Rounded(real.sense_p99, 3)},
+      {"laser_odometry_match_p50_us", Rounded(match.p50, 2)},
+      {"laser_odometry_match_p99_us", Rounded(match.p99, 2)}};
+  std::printf("%s\n", dbhg::json::Dump(figures).c_str());
   return 0;
 }

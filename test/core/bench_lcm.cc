@@ -17,15 +17,15 @@
 
 #include <algorithm>
 #include <chrono>
-#include <fstream>
-#include <map>
-#include <thread>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <csignal>
 #include <cstring>
+#include <fstream>
+#include <map>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <sched.h>
@@ -33,6 +33,7 @@
 #include <unistd.h>
 
 #include "common/cli.h"
+#include "common/json.h"
 #include "core/controller/convert.h"
 #include "core/phase_profile.h"
 #include "lcmtypes/bus/bus.h"
@@ -279,14 +280,16 @@ int main(int argc, char** argv) {
       std::string line;
       bool got_phases = false;
       while (std::getline(err, line)) {
-        if (line.rfind("ubf_controller: phases {", 0) == 0) {
+        constexpr char kPhases[] = "ubf_controller: phases ";
+        if (line.rfind(kPhases, 0) == 0) {
           got_phases = true;
+          const auto phases = dbhg::json::Json::parse(line.substr(sizeof kPhases - 1));
           for (int i = 0; i <= dbhg::core::kPhaseCount; ++i) {
             const std::string name = i < dbhg::core::kPhaseCount
                                          ? dbhg::core::PhaseName(static_cast<dbhg::core::Phase>(i))
                                          : "total";
             for (const char* q : {"_p50_us", "_p99_us"}) {
-              side.phases[name + q].push_back(Number(line, "\"" + name + q + "\":"));
+              side.phases[name + q].push_back(phases.value(name + q, -1.0));
             }
           }
         }
@@ -334,40 +337,35 @@ int main(int argc, char** argv) {
   const double c99 = Percentile(controller.close_us, 0.99);
   const double b99 = Percentile(before.close_us, 0.99);
   const double e99 = Percentile(echo.close_us, 0.99);
-  std::string json;
-  char part[200];
-  std::snprintf(
-      part, sizeof part,
-      "{\"lcm_hop_p50_us\":%.1f,\"lcm_hop_p99_us\":%.1f,\"lcm_frame_to_cmd_p99_us\":%.1f,"
-      "\"lcm_echo_p99_us\":%.1f,\"lcm_echo_hop_p99_us\":%.1f,\"frame_to_cmd_over_echo\":%.2f",
-      Percentile(controller.hop_us, 0.50), Percentile(controller.hop_us, 0.99), c99, e99,
-      Percentile(echo.hop_us, 0.99), c99 / e99);
-  json += part;
-  std::snprintf(part, sizeof part,
-                ",\"lcm_before_tick_frame_to_cmd_p99_us\":%.1f,"
-                "\"frame_to_cmd_before_tick_over_echo\":%.2f,\"lcm_gap_us\":%ld,"
-                "\"lcm_scan_match_fraction\":%.3f",
-                b99, b99 / e99, gap_us,
-                controller.scans_matched /
-                    std::max(1.0, controller.scans_matched + controller.scans_rejected));
-  json += part;
+  using dbhg::json::Rounded;
   // The medians too: on a loaded machine the p99s are the scheduler's.
   const double c50 = Percentile(controller.close_us, 0.50);
   const double b50 = Percentile(before.close_us, 0.50);
   const double e50 = Percentile(echo.close_us, 0.50);
-  std::snprintf(part, sizeof part,
-                ",\"lcm_frame_to_cmd_p50_us\":%.1f,\"lcm_before_tick_frame_to_cmd_p50_us\":%.1f,"
-                "\"lcm_echo_p50_us\":%.1f,\"frame_to_cmd_over_echo_p50\":%.2f,"
-                "\"frame_to_cmd_before_tick_over_echo_p50\":%.2f",
-                c50, b50, e50, c50 / e50, b50 / e50);
-  json += part;
+  dbhg::json::Json json = {
+      {"lcm_hop_p50_us", Rounded(Percentile(controller.hop_us, 0.50), 1)},
+      {"lcm_hop_p99_us", Rounded(Percentile(controller.hop_us, 0.99), 1)},
+      {"lcm_frame_to_cmd_p99_us", Rounded(c99, 1)},
+      {"lcm_echo_p99_us", Rounded(e99, 1)},
+      {"lcm_echo_hop_p99_us", Rounded(Percentile(echo.hop_us, 0.99), 1)},
+      {"frame_to_cmd_over_echo", Rounded(c99 / e99, 2)},
+      {"lcm_before_tick_frame_to_cmd_p99_us", Rounded(b99, 1)},
+      {"frame_to_cmd_before_tick_over_echo", Rounded(b99 / e99, 2)},
+      {"lcm_gap_us", gap_us},
+      {"lcm_scan_match_fraction",
+       Rounded(controller.scans_matched /
+                   std::max(1.0, controller.scans_matched + controller.scans_rejected),
+               3)},
+      {"lcm_frame_to_cmd_p50_us", Rounded(c50, 1)},
+      {"lcm_before_tick_frame_to_cmd_p50_us", Rounded(b50, 1)},
+      {"lcm_echo_p50_us", Rounded(e50, 1)},
+      {"frame_to_cmd_over_echo_p50", Rounded(c50 / e50, 2)},
+      {"frame_to_cmd_before_tick_over_echo_p50", Rounded(b50 / e50, 2)}};
   for (const Side* side : {&controller, &before}) {
     for (const auto& [name, values] : side->phases) {
-      std::snprintf(part, sizeof part, ",\"%s_phase_%s\":%.2f", side->key, name.c_str(),
-                    Median(values));
-      json += part;
+      json[std::string(side->key) + "_phase_" + name] = Rounded(Median(values), 2);
     }
   }
-  std::printf("%s}\n", json.c_str());
+  std::printf("%s\n", dbhg::json::Dump(json).c_str());
   return 0;
 }

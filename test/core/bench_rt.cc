@@ -11,12 +11,6 @@
 //   {"rt_ticks":..,"rt_deadline_misses":..,"rt_lateness_p50_us":..,...,"plain_...":..}
 //   bench_rt [--ticks N] [--period-us P] [--rt-priority N] [--no-stress] [--only plain|rt]
 
-#include <sched.h>
-#include <signal.h>
-#include <sys/mman.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -27,9 +21,16 @@
 #include <thread>
 #include <vector>
 
-#include "common/cli.h"
+#include <sched.h>
+#include <signal.h>
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "behaviors/registry.h"
+#include "common/cli.h"
 #include "core/controller/controller_node.h"
+#include "core/controller/phase_json.h"
 #include "lcmtypes/bus/bus.h"
 #include "test/core/find_get.h"
 #include "test/core/laser_scene.h"
@@ -44,7 +45,7 @@ struct Figures {
   std::int64_t misses = 0;
   std::int64_t p50 = 0, p99 = 0, max = 0;
   std::uint64_t frames = 0, scans_matched = 0;
-  std::string phases;  // PhaseProfile::Json()
+  dbhg::json::Json phases;  // controller::PhasesJson
 };
 
 // One run of the node in real time; `rt_priority` 0: ordinary scheduling.
@@ -122,7 +123,7 @@ Figures RunOnce(const std::string& url, const dbhg::core::Registry* registry, lo
   f.max = late.max_us();
   f.frames = published.load();
   f.scans_matched = static_cast<std::uint64_t>(node->controller().laser_odometry().matches());
-  f.phases = node->controller().phases().Json();
+  f.phases = dbhg::controller::PhasesJson(node->controller().phases());
   return f;
 }
 
@@ -169,7 +170,7 @@ int main(int argc, char** argv) {
     if (waitpid(stressor, &status, WNOHANG) == stressor) Bad("stress-ng did not start");
   }
   const std::string url = dbhg::bus::kDefaultLcmUrl;
-  std::string json = "{";
+  dbhg::json::Json json = dbhg::json::Json::object();
   for (const char* mode : {"plain", "rt"}) {
     if (!only.empty() && only != mode) continue;
     const bool rt = std::strcmp(mode, "rt") == 0;
@@ -183,36 +184,28 @@ int main(int argc, char** argv) {
                  mode, static_cast<unsigned long long>(f.ticks), static_cast<long long>(f.p50),
                  static_cast<long long>(f.p99), static_cast<long long>(f.max),
                  static_cast<long long>(f.misses), static_cast<unsigned long long>(f.frames),
-                 static_cast<unsigned long long>(f.scans_matched), f.phases.c_str());
-    char part[400];
-    std::snprintf(part, sizeof part,
-                  "%s\"%s_ticks\":%llu,\"%s_deadline_misses\":%lld,\"%s_lateness_p50_us\":%lld,"
-                  "\"%s_lateness_p99_us\":%lld,\"%s_lateness_max_us\":%lld",
-                  json.size() > 1 ? "," : "", mode, static_cast<unsigned long long>(f.ticks), mode,
-                  static_cast<long long>(f.misses), mode, static_cast<long long>(f.p50), mode,
-                  static_cast<long long>(f.p99), mode, static_cast<long long>(f.max));
-    json += part;
-    std::snprintf(part, sizeof part, ",\"%s_frames\":%llu,\"%s_scans_matched\":%llu", mode,
-                  static_cast<unsigned long long>(f.frames), mode,
-                  static_cast<unsigned long long>(f.scans_matched));
-    json += part;
-    // The phases' figures under the mode's prefix: {"frames":N,"receive_p50_us":..} ->
-    // "rt_phase_receive_p50_us":.. (the frames count left out: it is the ticks).
-    const std::size_t first = f.phases.find(',');
-    std::string phases = f.phases.substr(first + 1, f.phases.size() - first - 2);
-    for (std::size_t at = 0; (at = phases.find('"', at)) != std::string::npos;) {
-      phases.insert(at + 1, std::string(mode) + "_phase_");
-      at = phases.find('"', at + 1) + 1;  // past the key's closing quote
+                 static_cast<unsigned long long>(f.scans_matched),
+                 dbhg::json::Dump(f.phases).c_str());
+    const std::string m = mode;
+    json[m + "_ticks"] = f.ticks;
+    json[m + "_deadline_misses"] = f.misses;
+    json[m + "_lateness_p50_us"] = f.p50;
+    json[m + "_lateness_p99_us"] = f.p99;
+    json[m + "_lateness_max_us"] = f.max;
+    json[m + "_frames"] = f.frames;
+    json[m + "_scans_matched"] = f.scans_matched;
+    // The phases' figures under the mode's prefix: "receive_p50_us" -> "rt_phase_receive_p50_us"
+    // (the frames count left out: it is the ticks).
+    for (const auto& [key, value] : f.phases.items()) {
+      if (key != "frames") json[m + "_phase_" + key] = value;
     }
-    json += "," + phases;
   }
   if (stressor > 0) {
     kill(stressor, SIGTERM);
     waitpid(stressor, nullptr, 0);
   }
-  char tail[120];
-  std::snprintf(tail, sizeof tail, ",\"rt_period_us\":%ld,\"rt_stress\":%s}", period_us,
-                stress ? "true" : "false");
-  std::printf("%s%s\n", json.c_str(), tail);
+  json["rt_period_us"] = period_us;
+  json["rt_stress"] = stress;
+  std::printf("%s\n", dbhg::json::Dump(json).c_str());
   return 0;
 }

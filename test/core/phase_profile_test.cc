@@ -6,12 +6,16 @@
 #include <catch2/catch.hpp>
 
 #include <cstdint>
+#include <iterator>
 #include <memory>
+
+#include "core/controller/phase_json.h"
 
 using dbhg::core::DurationHistogram;
 using dbhg::core::LogLinearNsScale;
 using dbhg::core::Phase;
 using dbhg::core::PhaseProfile;
+using dbhg::json::Dump;
 
 TEST_CASE("LogLinearNsScale: every value in a bucket within 1/32 of it, exact below 32 ns",
           "[core]") {
@@ -65,10 +69,16 @@ TEST_CASE("PhaseProfile: a frame's time per phase summed, recorded once per fram
   CHECK(p->histogram(Phase::kTick).Percentile(1.0) == 30);
   CHECK(p->total().max_ns() == 52);
   CHECK(p->histogram(Phase::kPerception).max_ns() == 0);
-  const std::string json = p->Json();
-  CHECK(json.rfind("{\"frames\":2,\"receive_p50_us\":", 0) == 0);
-  CHECK(json.find("\"publish_p99_us\":0.00") != std::string::npos);
-  CHECK(json.find("\"total_max_us\":0.1}") != std::string::npos);
+  // As the controller prints it: parsed back, the keys in order, every phase then the total.
+  const auto json = nlohmann::ordered_json::parse(Dump(dbhg::controller::PhasesJson(*p)));
+  REQUIRE(json.size() == 1 + 3 * (dbhg::core::kPhaseCount + 1));
+  CHECK(json.begin().key() == "frames");
+  CHECK(json.at("frames") == 2);
+  CHECK(std::next(json.begin()).key() == "receive_p50_us");
+  CHECK(json.at("publish_p99_us") == 0.0);
+  CHECK(json.at("tick_max_us") == 0.0);   // 30 ns to 0.1 us
+  CHECK(json.at("total_max_us") == 0.1);  // 52 ns to 0.1 us
+  CHECK((--json.end()).key() == "total_max_us");
   {
     dbhg::core::ScopedPhase t(p.get(), Phase::kPublish);
   }

@@ -10,6 +10,8 @@
 #include <map>
 #include <memory>
 
+#include <nlohmann/json.hpp>
+
 #include "tools/deliberator/mission.h"
 #include "tools/deliberator/progress.h"
 #include "tools/deliberator/report.h"
@@ -201,11 +203,26 @@ TEST_CASE("OPs go out in order, one at a time, each after the previous completes
     CHECK(recs[i - 1].outcome == Outcome::kComplete);
     CHECK(recs[i].sent_time_s >= recs[i - 1].end_time_s);
   }
-  const std::string json = SummaryJson(mission);
-  CHECK_THAT(json, Catch::Contains("\"result\":\"complete\""));
-  CHECK_THAT(json, Catch::Contains("\"op_id\":105"));
-  CHECK_THAT(json,
-             Catch::Contains("\"allowed_data\":[\"position\",\"odometry\",\"sonar\",\"laser\""));
+  const auto json = nlohmann::ordered_json::parse(SummaryJson(mission));
+  CHECK(json.begin().key() == "strategy");
+  CHECK(json.at("result") == "complete");
+  CHECK(json.at("targets_completed") == 2);
+  const auto& ops = json.at("ops");
+  REQUIRE(ops.size() == 6);
+  CHECK(ops.back().at("op_id") == 105);
+  // The summary's allowed data is what was sent: sonar for the first target, laser for the second.
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    INFO("op " << i);
+    CHECK(ops[i].at("outcome") == "complete");
+    CHECK(ops[i].at("duration_s").is_number());
+    const auto data = ops[i].at("allowed_data").get<std::vector<std::string>>();
+    CHECK((std::find(data.begin(), data.end(), "laser") != data.end()) == (i >= 3));
+    CHECK(std::find(data.begin(), data.end(), "sonar") != data.end());
+  }
+  const auto second = ops[3].at("allowed_data").get<std::vector<std::string>>();
+  REQUIRE(second.size() >= 4);
+  CHECK(std::vector<std::string>(second.begin(), second.begin() + 4) ==
+        std::vector<std::string>{"position", "odometry", "sonar", "laser"});
 }
 
 TEST_CASE("a FAILED OP with unchanged resources is decided again, not resent", "[mission]") {

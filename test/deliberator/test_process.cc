@@ -397,9 +397,15 @@ TEST_CASE("cli: --help, bad input and the offline policy", "[cli]") {
     Child child({DBHG_DELIBERATOR_EXE, "--plan", DBHG_COLLECT_PLAN, "--print-policy", "--json"},
                 TempPath("policy.out"));
     CHECK(child.Wait(10.0) == 0);
-    const std::string out = child.out();
-    CHECK_THAT(out, Catch::Contains("\"target\":\"first\",\"attempt\":1"));
-    CHECK_THAT(out, Catch::Contains("\"converged\":true"));
+    const auto policy = nlohmann::ordered_json::parse(child.out());
+    CHECK(policy.begin().key() == "capacity_wh");
+    CHECK(policy.at("converged") == true);
+    const auto& runs = policy.at("policy");
+    REQUIRE(!runs.empty());
+    CHECK(runs[0].at("target") == "first");
+    CHECK(runs[0].at("attempt") == 1);
+    CHECK(runs[0].at("charge_from_pct").is_number());
+    CHECK(runs[0].at("choice").is_string());
   }
 }
 

@@ -44,7 +44,8 @@ PY
 
 # The first Deliver of seed 1 runs from about 26 s to 61 s of sim time.
 trial sequencer sequencer@40 "Deliver#1"
-grep -q '"delivered": [12],' "$work/sequencer/summary.json" ||
+python3 -c 'import json, sys; sys.exit(json.load(open(sys.argv[1]))["delivered"] not in (1, 2))' \
+  "$work/sequencer/summary.json" ||
   { echo "kill_test: sequencer: the first target was not delivered"; exit 1; }
 lost=$(grep -o 'event=lost op_id=[0-9]*' "$work/sequencer/deliberator.log" | head -n 1 | cut -d= -f3)
 [[ -n "$lost" ]] || { echo "kill_test: sequencer: the deliberator never resent the lost OP"; exit 1; }
@@ -55,7 +56,8 @@ awk -v id="$lost" '/event=lost/ {l=1} l && $0 ~ "event=ack op_id=" id " " {found
   { echo "kill_test: sequencer: the lost OP failed"; grep 'event=failed' "$work/sequencer/deliberator.log"; exit 1; }
 
 trial deliberator deliberator@40 "Deliver#1"
-grep -q '"delivered": [12],' "$work/deliberator/summary.json" ||
+python3 -c 'import json, sys; sys.exit(json.load(open(sys.argv[1]))["delivered"] not in (1, 2))' \
+  "$work/deliberator/summary.json" ||
   { echo "kill_test: deliberator: the first target was not delivered"; exit 1; }
 grep -q 'event=resume .*op=Deliver target=first' "$work/deliberator/deliberator.log" ||
   { echo "kill_test: deliberator: it did not resume the first Deliver"; exit 1; }

@@ -36,7 +36,7 @@ endforeach()
 
 # bench_stack: the power scenario over LCM with all five processes (tools/bench --only stack).
 add_executable(bench_stack bench_stack.cc)
-target_link_libraries(bench_stack PRIVATE dbhg_integration_stack dbhg::cli)
+target_link_libraries(bench_stack PRIVATE dbhg_integration_stack dbhg::cli dbhg::json)
 target_compile_definitions(bench_stack PRIVATE DBHG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(bench_stack ${integration_exes})
 dbhg_target_warnings(bench_stack)

@@ -55,7 +55,8 @@ authenticated() {  # authenticated LOG CHANNEL: accepted some, refused none
 }
 for run in a b; do
   trial "$work/$run" --key "$work/key" --until-delivered 1 --until-sim-s 200 --timeout-s 90
-  grep -q '"ended_by": "delivered"' "$work/$run/summary.json" ||
+  python3 -c 'import json, sys; sys.exit(json.load(open(sys.argv[1]))["ended_by"] != "delivered")' \
+    "$work/$run/summary.json" ||
     { cat "$work/$run/summary.json"; fail "run $run: the target was not delivered"; }
   authenticated "$work/$run/controller.log" UBF_HIERARCHY
   authenticated "$work/$run/sequencer.log" DBHG_OP

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "common/cli.h"
+#include "common/json.h"
 #include "test/integration/stack.h"
 
 namespace {
@@ -121,6 +122,8 @@ int main(int argc, char** argv) {
   if (scratch && std::system(("rm -rf '" + out + "'").c_str()) != 0) {
     std::cerr << "bench_stack: could not remove " << out << "\n";
   }
-  std::printf("{\"stack_realtime_factor\": %.1f}\n", median);
+  std::printf(
+      "%s\n",
+      dbhg::json::Dump({{"stack_realtime_factor", dbhg::json::Rounded(median, 1)}}).c_str());
   return 0;
 }

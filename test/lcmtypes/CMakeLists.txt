@@ -55,7 +55,7 @@ set_tests_properties(lcmtypes.lcm_spy_decodes_every_channel lcmtypes.java_decode
 
 # tools/bench --only auth: the cost of signing and verifying (docs/SECURITY.md).
 add_executable(bench_auth bench_auth.cc)
-target_link_libraries(bench_auth PRIVATE dbhg::hierarchy_codec dbhg::bus)
+target_link_libraries(bench_auth PRIVATE dbhg::hierarchy_codec dbhg::bus dbhg::json)
 target_include_directories(bench_auth PRIVATE ${PROJECT_SOURCE_DIR})
 dbhg_target_warnings(bench_auth)
 

@@ -17,6 +17,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "common/json.h"
 #include "lcmtypes/bus/auth.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
 #include "test/lcmtypes/samples.h"
@@ -145,16 +146,20 @@ int main(int argc, char** argv) {
                 name, f.bytes, kSamples, f.sign.p50, f.sign.p99, f.verify.p50, f.verify.p99,
                 f.verify_state.p50, f.verify_state.p99, f.decode.p50, f.decode.p99);
   }
-  std::printf(
-      "{\"auth_sign_hierarchy_p50_us\":%.3f,\"auth_sign_hierarchy_p99_us\":%.3f,"
-      "\"auth_verify_hierarchy_p50_us\":%.3f,\"auth_verify_hierarchy_p99_us\":%.3f,"
-      "\"auth_verify_hierarchy_state_file_p50_us\":%.3f,"
-      "\"auth_verify_hierarchy_state_file_p99_us\":%.3f,"
-      "\"hierarchy_decode_p50_us\":%.3f,\"hierarchy_decode_p99_us\":%.3f,"
-      "\"auth_verify_cmd_p50_us\":%.3f,\"auth_verify_cmd_p99_us\":%.3f,"
-      "\"auth_verify_cmd_state_file_p50_us\":%.3f,\"auth_verify_cmd_state_file_p99_us\":%.3f}\n",
-      h.sign.p50, h.sign.p99, h.verify.p50, h.verify.p99, h.verify_state.p50, h.verify_state.p99,
-      h.decode.p50, h.decode.p99, c.verify.p50, c.verify.p99, c.verify_state.p50,
-      c.verify_state.p99);
+  using dbhg::json::Rounded;
+  const dbhg::json::Json figures = {
+      {"auth_sign_hierarchy_p50_us", Rounded(h.sign.p50, 3)},
+      {"auth_sign_hierarchy_p99_us", Rounded(h.sign.p99, 3)},
+      {"auth_verify_hierarchy_p50_us", Rounded(h.verify.p50, 3)},
+      {"auth_verify_hierarchy_p99_us", Rounded(h.verify.p99, 3)},
+      {"auth_verify_hierarchy_state_file_p50_us", Rounded(h.verify_state.p50, 3)},
+      {"auth_verify_hierarchy_state_file_p99_us", Rounded(h.verify_state.p99, 3)},
+      {"hierarchy_decode_p50_us", Rounded(h.decode.p50, 3)},
+      {"hierarchy_decode_p99_us", Rounded(h.decode.p99, 3)},
+      {"auth_verify_cmd_p50_us", Rounded(c.verify.p50, 3)},
+      {"auth_verify_cmd_p99_us", Rounded(c.verify.p99, 3)},
+      {"auth_verify_cmd_state_file_p50_us", Rounded(c.verify_state.p50, 3)},
+      {"auth_verify_cmd_state_file_p99_us", Rounded(c.verify_state.p99, 3)}};
+  std::printf("%s\n", dbhg::json::Dump(figures).c_str());
   return 0;
 }

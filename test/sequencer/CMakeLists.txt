@@ -8,7 +8,8 @@ add_executable(sequencer_tests
   test_dbhg_plan.cc
   test_large_hierarchy.cc
   test_validation_arbiters.cc
-  test_objectives.cc)
+  test_objectives.cc
+  test_json_output.cc)
 # The controller library too: the large-hierarchy test hands the planner's result to it.
 target_link_libraries(sequencer_tests PRIVATE dbhg::sequencer dbhg::controller dbhg::json dbhg_catch_main)
 target_compile_definitions(sequencer_tests PRIVATE
@@ -21,7 +22,7 @@ catch_discover_tests(sequencer_tests PROPERTIES LABELS sequencer)
 
 # The plan benchmark (tools/bench --only plan runs it): last stdout line is the JSON figures.
 add_executable(bench_plan bench_plan.cc)
-target_link_libraries(bench_plan PRIVATE dbhg::sequencer dbhg::cli)
+target_link_libraries(bench_plan PRIVATE dbhg::sequencer dbhg::cli dbhg::json)
 target_include_directories(bench_plan PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(bench_plan PRIVATE
   DBHG_SEQ_FIXTURES="${DBHG_FIXTURES_DIR}/sequencer")

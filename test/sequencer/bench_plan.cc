@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "common/cli.h"
+#include "common/json.h"
 #include "sequencer/library_loader.h"
 #include "sequencer/planner.h"
 #include "test/sequencer/generated_library.h"
@@ -109,7 +110,7 @@ int main(int argc, char** argv) {
   const std::vector<std::pair<int, int>> sizes = {{12, 3},   {50, 5},   {100, 10}, {250, 20},
                                                   {500, 30}, {750, 40}, {1000, 50}};
   std::vector<std::vector<double>> rows;
-  std::string scaling = "[";
+  dbhg::json::Json scaling = dbhg::json::Json::array();
   for (const auto& [n, goals] : sizes) {
     const auto gen = dbhg::test::GenerateLibrary(n, goals, 20110701U + static_cast<unsigned>(n));
     const auto context = seq::OfflineContext(gen.op, {});
@@ -124,13 +125,11 @@ int main(int argc, char** argv) {
       for (const auto& e : last.explanation) std::cerr << "  " << e.substr(0, 300) << "\n";
     }
     rows.push_back({static_cast<double>(n), static_cast<double>(goals), ms});
-    char buffer[160];
-    std::snprintf(buffer, sizeof(buffer), "%s{\"behaviors\":%d,\"goals\":%d,\"ms\":%.4f}",
-                  rows.size() > 1 ? "," : "", n, goals, ms);
-    scaling += buffer;
+    scaling.push_back({{"behaviors", n}, {"goals", goals}, {"ms", dbhg::json::Rounded(ms, 4)}});
   }
-  scaling += "]";
   if (!plot_path.empty()) WritePlot(plot_path, rows);
-  std::printf("{\"plan_table5_ms\":%.4f,\"plan_scaling\":%s}\n", table5_ms, scaling.c_str());
+  const dbhg::json::Json figures = {{"plan_table5_ms", dbhg::json::Rounded(table5_ms, 4)},
+                                    {"plan_scaling", std::move(scaling)}};
+  std::printf("%s\n", dbhg::json::Dump(figures).c_str());
   return 0;
 }

@@ -18,6 +18,8 @@ namespace {
 
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
+using Json = nlohmann::ordered_json;  // keeps the printed key order
+using Names = std::vector<std::string>;
 
 const std::string kExe = DBHG_PLAN_EXE;
 const std::string kFixtures = DBHG_SEQ_FIXTURES;
@@ -41,6 +43,30 @@ Run Plan(const std::string& args, bool with_stderr = false) {
   const int raw = pclose(pipe);
   run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return run;
+}
+
+// The keys of `object` in their printed order.
+Names Keys(const Json& object) {
+  Names keys;
+  for (const auto& item : object.items()) keys.push_back(item.key());
+  return keys;
+}
+
+// The one element of `array` whose `key` is `value` (a failed REQUIRE when there is none).
+const Json& Find(const Json& array, const std::string& key, const std::string& value) {
+  const auto it =
+      std::find_if(array.begin(), array.end(), [&](const Json& e) { return e.at(key) == value; });
+  REQUIRE(it != array.end());
+  return *it;
+}
+
+// The --table --json cell of `op` under `sensors`.
+const Json& Cell(const Json& table, const std::string& op, const std::string& sensors) {
+  const auto it = std::find_if(table.begin(), table.end(), [&](const Json& c) {
+    return c.at("op") == op && c.at("sensors") == sensors;
+  });
+  REQUIRE(it != table.end());
+  return *it;
 }
 
 }  // namespace
@@ -75,12 +101,32 @@ TEST_CASE("dbhg_plan --help and bad input", "[dbhg_plan]") {
 TEST_CASE("dbhg_plan --json: every OP planned exits 0, deterministic", "[dbhg_plan]") {
   const auto a = Plan(kLib + " " + kOps + " --json");
   REQUIRE(a.status == 0);
-  CHECK_THAT(a.out, StartsWith("{\"ops\":[{\"name\":\"Find/Get\",\"status\":\"ok\","
-                               "\"arbiter\":\"utility_fusion\",\"behaviors\":["));
-  CHECK_THAT(a.out, Contains("\"ordering\":[[\"LocateTarget\",\"LaserApproachTarget\"],[\"Release\",\"Grab\"]"));
-  CHECK_THAT(a.out, Contains("{\"name\":\"Drop\",\"status\":\"ok\",\"arbiter\":"
-                             "\"highest_activation\",\"behaviors\":[\"Release\"]"));
-  CHECK_THAT(a.out, Contains("\"composite\":{"));
+  const Json json = Json::parse(a.out);
+  CHECK(Keys(json) == Names{"ops"});
+  const Json& ops = json.at("ops");
+  REQUIRE(ops.size() == 3);
+  // DESIGN.md section 5's fields, in its order.
+  CHECK(Keys(ops[0]) == Names{"name", "status", "arbiter", "behaviors", "hierarchy", "ordering",
+                              "links", "composite", "left_out", "validation", "explanation"});
+  CHECK(ops[0].at("name") == "Find/Get");
+  CHECK(ops[0].at("status") == "ok");
+  CHECK(ops[0].at("arbiter") == "utility_fusion");
+  const Json& ordering = ops[0].at("ordering");
+  REQUIRE(ordering.size() >= 2);
+  CHECK(ordering[0] == Json::array({"LocateTarget", "LaserApproachTarget"}));
+  CHECK(ordering[1] == Json::array({"Release", "Grab"}));
+  const Json& drop = Find(ops, "name", "Drop");
+  CHECK(drop.at("status") == "ok");
+  CHECK(drop.at("arbiter") == "highest_activation");
+  CHECK(drop.at("behaviors") == Json::array({"Release"}));
+  CHECK(Keys(drop.at("composite")) ==
+        Names{"initial", "post", "data", "goals", "controls", "vote"});
+  // Integral numbers print as integers: Release's vote {min: 0, max: 5} reads back as 0 and 5.
+  const Json& release = Find(drop.at("hierarchy").at("nodes"), "name", "Release");
+  CHECK(Keys(release) == Names{"kind", "parent", "type", "name", "rank", "seq", "vote", "controls",
+                               "params", "enable_when"});
+  CHECK(release.at("vote").at("min").is_number_integer());
+  CHECK(release.at("vote") == Json{{"min", 0}, {"max", 5}});
   // No timings in the JSON: two runs print the same bytes.
   const auto b = Plan(kLib + " " + kOps + " --json");
   CHECK(a.out == b.out);
@@ -91,22 +137,31 @@ TEST_CASE("dbhg_plan --json: every OP planned exits 0, deterministic", "[dbhg_pl
 TEST_CASE("dbhg_plan --without: a failed OP exits 1 and still prints JSON", "[dbhg_plan]") {
   const auto r = Plan(kLib + " " + kOps + " --without laser,sonar --json");
   CHECK(r.status == 1);
-  CHECK_THAT(r.out, Contains("{\"name\":\"Find/Get\",\"status\":\"failed\",\"arbiter\":null"));
-  CHECK_THAT(r.out, Contains("LaserWallFollow lacks laser; SonarWallFollow lacks sonar"));
-  CHECK_THAT(r.out, Contains("{\"name\":\"Drop\",\"status\":\"ok\""));
+  const Json ops = Json::parse(r.out).at("ops");
+  const Json& find_get = Find(ops, "name", "Find/Get");
+  CHECK(find_get.at("status") == "failed");
+  CHECK(find_get.at("arbiter").is_null());
+  const auto explanation = find_get.at("explanation").get<Names>();
+  CHECK(std::any_of(explanation.begin(), explanation.end(), [](const std::string& e) {
+    return e.find("LaserWallFollow lacks laser; SonarWallFollow lacks sonar") != std::string::npos;
+  }));
+  CHECK(Find(ops, "name", "Drop").at("status") == "ok");
 }
 
 TEST_CASE("dbhg_plan --list prints the merged library", "[dbhg_plan]") {
   const auto r = Plan(kLib + " --behaviors " + kFixtures + "/vfh.yaml --list");
   REQUIRE(r.status == 0);
-  CHECK_THAT(r.out, StartsWith("{\"behaviors\":[{\"name\":\"LaserAroundObstacle\","
-                               "\"implementation\":\"around_obstacle\""));
-  const auto behaviors = nlohmann::json::parse(r.out).at("behaviors");
-  const auto vfh = std::find_if(behaviors.begin(), behaviors.end(),
-                                [](const nlohmann::json& b) { return b.at("name") == "VFH"; });
-  REQUIRE(vfh != behaviors.end());
-  CHECK(vfh->at("implementation") == "vfh");
-  CHECK(vfh->at("goals") == nlohmann::json::array({"XY_LOCATION", "AVOID_OBSTACLE_TARGET"}));
+  const Json library = Json::parse(r.out);
+  CHECK(Keys(library) == Names{"behaviors", "warnings"});
+  const Json& behaviors = library.at("behaviors");
+  REQUIRE(!behaviors.empty());
+  CHECK(Keys(behaviors[0]) == Names{"name", "implementation", "params", "initial", "post", "data",
+                                    "goals", "controls", "vote", "source"});
+  CHECK(behaviors[0].at("name") == "LaserAroundObstacle");
+  CHECK(behaviors[0].at("implementation") == "around_obstacle");
+  const Json& vfh = Find(behaviors, "name", "VFH");
+  CHECK(vfh.at("implementation") == "vfh");
+  CHECK(vfh.at("goals") == Json::array({"XY_LOCATION", "AVOID_OBSTACLE_TARGET"}));
 }
 
 TEST_CASE("dbhg_plan --table answers Table 6's layout", "[dbhg_plan]") {
@@ -117,7 +172,11 @@ TEST_CASE("dbhg_plan --table answers Table 6's layout", "[dbhg_plan]") {
   CHECK_THAT(r.out, Contains("  Neither   highest_activation   Release\n"));
   const auto j = Plan(kLib + " " + kOps + " --table --json");
   REQUIRE(j.status == 0);
-  CHECK_THAT(j.out, Contains("{\"op\":\"Deliver\",\"sensors\":\"Neither\",\"status\":\"failed\""));
+  const Json table = Json::parse(j.out).at("table");
+  const Json& cell = Cell(table, "Deliver", "Neither");
+  CHECK(Keys(cell) == Names{"op", "sensors", "status", "arbiter", "behaviors", "explanation"});
+  CHECK(cell.at("status") == "failed");
+  CHECK(cell.at("arbiter").is_null());
 }
 
 TEST_CASE("dbhg_plan --dot renders with Graphviz", "[dbhg_plan]") {
@@ -149,21 +208,23 @@ TEST_CASE("the shipped library answers Table 6 (robust cells only)", "[dbhg_plan
   REQUIRE(Plan("--behaviors " + shipped + " --list").status == 0);
   const auto t = Plan("--behaviors " + shipped + " " + kOps + " --table --json");
   REQUIRE(t.status == 0);
+  const Json table = Json::parse(t.out).at("table");
   for (const char* sensors : {"Both", "Laser", "Neither", "Sonar"}) {
-    CHECK_THAT(t.out, Contains(std::string("{\"op\":\"Drop\",\"sensors\":\"") + sensors +
-                               "\",\"status\":\"ok\",\"arbiter\":\"highest_activation\","
-                               "\"behaviors\":[\"Release\"]"));
+    INFO("Drop under " << sensors);
+    const Json& drop = Cell(table, "Drop", sensors);
+    CHECK(drop.at("status") == "ok");
+    CHECK(drop.at("arbiter") == "highest_activation");
+    CHECK(drop.at("behaviors") == Json::array({"Release"}));
   }
-  CHECK_THAT(t.out, Contains("{\"op\":\"Find/Get\",\"sensors\":\"Neither\",\"status\":\"failed\""));
-  CHECK_THAT(t.out, Contains("{\"op\":\"Deliver\",\"sensors\":\"Neither\",\"status\":\"failed\""));
-  CHECK_THAT(t.out, Contains("{\"op\":\"Deliver\",\"sensors\":\"Both\",\"status\":\"ok\""));
+  CHECK(Cell(table, "Find/Get", "Neither").at("status") == "failed");
+  CHECK(Cell(table, "Deliver", "Neither").at("status") == "failed");
+  CHECK(Cell(table, "Deliver", "Both").at("status") == "ok");
 }
 
 TEST_CASE("the paper fixture's Table 6, every cell (docs/TABLE6.md)", "[dbhg_plan]") {
   const auto t = Plan(kLib + " " + kOps + " --table --json");
   REQUIRE(t.status == 0);
-  const auto table = nlohmann::json::parse(t.out).at("table");
-  using Names = std::vector<std::string>;
+  const auto table = Json::parse(t.out).at("table");
   auto cell = [&](const std::string& op, const std::string& sensors, const std::string& status,
                   const std::string& arbiter = "", const Names& behaviors = {}) {
     INFO(op << " under " << sensors);

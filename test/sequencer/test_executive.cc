@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "lcmtypes/bus/validate.h"
 #include "sequencer/executive.h"
 #include "sequencer/hierarchy_msg.h"
@@ -265,12 +267,20 @@ TEST_CASE("the dispatch log is deterministic JSON lines", "[executive]") {
   int n = 0;
   while (std::getline(lines, line)) {
     ++n;
-    CHECK(line.rfind("{\"t\":", 0) == 0);
-    CHECK(line.back() == '}');
-    CHECK(line.find("\"event\":") != std::string::npos);
-    CHECK(line.find("\"hierarchy_id\":") != std::string::npos);
-    CHECK(line.find("\"behaviors\":[") != std::string::npos);
-    CHECK(line.find("\"status\":") != std::string::npos);
+    INFO(line);
+    // One object a line, DESIGN.md section 5's fields in order, each of its type.
+    const auto entry = nlohmann::ordered_json::parse(line);
+    std::vector<std::string> keys;
+    for (const auto& item : entry.items()) keys.push_back(item.key());
+    CHECK(keys == std::vector<std::string>{"t", "event", "hierarchy_id", "op_id", "op", "behaviors",
+                                           "status", "detail"});
+    CHECK(entry.at("t").is_number());
+    CHECK(entry.at("event").is_string());
+    CHECK(entry.at("hierarchy_id").is_number_integer());
+    CHECK(entry.at("op_id").is_number_integer());
+    CHECK(entry.at("behaviors").is_array());
+    CHECK(entry.at("status").is_string());
+    CHECK(entry.at("detail").is_array());
   }
   CHECK(n > 10);
 }

@@ -1,9 +1,11 @@
 // Behavior Library loader: the paper's library, add-ons, and every error with its location.
 
+#include <catch2/catch.hpp>
+
 #include <fstream>
 #include <string>
 
-#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include "sequencer/library_loader.h"
 
@@ -79,9 +81,12 @@ TEST_CASE("an add-on library merges after the base library", "[library]") {
   REQUIRE(lib.Find("VFH") != nullptr);
   CHECK(lib.Find("VFH")->goals ==
         std::vector<std::string>{"XY_LOCATION", "AVOID_OBSTACLE_TARGET"});
-  const std::string json = seq::LibraryToJson(lib);
-  CHECK_THAT(json, Contains("\"name\":\"VFH\",\"implementation\":\"vfh\""));
-  CHECK_THAT(json, Contains("\"data\":[\"position\",\"laser\",\"odometry\"]"));
+  const auto behaviors = nlohmann::json::parse(seq::LibraryToJson(lib)).at("behaviors");
+  REQUIRE(behaviors.size() == 13);
+  const auto& vfh = behaviors.at(12);  // the add-on's, after the base library's 12
+  CHECK(vfh.at("name") == "VFH");
+  CHECK(vfh.at("implementation") == "vfh");
+  CHECK(vfh.at("data") == nlohmann::json::array({"position", "laser", "odometry"}));
 }
 
 TEST_CASE("a name defined twice across files names both places", "[library]") {

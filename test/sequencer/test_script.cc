@@ -3,10 +3,14 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <string>
+#include <vector>
 
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 #include "sequencer/library_loader.h"
@@ -124,11 +128,28 @@ TEST_CASE("dbhg_sequencer: --help, bad input exits 2, --script prints JSON lines
   char buffer[4096];
   while (std::fgets(buffer, sizeof(buffer), pipe) != nullptr) out += buffer;
   CHECK(WEXITSTATUS(pclose(pipe)) == 0);
-  CHECK(out.find("{\"t\":1,\"event\":\"stale_status\",\"hierarchy_id\":500,\"op_id\":7") !=
-        std::string::npos);
-  CHECK(out.find("\"event\":\"complete\",\"hierarchy_id\":500,\"op_id\":7,\"op\":\"Drop\","
-                 "\"behaviors\":[\"Release\"],\"status\":\"COMPLETE\"") != std::string::npos);
-  CHECK(out.find("\"event\":\"end\"") != std::string::npos);
+  // One JSON object a line: the stale status at t = 1 s, the completion, the end.
+  std::vector<nlohmann::json> entries;
+  std::istringstream lines(out);
+  for (std::string line; std::getline(lines, line);) entries.push_back(nlohmann::json::parse(line));
+  const auto event = [&](const std::string& name) {
+    const auto it = std::find_if(entries.begin(), entries.end(),
+                                 [&](const nlohmann::json& e) { return e.at("event") == name; });
+    REQUIRE(it != entries.end());
+    return *it;
+  };
+  const auto stale = event("stale_status");
+  CHECK(stale.at("t") == 1);
+  CHECK(stale.at("t").is_number_integer());  // whole seconds print without a fraction
+  CHECK(stale.at("hierarchy_id") == 500);
+  CHECK(stale.at("op_id") == 7);
+  const auto complete = event("complete");
+  CHECK(complete.at("hierarchy_id") == 500);
+  CHECK(complete.at("op_id") == 7);
+  CHECK(complete.at("op") == "Drop");
+  CHECK(complete.at("behaviors") == nlohmann::json::array({"Release"}));
+  CHECK(complete.at("status") == "COMPLETE");
+  CHECK(entries.back().at("event") == "end");
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ set_tests_properties(sim.p2at_sim_command_line PROPERTIES LABELS "sim" TIMEOUT 6
 
 # bench_sim: the simulator alone on the power world (tools/bench --only sim).
 add_executable(bench_sim bench_sim.cc)
-target_link_libraries(bench_sim PRIVATE dbhg::sim dbhg::bus dbhg::cli)
+target_link_libraries(bench_sim PRIVATE dbhg::sim dbhg::bus dbhg::cli dbhg::json)
 target_compile_definitions(bench_sim PRIVATE DBHG_WORLDS_DIR="${PROJECT_SOURCE_DIR}/sim_ode/worlds")
 dbhg_target_warnings(bench_sim)
 

@@ -15,8 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "lcmtypes/bus/bus.h"
 #include "common/cli.h"
+#include "common/json.h"
+#include "lcmtypes/bus/bus.h"
 #include "sim_ode/simulator.h"
 #include "sim_ode/world.h"
 
@@ -149,6 +150,7 @@ int main(int argc, char** argv) {
   }
   std::sort(factors.begin(), factors.end());
   const double median = factors[factors.size() / 2];
-  std::printf("{\"sim_realtime_factor\": %.1f}\n", median);
+  std::printf("%s\n",
+              dbhg::json::Dump({{"sim_realtime_factor", dbhg::json::Rounded(median, 1)}}).c_str());
   return 0;
 }

@@ -10,7 +10,7 @@ add_library(dbhg_deliberator_lib STATIC
 add_library(dbhg::deliberator ALIAS dbhg_deliberator_lib)
 target_include_directories(dbhg_deliberator_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dbhg_deliberator_lib PUBLIC dbhg::objectives yaml-cpp)
-target_link_libraries(dbhg_deliberator_lib PRIVATE dbhg::json)
+target_link_libraries(dbhg_deliberator_lib PUBLIC dbhg::json)
 dbhg_target_warnings(dbhg_deliberator_lib)
 
 add_executable(dbhg_deliberator main.cc)

@@ -206,10 +206,12 @@ int PrintPolicy(const Plan& plan, const Options& o) {
   PowerMdp mdp(plan.deliberator.predictive, plan.deliberator.targets, spec, capacity);
   mdp.Solve();
   if (o.json) {
-    std::cout << "{\"capacity_wh\":" << capacity << ",\"iterations\":" << mdp.solution().iterations
-              << ",\"residual\":" << mdp.solution().residual
-              << ",\"converged\":" << (mdp.solution().converged ? "true" : "false")
-              << ",\"policy\":" << PolicyJson(mdp) << "}\n";
+    std::cout << dbhg::json::Dump({{"capacity_wh", capacity},
+                                   {"iterations", mdp.solution().iterations},
+                                   {"residual", mdp.solution().residual},
+                                   {"converged", mdp.solution().converged},
+                                   {"policy", PolicyJson(mdp)}})
+              << "\n";
   } else {
     std::cout << PolicyTable(mdp);
   }

@@ -4,39 +4,21 @@
 #include <cstdio>
 #include <sstream>
 
-#include "common/json.h"
-
 namespace dbhg::deliberator {
 namespace {
 
-std::string Num(double v, int digits = 6) {
-  if (!std::isfinite(v)) return "null";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  // Trim trailing zeros for readability; keep one digit after the point.
-  std::string s = buf;
-  if (s.find('.') != std::string::npos) {
-    while (s.size() > 1 && s.back() == '0') s.pop_back();
-    if (s.back() == '.') s.push_back('0');
-  }
-  return s;
-}
+using dbhg::json::Json;
+using dbhg::json::Rounded;
 
-std::string OptionalPct(double v) { return v < 0.0 ? "null" : Num(v, 3); }
+// Num as text, for the readable policy table.
+std::string Num(double v, int digits) { return dbhg::json::Dump(Rounded(v, digits)); }
 
-std::string StringList(const std::vector<std::string>& items) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (i > 0) out += ",";
-    out += JsonString(items[i]);
-  }
-  return out + "]";
-}
+Json OptionalPct(double v) { return v < 0.0 ? Json(nullptr) : Rounded(v, 3); }
 
-std::string DataList(const std::vector<core::DataSource>& data) {
-  std::vector<std::string> names;
-  for (auto d : data) names.emplace_back(core::Name(d));
-  return StringList(names);
+Json DataList(const std::vector<core::DataSource>& data) {
+  Json names = Json::array();
+  for (auto d : data) names.push_back(std::string(core::Name(d)));
+  return names;
 }
 
 bool NeedsQuotes(const std::string& v) {
@@ -71,10 +53,8 @@ std::string FormatEvent(const Event& event) {
   return line;
 }
 
-std::string PolicyJson(const PowerMdp& mdp) {
-  std::ostringstream out;
-  out << "[";
-  bool first = true;
+Json PolicyJson(const PowerMdp& mdp) {
+  Json out = Json::array();
   const int targets = static_cast<int>(mdp.targets().size());
   for (int k = 0; k < targets; ++k) {
     for (int j = 0; j < mdp.spec().max_attempts; ++j) {
@@ -84,21 +64,17 @@ std::string PolicyJson(const PowerMdp& mdp) {
       for (int b = 2; b <= mdp.bins() + 1; ++b) {
         const int choice = b <= mdp.bins() ? mdp.Best(k, j, b * mdp.spec().charge_step_pct) : -2;
         if (choice == run_choice) continue;
-        out << (first ? "" : ",")
-            << "{\"target\":" << JsonString(mdp.targets()[static_cast<std::size_t>(k)].name)
-            << ",\"attempt\":" << j + 1
-            << ",\"charge_from_pct\":" << Num(run_start * mdp.spec().charge_step_pct, 3)
-            << ",\"charge_to_pct\":" << Num((b - 1) * mdp.spec().charge_step_pct, 3)
-            << ",\"choice\":"
-            << JsonString(mdp.options()[static_cast<std::size_t>(run_choice)].name) << "}";
-        first = false;
+        out.push_back({{"target", mdp.targets()[static_cast<std::size_t>(k)].name},
+                       {"attempt", j + 1},
+                       {"charge_from_pct", Rounded(run_start * mdp.spec().charge_step_pct, 3)},
+                       {"charge_to_pct", Rounded((b - 1) * mdp.spec().charge_step_pct, 3)},
+                       {"choice", mdp.options()[static_cast<std::size_t>(run_choice)].name}});
         run_start = b;
         run_choice = choice;
       }
     }
   }
-  out << "]";
-  return out.str();
+  return out;
 }
 
 std::string PolicyTable(const PowerMdp& mdp) {
@@ -140,83 +116,89 @@ std::string PolicyTable(const PowerMdp& mdp) {
 }
 
 std::string SummaryJson(const Mission& m) {
-  std::ostringstream out;
   const Plan& plan = m.plan();
   const char* result = m.phase() == Mission::Phase::kComplete ? "complete"
                        : m.phase() == Mission::Phase::kFailed ? "failed"
                                                               : "running";
   const double start = m.start_time_s().value_or(0.0);
   const double end = m.end_time_s().value_or(m.time_s());
-  out << "{\"strategy\":" << JsonString(StrategyName(m.strategy().kind()))
-      << ",\"plan\":" << JsonString(plan.path) << ",\"result\":" << JsonString(result)
-      << ",\"reason\":" << JsonString(m.reason())
-      << ",\"targets_total\":" << plan.deliberator.targets.size()
-      << ",\"targets_completed\":" << m.targets_completed() << ",\"start_time_s\":" << Num(start, 3)
-      << ",\"end_time_s\":" << Num(end, 3) << ",\"mission_time_s\":" << Num(end - start, 3)
-      << ",\"wall_time_s\":"
-      << Num(m.end_wall_s() > 0.0 ? m.end_wall_s() - m.start_wall_s() : 0.0, 3)
-      << ",\"charge_start_pct\":" << OptionalPct(m.start_charge_pct().value_or(-1.0))
-      << ",\"charge_end_pct\":" << OptionalPct(m.charge_pct().value_or(-1.0));
+  Json out = {
+      {"strategy", StrategyName(m.strategy().kind())},
+      {"plan", plan.path},
+      {"result", result},
+      {"reason", m.reason()},
+      {"targets_total", plan.deliberator.targets.size()},
+      {"targets_completed", m.targets_completed()},
+      {"start_time_s", Rounded(start, 3)},
+      {"end_time_s", Rounded(end, 3)},
+      {"mission_time_s", Rounded(end - start, 3)},
+      {"wall_time_s", Rounded(m.end_wall_s() > 0.0 ? m.end_wall_s() - m.start_wall_s() : 0.0, 3)},
+      {"charge_start_pct", OptionalPct(m.start_charge_pct().value_or(-1.0))},
+      {"charge_end_pct", OptionalPct(m.charge_pct().value_or(-1.0))}};
 
   if (const PowerMdp* mdp = m.strategy().mdp()) {
-    out << ",\"mdp\":{\"objective\":" << JsonString(ObjectiveName(mdp->spec().objective))
-        << ",\"capacity_wh\":" << Num(mdp->capacity_wh(), 6)
-        << ",\"base_draw_w\":" << Num(mdp->spec().base_draw_w, 6)
-        << ",\"charge_step_pct\":" << Num(mdp->spec().charge_step_pct, 6)
-        << ",\"max_attempts\":" << mdp->spec().max_attempts << ",\"states\":" << mdp->state_count()
-        << ",\"iterations\":" << mdp->solution().iterations
-        << ",\"residual\":" << Num(mdp->solution().residual, 12)
-        << ",\"converged\":" << (mdp->solution().converged ? "true" : "false")
-        << ",\"policy\":" << PolicyJson(*mdp) << "}";
+    out["mdp"] = {{"objective", ObjectiveName(mdp->spec().objective)},
+                  {"capacity_wh", Rounded(mdp->capacity_wh(), 6)},
+                  {"base_draw_w", Rounded(mdp->spec().base_draw_w, 6)},
+                  {"charge_step_pct", Rounded(mdp->spec().charge_step_pct, 6)},
+                  {"max_attempts", mdp->spec().max_attempts},
+                  {"states", mdp->state_count()},
+                  {"iterations", mdp->solution().iterations},
+                  {"residual", Rounded(mdp->solution().residual, 12)},
+                  {"converged", mdp->solution().converged},
+                  {"policy", PolicyJson(*mdp)}};
   }
 
-  out << ",\"decisions\":[";
-  for (std::size_t i = 0; i < m.decisions().size(); ++i) {
-    const DecisionRecord& d = m.decisions()[i];
-    out << (i ? "," : "") << "{\"time_s\":" << Num(d.time_s, 3)
-        << ",\"wall_s\":" << Num(d.wall_s, 3) << ",\"target\":" << JsonString(d.target_name)
-        << ",\"target_index\":" << d.target << ",\"op\":" << JsonString(d.op)
-        << ",\"attempt\":" << d.attempt << ",\"charge_pct\":" << OptionalPct(d.charge_pct)
-        << ",\"choice\":"
-        << (d.decision.status == Decision::Status::kSend ? JsonString(d.decision.option.name)
-                                                         : "null")
-        << ",\"reason\":" << JsonString(d.decision.reason)
-        << ",\"excluded\":" << StringList(d.excluded) << ",\"q\":{";
-    for (std::size_t q = 0; q < d.decision.q.size(); ++q) {
-      out << (q ? "," : "") << JsonString(d.decision.q[q].first) << ":"
-          << Num(d.decision.q[q].second, 6);
-    }
-    out << "}}";
+  Json decisions = Json::array();
+  for (const DecisionRecord& d : m.decisions()) {
+    Json q = Json::object();
+    for (const auto& [option, value] : d.decision.q) q[option] = Rounded(value, 6);
+    decisions.push_back(
+        {{"time_s", Rounded(d.time_s, 3)},
+         {"wall_s", Rounded(d.wall_s, 3)},
+         {"target", d.target_name},
+         {"target_index", d.target},
+         {"op", d.op},
+         {"attempt", d.attempt},
+         {"charge_pct", OptionalPct(d.charge_pct)},
+         {"choice", d.decision.status == Decision::Status::kSend ? Json(d.decision.option.name)
+                                                                 : Json(nullptr)},
+         {"reason", d.decision.reason},
+         {"excluded", d.excluded},
+         {"q", std::move(q)}});
   }
-  out << "]";
+  out["decisions"] = std::move(decisions);
 
-  out << ",\"ops\":[";
-  for (std::size_t i = 0; i < m.records().size(); ++i) {
-    const OpRecord& r = m.records()[i];
+  Json ops = Json::array();
+  for (const OpRecord& r : m.records()) {
     const bool ended = r.outcome != Outcome::kPending;
-    out << (i ? "," : "") << "{\"op_id\":" << r.op_id << ",\"name\":" << JsonString(r.name)
-        << ",\"target\":" << JsonString(r.target_name) << ",\"target_index\":" << r.target
-        << ",\"attempt\":" << r.attempt << ",\"choice\":" << JsonString(r.option) << ",\"command\":"
-        << JsonString(r.command == OpMessage::Command::kReset ? "reset" : "enqueue")
-        << ",\"policy\":" << JsonString(PolicyName(r.policy))
-        << ",\"allowed_data\":" << DataList(r.allowed)
-        << ",\"outcome\":" << JsonString(OutcomeName(r.outcome))
-        << ",\"sent_time_s\":" << Num(r.sent_time_s, 3)
-        << ",\"end_time_s\":" << (ended ? Num(r.end_time_s, 3) : "null")
-        << ",\"duration_s\":" << (ended ? Num(r.end_time_s - r.sent_time_s, 3) : "null")
-        << ",\"sent_wall_s\":" << Num(r.sent_wall_s, 3)
-        << ",\"end_wall_s\":" << (ended ? Num(r.end_wall_s, 3) : "null")
-        << ",\"charge_at_send_pct\":" << OptionalPct(r.charge_at_send_pct)
-        << ",\"charge_at_end_pct\":" << (ended ? OptionalPct(r.charge_at_end_pct) : "null")
-        << ",\"hierarchy_id\":" << r.hierarchy_id << ",\"arbiter\":" << JsonString(r.arbiter)
-        << ",\"behaviors\":" << StringList(r.behaviors)
-        << ",\"explanation\":" << StringList(r.explanation)
-        << ",\"available_at_end\":" << StringList(r.available_at_end)
-        << ",\"resends\":" << r.resends
-        << ",\"acknowledged\":" << (r.acknowledged ? "true" : "false") << "}";
+    ops.push_back({{"op_id", r.op_id},
+                   {"name", r.name},
+                   {"target", r.target_name},
+                   {"target_index", r.target},
+                   {"attempt", r.attempt},
+                   {"choice", r.option},
+                   {"command", r.command == OpMessage::Command::kReset ? "reset" : "enqueue"},
+                   {"policy", PolicyName(r.policy)},
+                   {"allowed_data", DataList(r.allowed)},
+                   {"outcome", OutcomeName(r.outcome)},
+                   {"sent_time_s", Rounded(r.sent_time_s, 3)},
+                   {"end_time_s", ended ? Rounded(r.end_time_s, 3) : Json(nullptr)},
+                   {"duration_s", ended ? Rounded(r.end_time_s - r.sent_time_s, 3) : Json(nullptr)},
+                   {"sent_wall_s", Rounded(r.sent_wall_s, 3)},
+                   {"end_wall_s", ended ? Rounded(r.end_wall_s, 3) : Json(nullptr)},
+                   {"charge_at_send_pct", OptionalPct(r.charge_at_send_pct)},
+                   {"charge_at_end_pct", ended ? OptionalPct(r.charge_at_end_pct) : Json(nullptr)},
+                   {"hierarchy_id", r.hierarchy_id},
+                   {"arbiter", r.arbiter},
+                   {"behaviors", r.behaviors},
+                   {"explanation", r.explanation},
+                   {"available_at_end", r.available_at_end},
+                   {"resends", r.resends},
+                   {"acknowledged", r.acknowledged}});
   }
-  out << "]}";
-  return out.str();
+  out["ops"] = std::move(ops);
+  return dbhg::json::Dump(out);
 }
 
 }  // namespace dbhg::deliberator

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "common/json.h"
 #include "tools/deliberator/mission.h"
 #include "tools/deliberator/power_mdp.h"
 
@@ -19,7 +20,7 @@ std::string SummaryJson(const Mission& mission);
 
 /// The solved MDP's policy as JSON: per target and attempt, the choice over the charge range,
 /// as runs of bins with the same choice.
-std::string PolicyJson(const PowerMdp& mdp);
+dbhg::json::Json PolicyJson(const PowerMdp& mdp);
 
 /// The policy as a readable table (for --print-policy).
 std::string PolicyTable(const PowerMdp& mdp);

@@ -4,9 +4,6 @@
 // processes' reject counters from their last UBF_STATUS and DBHG_STATUS. tools/fuzz-bus runs it
 // against the stack and checks the accounting (docs/RELIABILITY.md, "Flood").
 
-#include <lcm/lcm.h>
-#include <poll.h>
-
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -24,6 +21,10 @@
 #include <unordered_set>
 #include <vector>
 
+#include <lcm/lcm.h>
+#include <poll.h>
+
+#include "common/json.h"
 #include "dbhg/dbhg_status_t.hpp"
 #include "dbhg/ubf_status_t.hpp"
 #include "lcmtypes/bus/bus.h"
@@ -248,104 +249,77 @@ class Flood {
   bool have_dbhg_status_ = false;
 };
 
-std::string Quote(const std::string& s) {
-  std::string o = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') {
-      o += '\\';
-      o += ch;
-    } else if (static_cast<unsigned char>(ch) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(ch)));
-      o += b;
-    } else {
-      o += ch;
-    }
-  }
-  return o + "\"";
-}
+using dbhg::json::Json;
 
-template <class Map>
-void WriteMap(std::ostream& o, const Map& m) {
-  o << "{";
-  bool first = true;
-  for (const auto& [k, v] : m) {
-    o << (first ? "" : ", ") << Quote(k) << ": " << v;
-    first = false;
-  }
-  o << "}";
-}
-
+// The nonzero counts by kind name, in name order.
 template <class Array>
-void WriteKinds(std::ostream& o, const Array& a) {
+Json KindsJson(const Array& a) {
   std::map<std::string, std::uint64_t> m;
   for (std::size_t k = 0; k < a.size(); ++k) {
     if (a[k] != 0) m[dbhg::flood::KindName(static_cast<Kind>(k))] = a[k];
   }
-  WriteMap(o, m);
+  return m;
 }
 
 void Flood::Write(std::ostream& o, const std::string& command, std::uint64_t seed,
                   double rate) const {
   std::uint64_t sent = 0;
   std::uint64_t withheld = 0;
+  Json channels = Json::object();
   for (const ChannelAccount& a : accounts_) {
     sent += a.sent;
     withheld += a.withheld;
-  }
-  o << "{\n \"command\": " << Quote(command) << ",\n \"seed\": " << seed << ",\n \"rate\": " << rate
-    << ",\n \"sent\": " << sent << ",\n \"withheld\": " << withheld << ",\n \"flood_s\": " << flood_s_
-    << ",\n \"channels\": {";
-  for (std::size_t i = 0; i < accounts_.size(); ++i) {
-    const ChannelAccount& a = accounts_[i];
-    o << (i == 0 ? "\n" : ",\n") << "  " << Quote(a.channel->name()) << ": {\"sent\": " << a.sent
-      << ", \"send_failures\": " << a.send_failures << ", \"live_base\": "
-      << (a.channel->live() ? "true" : "false") << ", \"rejected_by_reason\": ";
-    WriteMap(o, a.by_reason);
+    Json c = {{"sent", a.sent},
+              {"send_failures", a.send_failures},
+              {"live_base", a.channel->live()},
+              {"rejected_by_reason", a.by_reason}};
     if (a.by_controller_reason != a.by_reason) {
-      o << ", \"controller_rejected_by_reason\": ";
-      WriteMap(o, a.by_controller_reason);
+      c["controller_rejected_by_reason"] = a.by_controller_reason;
     }
-    o << ", \"stamp_rule\": " << a.stamp_rule << ", \"stamp_rule_by_kind\": ";
-    WriteKinds(o, a.stamp_rule_by_kind);
-    o << ", \"withheld\": " << a.withheld << ", \"withheld_by_kind\": ";
-    WriteKinds(o, a.withheld_by_kind);
-    o << ", \"by_kind\": ";
-    WriteKinds(o, a.by_kind);
-    o << ", \"heard_during_flood\": " << a.heard << ", \"real_before\": " << a.real_heard[kWarmup]
-      << ", \"real_during\": " << a.real_heard[kFlood] << ", \"real_after\": "
-      << a.real_heard[kSettle] << "}";
+    c["stamp_rule"] = a.stamp_rule;
+    c["stamp_rule_by_kind"] = KindsJson(a.stamp_rule_by_kind);
+    c["withheld"] = a.withheld;
+    c["withheld_by_kind"] = KindsJson(a.withheld_by_kind);
+    c["by_kind"] = KindsJson(a.by_kind);
+    c["heard_during_flood"] = a.heard;
+    c["real_before"] = a.real_heard[kWarmup];
+    c["real_during"] = a.real_heard[kFlood];
+    c["real_after"] = a.real_heard[kSettle];
+    channels[a.channel->name()] = std::move(c);
   }
-  o << "\n },\n \"ubf_status\": ";
+  Json ubf_status = nullptr;
   if (have_ubf_status_) {
     const auto& s = ubf_status_;
     std::map<std::string, std::int64_t> keys;
     for (int i = 0; i < s.input_reject_count && i < dbhg::ubf_status_t::MAX_INPUT_REJECTS; ++i) {
       keys[std::string(dbhg::bus::GetName(s.input_reject_key[i]))] = s.input_reject_total[i];
     }
-    o << "{\"tick\": " << s.tick << ", \"hierarchy_id\": " << s.hierarchy_id
-      << ", \"hierarchies_rejected\": " << s.hierarchies_rejected << ", \"deadline_misses\": "
-      << s.deadline_misses << ", \"input_reject_other\": " << s.input_reject_other
-      << ", \"input_rejects\": ";
-    WriteMap(o, keys);
-    o << "}";
-  } else {
-    o << "null";
+    ubf_status = {{"tick", s.tick},
+                  {"hierarchy_id", s.hierarchy_id},
+                  {"hierarchies_rejected", s.hierarchies_rejected},
+                  {"deadline_misses", s.deadline_misses},
+                  {"input_reject_other", s.input_reject_other},
+                  {"input_rejects", keys}};
   }
-  o << ",\n \"dbhg_status\": ";
+  Json dbhg_status = nullptr;
   if (have_dbhg_status_) {
     const auto& s = dbhg_status_;
     std::map<std::string, std::int64_t> keys;
     for (std::size_t i = 0; i < s.input_reject_key.size() && i < s.input_reject_total.size(); ++i) {
       keys[s.input_reject_key[i]] = s.input_reject_total[i];
     }
-    o << "{\"utime\": " << s.header.utime << ", \"input_rejects\": ";
-    WriteMap(o, keys);
-    o << "}";
-  } else {
-    o << "null";
+    dbhg_status = {{"utime", s.header.utime}, {"input_rejects", keys}};
   }
-  o << "\n}\n";
+  const Json summary = {{"command", command},
+                        {"seed", seed},
+                        {"rate", rate},
+                        {"sent", sent},
+                        {"withheld", withheld},
+                        {"flood_s", flood_s_},
+                        {"channels", std::move(channels)},
+                        {"ubf_status", std::move(ubf_status)},
+                        {"dbhg_status", std::move(dbhg_status)}};
+  o << dbhg::json::Dump(summary, 1) << "\n";
 }
 
 }  // namespace

@@ -195,7 +195,8 @@ while true; do
     # Ended on the last delivery: the target is in the area while Drop is still finishing (2 to
     # 3 s, which in real time are wall seconds). Let the deliberator see its mission through
     # before the processes are stopped, for at most 5 s.
-    if grep -q '"ended_by": "delivered"' "$out/summary.json" 2>/dev/null; then
+    if python3 -c 'import json, sys; sys.exit(json.load(open(sys.argv[1]))["ended_by"] != "delivered")' \
+        "$out/summary.json" 2>/dev/null; then
       for _ in $(seq 25); do kill -0 "$deliberator" 2>/dev/null || break; sleep 0.2; done
     fi
     break

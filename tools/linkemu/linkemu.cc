@@ -8,14 +8,6 @@
 //                [--jitter-ms J] [--seed N] [--mtu BYTES] [--stats FILE]
 // Runs until SIGINT/SIGTERM; prints its counts on stderr (and as JSON to --stats) at the end.
 
-#include <arpa/inet.h>
-#include <net/if.h>
-#include <netinet/in.h>
-#include <poll.h>
-#include <sys/ioctl.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -30,7 +22,16 @@
 #include <string>
 #include <vector>
 
+#include <arpa/inet.h>
+#include <net/if.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include "common/cli.h"
+#include "common/json.h"
 
 namespace {
 
@@ -237,7 +238,7 @@ int main(int argc, char** argv) {
     }
   }
   const char* names[2] = {"a_to_b", "b_to_a"};
-  std::string json = "{";
+  dbhg::json::Json json = dbhg::json::Json::object();
   for (int d = 0; d < 2; ++d) {
     const Counts& c = counts[d];
     std::fprintf(stderr,
@@ -248,12 +249,11 @@ int main(int argc, char** argv) {
                  static_cast<unsigned long long>(c.forwarded),
                  static_cast<unsigned long long>(c.bytes),
                  static_cast<unsigned long long>(c.dropped));
-    json += std::string(d ? "," : "") + "\"" + names[d] + "\":{\"received\":" +
-            std::to_string(c.received) + ",\"fragments\":" + std::to_string(c.fragments) +
-            ",\"forwarded\":" + std::to_string(c.forwarded) + ",\"dropped\":" +
-            std::to_string(c.dropped) + "}";
+    json[names[d]] = {{"received", c.received},
+                      {"fragments", c.fragments},
+                      {"forwarded", c.forwarded},
+                      {"dropped", c.dropped}};
   }
-  json += "}";
-  if (!stats.empty()) std::ofstream(stats) << json << "\n";
+  if (!stats.empty()) std::ofstream(stats) << dbhg::json::Dump(json) << "\n";
   return 0;
 }

@@ -55,8 +55,6 @@ constexpr char kAbout[] =
     "lockstep; with --realtime (stamps from the wall clock) they count from the first\n"
     "message received.";
 
-std::string JsonString(const std::string& s) { return dbhg::json::Quote(s); }
-
 const char* ItemStatusName(int s) {
   switch (s) {
     case dbhg::dbhg_item_t::QUEUED: return "queued";
@@ -136,50 +134,54 @@ class Recorder {
   }
 
   void WriteSummary(const char* ended_by) {
-    std::ofstream s(o_.out + "/summary.json");
-    s << "{\n";
-    s << "  \"ended_by\": " << JsonString(ended_by) << ",\n";
-    s << "  \"sim_time_s\": " << sim_s_ << ",\n";
-    s << "  \"truth\": {\"x_m\": " << truth_last_.x_m << ", \"y_m\": " << truth_last_.y_m
-      << ", \"theta_rad\": " << truth_last_.theta_rad << "},\n";
-    s << "  \"odometry\": {\"x_m\": " << odom_last_.x_m << ", \"y_m\": " << odom_last_.y_m
-      << ", \"theta_rad\": " << odom_last_.theta_rad << "},\n";
-    s << "  \"odometry_error_m\": " << truth_last_.odometry_error_m << ",\n";
+    using dbhg::json::Json;
+    const auto pose = [](double x, double y, double theta) -> Json {
+      return {{"x_m", x}, {"y_m", y}, {"theta_rad", theta}};
+    };
+    Json summary = {{"ended_by", ended_by},
+                    {"sim_time_s", sim_s_},
+                    {"truth", pose(truth_last_.x_m, truth_last_.y_m, truth_last_.theta_rad)},
+                    {"odometry", pose(odom_last_.x_m, odom_last_.y_m, odom_last_.theta_rad)},
+                    {"odometry_error_m", truth_last_.odometry_error_m}};
     if (have_status_) {
-      s << "  \"estimate\": {\"x_m\": " << status_last_.pose_x_m << ", \"y_m\": " << status_last_.pose_y_m
-        << ", \"theta_rad\": " << status_last_.pose_theta_rad << "},\n";
-      s << "  \"estimate_error_m\": "
-        << std::hypot(status_last_.pose_x_m - truth_last_.x_m, status_last_.pose_y_m - truth_last_.y_m) << ",\n";
-      s << "  \"scan_matches\": " << status_last_.scan_matches << ",\n";
-      s << "  \"scan_rejects\": " << status_last_.scan_rejects << ",\n";
+      summary["estimate"] =
+          pose(status_last_.pose_x_m, status_last_.pose_y_m, status_last_.pose_theta_rad);
+      summary["estimate_error_m"] = std::hypot(status_last_.pose_x_m - truth_last_.x_m,
+                                               status_last_.pose_y_m - truth_last_.y_m);
+      summary["scan_matches"] = status_last_.scan_matches;
+      summary["scan_rejects"] = status_last_.scan_rejects;
     }
-    s << "  \"path_length_m\": " << truth_last_.path_length_m << ",\n";
-    s << "  \"charge_pct\": " << truth_last_.charge_pct << ",\n";
-    s << "  \"measured_charge_pct\": " << power_last_.charge_pct << ",\n";
-    s << "  \"delivered\": " << truth_last_.delivered << ",\n";
-    s << "  \"collisions\": " << truth_last_.collisions << ",\n";
-    s << "  \"stuck_events\": " << stuck_events_ << ",\n";
-    s << "  \"longest_stuck_s\": " << longest_stuck_s_ << ",\n";
-    s << "  \"behavior_switches\": " << switch_count_ << ",\n";
-    s << "  \"hierarchies\": " << hierarchy_names_.size() << ",\n";
-    s << "  \"ops\": [";
-    bool first = true;
+    summary["path_length_m"] = truth_last_.path_length_m;
+    summary["charge_pct"] = truth_last_.charge_pct;
+    summary["measured_charge_pct"] = power_last_.charge_pct;
+    summary["delivered"] = truth_last_.delivered;
+    summary["collisions"] = truth_last_.collisions;
+    summary["stuck_events"] = stuck_events_;
+    summary["longest_stuck_s"] = longest_stuck_s_;
+    summary["behavior_switches"] = switch_count_;
+    summary["hierarchies"] = hierarchy_names_.size();
+    Json ops = Json::array();
     for (const auto& [id, op] : ops_) {
-      s << (first ? "\n" : ",\n") << "    {\"op_id\": " << op.op_id << ", \"name\": " << JsonString(op.name)
-        << ", \"status\": " << JsonString(op.status) << ", \"first_seen_s\": " << op.first_seen_s
-        << ", \"ended_s\": " << op.ended_s << ", \"behaviors\": " << JsonString(op.behaviors) << "}";
-      first = false;
+      ops.push_back({{"op_id", op.op_id},
+                     {"name", op.name},
+                     {"status", op.status},
+                     {"first_seen_s", op.first_seen_s},
+                     {"ended_s", op.ended_s},
+                     {"behaviors", op.behaviors}});
     }
-    s << "\n  ]\n}\n";
+    summary["ops"] = std::move(ops);
+    // Indented, one field a line: people read it, and shell checks grep '"delivered": 1,'.
+    std::ofstream(o_.out + "/summary.json") << dbhg::json::Dump(summary, 2) << "\n";
   }
 
  private:
   // A stamp in seconds of the run: sim time as it is in lockstep; in real time, from the first
   // message (the stamps are the wall clock's).
   double Seconds(std::int64_t utime) {
-    if (!o_.realtime) return static_cast<double>(utime) * 1e-6;
+    // utime / 1e6 is the double nearest the decimal seconds (summary.json prints it shortest).
+    if (!o_.realtime) return static_cast<double>(utime) / 1e6;
     if (t0_us_ < 0) t0_us_ = utime;
-    return static_cast<double>(utime - t0_us_) * 1e-6;
+    return static_cast<double>(utime - t0_us_) / 1e6;
   }
 
   void OnTruth(const dbhg::truth_t& m) {
