@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <initializer_list>
 #include <sstream>
 
@@ -25,28 +24,24 @@ class Reader : public yaml::Reader {
   using yaml::Reader::Number;
   explicit Reader(std::string origin) : yaml::Reader(std::move(origin)) {}
 
-  static std::string Join(const std::string& field, const std::string& key) {
-    return Field(field, key);
-  }
-
   double Number(const YAML::Node& parent, const char* key, const std::string& field,
                 double fallback) const {
     const YAML::Node n = parent[key];
     if (!n) return fallback;
-    return Number(n, Join(field, key));
+    return Number(n, Field(field, key));
   }
 
   double Positive(const YAML::Node& parent, const char* key, const std::string& field,
                   double fallback) const {
     const double v = Number(parent, key, field, fallback);
-    if (!(v > 0.0)) Fail(parent[key] ? parent[key] : parent, Join(field, key), "must be > 0");
+    if (!(v > 0.0)) Fail(parent[key] ? parent[key] : parent, Field(field, key), "must be > 0");
     return v;
   }
 
   double NonNegative(const YAML::Node& parent, const char* key, const std::string& field,
                      double fallback) const {
     const double v = Number(parent, key, field, fallback);
-    if (v < 0.0) Fail(parent[key], Join(field, key), "must be >= 0");
+    if (v < 0.0) Fail(parent[key], Field(field, key), "must be >= 0");
     return v;
   }
 

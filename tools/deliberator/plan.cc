@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
@@ -22,16 +20,6 @@ class Reader : public yaml::Reader {
   using yaml::Reader::Integer;
   using yaml::Reader::Number;
   explicit Reader(std::string path) : yaml::Reader(std::move(path)) {}
-  const std::string& path() const { return file(); }
-
-  void RequireSeq(const YAML::Node& node, const std::string& field) const {
-    RequireSequence(node, field);
-  }
-  // Rejects keys outside `valid`, so a typo never silently drops a setting.
-  void OnlyKeys(const YAML::Node& node, const std::string& field,
-                const std::vector<std::string>& valid) const {
-    CheckMap(node, field, valid);
-  }
   double Number(const YAML::Node& node, const std::string& field, double lo, double hi,
                 const char* range_text) const {
     const double v = Number(node, field);
@@ -50,7 +38,7 @@ class Reader : public yaml::Reader {
 
   std::vector<core::DataSource> DataList(const YAML::Node& node, const std::string& field) const {
     if (!node.IsDefined()) Fail(node, field, "missing (a list of data sources is required)");
-    RequireSeq(node, field);
+    RequireSequence(node, field);
     std::set<core::DataSource> set;
     for (std::size_t i = 0; i < node.size(); ++i) {
       const std::string item_field = field + "[" + std::to_string(i) + "]";
@@ -118,7 +106,7 @@ std::vector<SensorOption> DefaultPredictive() {
 SensorOption ParseFixed(const Reader& r, const YAML::Node& node, const std::string& field,
                         StrategyKind kind) {
   r.RequireMap(node, field);
-  r.OnlyKeys(node, field, {"policy", "allowed"});
+  r.CheckMap(node, field, {"policy", "allowed"});
   SensorOption o = DefaultFixed(kind);
   if (node["policy"].IsDefined()) o.policy = ParsePolicyName(r, node["policy"], field + ".policy");
   if (node["allowed"].IsDefined()) o.allowed = r.DataList(node["allowed"], field + ".allowed");
@@ -128,7 +116,7 @@ SensorOption ParseFixed(const Reader& r, const YAML::Node& node, const std::stri
 void ParseDeliberator(const Reader& r, const YAML::Node& node, Plan* plan) {
   const std::string f = "deliberator";
   r.RequireMap(node, f);
-  r.OnlyKeys(node, f,
+  r.CheckMap(node, f,
              {"targets", "strategies", "mdp", "op_timeout_s", "ack_timeout_s", "max_resends",
               "silence_timeout_s", "start_timeout_s"});
   DeliberatorSpec& d = plan->deliberator;
@@ -140,7 +128,7 @@ void ParseDeliberator(const Reader& r, const YAML::Node& node, Plan* plan) {
   d.predictive = DefaultPredictive();
   if (const YAML::Node s = node["strategies"]; s.IsDefined()) {
     r.RequireMap(s, f + ".strategies");
-    r.OnlyKeys(s, f + ".strategies", {"none", "strict", "lenient", "predictive"});
+    r.CheckMap(s, f + ".strategies", {"none", "strict", "lenient", "predictive"});
     for (StrategyKind k : {StrategyKind::kNone, StrategyKind::kStrict, StrategyKind::kLenient}) {
       const char* name = StrategyName(k);
       if (s[name].IsDefined()) d.fixed[k] = ParseFixed(r, s[name], f + ".strategies." + name, k);
@@ -148,7 +136,7 @@ void ParseDeliberator(const Reader& r, const YAML::Node& node, Plan* plan) {
     if (const YAML::Node p = s["predictive"]; p.IsDefined()) {
       const std::string pf = f + ".strategies.predictive";
       r.RequireMap(p, pf);
-      r.OnlyKeys(p, pf, {"options"});
+      r.CheckMap(p, pf, {"options"});
       const YAML::Node opts = p["options"];
       if (!opts.IsDefined()) r.Fail(p, pf + ".options", "missing (a mapping of sensor options)");
       r.RequireMap(opts, pf + ".options");
@@ -158,7 +146,7 @@ void ParseDeliberator(const Reader& r, const YAML::Node& node, Plan* plan) {
         o.name = kv.first.as<std::string>();
         const std::string of = pf + ".options." + o.name;
         r.RequireMap(kv.second, of);
-        r.OnlyKeys(kv.second, of, {"allowed", "draw_w", "spudd_cost", "policy"});
+        r.CheckMap(kv.second, of, {"allowed", "draw_w", "spudd_cost", "policy"});
         o.allowed = r.DataList(kv.second["allowed"], of + ".allowed");
         o.draw_w = r.Number(kv.second["draw_w"], of + ".draw_w", 0.0, 1e4, "in [0, 10000] W");
         o.spudd_cost = r.Number(kv.second["spudd_cost"], of + ".spudd_cost", 0.0, 1e9, ">= 0");
@@ -173,14 +161,14 @@ void ParseDeliberator(const Reader& r, const YAML::Node& node, Plan* plan) {
 
   const YAML::Node targets = node["targets"];
   if (!targets.IsDefined()) r.Fail(node, f + ".targets", "missing (a list of targets)");
-  r.RequireSeq(targets, f + ".targets");
+  r.RequireSequence(targets, f + ".targets");
   if (targets.size() == 0) r.Fail(targets, f + ".targets", "must hold at least one target");
   std::set<std::string> names;
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const std::string tf = f + ".targets[" + std::to_string(i) + "]";
     const YAML::Node t = targets[i];
     r.RequireMap(t, tf);
-    r.OnlyKeys(t, tf, {"name", "success", "duration_s", "failure_s", "overrides"});
+    r.CheckMap(t, tf, {"name", "success", "duration_s", "failure_s", "overrides"});
     TargetSpec target;
     target.name = r.String(t["name"], tf + ".name");
     if (!names.insert(target.name).second) r.Fail(t["name"], tf + ".name", "duplicate target name");
@@ -217,7 +205,7 @@ void ParseDeliberator(const Reader& r, const YAML::Node& node, Plan* plan) {
         for (const auto& goal_kv : op_kv.second) {
           const std::string goal = goal_kv.first.as<std::string>();
           target.overrides[op_name][goal] =
-              objectives::Reader(r.path()).Params(goal_kv.second, of + "." + goal);
+              objectives::Reader(r.file()).Params(goal_kv.second, of + "." + goal);
         }
       }
     }
@@ -227,7 +215,7 @@ void ParseDeliberator(const Reader& r, const YAML::Node& node, Plan* plan) {
   if (const YAML::Node m = node["mdp"]; m.IsDefined()) {
     const std::string mf = f + ".mdp";
     r.RequireMap(m, mf);
-    r.OnlyKeys(m, mf,
+    r.CheckMap(m, mf,
                {"objective", "base_draw_w", "capacity_wh", "charge_step_pct", "max_attempts",
                 "discount", "failure_value", "failure_cost", "epsilon", "max_iterations"});
     MdpSpec& s = d.mdp;
