@@ -34,6 +34,15 @@ include(DbhgJava)
 if(DBHG_SANITIZE AND DBHG_TSAN)
   message(FATAL_ERROR "DBHG_SANITIZE and DBHG_TSAN cannot be combined")
 endif()
+if(DBHG_SANITIZE OR DBHG_TSAN OR DBHG_FUZZ)
+  # The sanitizer builds exist to run the tests and the fuzzers. At -O1 -g1 (line tables and
+  # function names, all a sanitizer report needs) they compile 2.6 to 2.9 times faster than at
+  # RelWithDebInfo's -O2 -g (GCC 12, ASan+UBSan, timed on test_wire.cc, planner.cc and
+  # test_integration.cc), which keeps .ci/run inside its 30 minutes on 2 cores.
+  foreach(lang C CXX)
+    set(CMAKE_${lang}_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
+  endforeach()
+endif()
 if(DBHG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

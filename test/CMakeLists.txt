@@ -29,3 +29,16 @@ add_subdirectory(fuzz)
 add_subdirectory(faults)
 add_subdirectory(flood)
 add_subdirectory(tools)
+
+# The benchmarks are run by tools/bench from its Release build, never under a sanitizer: the
+# sanitizer builds leave them out of `all` (they still build on request, by name).
+if(DBHG_SANITIZE OR DBHG_TSAN)
+  get_property(test_dirs DIRECTORY PROPERTY SUBDIRECTORIES)
+  foreach(dir IN LISTS test_dirs)
+    get_property(benchmarks DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+    list(FILTER benchmarks INCLUDE REGEX "^bench_")
+    if(benchmarks)
+      set_target_properties(${benchmarks} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+    endif()
+  endforeach()
+endif()
