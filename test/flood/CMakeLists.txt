@@ -8,3 +8,8 @@ add_test(NAME flood.quick
           --count 10000 --rate 2000 --build-dir ${CMAKE_BINARY_DIR}
           --out ${CMAKE_CURRENT_BINARY_DIR}/run --summary ${CMAKE_CURRENT_BINARY_DIR}/run/summary.json)
 set_tests_properties(flood.quick PROPERTIES LABELS "flood;netns;quick" TIMEOUT 300)
+
+# The account's arithmetic (tools/fuzz-bus): shortfalls only as large as the kernel's drops.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME flood.account COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_account.py)
+set_tests_properties(flood.account PROPERTIES LABELS "flood;quick")
