@@ -108,6 +108,13 @@ void Controller::OnLaser(const dbhg::laser_t& m, std::int64_t receive_us) noexce
     core::ScopedPhase t(&phases_, core::Phase::kSense);
     Fill(m, Stamp(m.header, receive_us), &state_);
   }
+  // A scan that repeats the one before bit for bit while the robot moves is old data under a
+  // fresh header: the laser keeps the stamp of its last real scan (so the stale-data watchdog
+  // sees it go silent) and the scan is not matched (core/perception/frozen_scan.h).
+  if (frozen_scan_.Frozen(state_.laser, state_.odometry.pose)) {
+    state_.laser.stamp_us = frozen_scan_.fresh_stamp_us();
+    return;
+  }
   // A scan is matched at the odometry of its own time: in lockstep both carry the frame's sim
   // time, and the scan waits if its odometry has not arrived yet (at the latest until the tick,
   // or, deferred, until after the command). In real time the two are not synchronised; the

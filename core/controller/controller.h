@@ -11,6 +11,7 @@
 
 #include "core/controller/frontier.h"
 #include "core/hierarchy.h"
+#include "core/perception/frozen_scan.h"
 #include "core/perception/laser_odometry.h"
 #include "core/phase_profile.h"
 #include "core/registry.h"
@@ -92,6 +93,10 @@ class Controller {
   const core::State& state() const noexcept { return state_; }
   const LaserOdometry& laser_odometry() const noexcept { return laser_odometry_; }
   LaserOdometry& laser_odometry() noexcept { return laser_odometry_; }
+  /// Scans the laser repeated while the robot moved, not taken as news (frozen_scan.h).
+  const perception::FrozenScan& frozen_scan() const noexcept { return frozen_scan_; }
+  /// Takes up the visit grid a controller before this one kept (core/controller/pose_state.h).
+  void RestoreVisits(const core::VisitGrid& visits) noexcept { state_.visits = visits; }
   const ControllerConfig& config() const noexcept { return config_; }
   std::int64_t ticks() const noexcept { return tick_; }
   std::uint64_t swaps() const noexcept { return runner_.swaps(); }
@@ -132,6 +137,7 @@ class Controller {
   core::HierarchyRunner runner_;
   core::State state_;
   LaserOdometry laser_odometry_;
+  perception::FrozenScan frozen_scan_;  // a laser repeating its scan while the robot moves
   FrontierScratch frontier_scratch_;
   std::int64_t frontier_us_ = core::kNever;  // when the frontier was last searched
   bool scan_pending_ = false;   // lockstep: a scan waiting for its odometry, or the command

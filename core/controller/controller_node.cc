@@ -267,7 +267,8 @@ void ControllerNode::OnFrame(const dbhg::frame_t& frame) noexcept {
   // next frame's tick; docs/RUNTIME.md).
   controller_->Perceive();
   // The correction as the frame's scan left it (a restarted controller takes it up).
-  if (pose_state_ != nullptr) pose_state_->Save(controller_->laser_odometry().correction());
+  if (pose_state_ != nullptr) pose_state_->Save(controller_->laser_odometry().correction(),
+                                                &controller_->state().visits);
   controller_->phases().EndFrame();
 }
 
@@ -275,7 +276,8 @@ void ControllerNode::TickNow() noexcept {
   UpdateCounters();
   controller_->Tick(monotonic_(), realtime_(), last_frame_seen_, cmd_.get(), status_.get());
   Publish();
-  if (pose_state_ != nullptr) pose_state_->Save(controller_->laser_odometry().correction());
+  if (pose_state_ != nullptr) pose_state_->Save(controller_->laser_odometry().correction(),
+                                                &controller_->state().visits);
   controller_->phases().EndFrame();
 }
 

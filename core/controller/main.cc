@@ -83,9 +83,9 @@ int main(int argc, char** argv) {
                  "estimate does not follow (default 0: off)")
       ->check(dbhg::cli::Number(0.0, 100.0));
   app.add_option("--state-file", state_file,
-                 "keep the laser odometry's correction in PATH (saved at every status); started "
-                 "with an existing PATH, take it up (a restart keeps its pose estimate; "
-                 "core/controller/pose_state.h)");
+                 "keep the laser odometry's correction and the visit grid in PATH (saved at "
+                 "every status); started with an existing PATH, take them up (a restart keeps "
+                 "its pose estimate and the ground it covered; core/controller/pose_state.h)");
   app.add_option("--replay", replay,
                  "feed a recorded run's inputs into a fresh controller and check every P2AT_CMD "
                  "and UBF_STATUS against the recorded ones: exit 0 \"N outputs reproduced\", 1 "
@@ -156,6 +156,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "ubf_controller: pose correction from %s: x %.3f m, y %.3f m, theta %.4f rad\n",
                    state_file.c_str(), saved->x_m, saved->y_m, saved->theta_rad);
     }
+    auto visits = std::make_unique<dbhg::core::VisitGrid>();
+    if (pose_state.LoadVisits(visits.get())) {
+      node->controller().RestoreVisits(*visits);
+      std::fprintf(stderr, "ubf_controller: visit grid from %s\n", state_file.c_str());
+    }
     node->KeepPoseState(&pose_state);
   }
   std::unique_ptr<dbhg::bus::auth::Session> auth;
@@ -199,6 +204,13 @@ int main(int argc, char** argv) {
                static_cast<long long>(c.ticks()), static_cast<long long>(lo.matches()),
                static_cast<long long>(lo.rejects()), static_cast<double>(c.tick_us_p50()),
                static_cast<double>(c.tick_us_p99()), static_cast<double>(c.tick_us_max()));
+  if (c.frozen_scan().frozen_runs() > 0) {
+    std::fprintf(stderr,
+                 "ubf_controller: the laser repeated its scan while the robot moved: %lld scans "
+                 "in %lld runs, not taken as news\n",
+                 static_cast<long long>(c.frozen_scan().frozen_scans()),
+                 static_cast<long long>(c.frozen_scan().frozen_runs()));
+  }
   if (auth != nullptr) std::fputs(auth->Report().c_str(), stderr);
   // Per frame, each phase's wall time (in lockstep the status carries none of it).
   std::fprintf(stderr, "ubf_controller: phases %s\n",

@@ -296,6 +296,56 @@ TEST_CASE("controller: stale needed data stops the robot within 3 ticks, in sim 
   }
 }
 
+TEST_CASE("controller: a laser repeating its scan while the robot moves counts as silent; "
+          "standing still it does not", "[controller]") {
+  Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
+  Out o;
+  core::HierarchyDescription d = *Desc(5);
+  d.data_mask = core::Bit(core::DataSource::kOdometry) | core::Bit(core::DataSource::kLaser);
+  c.OnHierarchy({}, d);
+  dbhg::laser_t laser{};
+  laser.count = 181;
+  laser.range_max_m = 8.19F;
+  laser.angle_increment_rad = 0.0174533F;
+  for (int i = 0; i < laser.count; ++i) laser.range_m[i] = 2.0F + 0.01F * static_cast<float>(i);
+  const auto frame = [&](int k, double x) {
+    const std::int64_t t = k * 100'000;
+    laser.header.utime = t;
+    c.OnOdometry(Odometry(t, x), 0);
+    c.OnLaser(laser, 0);
+    c.Tick(t, t, k, &o.cmd, &o.status);
+  };
+  SECTION("moving: the repeats are old data, the watchdog stops the robot; a new scan resumes") {
+    int stopped_at = -1;
+    for (int k = 0; k <= 12; ++k) {
+      frame(k, 0.1 * k);  // 1 m/s along x, the same scan every frame
+      if (k <= 5) CHECK_FALSE(o.cmd.stale_stop);  // the last real scan is 0.5 s old at most
+      if (o.cmd.stale_stop && stopped_at < 0) stopped_at = k;
+    }
+    REQUIRE(stopped_at >= 6);
+    CHECK(stopped_at - 5 <= 3);
+    CHECK(o.status.state == S::STATE_STALE_STOP);
+    CHECK(o.status.stale_mask == dbhg::ubf_hierarchy_t::DATA_LASER);
+    CHECK(c.frozen_scan().frozen_runs() == 1);
+    CHECK(c.frozen_scan().frozen_scans() == 12);
+    laser.range_m[90] = 3.5F;  // the laser measures again
+    frame(13, 1.3);
+    CHECK(o.status.state == S::STATE_RUNNING);
+    CHECK_FALSE(o.cmd.stale_stop);
+  }
+  SECTION("standing still: a repeated scan is what a noise-free scene gives, and is news") {
+    for (int k = 0; k <= 12; ++k) frame(k, 0.0);
+    CHECK(o.status.state == S::STATE_RUNNING);
+    CHECK(c.frozen_scan().frozen_runs() == 0);
+  }
+  SECTION("a scan of maximum ranges only looks the same anywhere, and is news") {
+    for (int i = 0; i < laser.count; ++i) laser.range_m[i] = laser.range_max_m;
+    for (int k = 0; k <= 12; ++k) frame(k, 0.1 * k);
+    CHECK(o.status.state == S::STATE_RUNNING);
+    CHECK(c.frozen_scan().frozen_runs() == 0);
+  }
+}
+
 // A ControllerNode on memq:// with a test-side publisher and a command listener on the same bus.
 struct MemqRig {
   std::unique_ptr<controller::ControllerNode> node;

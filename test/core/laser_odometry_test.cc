@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -217,7 +219,8 @@ TEST_CASE("LaserOdometry does not follow an odometry jump no wheel could make", 
   CHECK(plain.odometry_jumps() == 0);
 }
 
-TEST_CASE("PoseStateFile keeps the correction across processes, a torn record is not taken",
+TEST_CASE("PoseStateFile keeps the correction and the visit grid across processes, a torn "
+          "record is not taken",
           "[laser_odometry]") {
   char dir[] = "/tmp/pose_state_XXXXXX";
   REQUIRE(mkdtemp(dir) != nullptr);
@@ -248,6 +251,43 @@ TEST_CASE("PoseStateFile keeps the correction across processes, a torn record is
     controller::PoseStateFile file;
     REQUIRE(file.Open(path, &saved, &error));
     CHECK_FALSE(saved.has_value());
+  }
+  {
+    // The visit grid: none in a file that has only the correction; then saved and taken up
+    // whole; a changed byte of it, and it is not taken (the correction still is).
+    auto grid = std::make_unique<core::VisitGrid>();
+    auto loaded = std::make_unique<core::VisitGrid>();
+    controller::PoseStateFile file;
+    REQUIRE(file.Open(path, &saved, &error));
+    CHECK_FALSE(file.LoadVisits(loaded.get()));
+    grid->Mark(0.0, 0.0, 0);
+    grid->Mark(2.0, 0.0, 1'000'000);
+    grid->Mark(2.0, 0.0, 1'000'000 + core::VisitGrid::kDwellUs);
+    grid->SeeRay(2.0, 0.0, 5.0, 0.0, true);
+    REQUIRE(file.Save(core::Pose2{0.5, -1.0, 0.0625}, grid.get()));
+    controller::PoseStateFile again;
+    REQUIRE(again.Open(path, &saved, &error));
+    REQUIRE(again.LoadVisits(loaded.get()));
+    CHECK(loaded->Visits(2.0, 0.0) == 2);
+    CHECK(loaded->Visits(0.0, 0.0) == 1);
+    CHECK(loaded->Visits(-5.0, 5.0) == 0);
+    int ix = 0;
+    int iy = 0;
+    REQUIRE(loaded->CellOf(5.0, 0.0, &ix, &iy));
+    CHECK(loaded->Seen(ix, iy));
+    CHECK(std::memcmp(static_cast<const void*>(loaded.get()), grid.get(),
+                      sizeof(core::VisitGrid)) == 0);
+    std::FILE* f = std::fopen(path.c_str(), "r+b");
+    REQUIRE(f != nullptr);
+    std::fseek(f, 64 + 8 + 100, SEEK_SET);
+    std::fputc(0x7f, f);
+    std::fclose(f);
+    controller::PoseStateFile torn;
+    REQUIRE(torn.Open(path, &saved, &error));
+    CHECK(saved.has_value());
+    auto untouched = std::make_unique<core::VisitGrid>();
+    CHECK_FALSE(torn.LoadVisits(untouched.get()));
+    CHECK(untouched->Visits(2.0, 0.0) == core::VisitGrid::kOutside);  // not anchored: left alone
   }
   controller::PoseStateFile bad;
   CHECK_FALSE(bad.Open(std::string(dir) + "/no/such/dir", &saved, &error));
