@@ -111,7 +111,8 @@ void Controller::OnLaser(const dbhg::laser_t& m, std::int64_t receive_us) noexce
   // A scan that repeats the one before bit for bit while the robot moves is old data under a
   // fresh header: the laser keeps the stamp of its last real scan (so the stale-data watchdog
   // sees it go silent) and the scan is not matched (core/perception/frozen_scan.h).
-  if (frozen_scan_.Frozen(state_.laser, state_.odometry.pose)) {
+  // The wheels' own motion decides: the corrected pose is what matching the repeats froze.
+  if (frozen_scan_.Frozen(state_.laser, laser_odometry_.odometry())) {
     state_.laser.stamp_us = frozen_scan_.fresh_stamp_us();
     return;
   }

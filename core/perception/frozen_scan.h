@@ -8,7 +8,8 @@
 //
 // Rule: a scan is frozen when it repeats the scan before it bit for bit, at least kMinReturns of
 // its beams are returns (a scan of nothing but maximum ranges looks the same anywhere), and the
-// odometry has moved by more than kMoveM or turned by more than kTurnRad since the first scan of
+// raw odometry (the wheels, not the estimate: matching the first repeats cancels the estimate's
+// motion) has moved by more than kMoveM or turned by more than kTurnRad since the first scan of
 // the run of repeats. A frozen scan is not news: the controller keeps the laser's stamp at the
 // last scan that was, so the stale-data watchdog treats a frozen laser like a silent one, and
 // the laser odometry does not match it (it would conclude that the robot stands still).

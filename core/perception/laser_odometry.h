@@ -88,6 +88,8 @@ class LaserOdometry {
   core::Pose2 estimate() const noexcept;
   /// The correction applied to the odometry (estimate = correction * odometry).
   const core::Pose2& correction() const noexcept { return correction_; }
+  /// The last raw odometry pose given to Correct() (what the wheels say, uncorrected).
+  const core::Pose2& odometry() const noexcept { return odometry_; }
 
  private:
   struct Scan {
