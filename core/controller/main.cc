@@ -69,9 +69,9 @@ int main(int argc, char** argv) {
                "scan against the last keyframe, docs/RUNTIME.md)");
   app.add_flag("--perceive-after-command", perceive_after,
                "lockstep: match scans and mark the grid after the frame's command, for the next "
-               "tick (docs/RUNTIME.md)");
+               "tick (the default; docs/RUNTIME.md)");
   app.add_flag("--perceive-before-tick", perceive_before,
-               "lockstep: before the tick, as the messages arrive (the default)");
+               "lockstep: before the tick, as the messages arrive (the order before 18 Dec 2026)");
   app.add_option("--ticks", max_ticks, "exit after N ticks (default: run until SIGINT/SIGTERM)")
       ->check(dbhg::cli::Integer(1, 1'000'000'000'000'000));
   app.add_option("--rt-priority", rt_priority,
@@ -104,7 +104,9 @@ int main(int argc, char** argv) {
   if (perceive_after && perceive_before) {
     program.Fail("--perceive-after-command and --perceive-before-tick exclude each other");
   }
-  config.perceive_after_command = perceive_after;
+  // Lockstep perceives after the command unless told otherwise (docs/RUNTIME.md, "Perception
+  // after the command"); the flag only matters in lockstep.
+  config.perceive_after_command = perceive_after || !perceive_before;
 
   auto registry = std::make_unique<dbhg::core::Registry>();
   if (!dbhg::behaviors::RegisterAll(registry.get())) {

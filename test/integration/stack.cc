@@ -2,6 +2,7 @@
 
 #include <sched.h>
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -15,6 +16,7 @@
 #include <cstring>
 #include <deque>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -25,6 +27,22 @@
 #include "dbhg/ubf_node_t.hpp"
 
 namespace dbhg::integration {
+
+std::int64_t ProcCpuUs(pid_t pid) {
+  // Each thread's time on a CPU [ns], the first field of /proc/PID/task/TID/schedstat.
+  const std::string dir = "/proc/" + std::to_string(pid) + "/task";
+  DIR* d = opendir(dir.c_str());
+  if (d == nullptr) return -1;
+  std::int64_t ns = 0;
+  while (const dirent* e = readdir(d)) {
+    if (e->d_name[0] == '.') continue;
+    std::ifstream in(dir + "/" + e->d_name + "/schedstat");
+    long long on_cpu_ns = 0;
+    if (in >> on_cpu_ns) ns += on_cpu_ns;
+  }
+  closedir(d);
+  return ns / 1000;
+}
 
 double WallNowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
@@ -87,6 +105,11 @@ bool Process::Reap(int options) {
 }
 
 bool Process::Running() { return !Reap(WNOHANG); }
+
+std::int64_t Process::CpuUs() const {
+  if (pid_ <= 0 || exit_status_ >= 0) return -1;
+  return ProcCpuUs(pid_);
+}
 
 int Process::Wait(double timeout_s) {
   const double end = WallNowS() + timeout_s;
@@ -304,27 +327,50 @@ std::string Tail(const std::string& path, int lines) {
 
 namespace {
 
-// Lockstep CPU placement (as tools/lib/common.sh's dbhg_cpu_split): the simulator alone on the
-// first CPU this process may use, every other process on the rest; none with a single CPU.
-void SplitCpus(std::vector<int>* sim, std::vector<int>* rest) {
+// Lockstep CPU placement (StackOptions::placement): per process, the CPUs it may run on.
+struct Placement {
+  std::map<std::string, std::vector<int>> cpus;  // by short name: sim, controller, ...
+  const std::vector<int>& Of(const std::string& name) const {
+    static const std::vector<int> anywhere;
+    const auto it = cpus.find(name);
+    return it == cpus.end() ? anywhere : it->second;
+  }
+};
+
+Placement PlaceOnCpus(std::string placement) {
+  if (placement == "split") placement = "sim:controller,sequencer,deliberator,recorder";
+  if (placement == "controller") placement = "controller:sim,sequencer,deliberator,recorder";
+  Placement p;
+  if (placement == "none") return p;
+  const std::size_t colon = placement.find(':');
+  if (colon == std::string::npos) {
+    throw std::runtime_error("Stack: placement '" + placement +
+                             "' is none of split, controller, none, FIRST:REST");
+  }
   cpu_set_t set;
   CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) != 0) return;
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return p;
   std::vector<int> cpus;
   for (int c = 0; c < CPU_SETSIZE; ++c) {
     if (CPU_ISSET(c, &set)) cpus.push_back(c);
   }
-  if (cpus.size() < 2) return;
-  sim->assign(cpus.begin(), cpus.begin() + 1);
-  rest->assign(cpus.begin() + 1, cpus.end());
+  if (cpus.size() < 2) return p;
+  const std::vector<int> first(cpus.begin(), cpus.begin() + 1);
+  const std::vector<int> others(cpus.begin() + 1, cpus.end());
+  auto assign = [&p](const std::string& names, const std::vector<int>& on) {
+    std::stringstream in(names);
+    std::string name;
+    while (std::getline(in, name, ',')) p.cpus[name] = on;
+  };
+  assign(placement.substr(0, colon), first);
+  assign(placement.substr(colon + 1), others);
+  return p;
 }
 
 }  // namespace
 
 Stack::Stack(const StackOptions& o, const Executables& exe, BusLog* log) : options_(o) {
-  std::vector<int> sim_cpus;
-  std::vector<int> rest_cpus;
-  SplitCpus(&sim_cpus, &rest_cpus);
+  const Placement cpus = PlaceOnCpus(o.placement);
   if (o.behaviors.empty()) throw std::runtime_error("Stack: no --behaviors library");
   const std::string url = bus::kDefaultLcmUrl;
   const std::string& out = o.out_dir;
@@ -333,7 +379,7 @@ Stack::Stack(const StackOptions& o, const Executables& exe, BusLog* log) : optio
     participants += ",recorder";
     recorder_ = std::make_unique<Process>(
         Concat({exe.recorder, "--lcm-url", url, "--out", out, "--lockstep"}, o.recorder_args),
-        out + "/recorder.log", rest_cpus);
+        out + "/recorder.log", cpus.Of("recorder"));
   }
   if (o.listener_participates) {
     participants += ",listener";
@@ -342,21 +388,21 @@ Stack::Stack(const StackOptions& o, const Executables& exe, BusLog* log) : optio
   // Ids from the seed, as run_trial.sh derives them: one seed, the same messages.
   const std::string id_base = std::to_string(static_cast<std::int64_t>(o.seed) * 1'000'000'000 + 1);
   controller_ = std::make_unique<Process>(
-      std::vector<std::string>{exe.controller, "--lcm-url", url, "--lockstep"},
-      out + "/controller.log", rest_cpus);
+      Concat({exe.controller, "--lcm-url", url, "--lockstep"}, o.controller_args),
+      out + "/controller.log", cpus.Of("controller"));
   std::vector<std::string> seq{exe.sequencer, "--lcm-url", url, "--lockstep", "--id-base", id_base};
   for (const std::string& b : o.behaviors) seq.insert(seq.end(), {"--behaviors", b});
-  sequencer_ = std::make_unique<Process>(seq, out + "/sequencer.log", rest_cpus);
+  sequencer_ = std::make_unique<Process>(seq, out + "/sequencer.log", cpus.Of("sequencer"));
   deliberator_ = std::make_unique<Process>(
       std::vector<std::string>{exe.deliberator, "--lcm-url", url, "--plan", o.plan, "--strategy",
                                o.strategy, "--json-summary", out + "/deliberator.json",
                                "--lockstep", "--op-id-base", id_base},
-      out + "/deliberator.log", rest_cpus);
+      out + "/deliberator.log", cpus.Of("deliberator"));
   sim_ = std::make_unique<Process>(
       Concat({exe.sim, "--lcm-url", url, "--world", o.world, "--seed", std::to_string(o.seed),
               "--lockstep", "--lockstep-with", participants},
              o.sim_args),
-      out + "/sim.log", sim_cpus);
+      out + "/sim.log", cpus.Of("sim"));
   // Frame 1 follows the roll call: its DBHG_STATUS says every participant has joined.
   const bool up = log->HandleUntil(
       [&] {
@@ -376,6 +422,12 @@ Stack::Stack(const StackOptions& o, const Executables& exe, BusLog* log) : optio
 }
 
 Stack::~Stack() { StopAll(); }
+
+std::vector<Process*> Stack::Processes() {
+  std::vector<Process*> all{sim_.get(), controller_.get(), sequencer_.get(), deliberator_.get()};
+  if (recorder_ != nullptr) all.push_back(recorder_.get());
+  return all;
+}
 
 void Stack::StopAll() {
   for (std::unique_ptr<Process>* p :

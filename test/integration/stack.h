@@ -32,6 +32,9 @@ namespace dbhg::integration {
 
 /// Seconds on the monotonic clock.
 double WallNowS();
+/// Time [us] the process `pid` (every thread) has spent on a CPU (/proc/PID/task/*/schedstat),
+/// -1 when it cannot be read.
+std::int64_t ProcCpuUs(pid_t pid);
 
 /// A child process with stdout and stderr in a log file; killed and reaped on destruction.
 class Process {
@@ -53,6 +56,10 @@ class Process {
   int Stop(double grace_s = 1.0);
   /// Exit status once it has exited, -1 before.
   int exit_status() const { return exit_status_; }
+  /// The child's pid (-1 before it started).
+  pid_t pid() const { return pid_; }
+  /// Time [us] the child (every thread) has spent on a CPU so far, -1 once it has gone.
+  std::int64_t CpuUs() const;
   const std::string& name() const { return name_; }
   const std::string& log_path() const { return log_path_; }
 
@@ -87,6 +94,13 @@ struct StackOptions {
   /// The test's BusLog takes part in the lockstep as `listener`: the simulator waits for it at
   /// every frame, so it hears every message (a benchmark turns it off to weigh nothing).
   bool listener_participates = true;
+  std::vector<std::string> controller_args;  ///< extra ubf_controller arguments
+  /// Lockstep CPU placement (docs/RUNTIME.md, "The lockstep stack"): `FIRST:REST`, two lists
+  /// of sim, controller, sequencer, deliberator, recorder: FIRST on the first CPU this process
+  /// may use, REST on the others (a process in neither: anywhere); `split` (the simulator alone
+  /// on the first CPU, every other on the rest, as tools/lib/common.sh's dbhg_cpu_split),
+  /// `controller` (the controller alone on the first), `none`. With one CPU nothing is pinned.
+  std::string placement = "split";
 };
 
 /// What the listener saw of one OP's dispatch item: one entry per change of status, hierarchy
@@ -200,6 +214,8 @@ class Stack {
 
   Process& deliberator() { return *deliberator_; }
   Process* recorder() { return recorder_.get(); }
+  /// Every process of the stack (the recorder when there is one), simulator first.
+  std::vector<Process*> Processes();
   /// Stops every process (deliberator first, simulator last).
   void StopAll();
   /// After StopAll(): each process's name and exit status (0: a clean stop on SIGTERM).
