@@ -41,11 +41,11 @@ struct ControllerConfig {
   /// Correcting the odometry with the laser (docs/RUNTIME.md); `enabled = false` passes the
   /// odometry through as it comes.
   LaserOdometryConfig laser_odometry;
-  /// Lockstep, true: the perception of a frame (scan matching, the visit grid's sightings and
-  /// the frontier search) runs after that frame's command, in Perceive(), and takes effect at
-  /// the next frame's tick; false (the default, the order every committed experiment ran with):
-  /// before the tick, as the messages arrive (docs/RUNTIME.md). Real time always perceives as
-  /// messages arrive.
+  /// Lockstep, true (what ubf_controller runs unless --perceive-before-tick): the perception of
+  /// a frame (scan matching, the visit grid's sightings and the frontier search) runs after
+  /// that frame's command, in Perceive(), and takes effect at the next frame's tick; false
+  /// (this struct's default, for the tests that drive a Controller directly): before the tick,
+  /// as the messages arrive (docs/RUNTIME.md). Real time always perceives as messages arrive.
   bool perceive_after_command = false;
 };
 

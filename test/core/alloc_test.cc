@@ -311,7 +311,9 @@ void RunAllocationProof(bool authenticated) {
   std::string error;
   auto node = controller::ControllerNode::Create(
       kUrl, registry.get(),
-      controller::ControllerConfig{controller::Mode::kLockstep, 100'000, 500'000, {}}, &error);
+      // As ubf_controller runs lockstep: the perception after the command (docs/RUNTIME.md).
+      controller::ControllerConfig{controller::Mode::kLockstep, 100'000, 500'000, {}, true},
+      &error);
   REQUIRE(node != nullptr);
   auto sim_bus = bus::Bus::Open(kUrl, &error);
   REQUIRE(sim_bus != nullptr);

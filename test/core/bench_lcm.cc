@@ -5,8 +5,8 @@
 // answering that frame arrives; then waits --gap-us (the simulator's step) before the next.
 // Three answerers in one run, in alternating blocks of frames so that all see the same machine:
 // ubf_controller --lockstep running paper Table 6a's Find/Get with the real behaviors with its
-// perception after the command (--perceive-after-command), the same with --perceive-before-tick
-// (the default), and a bare
+// perception after the command (--perceive-after-command, the default), the same with
+// --perceive-before-tick (the order before 18 Dec 2026), and a bare
 // echo (this binary with --echo: it receives the same messages on the same channels and answers
 // each P2AT_FRAME with a cmd_t, decoding nothing and ticking nothing), the limit LCM itself sets.
 // Prints one flat JSON object as its last line: the p99s, their ratios to the echo's

@@ -137,8 +137,9 @@ int main(int argc, char** argv) {
         }
         if (i % 10 == 0) {
           for (std::size_t k = 0; k < procs.size(); ++k) {
-            const std::int64_t now = procs[k]->CpuUs();
-            if (now >= 0) cpu_last[k] = now;
+            // The largest reading: a process that is ending loses its threads' times (the
+            // recorder's LCM receive thread ends before the process does).
+            cpu_last[k] = std::max(cpu_last[k], procs[k]->CpuUs());
           }
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
