@@ -48,7 +48,11 @@ OutputCheck::OutputCheck(const std::vector<LogEvent>& events,
     if (wanted.count(e.channel) == 0) continue;
     RawHeader h;
     if (!ReadHeader(e.data, &h) || h.frame < first_frame_ || h.frame > last_frame_) continue;
-    recorded_[e.channel].push_back(&e);
+    auto& list = recorded_[e.channel];
+    // The same bytes again: the answer to a republished frame (every output carries its own
+    // seq), which the replay, fed each frame once, does not repeat.
+    if (!list.empty() && list.back()->data == e.data) continue;
+    list.push_back(&e);
   }
 }
 

@@ -46,7 +46,8 @@ class OutputCheck {
  public:
   /// The recorded outputs of `channels` in `events` of frames `first_frame` to `last_frame`
   /// (lockstep: 1, the roll call left out, to the frame before the log's last, whose outputs
-  /// were under way when it ended; real time: every frame).
+  /// were under way when it ended; real time: every frame). An output identical to the one
+  /// before it on its channel (the answer to a republished frame) counts once.
   OutputCheck(const std::vector<LogEvent>& events, const std::vector<std::string>& channels,
               std::int64_t first_frame, std::int64_t last_frame);
 
