@@ -39,8 +39,10 @@ out=$("$controller" --replay "$log" --no-laser-odometry) || rc=$?
 echo "controller, --no-laser-odometry: $out"
 # The pose estimate or the scan count, whichever the status carries first (with perception after
 # the command both differ from frame 2 on).
-[[ $rc == 1 && "$out" =~ first\ divergence:\ UBF_STATUS\ at\ frame\ [0-9]+.*\.(pose_x_m|pose_y_m|pose_theta_rad|scan_matches):\ recorded ]] ||
-  fail "a controller replay without laser odometry should diverge on the pose or scan_matches (exit $rc)"
+first_status='first divergence: UBF_STATUS at frame [0-9]+.*\.(pose_[a-z_]+|scan_matches): recorded'
+[[ $rc == 1 && "$out" =~ $first_status ]] ||
+  fail "a controller replay without laser odometry should diverge on the pose or scan_matches" \
+    "(exit $rc)"
 
 # Real time, recorded with lcm-logger: replays, reporting what it reproduced.
 lcm-logger --lcm-url="udpm://239.255.76.67:7667?ttl=0" --force "$work/rt.lcmlog" >/dev/null 2>&1 &
