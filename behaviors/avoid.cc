@@ -39,6 +39,12 @@ core::ConfigureResult AroundObstacle::DoConfigure(const core::Params& params) no
   if (!ReadNumber(params, "stop_m", 0.0, c.threshold_m, &c.stop_m)) {
     return ConfigureResult::Bad("stop_m: a number in [0, threshold_m] m");
   }
+  if (!ReadNumber(params, "contact_m", 0.0, c.threshold_m, &c.contact_m)) {
+    return ConfigureResult::Bad("contact_m: a number in [0, threshold_m] m");
+  }
+  if (!ReadNumber(params, "reach_s", 0.0, 10.0, &c.reach_s)) {
+    return ConfigureResult::Bad("reach_s: a number in [0, 10] s");
+  }
   if (!ReadNumber(params, "vote_close", 0.0, 100.0, &c.vote_close)) {
     return ConfigureResult::Bad("vote_close: a number in [0, 100]");
   }
@@ -96,16 +102,25 @@ double AroundObstacle::DoTick(const core::State& state, core::Action* action) no
     return 0.0;
   }
   if (!active_) {
-    if (!(gap < config_.threshold_m)) return 0.0;
+    // What is in the way is what the robot reaches: a return on the path counts when it is
+    // closer than the robot's forward speed carries it in reach_s, plus contact_m, and never
+    // further than threshold_m. A goal behavior creeping onto a pose beside a wall (0.08 m/s)
+    // reaches 0.2 m, and the wall beyond the goal is no obstacle to it; at cruising speed
+    // (0.35 m/s and up) the threshold is threshold_m as before (docs/BEHAVIORS.md, "Near a
+    // wall"). Without odometry the speed is unknown: threshold_m.
+    const bool odometry = state.Has(core::DataSource::kOdometry);
+    const double forward = odometry ? std::max(0.0, state.odometry.velocity_m_s) : kInf;
+    const double reach_m = std::min(config_.threshold_m, config_.contact_m + forward * config_.reach_s);
+    if (!(gap < reach_m)) return 0.0;
     // A robot that is not driving forward hits nothing along its projected path: turning in
     // place (a goal behavior aligning its heading, or turning before it drives) only its swing
-    // circle can touch. So it enters its context then only for a return inside the swing
-    // circle plus side_margin_m, or on the path within stop_m; otherwise the goal behavior's
-    // turn stands, and the path ahead is judged once the robot moves along it
-    // (docs/BEHAVIORS.md, "Turning in place near a wall").
-    const bool driving = !state.Has(core::DataSource::kOdometry) ||
-                         state.odometry.velocity_m_s > kMovingVelocityM_S;
-    if (!driving && !(swing_m < config_.side_margin_m) && !(gap < config_.stop_m)) return 0.0;
+    // circle can touch (its corners' 0.40 m; with side_margin_m, the paddle tips' 0.52 m). So it
+    // enters its context then only for a return inside the swing circle plus side_margin_m;
+    // otherwise the goal behavior's turn stands, and the path ahead is judged as soon as the
+    // robot drives along it (the path's corners, wider than the robot, sweep over a wall
+    // beside it while it turns: that is not in the way).
+    const bool driving = !odometry || state.odometry.velocity_m_s > kMovingVelocityM_S;
+    if (!driving && !(swing_m < config_.side_margin_m)) return 0.0;
     active_ = true;
     episode_since_us_ = state.now_us;
     clear_since_valid_ = false;

@@ -11,9 +11,10 @@
 namespace dbhg::behaviors {
 
 /// AroundObstacle / LaserAroundObstacle: votes `vote_close` (4 sonar, 7 laser) from the moment a
-/// return enters the projected path closer than threshold_m (threshold-min; while the robot is
-/// not driving forward, only a return inside the circle its corners sweep plus side_margin_m, or
-/// on the path within stop_m: docs/BEHAVIORS.md, "Turning in place near a wall") until it has moved
+/// return enters the projected path closer than what the robot's measured forward speed covers
+/// in reach_s, plus contact_m, at most threshold_m (threshold-min); while the robot is not
+/// driving forward, only a return inside the circle its corners sweep plus side_margin_m, or on
+/// the path within contact_m (docs/BEHAVIORS.md, "Near a wall") until it has moved
 /// to where nothing is close, 0 otherwise. While the path is obstructed within clear_m it turns
 /// towards the more open side (latched for the episode, so it does not dither) and slows down,
 /// with no forward motion inside stop_m. Once the path is clear it drives on, steering off the
@@ -21,7 +22,8 @@ namespace dbhg::behaviors {
 /// clear_m away or it has driven escape_m; then it votes 0 (paper 4.1). Odometry, when present,
 /// measures the distances (without it the episode ends when the path is clear).
 /// Params: sensor (sonar|laser, required), threshold_m (0.6), clear_m (threshold + 0.25),
-/// escape_min_m (0.25), escape_m (0.6), side_margin_m (0.1), stop_m (0.2), vote_close,
+/// escape_min_m (0.25), escape_m (0.6), side_margin_m (0.1), stop_m (0.2), contact_m (0.08),
+/// reach_s (1.5), vote_close,
 /// max_speed_m_s (0.3), max_rot_rad_s (0.8).
 class AroundObstacle final : public core::Behavior {
  protected:
@@ -38,6 +40,8 @@ class AroundObstacle final : public core::Behavior {
     double escape_min_m = 0.25;
     double side_margin_m = 0.1;
     double stop_m = 0.2;
+    double contact_m = 0.08;
+    double reach_s = 1.5;
     double vote_close = 4.0;
     std::int64_t episode_us = 10'000'000;
     std::int64_t yield_us = 3'000'000;

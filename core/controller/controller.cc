@@ -99,6 +99,7 @@ void Controller::OnSonar(const dbhg::sonar_t& m, std::int64_t receive_us) noexce
 void Controller::SeeSonar() noexcept {
   sonar_pending_ = false;
   if (state_.odometry.stamp_us == core::kNever) return;
+  laser_odometry_.OnSonar(state_.sonar, state_.sonar.stamp_us);
   See(state_.sonar, laser_odometry_.estimate(), &state_.visits);
   UpdateFrontier(state_.sonar.stamp_us);
 }

@@ -35,6 +35,7 @@ double FastAtan2(double y, double x) noexcept {
 void LaserOdometry::Reset() noexcept {
   correction_ = core::Pose2{};
   map_.Clear();
+  walls_.Reset();
   have_odometry_ = false;
   have_keyframe_ = false;
   last_scan_us_ = -1;
@@ -52,6 +53,17 @@ core::Pose2 LaserOdometry::Correct(const core::Pose2& odometry) noexcept {
       correction_ = Compose(correction_, Invert(jump));
       keyframe_odometry_ = Compose(jump, keyframe_odometry_);
       ++odometry_jumps_;
+    }
+  }
+  if (have_odometry_) {
+    // While the laser is quiet the walls' kappa turns the estimate with every step driven,
+    // about the estimate's position (so that the position integrates the corrected heading).
+    const double forward_m = Compose(Invert(odometry_), odometry).x_m;
+    const double turn = walls_.OnOdometry(forward_m);
+    if (turn != 0.0) {
+      core::Pose2 e = Compose(correction_, odometry);
+      e.theta_rad = Wrap(e.theta_rad + turn);
+      correction_ = Compose(e, Invert(odometry));
     }
   }
   odometry_ = odometry;
@@ -196,6 +208,17 @@ bool LaserOdometry::Match(const core::Pose2& guess, core::Pose2* result) noexcep
   return true;
 }
 
+bool LaserOdometry::OnSonar(const core::SonarData& sonar, std::int64_t stamp_us) noexcept {
+  if (!have_odometry_) return false;
+  core::Pose2 e = estimate();
+  const double turn = walls_.OnSonar(sonar, e, stamp_us);
+  if (turn == 0.0) return false;
+  // The estimate turns about its own position: correction' = estimate' * odometry^-1.
+  e.theta_rad = Wrap(e.theta_rad + turn);
+  correction_ = Compose(e, Invert(odometry_));
+  return true;
+}
+
 bool LaserOdometry::OnScan(const core::LaserData& laser, std::int64_t stamp_us) noexcept {
   if (!config_.enabled || !have_odometry_) return false;
   const bool same_geometry = have_keyframe_ && laser.count == key_count_ &&
@@ -211,10 +234,12 @@ bool LaserOdometry::OnScan(const core::LaserData& laser, std::int64_t stamp_us) 
       ScanMatch m;
       if (!map_.anchored()) {
         map_.Insert(laser, estimate);
+        walls_.LearnFromScan(laser, estimate, stamp_us);
       } else if (map_.Match(laser, estimate, &m)) {
         ++map_matches_;
         correction_ = Compose(m.pose, Invert(odometry_));
         map_.Insert(laser, m.pose);
+        walls_.LearnFromScan(laser, m.pose, stamp_us);
       }
     }
     SetKeyframe(laser, stamp_us);
@@ -243,6 +268,7 @@ bool LaserOdometry::OnScan(const core::LaserData& laser, std::int64_t stamp_us) 
       correction_ = Compose(m.pose, Invert(odometry_));
       keyframe_estimate_ = Compose(m.pose, Invert(relative));
       map_.Insert(laser, m.pose);
+      walls_.LearnFromScan(laser, m.pose, stamp_us);
     } else {
       ++map_rejects_;
       // Ground the map has not seen yet (too few points on it): the scan extends the map from

@@ -25,6 +25,7 @@
 #include <cstdint>
 
 #include "core/perception/scan_map.h"
+#include "core/perception/wall_heading.h"
 #include "core/state.h"
 
 namespace dbhg::perception {
@@ -52,12 +53,15 @@ struct LaserOdometryConfig {
   /// found: the estimate does not drift on ground seen before. false: keyframe matching only.
   bool scan_to_map = true;
   ScanMapConfig map;
+  /// The heading kept from the side sonars' walls while the laser is quiet
+  /// (core/perception/wall_heading.h); the directions are learnt from the scans the map accepted.
+  WallHeadingConfig walls;
 };
 
 class LaserOdometry {
  public:
   explicit LaserOdometry(const LaserOdometryConfig& config = {}) noexcept
-      : config_(config), map_(config.map) {}
+      : config_(config), map_(config.map), walls_(config.walls) {}
 
   /// A raw odometry pose arrives: remembers it and returns the corrected pose.
   core::Pose2 Correct(const core::Pose2& odometry) noexcept;
@@ -66,6 +70,11 @@ class LaserOdometry {
   /// odometry pose given to Correct(). Matches it against the keyframe and updates the
   /// correction; returns true when the match was accepted.
   bool OnScan(const core::LaserData& laser, std::int64_t stamp_us) noexcept;
+
+  /// A sonar message arrives, taken at the last odometry pose given to Correct(): while no scan
+  /// matched for a while, a wall it completes along a side may correct the heading
+  /// (WallHeading). Returns true when it did.
+  bool OnSonar(const core::SonarData& sonar, std::int64_t stamp_us) noexcept;
 
   /// Forgets the keyframe and the correction.
   void Reset() noexcept;
@@ -81,6 +90,7 @@ class LaserOdometry {
   std::int64_t map_matches() const noexcept { return map_matches_; }
   std::int64_t map_rejects() const noexcept { return map_rejects_; }
   const ScanMap& map() const noexcept { return map_; }
+  const WallHeading& walls() const noexcept { return walls_; }
   std::int64_t rejects() const noexcept { return rejects_; }
   /// Odometry messages whose jump the estimate did not follow (max_odometry_step_m).
   std::int64_t odometry_jumps() const noexcept { return odometry_jumps_; }
@@ -135,6 +145,8 @@ class LaserOdometry {
   ScanMap map_;
   std::int64_t map_matches_ = 0;
   std::int64_t map_rejects_ = 0;
+
+  WallHeading walls_;
 };
 
 // Rigid transforms written as poses (common/geometry.h).

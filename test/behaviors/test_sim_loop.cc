@@ -204,19 +204,101 @@ TEST_CASE("Deliver: GoToXYT with both avoiders reaches (5.5, -5.5) in the power 
   CHECK(loop.sim().collisions() == 0);
 }
 
-// Goal poses near walls and corners (docs/BEHAVIORS.md, "Turning in place near a wall"): Deliver's
-// hierarchy (GoToXYT under both avoiders) drives to 20 poses of the power world, one after the
-// other, each 0.5 to 1.5 m from the arena's walls or a corner, headings all round (18 deg apart;
-// many face the wall). Each is reached (every condition holds) within 60 s of sim time, with at
-// most 2 changes of the velocity's winner once the robot is within 1 m of the goal (truth).
-// Not yet passing (docs/BEHAVIORS.md, "Turning in place near a wall": corner goals still see-saw
-// and this loop's raw odometry drifts from goal to goal), hence hidden: run it by name.
-TEST_CASE("GoToXYT with Deliver's avoiders reaches poses near walls and corners without see-saw", "[.][sim]") {
-  // (x, y): distance to the nearest wall in [0.5, 1.5] m; the corners' poses 0.5 to 1.1 m from both.
-  const double goals[20][2] = {{6.0, -3.0}, {6.3, -6.3}, {3.0, -6.2}, {-1.0, -6.5}, {-5.5, -6.0},
-                               {-6.3, -5.8}, {-6.0, -1.5}, {-6.5, -0.3}, {-2.0, -6.0}, {0.5, -5.8},
-                               {5.0, -6.4}, {6.5, -4.5}, {5.8, -1.0}, {6.2, 1.5}, {6.4, 3.5},
-                               {6.0, 6.0}, {3.5, 6.3}, {1.0, 5.6}, {5.5, 5.8}, {6.5, 0.0}};
+// The P2AT's footprint in the robot frame, counterclockwise: the body (626 x 505 mm,
+// p2at_reference.yaml) and the gripper's paddles to their tips 0.50 m ahead, 0.13 m either side
+// of the axis (sim_ode/p2at.h: a 0.22 m gap between paddles 2 cm thick).
+constexpr double kFootprint[8][2] = {{-0.313, -0.2525}, {0.313, -0.2525}, {0.313, -0.13}, {0.50, -0.13},
+                                     {0.50, 0.13},      {0.313, 0.13},    {0.313, 0.2525}, {-0.313, 0.2525}};
+
+double PointSegment(double px, double py, double ax, double ay, double bx, double by) {
+  const double dx = bx - ax;
+  const double dy = by - ay;
+  const double len2 = dx * dx + dy * dy;
+  const double t = len2 > 0.0 ? std::clamp(((px - ax) * dx + (py - ay) * dy) / len2, 0.0, 1.0) : 0.0;
+  return std::hypot(px - ax - t * dx, py - ay - t * dy);
+}
+
+double SegmentSegment(const double (&a)[2], const double (&b)[2], const double (&c)[2], const double (&d)[2]) {
+  auto cross = [](const double (&o)[2], const double (&p)[2], const double (&q)[2]) {
+    return (p[0] - o[0]) * (q[1] - o[1]) - (p[1] - o[1]) * (q[0] - o[0]);
+  };
+  if (cross(c, d, a) * cross(c, d, b) < 0.0 && cross(a, b, c) * cross(a, b, d) < 0.0) return 0.0;
+  return std::min({PointSegment(a[0], a[1], c[0], c[1], d[0], d[1]), PointSegment(b[0], b[1], c[0], c[1], d[0], d[1]),
+                   PointSegment(c[0], c[1], a[0], a[1], b[0], b[1]), PointSegment(d[0], d[1], a[0], a[1], b[0], b[1])});
+}
+
+/// The world's static geometry as segments with a half thickness: walls, box faces, cylinders
+/// (a point with the radius).
+struct Obstacle {
+  double a[2];
+  double b[2];
+  double half_m;
+};
+std::vector<Obstacle> Obstacles(const sim::WorldSpec& w) {
+  std::vector<Obstacle> out;
+  for (const auto& wall : w.walls) out.push_back({{wall.from.x, wall.from.y}, {wall.to.x, wall.to.y}, wall.thickness_m / 2});
+  for (const auto& box : w.boxes) {
+    const double c = std::cos(box.yaw_rad);
+    const double s = std::sin(box.yaw_rad);
+    double p[4][2];
+    const double hx[4] = {-1, 1, 1, -1};
+    const double hy[4] = {-1, -1, 1, 1};
+    for (int i = 0; i < 4; ++i) {
+      const double x = hx[i] * box.size_x_m / 2;
+      const double y = hy[i] * box.size_y_m / 2;
+      p[i][0] = box.center.x + c * x - s * y;
+      p[i][1] = box.center.y + s * x + c * y;
+    }
+    for (int i = 0; i < 4; ++i) out.push_back({{p[i][0], p[i][1]}, {p[(i + 1) % 4][0], p[(i + 1) % 4][1]}, 0.0});
+  }
+  for (const auto& cyl : w.cylinders) out.push_back({{cyl.center.x, cyl.center.y}, {cyl.center.x, cyl.center.y}, cyl.radius_m});
+  return out;
+}
+
+/// Distance from the robot's centre at (x, y) to the nearest obstacle surface.
+double CentreClearance(const std::vector<Obstacle>& obstacles, double x, double y) {
+  double best = 1e9;
+  for (const Obstacle& o : obstacles) best = std::min(best, PointSegment(x, y, o.a[0], o.a[1], o.b[0], o.b[1]) - o.half_m);
+  return best;
+}
+
+/// Distance from the footprint at pose (x, y, theta) to the nearest obstacle surface; <= 0 when
+/// the robot would stand inside something.
+double FootprintClearance(const std::vector<Obstacle>& obstacles, double x, double y, double theta) {
+  double p[8][2];
+  for (int i = 0; i < 8; ++i) {
+    p[i][0] = x + std::cos(theta) * kFootprint[i][0] - std::sin(theta) * kFootprint[i][1];
+    p[i][1] = y + std::sin(theta) * kFootprint[i][0] + std::cos(theta) * kFootprint[i][1];
+  }
+  double best = 1e9;
+  for (int i = 0; i < 8; ++i) {
+    for (const Obstacle& o : obstacles) best = std::min(best, SegmentSegment(p[i], p[(i + 1) % 8], o.a, o.b) - o.half_m);
+  }
+  return best;
+}
+
+// Goal poses near walls and corners (docs/BEHAVIORS.md, "Near a wall"): Deliver's hierarchy
+// (GoToXYT under both avoiders) drives to 20 poses of the power world, one after the other, the
+// robot's centre 0.5 to 1.5 m from the nearest wall surface (the corners' within 1.2 m of two),
+// headings all round (18 deg apart; many face a wall). Every pose is feasible: its footprint
+// (body and paddles) clears every wall, box and post by at least 0.1 m, which the test checks
+// from the world file first. Each is reached (every condition holds) within 60 s of sim time,
+// with at most 2 changes of the velocity's winner once the robot is within 1 m of the goal
+// (truth), and without contact.
+TEST_CASE("GoToXYT with Deliver's avoiders reaches poses near walls and corners without see-saw", "[sim]") {
+  const double goals[20][2] = {{6.0, -3.0}, {6.3, -6.3}, {3.0, -6.2}, {-1.0, -6.35}, {-5.5, -6.0},
+                               {-6.3, -5.8}, {-6.0, -1.5}, {-6.3, -0.3}, {-2.0, -6.0}, {0.5, -5.8},
+                               {5.0, -6.4}, {6.35, -4.5}, {5.8, -1.0}, {6.2, 1.5}, {6.4, 3.5},
+                               {6.0, 6.0}, {3.5, 6.3}, {1.0, 5.6}, {5.5, 5.8}, {6.3, 0.0}};
+  const std::vector<Obstacle> obstacles = Obstacles(sim::LoadWorld(kWorlds + "/power.yaml"));
+  for (int k = 0; k < 20; ++k) {
+    const double theta = std::remainder(k * 18.0 * 3.14159265358979 / 180.0, 2 * 3.14159265358979);
+    INFO("goal " << k << " (" << goals[k][0] << ", " << goals[k][1] << ", " << theta << ")");
+    const double centre = CentreClearance(obstacles, goals[k][0], goals[k][1]);
+    CHECK(centre >= 0.5);
+    CHECK(centre <= 1.5);
+    CHECK(FootprintClearance(obstacles, goals[k][0], goals[k][1], theta) >= 0.1);
+  }
   Loop loop(kWorlds + "/power.yaml", 259.2);
   int worst_changes = 0;
   double worst_s = 0.0;

@@ -6,7 +6,8 @@ target_link_libraries(test_core PRIVATE dbhg::core dbhg::json dbhg_catch_main)
 dbhg_target_warnings(test_core)
 catch_discover_tests(test_core TEST_PREFIX "core: " PROPERTIES LABELS core)
 
-add_executable(test_controller controller_test.cc laser_odometry_test.cc scan_map_test.cc)
+add_executable(test_controller controller_test.cc laser_odometry_test.cc scan_map_test.cc
+                               wall_heading_test.cc)
 target_link_libraries(test_controller PRIVATE dbhg::controller dbhg_catch_main)
 dbhg_target_warnings(test_controller)
 catch_discover_tests(test_controller TEST_PREFIX "controller: " PROPERTIES LABELS core)

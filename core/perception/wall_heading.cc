@@ -1,0 +1,294 @@
+#include "core/perception/wall_heading.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/perception/scan_math.h"
+
+namespace dbhg::perception {
+namespace {
+
+using detail::kPi;
+using detail::ValidRange;
+
+constexpr double kBinRad = kPi / WallHeading::kBins;
+
+/// An angle folded to [0, pi): a line's direction.
+double Fold(double a) noexcept {
+  double f = std::fmod(a, kPi);
+  if (f < 0.0) f += kPi;
+  return f;
+}
+/// The difference of two line directions, in (-pi/2, pi/2].
+double LineDifference(double a, double b) noexcept { return std::remainder(a - b, kPi); }
+
+int BinOf(double folded) noexcept {
+  const int b = static_cast<int>(folded / kBinRad);
+  return std::clamp(b, 0, WallHeading::kBins - 1);
+}
+int Ring(int b) noexcept { return (b % WallHeading::kBins + WallHeading::kBins) % WallHeading::kBins; }
+
+}  // namespace
+
+void WallHeading::Reset() noexcept {
+  support_m_.fill(0.0F);
+  weight_.fill(0.0);
+  weighted_rad_.fill(0.0);
+  last_scan_us_ = -1;
+  quiet_ = false;
+  since_wall_m_ = 0.0;
+  since_wall_rad_ = 0.0;
+  sum_ss_ = 0.0;
+  sum_es_ = 0.0;
+  kappa_ = 0.0;
+  ClearSides();
+}
+
+double WallHeading::OnOdometry(double forward_m) noexcept {
+  if (!config_.enabled || !quiet_ || !std::isfinite(forward_m)) return 0.0;
+  since_wall_m_ += forward_m;
+  const double turn = -kappa_ * forward_m;
+  since_wall_rad_ += turn;
+  return turn;
+}
+
+void WallHeading::ClearSides() noexcept {
+  for (Side& s : sides_) {
+    s.count = 0;
+    s.last_us = -1;
+  }
+}
+
+void WallHeading::LearnFromScan(const core::LaserData& l, const core::Pose2& pose,
+                                std::int64_t stamp_us) noexcept {
+  if (!config_.enabled) return;
+  last_scan_us_ = stamp_us;
+  // Straight stretches: for each return i, the chord to the first return j at least kChordM
+  // away, when the return half-way lies within kStraightM of it. Each chord adds its length per
+  // beam to its direction's bin, so that a stretch adds about its own length.
+  constexpr double kChordM = 0.4;
+  constexpr double kMaxChordM = 1.0;
+  constexpr double kStraightM = 0.03;
+  constexpr int kMaxBeams = 40;
+  const int n = std::clamp(l.count, 0, core::LaserData::kCapacity);
+  scan_m_.fill(0.0F);
+  auto point = [&l](int i, double* x, double* y) {
+    const double r = static_cast<double>(l.range_m[static_cast<std::size_t>(i)]);
+    double c = 0.0;
+    double s = 0.0;
+    l.Direction(i, &c, &s);
+    *x = static_cast<double>(l.mount_x_m) + r * c;
+    *y = static_cast<double>(l.mount_y_m) + r * s;
+  };
+  for (int i = 0; i < n; ++i) {
+    if (!ValidRange(l, i)) continue;
+    double xi = 0.0;
+    double yi = 0.0;
+    point(i, &xi, &yi);
+    int j = i + 2;
+    double xj = 0.0;
+    double yj = 0.0;
+    bool found = false;
+    for (; j < n && j - i <= kMaxBeams; ++j) {
+      if (!ValidRange(l, j)) break;  // a gap ends the stretch
+      point(j, &xj, &yj);
+      if (std::hypot(xj - xi, yj - yi) >= kChordM) {
+        found = true;
+        break;
+      }
+    }
+    if (!found) continue;
+    const double dx = xj - xi;
+    const double dy = yj - yi;
+    const double len = std::hypot(dx, dy);
+    if (len > kMaxChordM) continue;  // an edge between two surfaces
+    const int m = (i + j) / 2;
+    if (!ValidRange(l, m)) continue;
+    double xm = 0.0;
+    double ym = 0.0;
+    point(m, &xm, &ym);
+    if (std::abs(dx * (ym - yi) - dy * (xm - xi)) / len > kStraightM) continue;
+    const double dir = Fold(std::atan2(dy, dx) + pose.theta_rad);
+    const int b = BinOf(dir);
+    const double w = len / static_cast<double>(j - i);
+    scan_m_[static_cast<std::size_t>(b)] += static_cast<float>(w);
+    weight_[static_cast<std::size_t>(b)] += w;
+    weighted_rad_[static_cast<std::size_t>(b)] += w * (dir - (b + 0.5) * kBinRad);
+  }
+  for (int b = 0; b < kBins; ++b) {
+    float s = 0.0F;
+    for (int k = -2; k <= 2; ++k) s += scan_m_[static_cast<std::size_t>(Ring(b + k))];
+    support_m_[static_cast<std::size_t>(b)] = std::max(support_m_[static_cast<std::size_t>(b)], s);
+  }
+}
+
+bool WallHeading::NearestKnown(double direction_rad, double max_rad, double* known_rad) const noexcept {
+  const double d = Fold(direction_rad);
+  double best = 2.0 * max_rad;
+  double best_dir = 0.0;
+  int within = 0;  // known directions within 2 max_rad
+  for (int b = 0; b < kBins; ++b) {
+    const float s = support_m_[static_cast<std::size_t>(b)];
+    if (static_cast<double>(s) < config_.min_support_m) continue;
+    bool peak = true;
+    for (int k = -2; k <= 2 && peak; ++k) {
+      if (k == 0) continue;
+      const float o = support_m_[static_cast<std::size_t>(Ring(b + k))];
+      peak = k < 0 ? o < s : o <= s;
+    }
+    if (!peak) continue;
+    // The mean direction over the peak's five bins.
+    double sw = 0.0;
+    double swa = 0.0;
+    const double centre = (b + 0.5) * kBinRad;
+    for (int k = -2; k <= 2; ++k) {
+      const auto r = static_cast<std::size_t>(Ring(b + k));
+      sw += weight_[r];
+      swa += weighted_rad_[r] + weight_[r] * (centre + k * kBinRad);
+    }
+    if (!(sw > 0.0)) continue;
+    const double dir = swa / sw;
+    const double diff = std::abs(LineDifference(d, dir));
+    if (diff < 2.0 * max_rad) ++within;
+    if (diff < best) {
+      best = diff;
+      best_dir = dir;
+    }
+  }
+  if (within != 1 || best > max_rad) return false;
+  *known_rad = Fold(best_dir);
+  return true;
+}
+
+void WallHeading::DropOldest(Side* s, int n) noexcept {
+  n = std::clamp(n, 0, s->count);
+  for (int i = n; i < s->count; ++i) {
+    const auto to = static_cast<std::size_t>(i - n);
+    const auto from = static_cast<std::size_t>(i);
+    s->x[to] = s->x[from];
+    s->y[to] = s->y[from];
+    s->heading[to] = s->heading[from];
+  }
+  s->count -= n;
+}
+
+bool WallHeading::FitWall(const Side& s, double* direction_rad, bool* too_rough) const noexcept {
+  *too_rough = false;
+  if (s.count < 8) return false;
+  const auto last = static_cast<std::size_t>(s.count - 1);
+  if (std::hypot(s.x[last] - s.x[0], s.y[last] - s.y[0]) < config_.min_span_m) return false;
+  double mx = 0.0;
+  double my = 0.0;
+  for (int i = 0; i < s.count; ++i) {
+    mx += s.x[static_cast<std::size_t>(i)];
+    my += s.y[static_cast<std::size_t>(i)];
+  }
+  mx /= s.count;
+  my /= s.count;
+  double sxx = 0.0;
+  double syy = 0.0;
+  double sxy = 0.0;
+  for (int i = 0; i < s.count; ++i) {
+    const double dx = s.x[static_cast<std::size_t>(i)] - mx;
+    const double dy = s.y[static_cast<std::size_t>(i)] - my;
+    sxx += dx * dx;
+    syy += dy * dy;
+    sxy += dx * dy;
+  }
+  sxx /= s.count;
+  syy /= s.count;
+  sxy /= s.count;
+  const double half = 0.5 * (sxx - syy);
+  const double least = 0.5 * (sxx + syy) - std::sqrt(half * half + sxy * sxy);
+  if (std::sqrt(std::max(0.0, least)) > config_.max_rms_m) {
+    *too_rough = true;
+    return false;
+  }
+  *direction_rad = Fold(0.5 * std::atan2(2.0 * sxy, sxx - syy));
+  return true;
+}
+
+double WallHeading::OnSonar(const core::SonarData& sonar, const core::Pose2& estimate,
+                            std::int64_t stamp_us) noexcept {
+  if (!config_.enabled) return 0.0;
+  if (last_scan_us_ < 0 || stamp_us - last_scan_us_ < config_.laser_quiet_us) {
+    ClearSides();  // the laser keeps the heading; walls start when it is quiet
+    quiet_ = false;
+    return 0.0;
+  }
+  if (!quiet_) {
+    // The laser has just gone quiet: the estimate is as the last scan left it, the reference
+    // the first wall's error is measured from.
+    quiet_ = true;
+    since_wall_m_ = 0.0;
+    since_wall_rad_ = 0.0;
+  }
+  const double c = std::cos(estimate.theta_rad);
+  const double sn = std::sin(estimate.theta_rad);
+  const int n = std::clamp(sonar.count, 0, core::SonarData::kCapacity);
+  int slot = 0;
+  for (int i = 0; i < n && slot < kMaxSides; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double yaw = static_cast<double>(sonar.yaw_rad[k]);
+    if (std::abs(std::abs(yaw) - 0.5 * kPi) > 10.0 * kPi / 180.0) continue;
+    Side& s = sides_[static_cast<std::size_t>(slot++)];
+    if (s.sonar != i) {
+      s.sonar = i;
+      s.count = 0;
+    }
+    const double r = static_cast<double>(sonar.range_m[k]);
+    const bool echo = std::isfinite(r) && r >= config_.min_range_m && r <= config_.max_range_m &&
+                      r < static_cast<double>(sonar.max_range_m) - 1e-3;
+    if (!echo || (s.last_us >= 0 && stamp_us - s.last_us > config_.max_gap_us)) s.count = 0;
+    s.last_us = stamp_us;
+    if (!echo) continue;
+    const double lx = static_cast<double>(sonar.x_m[k]) + r * std::cos(yaw);
+    const double ly = static_cast<double>(sonar.y_m[k]) + r * std::sin(yaw);
+    if (s.count == kMaxPoints) DropOldest(&s, 1);
+    const auto at = static_cast<std::size_t>(s.count++);
+    s.x[at] = estimate.x_m + c * lx - sn * ly;
+    s.y[at] = estimate.y_m + sn * lx + c * ly;
+    s.heading[at] = estimate.theta_rad;
+    // One wall is collected along a straight drive: older echoes from before a turn go.
+    int turned = 0;
+    while (turned < s.count - 1 &&
+           std::abs(detail::Wrap(s.heading[at] - s.heading[static_cast<std::size_t>(turned)])) >
+               config_.max_turn_rad) {
+      ++turned;
+    }
+    DropOldest(&s, turned);
+    double dir = 0.0;
+    bool rough = false;
+    if (!FitWall(s, &dir, &rough)) {
+      if (rough) DropOldest(&s, s.count / 2);  // a corner or clutter: slide past it
+      continue;
+    }
+    s.count = 0;
+    if (std::abs(LineDifference(dir, estimate.theta_rad)) > config_.max_wall_angle_rad) continue;
+    double known = 0.0;
+    if (!NearestKnown(dir, config_.max_error_rad, &known)) {
+      ++refused_;
+      continue;
+    }
+    const double error = LineDifference(dir, known);
+    // The odometry's own error since the last wall (the estimate was right there): what was
+    // found plus what kappa already took out. It enters kappa unless kappa cannot explain it.
+    const double raw = error - since_wall_rad_;
+    if (std::abs(raw - kappa_ * since_wall_m_) <= config_.max_residual_rad) {
+      sum_ss_ += since_wall_m_ * since_wall_m_;
+      sum_es_ += raw * since_wall_m_;
+      kappa_ = std::clamp(sum_es_ / (sum_ss_ + config_.kappa_prior_m2), -config_.max_kappa_rad_m,
+                          config_.max_kappa_rad_m);
+    }
+    since_wall_m_ = 0.0;
+    since_wall_rad_ = 0.0;
+    const double correction = -error;
+    ++corrections_;
+    corrected_rad_ += std::abs(correction);
+    ClearSides();  // their echoes were placed with the heading about to change
+    return correction;
+  }
+  return 0.0;
+}
+
+}  // namespace dbhg::perception

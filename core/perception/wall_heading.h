@@ -1,0 +1,135 @@
+#pragma once
+
+// WallHeading: keeps the pose estimate's heading while the laser is off, from the walls the side
+// sonars run along. A P2AT's tyres differ in radius by a fraction of a percent, so its odometry
+// turns by a constant rate per metre driven (docs/MISSIONS.md: 0.3 deg/m in a typical run); with
+// the laser on, scan matching takes that out, with the laser off nothing did, and a 15 m sonar
+// leg ended half a metre off. Buildings are made of a few wall directions, and the laser saw
+// them: while scans match, every straight stretch of a scan adds its length to a histogram of
+// directions (1 deg bins, modulo 180 deg). A direction that one scan saw over at least
+// `min_support_m` is a *known direction*. With the laser quiet, each side sonar (a transducer
+// looking 80 to 100 deg off the heading) collects its echoes, placed in the estimate's frame, while
+// the robot drives; once they span `min_span_m` and lie on a line (RMS residual under
+// `max_rms_m`), the line is a wall seen along its length. Its direction differs from the known
+// direction nearest it only by the estimate's heading error (the wall does not turn, the
+// estimate did): an error up to `max_error_rad`, with no second known direction within twice
+// that, is taken out, turning the estimate about its own position.
+//
+// The walls also measure the drift's rate. Between two walls the odometry's heading error grows
+// by kappa times the signed distance driven (kappa = (e_r - e_l) / track, the tyres' radius
+// errors; fitted on the power world's trials, this explains the heading error to about 0.8 deg
+// over the first 80 s, docs/MISSIONS.md), so each wall adds (distance since the last wall, error
+// found) to a least-squares estimate of kappa with a prior towards 0 (`kappa_prior_m2`), and while
+// the laser is quiet every odometry step turns the estimate by -kappa times its length: the
+// heading holds between walls too, and so does the position that integrates it. An error that
+// kappa does not explain (more than `max_residual_rad`: a collision, a wheel slipping against an
+// obstacle) is corrected but does not enter the estimate of kappa.
+//
+// Nothing here knows a world: the directions are the laser's, and a wall the laser never saw
+// counts when it is parallel to one it saw, as walls of one building are. A sonar line whose
+// direction is no known one (a diagonal board, an object) changes nothing. Fixed memory, no
+// allocation; a scan costs one atan2 per straight stretch of four beams, a sonar message a line
+// fit over at most kMaxPoints echoes per side transducer.
+
+#include <array>
+#include <cstdint>
+
+#include "core/state.h"
+
+namespace dbhg::perception {
+
+struct WallHeadingConfig {
+  bool enabled = true;
+  double min_support_m = 1.5;   ///< straight length one scan saw for a direction to be known
+  double min_span_m = 1.2;      ///< length of a sonar wall
+  double max_rms_m = 0.025;     ///< its echoes' RMS distance from their line
+  double min_range_m = 0.2;     ///< side-sonar echoes used
+  double max_range_m = 2.5;
+  double max_turn_rad = 0.15;   ///< heading change of the robot while one wall is collected
+  double max_wall_angle_rad = 0.17;  ///< wall direction off the robot's heading (sonar cone)
+  /// Largest heading error a wall may correct (14 deg: before the first wall has measured kappa,
+  /// 15 m of driving at 0.015 rad/m is 13 deg); a second known direction within twice this
+  /// makes the wall ambiguous.
+  double max_error_rad = 0.25;
+  /// Prior of the kappa estimate, in m^2 of signed distance: (sigma_wall / sigma_kappa)^2
+  /// with a wall's heading good to about 0.007 rad and kappa's spread about 0.01 rad/m.
+  double kappa_prior_m2 = 0.5;
+  double max_residual_rad = 0.05;  ///< a wall's error that kappa leaves unexplained, for kappa
+  double max_kappa_rad_m = 0.05;   ///< kappa is kept within +-this (3 deg per metre)
+  /// Sonar walls correct only when no scan matched for this long (the laser off or failing).
+  std::int64_t laser_quiet_us = 1'000'000;
+  std::int64_t max_gap_us = 500'000;  ///< a transducer silent this long starts a new wall
+};
+
+class WallHeading {
+ public:
+  static constexpr int kBins = 180;      ///< 1 deg, modulo 180 deg
+  static constexpr int kMaxPoints = 64;  ///< echoes per side transducer
+  static constexpr int kMaxSides = 4;    ///< side transducers followed
+
+  explicit WallHeading(const WallHeadingConfig& config = {}) noexcept : config_(config) {}
+
+  /// A scan that matched (or started the map), taken at `pose`: its straight stretches add to
+  /// the direction histogram.
+  void LearnFromScan(const core::LaserData& laser, const core::Pose2& pose,
+                     std::int64_t stamp_us) noexcept;
+
+  /// The odometry moved `forward_m` (signed, along its heading). Returns the heading change to
+  /// apply to the estimate for it (-kappa x forward_m while the laser is quiet, else 0).
+  double OnOdometry(double forward_m) noexcept;
+
+  /// A sonar message taken at `estimate`. Returns the heading correction to apply (rad, to be
+  /// added to the estimate's heading), 0 when none.
+  double OnSonar(const core::SonarData& sonar, const core::Pose2& estimate,
+                 std::int64_t stamp_us) noexcept;
+
+  /// The known direction nearest `direction_rad` (modulo pi) within `max_rad`, and whether it
+  /// stands alone (no second known one within 2 max_rad). False when none.
+  bool NearestKnown(double direction_rad, double max_rad, double* known_rad) const noexcept;
+
+  /// Forgets the histogram and the walls being collected.
+  void Reset() noexcept;
+
+  const WallHeadingConfig& config() const noexcept { return config_; }
+  /// Sonar walls that corrected the heading, and the ones refused (no known direction).
+  std::int64_t corrections() const noexcept { return corrections_; }
+  std::int64_t refused() const noexcept { return refused_; }
+  /// Sum of |correction| applied by walls, rad.
+  double corrected_rad() const noexcept { return corrected_rad_; }
+  /// The odometry's heading drift per metre driven, as the walls measured it (rad/m).
+  double kappa() const noexcept { return kappa_; }
+
+ private:
+  struct Side {
+    int sonar = -1;  ///< transducer index this slot follows
+    int count = 0;
+    std::int64_t last_us = -1;
+    std::array<double, kMaxPoints> x{};
+    std::array<double, kMaxPoints> y{};
+    std::array<double, kMaxPoints> heading{};
+  };
+  void ClearSides() noexcept;
+  /// Fits a line to the side's echoes: true with its direction when they span min_span_m and
+  /// lie on it.
+  bool FitWall(const Side& s, double* direction_rad, bool* too_rough) const noexcept;
+  static void DropOldest(Side* s, int n) noexcept;
+
+  WallHeadingConfig config_;
+  std::array<float, kBins> support_m_{};      ///< longest straight length one scan saw
+  std::array<double, kBins> weight_{};        ///< sums over every scan, for the mean direction
+  std::array<double, kBins> weighted_rad_{};  ///< sum of weight x (direction - bin centre)
+  std::array<float, kBins> scan_m_{};         ///< one scan's lengths (scratch)
+  std::int64_t last_scan_us_ = -1;
+  std::array<Side, kMaxSides> sides_{};
+  bool quiet_ = false;          ///< the laser quiet at the last sonar message
+  double since_wall_m_ = 0.0;   ///< signed distance since the last wall (or since quiet)
+  double since_wall_rad_ = 0.0; ///< kappa's turns applied since then
+  double sum_ss_ = 0.0;         ///< kappa's least squares: sum of distance^2
+  double sum_es_ = 0.0;         ///< and of error x distance
+  double kappa_ = 0.0;
+  std::int64_t corrections_ = 0;
+  std::int64_t refused_ = 0;
+  double corrected_rad_ = 0.0;
+};
+
+}  // namespace dbhg::perception
