@@ -58,8 +58,8 @@ core::Pose2 LaserOdometry::Correct(const core::Pose2& odometry) noexcept {
   if (have_odometry_) {
     // While the laser is quiet the walls' kappa turns the estimate with every step driven,
     // about the estimate's position (so that the position integrates the corrected heading).
-    const double forward_m = Compose(Invert(odometry_), odometry).x_m;
-    const double turn = walls_.OnOdometry(forward_m);
+    const core::Pose2 step = Compose(Invert(odometry_), odometry);
+    const double turn = walls_.OnOdometry(step.x_m, step.theta_rad);
     if (turn != 0.0) {
       core::Pose2 e = Compose(correction_, odometry);
       e.theta_rad = Wrap(e.theta_rad + turn);

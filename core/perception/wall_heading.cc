@@ -36,19 +36,23 @@ void WallHeading::Reset() noexcept {
   weighted_rad_.fill(0.0);
   last_scan_us_ = -1;
   quiet_ = false;
-  since_wall_m_ = 0.0;
-  since_wall_rad_ = 0.0;
+  segment_m_ = 0.0;
+  segment_rad_ = 0.0;
+  driven_m_ = 0.0;
+  turned_rad_ = 0.0;
   sum_ss_ = 0.0;
   sum_es_ = 0.0;
   kappa_ = 0.0;
   ClearSides();
 }
 
-double WallHeading::OnOdometry(double forward_m) noexcept {
-  if (!config_.enabled || !quiet_ || !std::isfinite(forward_m)) return 0.0;
-  since_wall_m_ += forward_m;
+double WallHeading::OnOdometry(double forward_m, double turn_rad) noexcept {
+  if (!config_.enabled || !quiet_ || !std::isfinite(forward_m) || !std::isfinite(turn_rad)) return 0.0;
+  segment_m_ += forward_m;
+  driven_m_ += std::abs(forward_m);
+  turned_rad_ += std::abs(turn_rad);
   const double turn = -kappa_ * forward_m;
-  since_wall_rad_ += turn;
+  segment_rad_ += turn;
   return turn;
 }
 
@@ -220,8 +224,10 @@ double WallHeading::OnSonar(const core::SonarData& sonar, const core::Pose2& est
     // The laser has just gone quiet: the estimate is as the last scan left it, the reference
     // the first wall's error is measured from.
     quiet_ = true;
-    since_wall_m_ = 0.0;
-    since_wall_rad_ = 0.0;
+    segment_m_ = 0.0;
+    segment_rad_ = 0.0;
+    driven_m_ = 0.0;
+    turned_rad_ = 0.0;
   }
   const double c = std::cos(estimate.theta_rad);
   const double sn = std::sin(estimate.theta_rad);
@@ -271,18 +277,29 @@ double WallHeading::OnSonar(const core::SonarData& sonar, const core::Pose2& est
       continue;
     }
     const double error = LineDifference(dir, known);
-    // The odometry's own error since the last wall (the estimate was right there): what was
-    // found plus what kappa already took out. It enters kappa unless kappa cannot explain it.
-    const double raw = error - since_wall_rad_;
-    if (std::abs(raw - kappa_ * since_wall_m_) <= config_.max_residual_rad) {
-      sum_ss_ += since_wall_m_ * since_wall_m_;
-      sum_es_ += raw * since_wall_m_;
+    const double plausible = config_.plausible_rad + config_.plausible_rad_m * driven_m_ +
+                             config_.plausible_rad_rad * turned_rad_;
+    if (std::abs(error) > plausible) {
+      ++refused_;
+      continue;
+    }
+    driven_m_ = 0.0;
+    turned_rad_ = 0.0;
+    // The odometry's own error since the segment began (the estimate right there): what was
+    // found less every turn applied since. It enters kappa unless kappa cannot explain it; then
+    // a new segment begins here.
+    const double raw = error - segment_rad_;
+    const double correction = -config_.gain * error;
+    if (std::abs(raw - kappa_ * segment_m_) <= config_.max_residual_rad) {
+      sum_ss_ += segment_m_ * segment_m_;
+      sum_es_ += raw * segment_m_;
       kappa_ = std::clamp(sum_es_ / (sum_ss_ + config_.kappa_prior_m2), -config_.max_kappa_rad_m,
                           config_.max_kappa_rad_m);
+      segment_rad_ += correction;
+    } else {
+      segment_m_ = 0.0;
+      segment_rad_ = 0.0;
     }
-    since_wall_m_ = 0.0;
-    since_wall_rad_ = 0.0;
-    const double correction = -error;
     ++corrections_;
     corrected_rad_ += std::abs(correction);
     ClearSides();  // their echoes were placed with the heading about to change

@@ -15,15 +15,17 @@
 // estimate did): an error up to `max_error_rad`, with no second known direction within twice
 // that, is taken out, turning the estimate about its own position.
 //
-// The walls also measure the drift's rate. Between two walls the odometry's heading error grows
-// by kappa times the signed distance driven (kappa = (e_r - e_l) / track, the tyres' radius
-// errors; fitted on the power world's trials, this explains the heading error to about 0.8 deg
-// over the first 80 s, docs/MISSIONS.md), so each wall adds (distance since the last wall, error
-// found) to a least-squares estimate of kappa with a prior towards 0 (`kappa_prior_m2`), and while
-// the laser is quiet every odometry step turns the estimate by -kappa times its length: the
-// heading holds between walls too, and so does the position that integrates it. An error that
-// kappa does not explain (more than `max_residual_rad`: a collision, a wheel slipping against an
-// obstacle) is corrected but does not enter the estimate of kappa.
+// The walls also measure the drift's rate. The odometry's heading error grows by kappa times the
+// signed distance driven (kappa = (e_r - e_l) / track, the tyres' radius errors; fitted on the
+// power world's trials, this explains the heading error to about 0.8 deg over the first 80 s,
+// docs/MISSIONS.md). From the moment the laser goes quiet (the estimate right then), each wall
+// gives the odometry's own error (what it found, less every turn applied since) against the
+// signed distance driven since: a least-squares estimate of kappa with a prior towards 0
+// (`kappa_prior_m2`); and while the laser is quiet every odometry step turns the estimate by
+// -kappa times its length, so that the heading holds between walls too, and so does the
+// position that integrates it. A wall whose error kappa does not explain (more than
+// `max_residual_rad`: a collision, a wheel slipping against an obstacle) is corrected, does not
+// enter kappa, and starts the count again from itself.
 //
 // Nothing here knows a world: the directions are the laser's, and a wall the laser never saw
 // counts when it is parallel to one it saw, as walls of one building are. A sonar line whose
@@ -41,10 +43,10 @@ namespace dbhg::perception {
 struct WallHeadingConfig {
   bool enabled = true;
   double min_support_m = 1.5;   ///< straight length one scan saw for a direction to be known
-  double min_span_m = 1.2;      ///< length of a sonar wall
+  double min_span_m = 1.0;      ///< length of a sonar wall
   double max_rms_m = 0.025;     ///< its echoes' RMS distance from their line
   double min_range_m = 0.2;     ///< side-sonar echoes used
-  double max_range_m = 2.5;
+  double max_range_m = 4.2;
   double max_turn_rad = 0.15;   ///< heading change of the robot while one wall is collected
   double max_wall_angle_rad = 0.17;  ///< wall direction off the robot's heading (sonar cone)
   /// Largest heading error a wall may correct (14 deg: before the first wall has measured kappa,
@@ -52,8 +54,15 @@ struct WallHeadingConfig {
   /// makes the wall ambiguous.
   double max_error_rad = 0.25;
   /// Prior of the kappa estimate, in m^2 of signed distance: (sigma_wall / sigma_kappa)^2
-  /// with a wall's heading good to about 0.007 rad and kappa's spread about 0.01 rad/m.
-  double kappa_prior_m2 = 0.5;
+  /// with a wall's heading good to about 0.015 rad and kappa's spread about 0.008 rad/m.
+  double kappa_prior_m2 = 3.5;
+  double gain = 0.7;               ///< fraction of a wall's error taken out
+  /// A wall's error must be one the odometry could have made since the last wall: at most
+  /// plausible_rad plus plausible_rad_m per metre driven and plausible_rad_rad per radian
+  /// turned (a cone's edge on a box corner can look like a wall a few degrees off).
+  double plausible_rad = 0.035;
+  double plausible_rad_m = 0.03;
+  double plausible_rad_rad = 0.03;
   double max_residual_rad = 0.05;  ///< a wall's error that kappa leaves unexplained, for kappa
   double max_kappa_rad_m = 0.05;   ///< kappa is kept within +-this (3 deg per metre)
   /// Sonar walls correct only when no scan matched for this long (the laser off or failing).
@@ -74,9 +83,10 @@ class WallHeading {
   void LearnFromScan(const core::LaserData& laser, const core::Pose2& pose,
                      std::int64_t stamp_us) noexcept;
 
-  /// The odometry moved `forward_m` (signed, along its heading). Returns the heading change to
+  /// The odometry moved `forward_m` (signed, along its heading) and turned `turn_rad`. Returns
+  /// the heading change to
   /// apply to the estimate for it (-kappa x forward_m while the laser is quiet, else 0).
-  double OnOdometry(double forward_m) noexcept;
+  double OnOdometry(double forward_m, double turn_rad) noexcept;
 
   /// A sonar message taken at `estimate`. Returns the heading correction to apply (rad, to be
   /// added to the estimate's heading), 0 when none.
@@ -122,8 +132,12 @@ class WallHeading {
   std::int64_t last_scan_us_ = -1;
   std::array<Side, kMaxSides> sides_{};
   bool quiet_ = false;          ///< the laser quiet at the last sonar message
-  double since_wall_m_ = 0.0;   ///< signed distance since the last wall (or since quiet)
-  double since_wall_rad_ = 0.0; ///< kappa's turns applied since then
+  // The segment: from the laser going quiet (or from a wall kappa could not explain) on, the
+  // signed distance driven and the turns applied (walls' and kappa's).
+  double segment_m_ = 0.0;
+  double segment_rad_ = 0.0;
+  double driven_m_ = 0.0;     ///< distance driven since the last wall (or since quiet)
+  double turned_rad_ = 0.0;   ///< turned since then
   double sum_ss_ = 0.0;         ///< kappa's least squares: sum of distance^2
   double sum_es_ = 0.0;         ///< and of error x distance
   double kappa_ = 0.0;
