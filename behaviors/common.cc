@@ -158,4 +158,17 @@ const char* ReadSpeedLimits(const core::Params& params, SpeedLimits* limits) noe
   return nullptr;
 }
 
+const char* ApplyLead(const core::Params& params, double* x, double* y) noexcept {
+  double lead = 0.0;
+  if (!ReadNumber(params, "lead_m", 0.0, 1.0, &lead)) return "lead_m: a number in [0, 1] m";
+  if (lead == 0.0) return nullptr;
+  double theta = 0.0;
+  if (!ReadRequired(params, "theta", -100.0, 100.0, &theta)) {
+    return "lead_m needs theta: the heading at which the point lead_m ahead reaches (x, y)";
+  }
+  *x -= lead * std::cos(theta);
+  *y -= lead * std::sin(theta);
+  return nullptr;
+}
+
 }  // namespace dbhg::behaviors

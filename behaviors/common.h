@@ -172,6 +172,14 @@ inline bool ReadRequired(const core::Params& params, std::string_view name, doub
   return params.Find(name) != nullptr && ReadNumber(params, name, lo, hi, value);
 }
 
+/// A goal's `lead_m` (default 0, at most 1 m): the goal (x, y) is where the point lead_m ahead of
+/// the centre must end (the object a Deliver carries in the gripper, about 0.42 m ahead), at the
+/// goal heading `theta`; the centre's goal is then (x, y) - lead_m (cos theta, sin theta). Moves
+/// *x, *y so; nullptr, or why the parameters are bad (lead_m out of range, or without theta).
+/// GoToXYT, VFH and the desired-x/y-location conditions read it alike, so that they agree on
+/// where the robot's centre has to be (docs/BEHAVIORS.md, "Placing what it carries").
+const char* ApplyLead(const core::Params& params, double* x, double* y) noexcept;
+
 /// Reads `sensor: sonar|laser`. false when absent or another value.
 bool ReadSensor(const core::Params& params, RangeSensor* sensor) noexcept;
 

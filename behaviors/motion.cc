@@ -111,6 +111,9 @@ core::ConfigureResult GoToXYT::DoConfigure(const core::Params& params) noexcept 
   if (!ReadNumber(params, "tolerance_rad", 0.005, 3.14, &tolerance_rad_)) {
     return core::ConfigureResult::Bad("tolerance_rad: a number in [0.005, 3.14] rad");
   }
+  if (const char* why = ApplyLead(params, &config_.x_m, &config_.y_m)) {
+    return core::ConfigureResult::Bad(why);
+  }
   return core::ConfigureResult::Ok();
 }
 

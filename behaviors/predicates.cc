@@ -186,7 +186,8 @@ const char* ConfigureX(const Params& p, GoalArgs* a) noexcept {
   if (!ReadNumber(p, "tolerance_m", 0.01, 5.0, &a->tolerance)) {
     return "tolerance_m: a number in [0.01, 5] m";
   }
-  return nullptr;
+  double unused = 0.0;
+  return ApplyLead(p, &a->goal, &unused);
 }
 const char* ConfigureY(const Params& p, GoalArgs* a) noexcept {
   a->tolerance = kDefaultXyToleranceM;
@@ -194,7 +195,8 @@ const char* ConfigureY(const Params& p, GoalArgs* a) noexcept {
   if (!ReadNumber(p, "tolerance_m", 0.01, 5.0, &a->tolerance)) {
     return "tolerance_m: a number in [0.01, 5] m";
   }
-  return nullptr;
+  double unused = 0.0;
+  return ApplyLead(p, &unused, &a->goal);
 }
 const char* ConfigureTheta(const Params& p, GoalArgs* a) noexcept {
   a->tolerance = kDefaultThetaToleranceRad;

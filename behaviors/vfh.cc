@@ -68,6 +68,7 @@ core::ConfigureResult Vfh::DoConfigure(const core::Params& params) noexcept {
   }
   if (!ReadNumber(params, "vote", 0.0, 100.0, &c.vote)) return ConfigureResult::Bad("vote: a number in [0, 100]");
   if (const char* why = ReadSpeedLimits(params, &c.limits)) return ConfigureResult::Bad(why);
+  if (const char* why = ApplyLead(params, &c.x_m, &c.y_m)) return ConfigureResult::Bad(why);
   c.window_cells = static_cast<int>(window) | 1;
   c.smoothing_l = static_cast<int>(l);
   c.s_max = static_cast<int>(s_max);

@@ -130,6 +130,21 @@ TEST_CASE("GoToXYT ends at its pose when turning in place moves the estimate", "
   CHECK(FinishedStarts(0.35, 0.06) == 36);
 }
 
+TEST_CASE("GoToXYT with lead_m brings the point ahead to the goal; lead_m needs theta", "[motion]") {
+  GoToXYT b;
+  REQUIRE(b.Configure(P({{"x", 5.5}, {"y", -5.5}, {"theta", M_PI / 2}, {"lead_m", 0.4}})).ok());
+  // The centre's goal is 0.4 m before (5.5, -5.5) along theta: (5.5, -5.9). There it stops.
+  TickResult r = TickOnce(&b, At(5.5, -5.9, M_PI / 2));
+  CHECK(r.action.velocity_m_s() == 0.0);
+  CHECK(r.action.rotation_velocity_rad_s() == 0.0);
+  // At (5.5, -5.5) itself the centre is 0.4 m past its goal: it drives (backwards, facing it).
+  r = TickOnce(&b, At(5.5, -5.5, M_PI / 2));
+  CHECK(!(r.action.velocity_m_s() == 0.0 && r.action.rotation_velocity_rad_s() == 0.0));
+  GoToXYT bad;
+  CHECK(bad.Configure(P({{"x", 1.0}, {"y", 1.0}, {"theta", 0.0}, {"lead_m", 2.0}})).status ==
+        core::ConfigureStatus::kBadParameter);
+}
+
 TEST_CASE("TurnToHeading turns the shorter way and leaves its context at the heading", "[motion]") {
   TurnToHeading b;
   REQUIRE(b.Configure(P({{"theta", 3.0}})).ok());

@@ -112,6 +112,14 @@ TEST_CASE("desired-x-location and desired-y-location compare odometry with the O
   CHECK(Check("desired-x-location", P({{"y", 1.0}})) != nullptr);
   CHECK(Check("desired-x-location", goal) == nullptr);
   CHECK(Eval("desired-x-location", s, P({{"y", 1.0}})) == ConditionValue::kUnknown);
+  // lead_m: the goal is for the point lead_m ahead at heading theta; the centre's goal is behind it.
+  const core::Params lead = P({{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}, {"lead_m", 0.42}});
+  s.odometry.pose = {5.08, -5.5, 0.0};
+  CHECK(Eval("desired-x-location", s, lead) == ConditionValue::kTrue);
+  CHECK(Eval("desired-y-location", s, lead) == ConditionValue::kTrue);
+  s.odometry.pose.x_m = 5.5;
+  CHECK(Eval("desired-x-location", s, lead) == ConditionValue::kFalse);
+  CHECK(Check("desired-x-location", P({{"x", 5.5}, {"lead_m", 0.42}})) != nullptr);  // no theta
 }
 
 TEST_CASE("target-visible matches the OP's colour", "[predicates]") {

@@ -204,6 +204,28 @@ TEST_CASE("Deliver: GoToXYT with both avoiders reaches (5.5, -5.5) in the power 
   CHECK(loop.sim().collisions() == 0);
 }
 
+// Placing what it carries (docs/BEHAVIORS.md): Deliver's GOTO_XYT with lead_m 0.42 (where the
+// gripper holds a target) ends with that point, not the centre, at (5.5, -5.5) facing theta 0.
+// The conditions read lead_m too, so the OP completes there. Without lead_m the point ends 0.42 m
+// east of the goal, outside this check.
+TEST_CASE("Deliver with lead_m puts the point ahead of the robot at the goal", "[sim]") {
+  Loop loop(kWorlds + "/power.yaml");
+  const std::vector<std::pair<const char*, double>> goal = {
+      {"x", 5.5}, {"y", -5.5}, {"theta", 0.0}, {"lead_m", 0.42}};
+  std::vector<NodeSpec> n = Deliver();
+  n[3].numbers = goal;
+  loop.Dispatch(1, n, {{"desired-x-location", goal}, {"desired-y-location", goal}, {"desired-theta", goal}});
+  const double t = loop.RunUntilAll(120.0);
+  const sim::Pose2 p = loop.sim().truth_pose();
+  const double ahead_x = p.x_m + 0.42 * std::cos(p.theta_rad);
+  const double ahead_y = p.y_m + 0.42 * std::sin(p.theta_rad);
+  std::printf("deliver with lead: done at %.1f s, the point ahead %.3f m from the goal, centre %.3f m\n", t,
+              std::hypot(ahead_x - 5.5, ahead_y + 5.5), TruthError(loop.sim(), 5.5, -5.5));
+  CHECK(t > 0.0);
+  CHECK(std::hypot(ahead_x - 5.5, ahead_y + 5.5) < 0.3);
+  CHECK(loop.sim().collisions() == 0);
+}
+
 // The P2AT's footprint in the robot frame, counterclockwise: the body (626 x 505 mm,
 // p2at_reference.yaml) and the gripper's paddles to their tips 0.50 m ahead, 0.13 m either side
 // of the axis (sim_ode/p2at.h: a 0.22 m gap between paddles 2 cm thick).

@@ -12,7 +12,9 @@ ops:
   - name: Deliver
     tasks:
       - {goal: AVOID_OBSTACLE_TARGET, seq: 1, rank: 2, maintain: true}
-      - {goal: GOTO_XYT, seq: 1, rank: 1, params: {x: 5.5, y: -5.5, theta: 0.0}}
+      # lead_m: the target in the gripper (0.33 to 0.5 m ahead of the centre) is what has to reach
+      # the area's centre, not the robot's centre (docs/BEHAVIORS.md, "Placing what it carries").
+      - {goal: GOTO_XYT, seq: 1, rank: 1, params: {x: 5.5, y: -5.5, theta: 0.0, lead_m: 0.42}}
   - name: Drop
     state: [carrying]       # Drop follows the grab and the delivery
     tasks:
