@@ -17,6 +17,8 @@
 
 #include "behaviors/registry.h"
 #include "test/behaviors/controller_loop.h"
+#include "dbhg/device_cmd_t.hpp"
+#include "dbhg/device_t.hpp"
 #include "dbhg/truth_t.hpp"
 #include "sim_ode/simulator.h"
 #include "sim_ode/world.h"
@@ -51,8 +53,9 @@ sim::WorldSpec WithCapacity(sim::WorldSpec w, double capacity_wh) {
 class Loop {
  public:
   explicit Loop(const std::string& world, double capacity_wh = 0.0)
-      : sim_(WithCapacity(sim::LoadWorld(world), capacity_wh), sim::SimOptions{}),
-        registry_(std::make_unique<core::Registry>()) {
+      : Loop(WithCapacity(sim::LoadWorld(world), capacity_wh)) {}
+  explicit Loop(const sim::WorldSpec& world)
+      : sim_(world, sim::SimOptions{}), registry_(std::make_unique<core::Registry>()) {
     REQUIRE(RegisterAll(registry_.get()));
     loop_ = std::make_unique<ControllerLoop>(registry_.get());
   }
@@ -146,6 +149,7 @@ class Loop {
   }
 
   sim::Simulator& sim() { return sim_; }
+  const controller::Controller& controller() const { return loop_->controller(); }
   int switches() const { return switches_; }
   /// The node that won the velocity at the last step (-1: none).
   int winner() const { return last_winner_; }
@@ -493,6 +497,54 @@ TEST_CASE("Second target, in the cluttered room (informational)", "[.][sim]") {
 }
 TEST_CASE("Collection cycle, sonar only: Find/Get, Deliver and Drop the first target", "[sim]") {
   CollectFirstTarget(false);
+}
+
+constexpr double kOdometryScale = 0.006;
+
+// Predictive's first cycle (docs/MISSIONS.md): the laser sees the start for 0.5 s and is then
+// switched off; Find/Get and Deliver run on the sonar. The wheels' radius errors are drawn twice
+// the default (odometry_scale 0.006), so the raw odometry's heading drifts by degrees in metres.
+// (Measured, seed 1: raw 15.7 deg and 2.39 m off at the end of Deliver, the estimate 6.1 deg and
+// 0.81 m, 9 walls; at 0.01 the turning scale error dominates and kappa, a per-metre rate, makes
+// it worse: 13.2 deg raw, 23.9 estimated.) The side sonars' walls (core/perception/wall_heading.h) keep the controller's estimate:
+// at the end of Deliver its heading and position are compared with the truth and with the raw
+// odometry's.
+TEST_CASE("Sonar legs after a glimpse of the laser: the walls keep the heading and the drift rate",
+          "[sim]") {
+  sim::WorldSpec world = WithCapacity(sim::LoadWorld(kWorlds + "/power.yaml"), 259.2);
+  world.noise.odometry_scale = kOdometryScale;
+  Loop loop(world);
+  while (loop.sim().now_s() < 0.5) loop.Step();  // the laser's glimpse: the start's scans
+  dbhg::device_cmd_t off{};
+  off.request_id = 1;
+  off.count = 1;
+  off.device[0] = dbhg::device_t::LASER;
+  loop.sim().ApplyDeviceCommand(off);
+  DispatchFindGet(&loop, 2, false);
+  const double t_get = loop.RunUntilAll(300.0);
+  REQUIRE(t_get > 0.0);
+  std::vector<NodeSpec> deliver = Deliver();
+  deliver.erase(deliver.begin() + 1);  // no LaserAroundObstacle
+  loop.Dispatch(3, deliver, {{"desired-x-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                             {"desired-y-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                             {"desired-theta", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}}});
+  const double t_deliver = loop.RunUntilAll(t_get + 120.0);
+  REQUIRE(t_deliver > 0.0);
+  const sim::Pose2 truth = loop.sim().truth_pose();
+  const sim::Pose2 odometry = loop.sim().odometry_pose();
+  const core::Pose2 estimate = loop.controller().state().odometry.pose;
+  const auto& walls = loop.controller().laser_odometry().walls();
+  const double raw_rad = std::abs(std::remainder(odometry.theta_rad - truth.theta_rad, 2 * 3.14159265358979));
+  const double est_rad = std::abs(std::remainder(estimate.theta_rad - truth.theta_rad, 2 * 3.14159265358979));
+  const double raw_m = std::hypot(odometry.x_m - truth.x_m, odometry.y_m - truth.y_m);
+  const double est_m = std::hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m);
+  std::printf("sonar legs: find/get %.1f s, deliver %.1f s; heading error raw %.1f deg, estimate %.1f deg; "
+              "position error raw %.2f m, estimate %.2f m; %lld walls, kappa %.4f rad/m\n",
+              t_get, t_deliver, raw_rad * 57.2958, est_rad * 57.2958, raw_m, est_m,
+              static_cast<long long>(walls.corrections()), walls.kappa());
+  CHECK(walls.corrections() >= 3);
+  CHECK(est_rad < 0.5 * raw_rad);
+  CHECK(est_m < 0.5 * raw_m);
 }
 
 }  // namespace
