@@ -132,18 +132,51 @@ TEST_CASE("AroundObstacle, turning in place, takes over only for what its corner
     REQUIRE(driving.Configure(P({}, {{"sensor", sensor}})).ok());
     CHECK(TickOnce(&driving, Driving(wall.Render(kOrigin))).vote > 0.0);
   }
-  // A post inside the swing circle (0.40 m from the centre, at the front-left corner's bearing),
-  // or on the path within stop_m, is taken over for even standing.
+  // A post inside the swing circle (0.40 m from the centre, at the front-left corner's bearing)
+  // is taken over for even standing; one 0.1 m ahead of the paddle tips, outside the circle plus
+  // side_margin_m, is not (a turn in place does not reach it), but is as soon as the robot
+  // creeps towards it (docs/BEHAVIORS.md, "Near a wall").
   AroundObstacle corner;
   REQUIRE(corner.Configure(P({}, {{"sensor", "laser"}})).ok());
   Scene post;
   post.AddPost(0.32, 0.30, 0.03);
   CHECK(TickOnce(&corner, post.Render(kOrigin)).vote == 7.0);
-  AroundObstacle ahead;
-  REQUIRE(ahead.Configure(P({}, {{"sensor", "laser"}})).ok());
   Scene close;
   close.AddPost(kReach + 0.1 + 0.1, 0.0, 0.1);
-  CHECK(TickOnce(&ahead, close.Render(kOrigin)).vote == 7.0);
+  AroundObstacle ahead;
+  REQUIRE(ahead.Configure(P({}, {{"sensor", "laser"}})).ok());
+  CHECK(TickOnce(&ahead, close.Render(kOrigin)).vote == 0.0);
+  core::State creeping = close.Render(kOrigin);
+  creeping.odometry.velocity_m_s = 0.08;
+  AroundObstacle creeps;
+  REQUIRE(creeps.Configure(P({}, {{"sensor", "laser"}})).ok());
+  CHECK(TickOnce(&creeps, creeping).vote == 7.0);
+}
+
+TEST_CASE("AroundObstacle takes over at the distance the robot's speed reaches", "[avoid]") {
+  // A wall across the path 0.3 m beyond the paddle tips: creeping at 0.08 m/s the robot reaches
+  // 0.08 + 0.08 x 1.5 = 0.2 m, so the wall is not in its way; at 0.3 m/s it reaches 0.53 m, and
+  // the wall is avoided. Past threshold_m (0.6) nothing counts at any speed.
+  Scene wall;
+  wall.Wall(kReach + 0.3, -3.0, kReach + 0.3, 3.0);
+  Scene far;
+  far.Wall(kReach + 0.7, -3.0, kReach + 0.7, 3.0);
+  for (const char* sensor : {"laser", "sonar"}) {
+    INFO(sensor);
+    for (const auto& [speed, expect] : {std::pair<double, bool>{0.08, false}, {0.3, true}, {1.0, true}}) {
+      INFO("speed " << speed);
+      AroundObstacle b;
+      REQUIRE(b.Configure(P({}, {{"sensor", sensor}})).ok());
+      core::State s = wall.Render(kOrigin);
+      s.odometry.velocity_m_s = speed;
+      CHECK((TickOnce(&b, s).vote > 0.0) == expect);
+      AroundObstacle c;
+      REQUIRE(c.Configure(P({}, {{"sensor", sensor}})).ok());
+      core::State f = far.Render(kOrigin);
+      f.odometry.velocity_m_s = speed;
+      CHECK(TickOnce(&c, f).vote == 0.0);
+    }
+  }
 }
 
 TEST_CASE("AroundObstacle needs a valid sensor", "[avoid]") {
