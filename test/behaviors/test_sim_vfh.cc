@@ -124,6 +124,10 @@ const core::NodeDescription& NodeNamed(const sequencer::PlanResult& r, const std
   return r.hierarchy.nodes[0];
 }
 
+// collect.yaml's Deliver places the held target (lead_m 0.42, docs/BEHAVIORS.md "Placing what it
+// carries") at (5.5, -5.5) facing 0: the robot's centre ends 0.42 m west of it.
+constexpr double kDeliverCentreX = 5.5 - 0.42;
+
 TEST_CASE("Deliver with the VFH add-on: planned, accepted by the controller, reaches (5.5, -5.5, 0)", "[sim][vfh]") {
   const PlannedHierarchy base = PlanAndConvert({kBehaviors + "/lib.yaml"}, kPlans + "/collect.yaml", "Deliver");
   const PlannedHierarchy with = PlanAndConvert({kBehaviors + "/lib.yaml", kBehaviors + "/vfh.yaml"},
@@ -134,7 +138,7 @@ TEST_CASE("Deliver with the VFH add-on: planned, accepted by the controller, rea
   REQUIRE(std::find(with.plan.behaviors.begin(), with.plan.behaviors.end(), "VFH") != with.plan.behaviors.end());
   CHECK(with.plan.behaviors.size() == base.plan.behaviors.size() + 1);
   CHECK(NodeNamed(with.plan, "VFH").rank == 2);
-  const RunResult r = Run(with, kWorlds + "/power.yaml", 5.5, -5.5, 0.0, "VFH", 120.0);
+  const RunResult r = Run(with, kWorlds + "/power.yaml", kDeliverCentreX, -5.5, 0.0, "VFH", 120.0);
   std::printf("deliver with vfh: done at %.1f s sim, truth error %.3f m, heading error %.3f rad, collisions %d, "
               "velocity switches %d, VFH won %.0f %% of ticks\n",
               r.done_s, r.error_m, r.heading_error_rad, r.collisions, r.switches, 100.0 * r.share_of);
@@ -148,7 +152,7 @@ TEST_CASE("Deliver with the VFH add-on: planned, accepted by the controller, rea
 TEST_CASE("Deliver with the VFH add-on and the laser only", "[sim][vfh]") {
   const PlannedHierarchy with = PlanAndConvert({kBehaviors + "/lib.yaml", kBehaviors + "/vfh.yaml"},
                                       kPlans + "/collect.yaml", "Deliver", {core::DataSource::kSonar});
-  const RunResult r = Run(with, kWorlds + "/power.yaml", 5.5, -5.5, 0.0, "VFH", 120.0);
+  const RunResult r = Run(with, kWorlds + "/power.yaml", kDeliverCentreX, -5.5, 0.0, "VFH", 120.0);
   std::printf("deliver with vfh, laser only: done at %.1f s sim, truth error %.3f m, collisions %d, switches %d\n",
               r.done_s, r.error_m, r.collisions, r.switches);
   CHECK(r.done_s > 0.0);

@@ -124,8 +124,8 @@ TEST_CASE("WallHeading ignores open space and walls of no known direction", "[wa
   CHECK(w.corrections() == 0);
   CHECK(left == Approx(2.0 * kDeg));
   CHECK(w.refused() >= 1);
-  // Open space: no echo within range on either side.
-  const double open = DriveAlong(&w, World(), core::Pose2{-3.0, 0.0, 0.0}, 2.0 * kDeg, 4.0, 9'000'000);
+  // Open space: no echo on either side.
+  const double open = DriveAlong(&w, {}, core::Pose2{-3.0, 0.0, 0.0}, 2.0 * kDeg, 4.0, 9'000'000);
   CHECK(open == Approx(2.0 * kDeg));
 }
 
@@ -166,8 +166,10 @@ TEST_CASE("LaserOdometry holds the heading between walls with the drift rate the
           "[wall_heading][laser_odometry]") {
   // The odometry turns by kappa = 0.012 rad per metre driven (its tyres' radius errors); the
   // laser sees the start, then is off. East 4 m along the south wall, north 3 m and east 5 m
-  // through open ground (no wall within the side sonars' 2.5 m): 12 m, 8.2 deg of raw drift.
+  // through open ground (the sonar sees only the south wall's western part, where the first leg
+  // runs): 12 m, 8.2 deg of raw drift.
   constexpr double kKappa = 0.012;
+  const std::vector<Segment> kNear = {{-6.0, -4.0, -1.2, -4.0}};
   const core::Pose2 start{-5.0, -3.0, 0.0};
   perception::LaserOdometry lo;
   lo.Correct(start);
@@ -179,7 +181,7 @@ TEST_CASE("LaserOdometry holds the heading between walls with the drift rate the
     truth = perception::Compose(truth, step);
     odometry = perception::Compose(odometry, core::Pose2{step.x_m, 0.0, step.theta_rad + kappa * step.x_m});
     lo.Correct(odometry);
-    lo.OnSonar(Sonar(World(), truth, static_cast<int>(k)), 2'000'000 + k * 100'000);
+    lo.OnSonar(Sonar(kNear, truth, static_cast<int>(k)), 2'000'000 + k * 100'000);
     ++k;
   };
   auto drive = [&](double metres) {

@@ -305,10 +305,11 @@ TEST_CASE("bus: predictive collection decides again after a FAILED and completes
   // Table 5's parameters travel with the OP.
   REQUIRE(seq.ops[1].task_count == 2);
   CHECK(seq.ops[1].tasks[1].goal == "GOTO_XYT");
-  // (in name order: theta, x, y)
-  REQUIRE(seq.ops[1].tasks[1].param_count == 3);
-  CHECK(seq.ops[1].tasks[1].params[1].name == "x");
-  CHECK(seq.ops[1].tasks[1].params[1].value == Approx(5.5));
+  // (in name order: lead_m, theta, x, y; lead_m places the held target, docs/BEHAVIORS.md)
+  REQUIRE(seq.ops[1].tasks[1].param_count == 4);
+  CHECK(seq.ops[1].tasks[1].params[0].name == "lead_m");
+  CHECK(seq.ops[1].tasks[1].params[2].name == "x");
+  CHECK(seq.ops[1].tasks[1].params[2].value == Approx(5.5));
 
   const std::string out = child.out();
   CHECK(Count(out, "event=send ") == 7);
