@@ -17,6 +17,8 @@
 
 #include "behaviors/registry.h"
 #include "test/behaviors/controller_loop.h"
+#include "dbhg/device_cmd_t.hpp"
+#include "dbhg/device_t.hpp"
 #include "dbhg/truth_t.hpp"
 #include "sim_ode/simulator.h"
 #include "sim_ode/world.h"
@@ -51,8 +53,9 @@ sim::WorldSpec WithCapacity(sim::WorldSpec w, double capacity_wh) {
 class Loop {
  public:
   explicit Loop(const std::string& world, double capacity_wh = 0.0)
-      : sim_(WithCapacity(sim::LoadWorld(world), capacity_wh), sim::SimOptions{}),
-        registry_(std::make_unique<core::Registry>()) {
+      : Loop(WithCapacity(sim::LoadWorld(world), capacity_wh)) {}
+  explicit Loop(const sim::WorldSpec& world)
+      : sim_(world, sim::SimOptions{}), registry_(std::make_unique<core::Registry>()) {
     REQUIRE(RegisterAll(registry_.get()));
     loop_ = std::make_unique<ControllerLoop>(registry_.get());
   }
@@ -146,6 +149,7 @@ class Loop {
   }
 
   sim::Simulator& sim() { return sim_; }
+  const controller::Controller& controller() const { return loop_->controller(); }
   int switches() const { return switches_; }
   /// The node that won the velocity at the last step (-1: none).
   int winner() const { return last_winner_; }
@@ -204,19 +208,123 @@ TEST_CASE("Deliver: GoToXYT with both avoiders reaches (5.5, -5.5) in the power 
   CHECK(loop.sim().collisions() == 0);
 }
 
-// Goal poses near walls and corners (docs/BEHAVIORS.md, "Turning in place near a wall"): Deliver's
-// hierarchy (GoToXYT under both avoiders) drives to 20 poses of the power world, one after the
-// other, each 0.5 to 1.5 m from the arena's walls or a corner, headings all round (18 deg apart;
-// many face the wall). Each is reached (every condition holds) within 60 s of sim time, with at
-// most 2 changes of the velocity's winner once the robot is within 1 m of the goal (truth).
-// Not yet passing (docs/BEHAVIORS.md, "Turning in place near a wall": corner goals still see-saw
-// and this loop's raw odometry drifts from goal to goal), hence hidden: run it by name.
-TEST_CASE("GoToXYT with Deliver's avoiders reaches poses near walls and corners without see-saw", "[.][sim]") {
-  // (x, y): distance to the nearest wall in [0.5, 1.5] m; the corners' poses 0.5 to 1.1 m from both.
-  const double goals[20][2] = {{6.0, -3.0}, {6.3, -6.3}, {3.0, -6.2}, {-1.0, -6.5}, {-5.5, -6.0},
-                               {-6.3, -5.8}, {-6.0, -1.5}, {-6.5, -0.3}, {-2.0, -6.0}, {0.5, -5.8},
-                               {5.0, -6.4}, {6.5, -4.5}, {5.8, -1.0}, {6.2, 1.5}, {6.4, 3.5},
-                               {6.0, 6.0}, {3.5, 6.3}, {1.0, 5.6}, {5.5, 5.8}, {6.5, 0.0}};
+// Placing what it carries (docs/BEHAVIORS.md): Deliver's GOTO_XYT with lead_m 0.42 (where the
+// gripper holds a target) ends with that point, not the centre, at (5.5, -5.5) facing theta 0.
+// The conditions read lead_m too, so the OP completes there. Without lead_m the point ends 0.42 m
+// east of the goal, outside this check.
+TEST_CASE("Deliver with lead_m puts the point ahead of the robot at the goal", "[sim]") {
+  Loop loop(kWorlds + "/power.yaml");
+  const std::vector<std::pair<const char*, double>> goal = {
+      {"x", 5.5}, {"y", -5.5}, {"theta", 0.0}, {"lead_m", 0.42}};
+  std::vector<NodeSpec> n = Deliver();
+  n[3].numbers = goal;
+  loop.Dispatch(1, n, {{"desired-x-location", goal}, {"desired-y-location", goal}, {"desired-theta", goal}});
+  const double t = loop.RunUntilAll(120.0);
+  const sim::Pose2 p = loop.sim().truth_pose();
+  const double ahead_x = p.x_m + 0.42 * std::cos(p.theta_rad);
+  const double ahead_y = p.y_m + 0.42 * std::sin(p.theta_rad);
+  std::printf("deliver with lead: done at %.1f s, the point ahead %.3f m from the goal, centre %.3f m\n", t,
+              std::hypot(ahead_x - 5.5, ahead_y + 5.5), TruthError(loop.sim(), 5.5, -5.5));
+  CHECK(t > 0.0);
+  CHECK(std::hypot(ahead_x - 5.5, ahead_y + 5.5) < 0.3);
+  CHECK(loop.sim().collisions() == 0);
+}
+
+// The P2AT's footprint in the robot frame, counterclockwise: the body (626 x 505 mm,
+// p2at_reference.yaml) and the gripper's paddles to their tips 0.50 m ahead, 0.13 m either side
+// of the axis (sim_ode/p2at.h: a 0.22 m gap between paddles 2 cm thick).
+constexpr double kFootprint[8][2] = {{-0.313, -0.2525}, {0.313, -0.2525}, {0.313, -0.13}, {0.50, -0.13},
+                                     {0.50, 0.13},      {0.313, 0.13},    {0.313, 0.2525}, {-0.313, 0.2525}};
+
+double PointSegment(double px, double py, double ax, double ay, double bx, double by) {
+  const double dx = bx - ax;
+  const double dy = by - ay;
+  const double len2 = dx * dx + dy * dy;
+  const double t = len2 > 0.0 ? std::clamp(((px - ax) * dx + (py - ay) * dy) / len2, 0.0, 1.0) : 0.0;
+  return std::hypot(px - ax - t * dx, py - ay - t * dy);
+}
+
+double SegmentSegment(const double (&a)[2], const double (&b)[2], const double (&c)[2], const double (&d)[2]) {
+  auto cross = [](const double (&o)[2], const double (&p)[2], const double (&q)[2]) {
+    return (p[0] - o[0]) * (q[1] - o[1]) - (p[1] - o[1]) * (q[0] - o[0]);
+  };
+  if (cross(c, d, a) * cross(c, d, b) < 0.0 && cross(a, b, c) * cross(a, b, d) < 0.0) return 0.0;
+  return std::min({PointSegment(a[0], a[1], c[0], c[1], d[0], d[1]), PointSegment(b[0], b[1], c[0], c[1], d[0], d[1]),
+                   PointSegment(c[0], c[1], a[0], a[1], b[0], b[1]), PointSegment(d[0], d[1], a[0], a[1], b[0], b[1])});
+}
+
+/// The world's static geometry as segments with a half thickness: walls, box faces, cylinders
+/// (a point with the radius).
+struct Obstacle {
+  double a[2];
+  double b[2];
+  double half_m;
+};
+std::vector<Obstacle> Obstacles(const sim::WorldSpec& w) {
+  std::vector<Obstacle> out;
+  for (const auto& wall : w.walls) out.push_back({{wall.from.x, wall.from.y}, {wall.to.x, wall.to.y}, wall.thickness_m / 2});
+  for (const auto& box : w.boxes) {
+    const double c = std::cos(box.yaw_rad);
+    const double s = std::sin(box.yaw_rad);
+    double p[4][2];
+    const double hx[4] = {-1, 1, 1, -1};
+    const double hy[4] = {-1, -1, 1, 1};
+    for (int i = 0; i < 4; ++i) {
+      const double x = hx[i] * box.size_x_m / 2;
+      const double y = hy[i] * box.size_y_m / 2;
+      p[i][0] = box.center.x + c * x - s * y;
+      p[i][1] = box.center.y + s * x + c * y;
+    }
+    for (int i = 0; i < 4; ++i) out.push_back({{p[i][0], p[i][1]}, {p[(i + 1) % 4][0], p[(i + 1) % 4][1]}, 0.0});
+  }
+  for (const auto& cyl : w.cylinders) out.push_back({{cyl.center.x, cyl.center.y}, {cyl.center.x, cyl.center.y}, cyl.radius_m});
+  return out;
+}
+
+/// Distance from the robot's centre at (x, y) to the nearest obstacle surface.
+double CentreClearance(const std::vector<Obstacle>& obstacles, double x, double y) {
+  double best = 1e9;
+  for (const Obstacle& o : obstacles) best = std::min(best, PointSegment(x, y, o.a[0], o.a[1], o.b[0], o.b[1]) - o.half_m);
+  return best;
+}
+
+/// Distance from the footprint at pose (x, y, theta) to the nearest obstacle surface; <= 0 when
+/// the robot would stand inside something.
+double FootprintClearance(const std::vector<Obstacle>& obstacles, double x, double y, double theta) {
+  double p[8][2];
+  for (int i = 0; i < 8; ++i) {
+    p[i][0] = x + std::cos(theta) * kFootprint[i][0] - std::sin(theta) * kFootprint[i][1];
+    p[i][1] = y + std::sin(theta) * kFootprint[i][0] + std::cos(theta) * kFootprint[i][1];
+  }
+  double best = 1e9;
+  for (int i = 0; i < 8; ++i) {
+    for (const Obstacle& o : obstacles) best = std::min(best, SegmentSegment(p[i], p[(i + 1) % 8], o.a, o.b) - o.half_m);
+  }
+  return best;
+}
+
+// Goal poses near walls and corners (docs/BEHAVIORS.md, "Near a wall"): Deliver's hierarchy
+// (GoToXYT under both avoiders) drives to 20 poses of the power world, one after the other, the
+// robot's centre 0.5 to 1.5 m from the nearest wall surface (the corners' within 1.2 m of two),
+// headings all round (18 deg apart; many face a wall). Every pose is feasible: its footprint
+// (body and paddles) clears every wall, box and post by at least 0.1 m, which the test checks
+// from the world file first. Each is reached (every condition holds) within 60 s of sim time,
+// with at most 2 changes of the velocity's winner once the robot is within 1 m of the goal
+// (truth), and without contact.
+TEST_CASE("GoToXYT with Deliver's avoiders reaches poses near walls and corners without see-saw", "[sim]") {
+  const double goals[20][2] = {{6.0, -3.0}, {6.3, -6.3}, {3.0, -6.2}, {-1.0, -6.35}, {-5.5, -6.0},
+                               {-6.3, -5.8}, {-6.0, -1.5}, {-6.3, -0.3}, {-2.0, -6.0}, {0.5, -5.8},
+                               {5.0, -6.4}, {6.35, -4.5}, {5.8, -1.0}, {6.2, 1.5}, {6.4, 3.5},
+                               {6.0, 6.0}, {3.5, 6.3}, {1.0, 5.6}, {5.5, 5.8}, {6.3, 0.0}};
+  const std::vector<Obstacle> obstacles = Obstacles(sim::LoadWorld(kWorlds + "/power.yaml"));
+  for (int k = 0; k < 20; ++k) {
+    const double theta = std::remainder(k * 18.0 * 3.14159265358979 / 180.0, 2 * 3.14159265358979);
+    INFO("goal " << k << " (" << goals[k][0] << ", " << goals[k][1] << ", " << theta << ")");
+    const double centre = CentreClearance(obstacles, goals[k][0], goals[k][1]);
+    CHECK(centre >= 0.5);
+    CHECK(centre <= 1.5);
+    CHECK(FootprintClearance(obstacles, goals[k][0], goals[k][1], theta) >= 0.1);
+  }
   Loop loop(kWorlds + "/power.yaml", 259.2);
   int worst_changes = 0;
   double worst_s = 0.0;
@@ -389,6 +497,54 @@ TEST_CASE("Second target, in the cluttered room (informational)", "[.][sim]") {
 }
 TEST_CASE("Collection cycle, sonar only: Find/Get, Deliver and Drop the first target", "[sim]") {
   CollectFirstTarget(false);
+}
+
+constexpr double kOdometryScale = 0.006;
+
+// Predictive's first cycle (docs/MISSIONS.md): the laser sees the start for 0.5 s and is then
+// switched off; Find/Get and Deliver run on the sonar. The wheels' radius errors are drawn twice
+// the default (odometry_scale 0.006), so the raw odometry's heading drifts by degrees in metres.
+// (Measured, seed 1: raw 15.7 deg and 2.39 m off at the end of Deliver, the estimate 6.1 deg and
+// 0.81 m, 9 walls; at 0.01 the turning scale error dominates and kappa, a per-metre rate, makes
+// it worse: 13.2 deg raw, 23.9 estimated.) The side sonars' walls (core/perception/wall_heading.h) keep the controller's estimate:
+// at the end of Deliver its heading and position are compared with the truth and with the raw
+// odometry's.
+TEST_CASE("Sonar legs after a glimpse of the laser: the walls keep the heading and the drift rate",
+          "[sim]") {
+  sim::WorldSpec world = WithCapacity(sim::LoadWorld(kWorlds + "/power.yaml"), 259.2);
+  world.noise.odometry_scale = kOdometryScale;
+  Loop loop(world);
+  while (loop.sim().now_s() < 0.5) loop.Step();  // the laser's glimpse: the start's scans
+  dbhg::device_cmd_t off{};
+  off.request_id = 1;
+  off.count = 1;
+  off.device[0] = dbhg::device_t::LASER;
+  loop.sim().ApplyDeviceCommand(off);
+  DispatchFindGet(&loop, 2, false);
+  const double t_get = loop.RunUntilAll(300.0);
+  REQUIRE(t_get > 0.0);
+  std::vector<NodeSpec> deliver = Deliver();
+  deliver.erase(deliver.begin() + 1);  // no LaserAroundObstacle
+  loop.Dispatch(3, deliver, {{"desired-x-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                             {"desired-y-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                             {"desired-theta", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}}});
+  const double t_deliver = loop.RunUntilAll(t_get + 120.0);
+  REQUIRE(t_deliver > 0.0);
+  const sim::Pose2 truth = loop.sim().truth_pose();
+  const sim::Pose2 odometry = loop.sim().odometry_pose();
+  const core::Pose2 estimate = loop.controller().state().odometry.pose;
+  const auto& walls = loop.controller().laser_odometry().walls();
+  const double raw_rad = std::abs(std::remainder(odometry.theta_rad - truth.theta_rad, 2 * 3.14159265358979));
+  const double est_rad = std::abs(std::remainder(estimate.theta_rad - truth.theta_rad, 2 * 3.14159265358979));
+  const double raw_m = std::hypot(odometry.x_m - truth.x_m, odometry.y_m - truth.y_m);
+  const double est_m = std::hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m);
+  std::printf("sonar legs: find/get %.1f s, deliver %.1f s; heading error raw %.1f deg, estimate %.1f deg; "
+              "position error raw %.2f m, estimate %.2f m; %lld walls, kappa %.4f rad/m\n",
+              t_get, t_deliver, raw_rad * 57.2958, est_rad * 57.2958, raw_m, est_m,
+              static_cast<long long>(walls.corrections()), walls.kappa());
+  CHECK(walls.corrections() >= 3);
+  CHECK(est_rad < 0.5 * raw_rad);
+  CHECK(est_m < 0.5 * raw_m);
 }
 
 }  // namespace
