@@ -68,7 +68,7 @@ target_compile_features(dbhg_lcmtypes INTERFACE cxx_std_17)
 # lockstep participant, LCM logs and replay checks (docs/CONTRACTS.md), and the MAC trailer of
 # authenticated channels (docs/SECURITY.md).
 add_library(dbhg_bus STATIC bus/bus.cc bus/channels.cc bus/validate.cc bus/input_guard.cc
-  bus/lockstep.cc bus/lcm_log.cc bus/replay.cc bus/auth.cc)
+  bus/lockstep.cc bus/lcm_log.cc bus/replay.cc bus/auth.cc bus/ubf_status.cc)
 add_library(dbhg::bus ALIAS dbhg_bus)
 target_include_directories(dbhg_bus PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dbhg_bus PUBLIC dbhg::lcmtypes dbhg::geometry Threads::Threads

@@ -22,6 +22,7 @@ dbhg_target_warnings(dbhg_plan)
 target_sources(dbhg_sequencer_lib PRIVATE
   executive.cc
   hierarchy_msg.cc
+  status_fit.cc
   resource_manager.cc
   robot_clock.cc
   script.cc)

@@ -1,5 +1,6 @@
 #include "sequencer/hierarchy_msg.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -146,9 +147,11 @@ PowerReport FromMessage(const dbhg::power_t& m) {
 ControllerStatus FromMessage(const dbhg::ubf_status_t& m) {
   ControllerStatus s;
   s.hierarchy_id = m.hierarchy_id;
-  const int count =
-      std::max(0, std::min<int>(m.condition_count, dbhg::ubf_hierarchy_t::MAX_CONDITIONS));
-  s.condition_values.assign(m.condition_value, m.condition_value + count);
+  // The count says how many are in use (Check(ubf_status_t) has seen that the array holds them).
+  const std::size_t count = std::min(static_cast<std::size_t>(std::max<int>(0, m.condition_count)),
+                                     m.condition_value.size());
+  s.condition_values.assign(m.condition_value.begin(),
+                            m.condition_value.begin() + static_cast<std::ptrdiff_t>(count));
   s.last_rejected_id = m.last_rejected_id;
   s.hierarchies_rejected = m.hierarchies_rejected;
   s.reject_reason = m.reject_reason;

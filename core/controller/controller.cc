@@ -8,6 +8,7 @@
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
 #include "lcmtypes/bus/limits.h"
+#include "lcmtypes/bus/ubf_status.h"
 
 namespace dbhg::controller {
 namespace {
@@ -330,20 +331,22 @@ void Controller::FillStatus(std::int64_t header_utime, std::int64_t frame, std::
   s->scan_matches = laser_odometry_.matches();
   s->scan_rejects = laser_odometry_.rejects();
   s->hierarchies_rejected = rejected_;
-  const int nodes = h == nullptr ? 0 : h->node_count();
+  // Only the nodes and conditions in use go on the wire: the counts say how many, into the
+  // storage bus::MakeUbfStatus sized at configure time (no allocation here).
+  const bool reserved = bus::UbfStatusReserved(*s);
+  const int nodes = h == nullptr || !reserved ? 0 : h->node_count();
   s->node_count = static_cast<std::int16_t>(nodes);
-  for (int i = 0; i < core::kMaxNodes; ++i) {
-    s->node_vote[i] = i < nodes ? static_cast<float>(h->node(i).vote()) : 0.0F;
-    s->node_gate[i] = i < nodes ? h->node(i).gate_open() : false;
+  for (int i = 0; i < nodes; ++i) {
+    s->node_vote[i] = static_cast<float>(h->node(i).vote());
+    s->node_gate[i] = h->node(i).gate_open();
   }
   for (int c = 0; c < core::kControlCount; ++c) {
     s->winner[c] = nodes > 0 ? h->winners()[c] : std::int16_t{-1};
   }
-  const int conditions = h == nullptr ? 0 : h->conditions().size();
+  const int conditions = h == nullptr || !reserved ? 0 : h->conditions().size();
   s->condition_count = static_cast<std::int16_t>(conditions);
-  for (int i = 0; i < core::kMaxConditions; ++i) {
-    s->condition_value[i] = static_cast<std::int8_t>(
-        i < conditions ? h->conditions().value(i) : core::ConditionValue::kUnknown);
+  for (int i = 0; i < conditions; ++i) {
+    s->condition_value[i] = static_cast<std::int8_t>(h->conditions().value(i));
   }
   s->data_mask = static_cast<std::int32_t>(needed);
   s->stale_mask = static_cast<std::int32_t>(stale);

@@ -6,6 +6,8 @@
 
 #include <poll.h>
 
+#include "lcmtypes/bus/ubf_status.h"
+
 namespace dbhg::controller {
 
 std::int64_t MonotonicUs() noexcept {
@@ -150,9 +152,9 @@ ControllerNode::ControllerNode(std::unique_ptr<bus::Bus> b, const core::Registry
     : bus_(std::move(b)),
       controller_(std::make_unique<Controller>(registry, config)),
       cmd_(std::make_unique<dbhg::cmd_t>()),
-      status_(std::make_unique<dbhg::ubf_status_t>()),
+      status_(bus::MakeUbfStatus()),
       cmd_pub_(bus_.get(), bus::kChannelCmd),
-      status_pub_(bus_.get(), bus::kChannelUbfStatus) {
+      status_pub_(bus_.get(), bus::kChannelUbfStatus, bus::kMaxUbfStatusBytes) {
   subs_ = std::make_unique<Subscriptions>(bus_.get(), this);
 }
 

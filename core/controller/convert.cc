@@ -10,6 +10,7 @@
 #include "core/registry.h"
 #include "core/reject.h"
 #include "core/vocabulary.h"
+#include "lcmtypes/bus/ubf_status.h"
 #include "dbhg/cmd_t.hpp"
 #include "dbhg/ubf_status_t.hpp"
 #include "lcmtypes/bus/bus.h"
@@ -49,8 +50,8 @@ static_assert(static_cast<int>(core::Lift::kDown) == dbhg::gripper_t::LIFT_DOWN 
               static_cast<int>(core::Lift::kMoving) == dbhg::gripper_t::LIFT_MOVING);
 // Capacities: the core holds whatever the messages can carry.
 static_assert(core::ConditionSet::kCapacity >= core::kMaxConditions);
-static_assert(core::kMaxNodes <= static_cast<int>(sizeof(S{}.node_vote) / sizeof(float)) &&
-              core::kMaxConditions <= static_cast<int>(sizeof(S{}.condition_value)));
+static_assert(core::kMaxNodes <= bus::status_wire::kMaxNodes &&
+              core::kMaxConditions <= bus::status_wire::kMaxConditions);
 static_assert(core::LaserData::kCapacity == dbhg::laser_t::MAX_RANGES);
 static_assert(core::SonarData::kCapacity == dbhg::sonar_t::MAX_SONARS);
 static_assert(core::BlobData::kCapacity == dbhg::blobs_t::MAX_BLOBS);

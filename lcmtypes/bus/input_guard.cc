@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "lcmtypes/bus/limits.h"
+#include "lcmtypes/bus/ubf_status.h"
 
 namespace dbhg::bus {
 namespace {
@@ -157,25 +158,20 @@ std::uint64_t ForEachKey(std::initializer_list<const RejectTable*> tables, F f) 
 
 void FillInputRejects(std::initializer_list<const RejectTable*> tables,
                       dbhg::ubf_status_t* status) noexcept {
+  // The keys' strings were reserved with room for MAX_INPUT_REJECT_KEY bytes (ubf_status.h):
+  // assigning at most that many does not allocate. A status nobody reserved gets no keys.
+  const bool reserved = UbfStatusReserved(*status);
   int n = 0;
   const std::uint64_t other = ForEachKey(tables, [&](const char* key, std::uint64_t count) {
-    if (n >= dbhg::ubf_status_t::MAX_INPUT_REJECTS) return false;
-    std::int8_t* dst = status->input_reject_key[n];
-    std::size_t i = 0;
-    for (; key[i] != '\0' && i + 1 < sizeof status->input_reject_key[n]; ++i) {
-      dst[i] = static_cast<std::int8_t>(key[i]);
-    }
-    std::fill(dst + i, dst + sizeof status->input_reject_key[n], std::int8_t{0});
-    status->input_reject_total[n] = static_cast<std::int64_t>(count);
+    if (!reserved || n >= dbhg::ubf_status_t::MAX_INPUT_REJECTS) return false;
+    const auto k = static_cast<std::size_t>(n);
+    status->input_reject_key[k].assign(
+        key, std::min(std::strlen(key), status_wire::kMaxKey));
+    status->input_reject_total[k] = static_cast<std::int64_t>(count);
     ++n;
     return true;
   });
   status->input_reject_count = static_cast<std::int8_t>(n);
-  for (int i = n; i < dbhg::ubf_status_t::MAX_INPUT_REJECTS; ++i) {
-    std::fill(std::begin(status->input_reject_key[i]), std::end(status->input_reject_key[i]),
-              std::int8_t{0});
-    status->input_reject_total[i] = 0;
-  }
   status->input_reject_other = static_cast<std::int64_t>(other);
 }
 

@@ -398,6 +398,13 @@ const char* Check(const dbhg::ubf_status_t& m) noexcept {
   if (m.condition_count < 0 || m.condition_count > dbhg::ubf_hierarchy_t::MAX_CONDITIONS) {
     return "ubf_status_t.condition_count outside 0..256";
   }
+  // lcm-gen's decoder leaves a vector as it was when its count is 0, and a sender's vectors may
+  // be larger than its counts (ubf_status.h): the counts are what is in use, and must be held.
+  const auto nodes = static_cast<std::size_t>(m.node_count);
+  if (m.node_vote.size() < nodes || m.node_gate.size() < nodes ||
+      m.condition_value.size() < static_cast<std::size_t>(m.condition_count)) {
+    return "ubf_status_t arrays shorter than their counts";
+  }
   if (!Terminated(m.hierarchy_name) || !Terminated(m.reject_detail)) {
     return "ubf_status_t text has no NUL terminator";
   }
@@ -430,8 +437,16 @@ const char* Check(const dbhg::ubf_status_t& m) noexcept {
   if (m.input_reject_count < 0 || m.input_reject_count > S::MAX_INPUT_REJECTS) {
     return "ubf_status_t.input_reject_count outside 0..16";
   }
-  for (int i = 0; i < m.input_reject_count; ++i) {
-    if (!Terminated(m.input_reject_key[i])) return "ubf_status_t.input_reject_key has no NUL";
+  const auto rejects = static_cast<std::size_t>(m.input_reject_count);
+  if (m.input_reject_key.size() < rejects || m.input_reject_total.size() < rejects) {
+    return "ubf_status_t input_reject arrays shorter than input_reject_count";
+  }
+  for (std::size_t i = 0; i < rejects; ++i) {
+    const std::string& key = m.input_reject_key[i];
+    if (!Text(key) || key.empty() ||
+        key.size() > static_cast<std::size_t>(S::MAX_INPUT_REJECT_KEY)) {
+      return "ubf_status_t.input_reject_key empty, longer than 95 bytes or with a NUL";
+    }
     if (m.input_reject_total[i] < 0) return "ubf_status_t.input_reject_total < 0";
   }
   if (m.input_reject_other < 0) return "ubf_status_t.input_reject_other < 0";
@@ -487,6 +502,7 @@ const char* Check(const dbhg::dbhg_status_t& m) noexcept {
   if (m.item_count > L::kMaxStatusItems || m.available_count > L::kMaxOpStrings) {
     return "dbhg_status_t item or data count beyond its limit";
   }
+  if (m.items_omitted < 0) return "dbhg_status_t.items_omitted < 0";
   if (!ShortTexts(m.available_data) || !Texts(m.input_reject_key)) {
     return "dbhg_status_t text longer than 256 characters or with a NUL inside";
   }

@@ -3,9 +3,11 @@
 #include <ctime>
 #include <iostream>
 
+#include "lcmtypes/bus/datagram.h"
 #include "sequencer/hierarchy_msg.h"
 #include "sequencer/planner.h"
 #include "sequencer/script.h"
+#include "sequencer/status_fit.h"
 
 namespace dbhg::sequencer {
 namespace {
@@ -152,6 +154,9 @@ void SequencerNode::PublishStatus() {
   ToStatusMessage(*executive_, stamp_, status_seq_++, status_msg_.get());
   status_msg_->header.frame = frame_;
   if (status_fill_) status_fill_(status_msg_.get());
+  // One datagram at a 1,500-byte MTU, whatever the queue holds (status_fit.h, docs/LINKS.md).
+  FitStatus(bus::OneFragmentPayload(bus::kChannelDbhgStatus.name()), executive_->history().size(),
+            status_msg_.get());
   outputs_->Status(*status_msg_);
 }
 

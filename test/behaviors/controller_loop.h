@@ -11,6 +11,7 @@
 
 #include "core/controller/controller.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
+#include "lcmtypes/bus/ubf_status.h"
 #include "sim_ode/simulator.h"
 
 namespace dbhg::behaviors::test {
@@ -23,7 +24,7 @@ class ControllerLoop {
             registry, controller::ControllerConfig{controller::Mode::kLockstep, 100'000,
                                                    500'000, {}})),
         cmd_(std::make_unique<dbhg::cmd_t>()),
-        status_(std::make_unique<dbhg::ubf_status_t>()) {}
+        status_(bus::MakeUbfStatus()) {}
 
   /// Hands `desc` to the controller as a UBF_HIERARCHY it received; it runs from the next tick.
   void Dispatch(const core::HierarchyDescription& desc) {

@@ -24,6 +24,7 @@
 #include "core/controller/controller.h"
 #include "core/controller/convert.h"
 #include "core/hierarchy.h"
+#include "lcmtypes/bus/ubf_status.h"
 #include "test/common/alloc_counter.h"
 #include "test/common/planned_hierarchy.h"
 #include "test/core/bench_behaviors.h"
@@ -62,7 +63,7 @@ Run Measure(const dbhg::core::Registry* registry, Make make, int ticks) {
       dbhg::controller::ControllerConfig{dbhg::controller::Mode::kLockstep, 100'000, 500'000, {}});
   auto frame = std::make_unique<dbhg::test::SensorFrame>();
   auto cmd = std::make_unique<dbhg::cmd_t>();
-  auto status = std::make_unique<dbhg::ubf_status_t>();
+  auto status = dbhg::bus::MakeUbfStatus();
   constexpr int kSwapEvery = 1000;
   const int swaps = ticks / kSwapEvery + 2;
   std::vector<std::unique_ptr<dbhg::core::HierarchyDescription>> messages;

@@ -16,6 +16,7 @@
 #include "core/controller/controller_node.h"
 #include "core/controller/convert.h"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/ubf_status.h"
 #include "test/common/hierarchy_wire.h"
 #include "lcmtypes/bus/limits.h"
 #include "test/core/describe.h"
@@ -66,6 +67,7 @@ dbhg::odometry_t Odometry(std::int64_t utime, double x) {
 }
 
 struct Out {
+  Out() { bus::ReserveUbfStatus(&status); }  // as the controller's node does at configure time
   dbhg::cmd_t cmd{};
   dbhg::ubf_status_t status{};
 };
@@ -416,10 +418,10 @@ TEST_CASE("node: a sensor message that means nothing possible is dropped and cou
   REQUIRE(rig.statuses.size() == 1);
   const dbhg::ubf_status_t& s = rig.statuses[0];
   REQUIRE(s.input_reject_count == 2);
-  CHECK(bus::GetName(s.input_reject_key[0]) ==
+  CHECK(s.input_reject_key[0] ==
         "P2AT_ODOMETRY: odometry_t position not finite or beyond 1 km");
   CHECK(s.input_reject_total[0] == 3);
-  CHECK(bus::GetName(s.input_reject_key[1]) ==
+  CHECK(s.input_reject_key[1] ==
         "P2AT_ODOMETRY: odometry_t velocity not finite or beyond 5.4 m/s");
   CHECK(s.input_reject_total[1] == 1);
   CHECK(s.input_reject_other == 0);

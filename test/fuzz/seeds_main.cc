@@ -91,6 +91,7 @@ void Shrink(dbhg::ubf_hierarchy_t* m) {
 void Shrink(dbhg::ubf_status_t* m) {
   m->node_count = 0;
   m->condition_count = 0;
+  m->input_reject_count = 0;
   for (auto& w : m->winner) w = -1;
 }
 

@@ -15,6 +15,7 @@
 #include "core/controller/controller.h"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
+#include "lcmtypes/bus/ubf_status.h"
 #include "sequencer/executive.h"
 #include "sequencer/hierarchy_msg.h"
 #include "sequencer/library_loader.h"
@@ -116,14 +117,14 @@ controller::Controller& TheController() {
 
 void Tick(std::int64_t utime, std::int64_t frame) {
   static dbhg::cmd_t cmd;
-  static dbhg::ubf_status_t status;
-  TheController().Tick(utime, utime, frame, &cmd, &status);
+  static const std::unique_ptr<dbhg::ubf_status_t> status = bus::MakeUbfStatus();
+  TheController().Tick(utime, utime, frame, &cmd, status.get());
   // What the controller publishes must pass the checks of those who receive it.
   if (const char* e = bus::Check(cmd)) {
     std::fprintf(stderr, "P2AT_CMD: %s\n", e);
     Fail("the controller published a command its receiver drops");
   }
-  if (const char* e = bus::Check(status)) {
+  if (const char* e = bus::Check(*status)) {
     std::fprintf(stderr, "UBF_STATUS: %s\n", e);
     Fail("the controller published a status its receiver drops");
   }

@@ -33,6 +33,7 @@
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/channels.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
+#include "lcmtypes/bus/ubf_status.h"
 
 namespace dbhg::samples {
 
@@ -294,7 +295,9 @@ inline void Fill(dbhg::ubf_hierarchy_t* m, std::int64_t seq = 7) {
   m->decode(bytes.data(), 0, static_cast<int>(bytes.size()));
 }
 
+/// Every capacity full (the largest UBF_STATUS there is), in storage sized like the controller's.
 inline void Fill(dbhg::ubf_status_t* m, std::int64_t seq = 7) {
+  bus::ReserveUbfStatus(m);
   Fill(&m->header, seq);
   m->tick = seq;
   m->mode = dbhg::ubf_status_t::MODE_LOCKSTEP;
@@ -328,6 +331,15 @@ inline void Fill(dbhg::ubf_status_t* m, std::int64_t seq = 7) {
     m->phase_us_p50[i] = 1.0F + static_cast<float>(i);
     m->phase_us_p99[i] = 5.0F + static_cast<float>(i);
   }
+  m->input_reject_count = dbhg::ubf_status_t::MAX_INPUT_REJECTS;
+  for (int i = 0; i < m->input_reject_count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    // 95 bytes each: the longest key there is.
+    m->input_reject_key[k] = "P2AT_SONAR: reason " + std::to_string(i) + " ";
+    m->input_reject_key[k].resize(dbhg::ubf_status_t::MAX_INPUT_REJECT_KEY, 'x');
+    m->input_reject_total[k] = 3 + i;
+  }
+  m->input_reject_other = 4;
 }
 
 inline void Fill(dbhg::op_t* m, std::int64_t seq = 7) {

@@ -155,7 +155,7 @@ TEST_CASE("dropping, counting, logging and reporting bad input do not allocate",
   dbhg::samples::Fill(&p);
   p.charge_pct = 54861.0;
   const auto charge = Bytes(p);
-  auto status = std::make_unique<dbhg::ubf_status_t>();
+  auto status = dbhg::bus::MakeUbfStatus();  // reserved as the controller's is
 
   auto round = [&](int i) {
     g_fake_mono_us += 400'000;  // a log line per reason every few rounds

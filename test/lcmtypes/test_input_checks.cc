@@ -314,6 +314,14 @@ TEST_CASE("UBF_STATUS: the controller's report as the controller can make it",
          m->input_reject_total[0] = -1;
        },
        "input_reject_total"},
+      {"reject key of 96 bytes", [](T* m) { m->input_reject_key[3] += "y"; }, "95 bytes"},
+      {"reject key empty", [](T* m) { m->input_reject_key[0].clear(); }, "input_reject_key"},
+      {"reject key with a NUL", [](T* m) { m->input_reject_key[2][4] = '\0'; }, "NUL"},
+      {"fewer votes than nodes", [](T* m) { m->node_vote.resize(9); }, "shorter"},
+      {"fewer condition values than conditions", [](T* m) { m->condition_value.resize(0); },
+       "shorter"},
+      {"fewer reject totals than keys", [](T* m) { m->input_reject_total.resize(15); },
+       "shorter"},
   }));
 }
 
@@ -347,6 +355,7 @@ TEST_CASE("DBHG_STATUS: the executive's report as the sequencer can make it", "[
       {"item status 99", [](T* m) { m->items.at(0).status = 99; }, "status unknown"},
       {"item op id -1", [](T* m) { m->items.at(0).op_id = -1; }, "dbhg_item_t id"},
       {"explanation with a NUL", [](T* m) { m->items.at(0).explanation[0] += '\0'; }, "NUL"},
+      {"items omitted -1", [](T* m) { m->items_omitted = -1; }, "items_omitted"},
       {"negative reject total",
        [](T* m) {
          m->input_reject_key = {"P2AT_POWER: x"};
@@ -536,10 +545,10 @@ TEST_CASE("drop counts reach UBF_STATUS and DBHG_STATUS per channel and reason",
   Fill(&u);
   dbhg::bus::FillInputRejects({&sonar, &power}, &u);
   REQUIRE(u.input_reject_count == 2);
-  CHECK(dbhg::bus::GetName(u.input_reject_key[0]) ==
+  CHECK(u.input_reject_key[0] ==
         "P2AT_SONAR: sonar_t.range_m outside 0..max_range_m");
   CHECK(u.input_reject_total[0] == 2);
-  CHECK(dbhg::bus::GetName(u.input_reject_key[1]) ==
+  CHECK(u.input_reject_key[1] ==
         "P2AT_POWER: power_t.charge_pct outside 0..100");
   CHECK(u.input_reject_total[1] == 1);
   CHECK(u.input_reject_other == 0);

@@ -40,7 +40,10 @@ void Corrupt(dbhg::ubf_hierarchy_t* m) {
   m->node_count = dbhg::ubf_hierarchy_t::MAX_NODES + 1;
   m->nodes.resize(static_cast<std::size_t>(m->node_count), m->nodes.back());
 }
-void Corrupt(dbhg::ubf_status_t* m) { m->condition_count = dbhg::ubf_hierarchy_t::MAX_CONDITIONS + 1; }
+void Corrupt(dbhg::ubf_status_t* m) {
+  m->condition_count = dbhg::ubf_hierarchy_t::MAX_CONDITIONS + 1;
+  m->condition_value.resize(dbhg::ubf_hierarchy_t::MAX_CONDITIONS + 1);  // the encoder reads them
+}
 void Corrupt(dbhg::op_t* m) { m->policy = 9; }
 void Corrupt(dbhg::dbhg_status_t* m) { m->items.at(0).status = 99; }
 

@@ -34,6 +34,7 @@ dbhg_target_warnings(bench_plan)
 target_sources(sequencer_tests PRIVATE
   test_executive.cc
   test_executive_msg.cc
+  test_status_fit.cc
   test_resource_manager.cc
   test_script.cc)
 target_compile_definitions(sequencer_tests PRIVATE

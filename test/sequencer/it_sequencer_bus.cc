@@ -140,6 +140,7 @@ struct Robot {
     s.state =
         running_id == 0 ? dbhg::ubf_status_t::STATE_ALL_STOP : dbhg::ubf_status_t::STATE_RUNNING;
     s.condition_count = static_cast<std::int8_t>(running_conditions.size());
+    s.condition_value.resize(running_conditions.size());
     for (std::size_t i = 0; i < running_conditions.size(); ++i) {
       const auto it = world.find(running_conditions[i]);
       s.condition_value[i] = it == world.end() ? dbhg::ubf_status_t::COND_UNKNOWN

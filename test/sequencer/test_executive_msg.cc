@@ -253,8 +253,7 @@ TEST_CASE("P2AT_POWER and UBF_STATUS read, P2AT_DEVICE_CMD filled", "[executive_
   dbhg::ubf_status_t s{};
   s.hierarchy_id = 5;
   s.condition_count = 2;
-  s.condition_value[0] = dbhg::ubf_status_t::COND_TRUE;
-  s.condition_value[1] = dbhg::ubf_status_t::COND_UNKNOWN;
+  s.condition_value = {dbhg::ubf_status_t::COND_TRUE, dbhg::ubf_status_t::COND_UNKNOWN};
   s.last_rejected_id = 4;
   s.reject_reason = dbhg::ubf_status_t::REJECT_UNKNOWN_PREDICATE;
   bus::SetName(s.reject_detail, "no predicate 'x'");

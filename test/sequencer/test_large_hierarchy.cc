@@ -15,6 +15,7 @@
 #include "core/controller/controller.h"
 #include "core/registry.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
+#include "lcmtypes/bus/ubf_status.h"
 #include "sequencer/hierarchy_msg.h"
 #include "sequencer/library_loader.h"
 #include "sequencer/planner.h"
@@ -175,7 +176,7 @@ TEST_CASE("a 2,000-behavior library's plan is planned, sent and accepted by the 
                                      &build_error) == dbhg::bus::DecodeStatus::kOk);
   controller->OnHierarchy(envelope, *desc);
   auto cmd = std::make_unique<dbhg::cmd_t>();
-  auto status = std::make_unique<dbhg::ubf_status_t>();
+  auto status = dbhg::bus::MakeUbfStatus();
   controller->Tick(0, 0, 0, cmd.get(), status.get());
   INFO(dbhg::bus::GetName(status->reject_detail));
   CHECK(status->last_rejected_id == 0);

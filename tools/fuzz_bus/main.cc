@@ -291,8 +291,9 @@ void Flood::Write(std::ostream& o, const std::string& command, std::uint64_t see
   if (have_ubf_status_) {
     const auto& s = ubf_status_;
     std::map<std::string, std::int64_t> keys;
-    for (int i = 0; i < s.input_reject_count && i < dbhg::ubf_status_t::MAX_INPUT_REJECTS; ++i) {
-      keys[std::string(dbhg::bus::GetName(s.input_reject_key[i]))] = s.input_reject_total[i];
+    const auto n = static_cast<std::size_t>(std::max(0, static_cast<int>(s.input_reject_count)));
+    for (std::size_t i = 0; i < n && i < s.input_reject_key.size(); ++i) {
+      keys[s.input_reject_key[i]] = s.input_reject_total[i];
     }
     ubf_status = {{"tick", s.tick},
                   {"hierarchy_id", s.hierarchy_id},

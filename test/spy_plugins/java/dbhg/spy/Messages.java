@@ -165,10 +165,12 @@ final class Messages {
     return hierarchy(id, "Deliver", nodes, conditions, ubf_hierarchy_t.MAX_NODES);
   }
 
-  /** A status of `h` as the controller fills it: arrays of the capacity, counts of `h`. */
+  /**
+   * A status of `h` as the controller fills it: storage of the capacity, counts of `h` (only the
+   * first node_count and condition_count entries go on the wire).
+   */
   static ubf_status_t status(ubf_hierarchy_t h, long tick, float[] votes, boolean[] gates,
       int[] winners, int[] conditions) {
-    // UBF_STATUS keeps fixed arrays of the controller's capacity.
     int capacity = ubf_hierarchy_t.MAX_NODES;
     ubf_status_t s = new ubf_status_t();
     s.header = new header_t();
