@@ -5,7 +5,10 @@
 #                [--behaviors LIB.yaml]... [--realtime] [--until-delivered N] [--until-op NAME]
 #                [--until-sim-s T] [--timeout-s S] [--sim-arg ARG]... [--two-hosts] [--bridge]
 #                [--quiet] [--kill NAME@T] [--controller-arg ARG]... [--sequencer-arg ARG]... [--key FILE]
-#                [--robot NAME] [--rt-priority N]
+#                [--robot NAME] [--rt-priority N] [--bus-logs]
+# --bus-logs (with --two-hosts): lcm-logger on each host records the stamped channels that cross
+# the link (DIR/bus_a.lcmlog, DIR/bus_b.lcmlog), so that a stamp that goes back can be traced to
+# where it was sent and where it arrived.
 # --rt-priority N (real time): the robot's side at SCHED_FIFO priority N, as on the robot's own
 # PC: ubf_controller --rt-priority N, and p2at_sim (standing in for the hardware) under chrt.
 # --robot NAME: every process takes --robot NAME, its channels NAME/... (a fleet on one bus,
@@ -25,7 +28,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 out="" world="" plan="" strategy=none seed=1 realtime=0 quiet=0 timeout_s=300 two_hosts=0 bridge=0
 behaviors=() until_args=() sim_args=() controller_args=() sequencer_args=() kill_spec=""
-robot=() rt=() key_args=()
+robot=() rt=() key_args=() bus_logs=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --out) out=$2; shift 2 ;;
@@ -47,12 +50,14 @@ while [[ $# -gt 0 ]]; do
     --quiet) quiet=1; shift ;;
     --bridge) bridge=1; shift ;;
     --key) key_args=(--key "$2"); shift 2 ;;
+    --bus-logs) bus_logs=1; shift ;;
     *) echo "run_trial.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
 [[ -n "$out" && -n "$world" && -n "$plan" ]] || { echo "run_trial.sh: --out, --world and --plan are required" >&2; exit 2; }
 [[ $bridge == 0 || $realtime == 1 ]] || { echo "run_trial.sh: --bridge needs --realtime" >&2; exit 2; }
 [[ ${#rt[@]} == 0 || $realtime == 1 ]] || { echo "run_trial.sh: --rt-priority needs --realtime" >&2; exit 2; }
+[[ $bus_logs == 0 || $two_hosts == 1 ]] || { echo "run_trial.sh: --bus-logs needs --two-hosts" >&2; exit 2; }
 [[ ${#behaviors[@]} -gt 0 ]] || behaviors=(--behaviors "$DBHG_ROOT/behaviors/lib.yaml")
 build_dir=${build_dir:-$DBHG_ROOT/build}
 exe() {
@@ -126,6 +131,13 @@ start_deliberator() {  # --quiet only; keeps where the mission stands in a state
   "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" "${robot[@]}" "${key_args[@]}" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
     --state-file "$out/deliberator.state" --json-summary "$out/deliberator.json" >>"$out/deliberator.log" 2>&1 &
 }
+if [[ $bus_logs == 1 ]]; then
+  stamped='P2AT_POWER|P2AT_FRAME|P2AT_ODOMETRY|P2AT_DEVICE_CMD|UBF_STATUS|UBF_HIERARCHY|DBHG_.*'
+  "${on_a[@]}" lcm-logger -f -q -l "$url" -c "$stamped" "$out/bus_a.lcmlog" >"$out/logger_a.log" 2>&1 &
+  pids+=($!)
+  "${on_b[@]}" lcm-logger -f -q -l "$url" -c "$stamped" "$out/bus_b.lcmlog" >"$out/logger_b.log" 2>&1 &
+  pids+=($!)
+fi
 : >"$out/controller.log"
 : >"$out/sequencer.log"
 rm -f "$out/controller.state"
