@@ -133,9 +133,9 @@ start_deliberator() {  # --quiet only; keeps where the mission stands in a state
 }
 if [[ $bus_logs == 1 ]]; then
   stamped='P2AT_POWER|P2AT_FRAME|P2AT_ODOMETRY|P2AT_DEVICE_CMD|UBF_STATUS|UBF_HIERARCHY|DBHG_.*'
-  "${on_a[@]}" lcm-logger -f -q -l "$url" -c "$stamped" "$out/bus_a.lcmlog" >"$out/logger_a.log" 2>&1 &
+  "${on_a[@]}" lcm-logger -f -q --lcm-url="$url" --channel="$stamped" "$out/bus_a.lcmlog" >"$out/logger_a.log" 2>&1 &
   pids+=($!)
-  "${on_b[@]}" lcm-logger -f -q -l "$url" -c "$stamped" "$out/bus_b.lcmlog" >"$out/logger_b.log" 2>&1 &
+  "${on_b[@]}" lcm-logger -f -q --lcm-url="$url" --channel="$stamped" "$out/bus_b.lcmlog" >"$out/logger_b.log" 2>&1 &
   pids+=($!)
 fi
 : >"$out/controller.log"
