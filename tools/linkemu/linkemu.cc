@@ -7,6 +7,12 @@
 //   dbhg_linkemu --a IFACE --b IFACE [--group ADDR] [--port N] [--loss P] [--delay-ms D]
 //                [--jitter-ms J] [--seed N] [--mtu BYTES] [--stats FILE]
 // Runs until SIGINT/SIGTERM; prints its counts on stderr (and as JSON to --stats) at the end.
+//
+// A datagram's delay runs from when the kernel received it (SO_TIMESTAMPNS), not from when this
+// process read it: on a loaded machine the process may not run for seconds, and a backlog read in
+// one burst would otherwise get one arrival time, the jitter would shuffle datagrams sent
+// seconds apart, and the receivers' stamp rule would drop the older ones (docs/LINKS.md, "The
+// stamps that went back"). A link delays and reorders by its jitter only.
 
 #include <algorithm>
 #include <cerrno>
@@ -28,6 +34,7 @@
 #include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "common/cli.h"
@@ -96,6 +103,9 @@ void Open(Side* s, in_addr group, std::uint16_t port) {
   }
   const int big = 4 << 20;
   setsockopt(s->recv_fd, SOL_SOCKET, SO_RCVBUF, &big, sizeof big);
+  if (setsockopt(s->recv_fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one) != 0) {
+    Fail("SO_TIMESTAMPNS on " + s->iface);
+  }
   sockaddr_in bind_addr{};
   bind_addr.sin_family = AF_INET;
   bind_addr.sin_port = htons(port);
@@ -127,6 +137,37 @@ void Open(Side* s, in_addr group, std::uint16_t port) {
 int Fragments(std::size_t payload, int mtu) {
   const std::size_t per = static_cast<std::size_t>((mtu - 20) / 8 * 8);
   return static_cast<int>((payload + 8 + per - 1) / per);
+}
+
+/// Reads one datagram into `buffer`; `*arrival` is when the kernel received it, on Clock.
+ssize_t Receive(int fd, std::vector<std::uint8_t>* buffer, sockaddr_in* from,
+                Clock::time_point* arrival) {
+  iovec iov{buffer->data(), buffer->size()};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+  msghdr msg{};
+  msg.msg_name = from;
+  msg.msg_namelen = sizeof *from;
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control;
+  msg.msg_controllen = sizeof control;
+  const ssize_t n = recvmsg(fd, &msg, 0);
+  const Clock::time_point now = Clock::now();
+  *arrival = now;
+  if (n < 0) return n;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SCM_TIMESTAMPNS) continue;
+    timespec stamp{};
+    std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
+    timespec wall{};
+    clock_gettime(CLOCK_REALTIME, &wall);
+    // How long the datagram waited in the socket (the kernel stamps with CLOCK_REALTIME).
+    const long long waited_ns = (static_cast<long long>(wall.tv_sec) - stamp.tv_sec) *
+                                    1'000'000'000LL +
+                                (wall.tv_nsec - stamp.tv_nsec);
+    if (waited_ns > 0) *arrival = now - std::chrono::nanoseconds(waited_ns);
+  }
+  return n;
 }
 
 }  // namespace
@@ -198,9 +239,8 @@ int main(int argc, char** argv) {
     for (int s = 0; s < 2 && ready > 0; ++s) {
       if ((fds[s].revents & POLLIN) == 0) continue;
       sockaddr_in from{};
-      socklen_t from_len = sizeof from;
-      const ssize_t n = recvfrom(sides[s].recv_fd, buffer.data(), buffer.size(), 0,
-                                 reinterpret_cast<sockaddr*>(&from), &from_len);
+      Clock::time_point arrival;
+      const ssize_t n = Receive(sides[s].recv_fd, &buffer, &from, &arrival);
       if (n < 0) continue;
       // Our own sends never come back (IP_MULTICAST_LOOP off); skip anything from this host.
       if (from.sin_addr.s_addr == sides[0].address.s_addr ||
@@ -219,8 +259,8 @@ int main(int argc, char** argv) {
         continue;
       }
       Pending p;
-      p.due = Clock::now() + std::chrono::microseconds(
-                                 static_cast<long long>((delay_ms + jitter) * 1000.0));
+      p.due = arrival + std::chrono::microseconds(
+                            static_cast<long long>((delay_ms + jitter) * 1000.0));
       p.order = order++;
       p.to = 1 - s;
       p.data.assign(buffer.begin(), buffer.begin() + n);
