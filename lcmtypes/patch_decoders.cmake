@@ -15,6 +15,18 @@ foreach(type IN LISTS types)
   if(patched MATCHES "if\\(__[A-Za-z0-9_]*_len(__)? > maxlen - pos\\)")
     message(FATAL_ERROR "${h}: a string length check was left unpatched")
   endif()
+  # UBF_STATUS's keys: lcm-gen resizes the vector of strings to the count, which destroys the
+  # strings beyond it, and growing again allocates each one anew. A receiver's status is sized
+  # to the capacities once (bus::ReserveDecoded); grow only, so no decode allocates. The count
+  # says how many are in use (Check(ubf_status_t) needs the vector to hold at least that many).
+  if(type STREQUAL "ubf_status_t")
+    string(REPLACE "this->input_reject_key.resize(this->input_reject_count);"
+           "if(this->input_reject_count < 0) return -1; if(this->input_reject_key.size() < static_cast<std::size_t>(this->input_reject_count)) this->input_reject_key.resize(this->input_reject_count);"
+           patched "${patched}")
+    if(NOT patched MATCHES "input_reject_key.size\\(\\) < ")
+      message(FATAL_ERROR "${h}: the key vector's resize was not patched")
+    endif()
+  endif()
   if(NOT patched STREQUAL text)
     file(WRITE "${h}" "${patched}")
   endif()

@@ -140,6 +140,14 @@ struct ReceiveMarks {
   }
 };
 
+/// Storage a subscriber's message gets once, at construction, so that decoding later messages
+/// into it reuses it: nothing for most types. UBF_STATUS's arrays are sized to their capacities
+/// (ubf_status.h; its decoder is patched never to shrink the keys, patch_decoders.cmake), so a
+/// receiver of the status decodes it without allocating, as it did when the arrays were fixed.
+template <class T>
+void ReserveDecoded(T* /*msg*/) {}
+void ReserveDecoded(dbhg::ubf_status_t* msg);
+
 /// Types whose decoded message must be cleared before each decode: lcm-gen's decoder leaves a
 /// primitive variable-length array untouched when its count is 0, so a reused message would keep
 /// the previous datagram's entries (DBHG_STATUS.input_reject_total did). The string-bearing types
@@ -171,6 +179,7 @@ class Subscriber {
         on_reject_(std::move(on_reject)),
         msg_(std::make_unique<T>()),
         rejects_(channel) {
+    ReserveDecoded(msg_.get());
     subscription_ = lcm_subscribe(lcm_, channel_, &Subscriber::Dispatch, this);
     if (subscription_ == nullptr) throw std::runtime_error(std::string("cannot subscribe to ") + channel);
     // LCM drops a subscription's messages beyond 30 waiting to be handled; a process that falls

@@ -1,5 +1,7 @@
 #include "lcmtypes/bus/ubf_status.h"
 
+#include "lcmtypes/bus/bus.h"
+
 namespace dbhg::bus {
 namespace {
 constexpr auto kNodes = static_cast<std::size_t>(status_wire::kMaxNodes);
@@ -21,6 +23,8 @@ std::unique_ptr<dbhg::ubf_status_t> MakeUbfStatus() {
   ReserveUbfStatus(status.get());
   return status;
 }
+
+void ReserveDecoded(dbhg::ubf_status_t* msg) { ReserveUbfStatus(msg); }
 
 bool UbfStatusReserved(const dbhg::ubf_status_t& status) noexcept {
   if (status.node_vote.size() < kNodes || status.node_gate.size() < kNodes ||

@@ -177,3 +177,48 @@ TEST_CASE("dropping, counting, logging and reporting bad input do not allocate",
   CHECK(status->input_reject_count == 5);
   CHECK(sonar.rejects().CountOf(dbhg::bus::kReasonStampFuture) == kRounds + 1);
 }
+
+TEST_CASE("a receiver of UBF_STATUS decodes statuses of any size without allocating",
+          "[lcmtypes][alloc]") {
+  // The compact status (only the nodes, conditions and keys in use) goes into storage sized at
+  // construction (bus::ReserveDecoded), as the fixed arrays did before (docs/LINKS.md).
+  std::string error;
+  auto bus = dbhg::bus::Bus::Open("udpm://239.255.76.67:7667?ttl=0", &error);
+  REQUIRE(bus != nullptr);
+  std::vector<int> nodes_seen;
+  nodes_seen.reserve(64);
+  dbhg::bus::Subscriber<dbhg::ubf_status_t> sub(
+      bus.get(), dbhg::bus::kChannelUbfStatus,
+      [&](const dbhg::ubf_status_t& m) { nodes_seen.push_back(m.node_count); });
+  sub.SetClocks({&FakeWall, &FakeMono});
+  auto full = dbhg::bus::MakeUbfStatus();
+  dbhg::samples::Fill(full.get());  // every capacity, 16 keys of 95 bytes
+  full->header.utime = FakeWall() - 1'000'000;
+  auto small = dbhg::bus::MakeUbfStatus();
+  dbhg::samples::Fill(small.get());
+  small->header.utime = FakeWall() - 1'000'000;
+  small->node_count = 3;
+  small->condition_count = 2;
+  small->input_reject_count = 1;
+  for (auto& w : small->winner) w = 2;
+  auto none = dbhg::bus::MakeUbfStatus();
+  dbhg::samples::Fill(none.get());
+  none->header.utime = FakeWall() - 1'000'000;
+  none->node_count = 0;
+  none->condition_count = 0;
+  none->input_reject_count = 0;
+  for (auto& w : none->winner) w = -1;
+  const auto a = Bytes(*full), b = Bytes(*small), c = Bytes(*none);
+  dbhg::test::AllocationGuard guard;
+  for (int i = 0; i < 10; ++i) {
+    sub.Receive(c.data(), c.size());
+    sub.Receive(a.data(), a.size());
+    sub.Receive(b.data(), b.size());
+  }
+  CHECK(guard.total() == 0);
+  REQUIRE(nodes_seen.size() == 30);
+  CHECK(nodes_seen[0] == 0);
+  CHECK(nodes_seen[1] == 256);
+  CHECK(nodes_seen[2] == 3);
+  CHECK(sub.counters().rejected == 0);
+}
