@@ -191,23 +191,18 @@ TEST_CASE("a receiver of UBF_STATUS decodes statuses of any size without allocat
       bus.get(), dbhg::bus::kChannelUbfStatus,
       [&](const dbhg::ubf_status_t& m) { nodes_seen.push_back(m.node_count); });
   sub.SetClocks({&FakeWall, &FakeMono});
-  auto full = dbhg::bus::MakeUbfStatus();
-  dbhg::samples::Fill(full.get());  // every capacity, 16 keys of 95 bytes
-  full->header.utime = FakeWall() - 1'000'000;
-  auto small = dbhg::bus::MakeUbfStatus();
-  dbhg::samples::Fill(small.get());
-  small->header.utime = FakeWall() - 1'000'000;
-  small->node_count = 3;
-  small->condition_count = 2;
-  small->input_reject_count = 1;
-  for (auto& w : small->winner) w = 2;
-  auto none = dbhg::bus::MakeUbfStatus();
-  dbhg::samples::Fill(none.get());
-  none->header.utime = FakeWall() - 1'000'000;
-  none->node_count = 0;
-  none->condition_count = 0;
-  none->input_reject_count = 0;
-  for (auto& w : none->winner) w = -1;
+  // The sample at every capacity (16 keys of 95 bytes), then with fewer in use.
+  auto status = [](int nodes, int conditions, int rejects, std::int16_t winner) {
+    auto m = dbhg::bus::MakeUbfStatus();
+    dbhg::samples::Fill(m.get());
+    m->header.utime = FakeWall() - 1'000'000;
+    m->node_count = static_cast<std::int16_t>(nodes);
+    m->condition_count = static_cast<std::int16_t>(conditions);
+    m->input_reject_count = static_cast<std::int8_t>(rejects);
+    for (auto& w : m->winner) w = winner;
+    return m;
+  };
+  const auto full = status(256, 256, 16, 3), small = status(3, 2, 1, 2), none = status(0, 0, 0, -1);
   const auto a = Bytes(*full), b = Bytes(*small), c = Bytes(*none);
   dbhg::test::AllocationGuard guard;
   for (int i = 0; i < 10; ++i) {
