@@ -29,6 +29,7 @@ add_subdirectory(fuzz)
 add_subdirectory(faults)
 add_subdirectory(flood)
 add_subdirectory(tools)
+add_subdirectory(link)
 
 # The benchmarks are run by tools/bench from its Release build, never under a sanitizer: the
 # sanitizer builds leave them out of `all` (they still build on request, by name).

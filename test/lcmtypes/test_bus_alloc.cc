@@ -155,7 +155,7 @@ TEST_CASE("dropping, counting, logging and reporting bad input do not allocate",
   dbhg::samples::Fill(&p);
   p.charge_pct = 54861.0;
   const auto charge = Bytes(p);
-  auto status = std::make_unique<dbhg::ubf_status_t>();
+  auto status = dbhg::bus::MakeUbfStatus();  // reserved as the controller's is
 
   auto round = [&](int i) {
     g_fake_mono_us += 400'000;  // a log line per reason every few rounds
@@ -176,4 +176,44 @@ TEST_CASE("dropping, counting, logging and reporting bad input do not allocate",
   CHECK(delivered == kRounds + 1);
   CHECK(status->input_reject_count == 5);
   CHECK(sonar.rejects().CountOf(dbhg::bus::kReasonStampFuture) == kRounds + 1);
+}
+
+TEST_CASE("a receiver of UBF_STATUS decodes statuses of any size without allocating",
+          "[lcmtypes][alloc]") {
+  // The compact status (only the nodes, conditions and keys in use) goes into storage sized at
+  // construction (bus::ReserveDecoded), as the fixed arrays did before (docs/LINKS.md).
+  std::string error;
+  auto bus = dbhg::bus::Bus::Open("udpm://239.255.76.67:7667?ttl=0", &error);
+  REQUIRE(bus != nullptr);
+  std::vector<int> nodes_seen;
+  nodes_seen.reserve(64);
+  dbhg::bus::Subscriber<dbhg::ubf_status_t> sub(
+      bus.get(), dbhg::bus::kChannelUbfStatus,
+      [&](const dbhg::ubf_status_t& m) { nodes_seen.push_back(m.node_count); });
+  sub.SetClocks({&FakeWall, &FakeMono});
+  // The sample at every capacity (16 keys of 95 bytes), then with fewer in use.
+  auto status = [](int nodes, int conditions, int rejects, std::int16_t winner) {
+    auto m = dbhg::bus::MakeUbfStatus();
+    dbhg::samples::Fill(m.get());
+    m->header.utime = FakeWall() - 1'000'000;
+    m->node_count = static_cast<std::int16_t>(nodes);
+    m->condition_count = static_cast<std::int16_t>(conditions);
+    m->input_reject_count = static_cast<std::int8_t>(rejects);
+    for (auto& w : m->winner) w = winner;
+    return m;
+  };
+  const auto full = status(256, 256, 16, 3), small = status(3, 2, 1, 2), none = status(0, 0, 0, -1);
+  const auto a = Bytes(*full), b = Bytes(*small), c = Bytes(*none);
+  dbhg::test::AllocationGuard guard;
+  for (int i = 0; i < 10; ++i) {
+    sub.Receive(c.data(), c.size());
+    sub.Receive(a.data(), a.size());
+    sub.Receive(b.data(), b.size());
+  }
+  CHECK(guard.total() == 0);
+  REQUIRE(nodes_seen.size() == 30);
+  CHECK(nodes_seen[0] == 0);
+  CHECK(nodes_seen[1] == 256);
+  CHECK(nodes_seen[2] == 3);
+  CHECK(sub.counters().rejected == 0);
 }
