@@ -58,6 +58,13 @@ std::unique_ptr<core::HierarchyDescription> Desc(std::int64_t id) {
   return d;
 }
 
+// Desc() that also needs the laser, which the stale-data watchdog then watches.
+std::unique_ptr<core::HierarchyDescription> LaserDesc(std::int64_t id) {
+  auto d = Desc(id);
+  d->data_mask |= core::Bit(core::DataSource::kLaser);
+  return d;
+}
+
 dbhg::odometry_t Odometry(std::int64_t utime, double x) {
   dbhg::odometry_t m{};
   m.header.utime = utime;
@@ -231,9 +238,7 @@ TEST_CASE("controller: stale needed data stops the robot within 3 ticks, in sim 
           "[controller]") {
   Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
   Out o;
-  core::HierarchyDescription d = *Desc(5);
-  d.data_mask = core::Bit(core::DataSource::kOdometry) | core::Bit(core::DataSource::kLaser);
-  c.OnHierarchy({}, d);
+  c.OnHierarchy({}, *LaserDesc(5));
   dbhg::laser_t laser{};
   laser.count = 181;
   laser.header.utime = 0;
@@ -302,9 +307,7 @@ TEST_CASE("controller: a laser repeating its scan while the robot moves counts a
           "standing still it does not", "[controller]") {
   Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
   Out o;
-  core::HierarchyDescription d = *Desc(5);
-  d.data_mask = core::Bit(core::DataSource::kOdometry) | core::Bit(core::DataSource::kLaser);
-  c.OnHierarchy({}, d);
+  c.OnHierarchy({}, *LaserDesc(5));
   dbhg::laser_t laser{};
   laser.count = 181;
   laser.range_max_m = 8.19F;
