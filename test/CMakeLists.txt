@@ -1,4 +1,12 @@
 # One Catch2 executable per layer; multi-process tests run inside tools/netns-run.
+
+# Under ASan+UBSan the test sources themselves compile at -O0 (the code under test keeps the
+# sanitizer build's -O1): Catch2's macros make them the slowest sources to optimize. Measured on
+# a clean clone's build-asan: the test sources' compile time 1,043 s -> 590 s (CPU, summed), the
+# ASan suite's run time unchanged (469 of 469 in 160 s).
+if(DBHG_SANITIZE)
+  add_compile_options(-O0)
+endif()
 set(DBHG_NETNS_RUN ${PROJECT_SOURCE_DIR}/tools/netns-run)
 set(DBHG_FIXTURES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 
