@@ -33,10 +33,15 @@ class FrozenScan {
   /// The scan `laser` has just arrived, the odometry says `pose`. Returns true when it is
   /// frozen (above); `fresh_stamp_us()` is then the stamp of the last scan that was not.
   bool Frozen(const core::LaserData& laser, const core::Pose2& pose) noexcept {
-    const std::uint64_t hash = Hash(laser);
+    // One pass over the beams: the scan's hash and its returns.
+    std::uint64_t hash = 0xcbf29ce484222325ULL;
     int returns = 0;
     for (int i = 0; i < laser.count; ++i) {
-      if (laser.range_m[static_cast<std::size_t>(i)] < laser.range_max_m) ++returns;
+      const float r = laser.range_m[static_cast<std::size_t>(i)];
+      std::uint32_t bits = 0;
+      std::memcpy(&bits, &r, sizeof bits);
+      hash = (hash ^ bits) * 0x100000001b3ULL;
+      if (r < laser.range_max_m) ++returns;
     }
     const bool repeat = have_ && hash == hash_ && laser.count == count_;
     if (!repeat) {
@@ -66,16 +71,6 @@ class FrozenScan {
   std::int64_t frozen_runs() const noexcept { return frozen_runs_; }
 
  private:
-  static std::uint64_t Hash(const core::LaserData& laser) noexcept {
-    std::uint64_t h = 0xcbf29ce484222325ULL;
-    for (int i = 0; i < laser.count; ++i) {
-      std::uint32_t bits = 0;
-      std::memcpy(&bits, &laser.range_m[static_cast<std::size_t>(i)], sizeof bits);
-      h = (h ^ bits) * 0x100000001b3ULL;
-    }
-    return h;
-  }
-
   bool have_ = false;
   bool frozen_ = false;
   std::uint64_t hash_ = 0;
