@@ -363,7 +363,8 @@ void HierarchyRunner::Remember(std::int64_t id) noexcept {
 }
 
 HierarchyRunner::StageStatus HierarchyRunner::Stage(const HierarchyDescription& desc,
-                                                    BuildError* error) noexcept {
+                                                    BuildError* error,
+                                                    std::int64_t due_frame) noexcept {
   error->Clear();
   if (desc.id > 0 && desc.id == active_id() && pending_ != Pending::kClear) {
     return StageStatus::kIgnored;
@@ -386,12 +387,17 @@ HierarchyRunner::StageStatus HierarchyRunner::Stage(const HierarchyDescription& 
   }
   staged_ = target;
   pending_ = Pending::kSwap;
+  due_frame_ = due_frame;
   return StageStatus::kStaged;
 }
 
-void HierarchyRunner::StageClear() noexcept { pending_ = Pending::kClear; }
+void HierarchyRunner::StageClear(std::int64_t due_frame) noexcept {
+  pending_ = Pending::kClear;
+  due_frame_ = due_frame;
+}
 
-bool HierarchyRunner::BeginTick() noexcept {
+bool HierarchyRunner::BeginTick(std::int64_t frame) noexcept {
+  if (pending_ != Pending::kNone && frame < due_frame_) return false;  // not its frame yet
   switch (pending_) {
     case Pending::kNone:
       return false;

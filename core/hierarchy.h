@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "core/action.h"
 #include "core/arbiter.h"
@@ -112,12 +113,19 @@ class HierarchyRunner {
   HierarchyRunner(const HierarchyRunner&) = delete;
   HierarchyRunner& operator=(const HierarchyRunner&) = delete;
 
-  /// Builds `desc` into the inactive arena (replacing anything staged there before).
-  StageStatus Stage(const HierarchyDescription& desc, BuildError* error) noexcept;
-  /// Asks for the built-in AllStop (no hierarchy) from the next tick boundary on.
-  void StageClear() noexcept;
-  /// The tick boundary: swaps what was staged in and resets it. @return true when it changed.
-  bool BeginTick() noexcept;
+  /// A staged change with this due frame is taken at the next tick boundary, whatever its frame.
+  static constexpr std::int64_t kDueNow = std::numeric_limits<std::int64_t>::min();
+
+  /// Builds `desc` into the inactive arena (replacing anything staged there before). It becomes
+  /// active at the first tick boundary of frame `due_frame` or later (lockstep: a hierarchy sent
+  /// while the sequencer acted on frame k is taken at frame k + 1, docs/CONTRACTS.md).
+  StageStatus Stage(const HierarchyDescription& desc, BuildError* error,
+                    std::int64_t due_frame = kDueNow) noexcept;
+  /// Asks for the built-in AllStop (no hierarchy) from the tick boundary of `due_frame` on.
+  void StageClear(std::int64_t due_frame = kDueNow) noexcept;
+  /// The tick boundary of frame `frame`: swaps in what was staged, if it is due, and resets it.
+  /// @return true when it changed.
+  bool BeginTick(std::int64_t frame = std::numeric_limits<std::int64_t>::max()) noexcept;
 
   /// The running hierarchy, or nullptr while the built-in AllStop runs.
   Hierarchy* active() noexcept { return active_ < 0 ? nullptr : slots_[active_].hierarchy(); }
@@ -135,6 +143,7 @@ class HierarchyRunner {
   int active_ = -1;
   int staged_ = -1;
   Pending pending_ = Pending::kNone;
+  std::int64_t due_frame_ = kDueNow;
   std::array<std::int64_t, kIdHistory> seen_ids_{};
   int seen_count_ = 0;
   int seen_next_ = 0;

@@ -8,6 +8,7 @@
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
 #include "lcmtypes/bus/limits.h"
+#include "lcmtypes/bus/lockstep.h"
 #include "lcmtypes/bus/ubf_status.h"
 
 namespace dbhg::controller {
@@ -195,14 +196,26 @@ void Controller::Reject(std::int64_t id, core::RejectReason reason, const char* 
   ++rejected_;
 }
 
+std::int64_t Controller::DueFrame(const bus::HierarchyEnvelope& envelope) const noexcept {
+  if (config_.mode != Mode::kLockstep) return core::HierarchyRunner::kDueNow;
+  // Sent while the sequencer acted on frame f: taken at f + 1 (bus::ActedOnAt). That is the next
+  // tick anyway, except when the hierarchy arrives before this controller ticked f (it ticks f
+  // only at the frame's republication): then it is held for f + 1. Nobody acts on the roll call
+  // (frame 0), and a frame beyond the next one no participant can have acted on: not held.
+  if (envelope.frame < 1 || envelope.frame != ticked_frame_ + 1) {
+    return core::HierarchyRunner::kDueNow;
+  }
+  return bus::ActedOnAt(bus::kChannelHierarchy, envelope.frame);
+}
+
 void Controller::OnHierarchy(const bus::HierarchyEnvelope& envelope,
                              const core::HierarchyDescription& desc) noexcept {
   if (envelope.clear) {
-    runner_.StageClear();
+    runner_.StageClear(DueFrame(envelope));
     return;
   }
   core::BuildError error;
-  switch (runner_.Stage(desc, &error)) {
+  switch (runner_.Stage(desc, &error, DueFrame(envelope))) {
     case core::HierarchyRunner::StageStatus::kStaged:
       ++accepted_;
       break;
@@ -232,7 +245,8 @@ void Controller::SetMessageCounters(std::uint64_t undecodable, std::uint64_t rej
 void Controller::Tick(std::int64_t now_us, std::int64_t header_utime, std::int64_t frame,
                       dbhg::cmd_t* cmd, dbhg::ubf_status_t* status) noexcept {
   const std::int64_t start_ns = core::PhaseProfile::NowNs();
-  runner_.BeginTick();  // the tick boundary: a staged hierarchy becomes active here
+  runner_.BeginTick(frame);  // the tick boundary: a staged hierarchy due by now becomes active
+  ticked_frame_ = frame;
   if (scan_pending_ && !Deferred()) MatchPendingScan();
   state_.now_us = now_us;
   state_.tick = tick_;

@@ -116,6 +116,8 @@ class Controller {
     return config_.mode == Mode::kLockstep ? h.utime : receive_us;
   }
   void Reject(std::int64_t id, core::RejectReason reason, const char* detail) noexcept;
+  /// The frame from which a received hierarchy (or clear) may run (HierarchyRunner::Stage).
+  std::int64_t DueFrame(const bus::HierarchyEnvelope& envelope) const noexcept;
   void FillStatus(std::int64_t header_utime, std::int64_t frame, std::int8_t state,
                   core::DataMask needed, core::DataMask stale, core::DataMask off,
                   dbhg::ubf_status_t* status) noexcept;
@@ -150,6 +152,7 @@ class Controller {
   bool power_seen_ = false;
 
   std::int64_t tick_ = 0;
+  std::int64_t ticked_frame_ = -1;  // the frame the last tick answered (lockstep)
   std::int64_t cmd_seq_ = 0;
   std::int64_t status_seq_ = 0;
   std::int64_t last_rejected_id_ = 0;

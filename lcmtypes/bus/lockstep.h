@@ -16,6 +16,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "dbhg/ack_t.hpp"
 #include "dbhg/frame_t.hpp"
@@ -29,6 +30,28 @@ namespace dbhg::bus {
 std::int64_t ActedOnAt(const char* channel, std::int64_t message_frame) noexcept;
 /// True for the channels the simulator publishes (sensors, power, truth, frame).
 bool FromSimulator(const char* channel) noexcept;
+
+/// Lockstep, acting on frame `k`: hands `act` every message of `queue` (in arrival order) that is
+/// due by ActedOnAt (<= k) and removes it; a message another participant sent while acting on
+/// frame k itself stays queued for k + 1. A participant normally acts on k before those arrive,
+/// but not when it acts on k only at the frame's republication (it missed one of the frame's
+/// datagrams, or joined while the frame was being published): taking them then made it decide
+/// one frame early, and two runs of one seed differ (CI, 17 Dec 2026). `header` gives a queued
+/// element's header.
+template <class T, class Header, class Act>
+void TakeDue(const char* channel, std::int64_t k, std::vector<T>* queue, Header header, Act act) {
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < queue->size(); ++i) {
+    T& m = (*queue)[i];
+    if (ActedOnAt(channel, header(m).frame) == k + 1) {
+      if (kept != i) (*queue)[kept] = std::move(m);
+      ++kept;
+    } else {
+      act(m);
+    }
+  }
+  queue->erase(queue->begin() + static_cast<std::ptrdiff_t>(kept), queue->end());
+}
 
 class LockstepParticipant {
  public:

@@ -125,12 +125,14 @@ void SequencerNode::ActOnFrame(const dbhg::frame_t& frame) {
   const std::int64_t now = frame.header.utime;
   stamp_ = now;
   frame_ = frame.header.frame;
-  for (const auto& p : powers_) executive_->OnPower(now, FromMessage(p));
-  for (const auto& s : statuses_) executive_->OnStatus(now, FromMessage(s));
-  for (const auto& o : ops_) HandleOp(now, o.msg, o.reject_reason);
-  powers_.clear();
-  statuses_.clear();
-  ops_.clear();
+  const std::int64_t k = frame.header.frame;
+  bus::TakeDue(bus::kChannelPower, k, &powers_, [](const dbhg::power_t& m) { return m.header; },
+               [&](const dbhg::power_t& m) { executive_->OnPower(now, FromMessage(m)); });
+  bus::TakeDue(
+      bus::kChannelUbfStatus, k, &statuses_, [](const dbhg::ubf_status_t& m) { return m.header; },
+      [&](const dbhg::ubf_status_t& m) { executive_->OnStatus(now, FromMessage(m)); });
+  bus::TakeDue(bus::kChannelOp, k, &ops_, [](const PendingOp& o) { return o.msg.header; },
+               [&](const PendingOp& o) { HandleOp(now, o.msg, o.reject_reason); });
   executive_->Tick(now);
   if (executive_->TakeChanged() || !status_sent_ ||
       now - last_status_us_ >= options_.status_period_us) {

@@ -163,6 +163,48 @@ TEST_CASE("controller: AllStop until a hierarchy arrives, then the swap at the n
   }
 }
 
+TEST_CASE("controller: in lockstep a hierarchy sent at frame k runs from frame k+1, also when "
+          "it arrives before the tick of k", "[controller]") {
+  // The controller ticks frame 7 only at its republication (it missed one of the frame's
+  // datagrams), after the sequencer's hierarchy of frame 7 arrived: it still runs from frame 8,
+  // as in every other run of the seed (CI failure of 17 Dec 2026, docs/CONTRACTS.md).
+  Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
+  Out o;
+  for (std::int64_t k = 1; k <= 6; ++k) {
+    c.OnOdometry(Odometry(k * 100'000, 0.0), 0);
+    c.Tick(k * 100'000, k * 100'000, k, &o.cmd, &o.status);
+  }
+  bus::HierarchyEnvelope sent_at_7;
+  sent_at_7.frame = 7;
+  c.OnHierarchy(sent_at_7, *Desc(5));
+  c.OnOdometry(Odometry(700'000, 0.0), 0);
+  c.Tick(700'000, 700'000, 7, &o.cmd, &o.status);
+  CHECK(o.status.hierarchy_id == 0);
+  c.OnOdometry(Odometry(800'000, 0.0), 0);
+  c.Tick(800'000, 800'000, 8, &o.cmd, &o.status);
+  CHECK(o.status.hierarchy_id == 5);
+
+  SECTION("one sent at frame k and received after the tick of k runs from k+1") {
+    bus::HierarchyEnvelope sent_at_8;
+    sent_at_8.frame = 8;
+    c.OnHierarchy(sent_at_8, *Desc(6));
+    c.OnOdometry(Odometry(900'000, 0.0), 0);
+    c.Tick(900'000, 900'000, 9, &o.cmd, &o.status);
+    CHECK(o.status.hierarchy_id == 6);
+  }
+  SECTION("in real time a hierarchy runs from the next tick, whatever its frame") {
+    Controller rt(&Reg(), ControllerConfig{Mode::kRealtime, 100'000, 500'000, {}});
+    rt.OnOdometry(Odometry(100'000, 0.0), 0);
+    rt.Tick(100'000, 100'000, 1, &o.cmd, &o.status);
+    bus::HierarchyEnvelope e;
+    e.frame = 2;
+    rt.OnHierarchy(e, *Desc(7));
+    rt.OnOdometry(Odometry(200'000, 0.0), 0);
+    rt.Tick(200'000, 200'000, 1, &o.cmd, &o.status);
+    CHECK(o.status.hierarchy_id == 7);
+  }
+}
+
 TEST_CASE("controller: a rejected hierarchy leaves the running one, with its reason",
           "[controller]") {
   Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});

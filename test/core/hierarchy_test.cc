@@ -462,6 +462,22 @@ TEST_CASE("runner: a staged hierarchy swaps in at the tick boundary, not before"
     CHECK(runner.BeginTick());
     CHECK(runner.active_id() == 13);
   }
+  SECTION("a change due at a later frame waits for that frame's boundary") {
+    // Lockstep: a hierarchy the sequencer sent while acting on frame 7 runs from frame 8, also
+    // when it arrived before the controller ticked frame 7 (docs/CONTRACTS.md, "Lockstep").
+    HierarchyDescription third = TwoLeaves();
+    third.id = 13;
+    REQUIRE(runner.Stage(third, &e, 8) == core::HierarchyRunner::StageStatus::kStaged);
+    CHECK_FALSE(runner.BeginTick(7));
+    CHECK(runner.active_id() == 11);
+    CHECK(runner.BeginTick(8));
+    CHECK(runner.active_id() == 13);
+    runner.StageClear(10);
+    CHECK_FALSE(runner.BeginTick(9));
+    CHECK(runner.active_id() == 13);
+    CHECK(runner.BeginTick(10));
+    CHECK(runner.active() == nullptr);
+  }
   SECTION("clear returns to AllStop at the boundary") {
     runner.StageClear();
     CHECK(runner.active_id() == 11);

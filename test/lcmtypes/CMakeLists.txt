@@ -1,7 +1,7 @@
 # lcmtypes/ and the bus transport: round trips for every type, zero-allocation publish and
 # receive over UDP, lcm-spy and Java decoding of C++ traffic.
 add_executable(lcmtypes_tests test_lcmtypes.cc test_hierarchy_codec.cc test_input_checks.cc
-  test_auth.cc test_hierarchy_input.cc test_datagram_sizes.cc)
+  test_auth.cc test_hierarchy_input.cc test_datagram_sizes.cc test_lockstep.cc)
 target_link_libraries(lcmtypes_tests PRIVATE dbhg::hierarchy_codec dbhg::bus dbhg_catch_main)
 target_include_directories(lcmtypes_tests PRIVATE ${PROJECT_SOURCE_DIR})
 dbhg_target_warnings(lcmtypes_tests)

@@ -340,10 +340,12 @@ int Run(const Options& o) {
           frame = f.header.frame;
           published = 0;
           const double clock_s = static_cast<double>(f.header.utime) * 1e-6;
-          for (const auto& p : powers) mission->OnPower(ToView(p), clock_s);
-          for (const auto& st : statuses) mission->OnStatus(ToView(st), clock_s);
-          powers.clear();
-          statuses.clear();
+          bus::TakeDue(bus::kChannelPower, frame, &powers,
+                       [](const power_t& m) { return m.header; },
+                       [&](const power_t& m) { mission->OnPower(ToView(m), clock_s); });
+          bus::TakeDue(bus::kChannelDbhgStatus, frame, &statuses,
+                       [](const dbhg_status_t& m) { return m.header; },
+                       [&](const dbhg_status_t& m) { mission->OnStatus(ToView(m), clock_s); });
           if (!mission->done()) {
             const auto out = mission->Step(clock_s);
             save_progress();  // before the OPs go out: a kill between leaves no OP unrecorded
