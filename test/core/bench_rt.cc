@@ -7,7 +7,8 @@
 // --rt-priority with memory locked (mlockall; needs CAP_SYS_NICE and CAP_IPC_LOCK). For each it
 // reports how late every tick started after its absolute deadline (p50, p99, max), the deadline
 // misses (a tick more than a whole period late), the frames received and the controller's
-// phases per tick (core/phase_profile.h). Run inside tools/netns-run. Last stdout line:
+// phases per tick (core/phase_profile.h), and where the CPU went meanwhile (CpuAccount: the
+// hypervisor's steal, the node thread's wait for a CPU). Run inside tools/netns-run. Last line:
 //   {"rt_ticks":..,"rt_deadline_misses":..,"rt_lateness_p50_us":..,...,"plain_...":..}
 //   bench_rt [--ticks N] [--period-us P] [--rt-priority N] [--no-stress] [--only plain|rt]
 
@@ -16,7 +17,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -40,7 +43,61 @@ namespace {
 
 [[noreturn]] void Bad(const std::string& what) { dbhg::cli::Fail("bench_rt", what); }
 
+// Where the CPU went while a run lasted, from the kernel's own counters: the time this VM's CPUs
+// were taken by the hypervisor (steal, all CPUs), the time the node's thread was runnable but
+// waited for a CPU (schedstat's run delay) and how often it was taken off one
+// (nonvoluntary_ctxt_switches). A SCHED_FIFO thread above every other runnable thread waits only
+// for the hypervisor, the kernel's RT throttling, or interrupts and softirqs: the three figures
+// tell a stall of the machine from a stall of ours. -1: the counter is not available.
+struct CpuAccount {
+  std::int64_t steal_us = -1;
+  std::int64_t run_delay_us = -1;
+  std::int64_t involuntary = -1;
+
+  static CpuAccount Now() {
+    CpuAccount a;
+    std::ifstream stat("/proc/stat");
+    std::string cpu;
+    long long user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0,
+              steal = 0;
+    if (stat >> cpu >> user >> nice >> system >> idle >> iowait >> irq >> softirq >> steal &&
+        cpu == "cpu") {
+      a.steal_us = steal * 1'000'000 / sysconf(_SC_CLK_TCK);
+    }
+    std::ifstream sched("/proc/thread-self/schedstat");
+    long long on_cpu_ns = 0, waiting_ns = 0;
+    if (sched >> on_cpu_ns >> waiting_ns) a.run_delay_us = waiting_ns / 1000;
+    std::ifstream status("/proc/thread-self/status");
+    std::string line;
+    while (std::getline(status, line)) {
+      if (line.rfind("nonvoluntary_ctxt_switches:", 0) == 0) {
+        a.involuntary = std::atoll(line.c_str() + std::strlen("nonvoluntary_ctxt_switches:"));
+      }
+    }
+    return a;
+  }
+  CpuAccount Since(const CpuAccount& start) const {
+    CpuAccount d;
+    auto diff = [](std::int64_t end, std::int64_t begin) {
+      return end < 0 || begin < 0 ? -1 : end - begin;
+    };
+    d.steal_us = diff(steal_us, start.steal_us);
+    d.run_delay_us = diff(run_delay_us, start.run_delay_us);
+    d.involuntary = diff(involuntary, start.involuntary);
+    return d;
+  }
+};
+
+// The kernel's budget for real-time threads (sched_rt_runtime_us of every 1 s; -1: unlimited).
+long RtRuntimeUs() {
+  std::ifstream f("/proc/sys/kernel/sched_rt_runtime_us");
+  long v = -2;
+  f >> v;
+  return v;
+}
+
 struct Figures {
+  CpuAccount cpu;  // during node->Run
   std::uint64_t ticks = 0;
   std::int64_t misses = 0;
   std::int64_t p50 = 0, p99 = 0, max = 0;
@@ -105,7 +162,9 @@ Figures RunOnce(const std::string& url, const dbhg::core::Registry* registry, lo
   if (node == nullptr) Bad("LCM: " + error);
   node->controller().OnHierarchy({}, dbhg::test::RealFindGet(1));
   counting = true;
+  const CpuAccount before = CpuAccount::Now();
   node->Run(stop, ticks);
+  const CpuAccount used = CpuAccount::Now().Since(before);
   counting = false;
   if (rt_priority > 0) {
     sched_param normal{};
@@ -115,6 +174,7 @@ Figures RunOnce(const std::string& url, const dbhg::core::Registry* registry, lo
   feeding = false;
   feeder.join();
   Figures f;
+  f.cpu = used;
   const auto& late = node->lateness();
   f.ticks = late.count();
   f.misses = node->last_status().deadline_misses;
@@ -180,12 +240,15 @@ int main(int argc, char** argv) {
     const Figures f = RunOnce(url, registry.get(), ticks, period_us, rt ? rt_priority : 0);
     std::fprintf(stderr,
                  "bench_rt: %s: %llu ticks, lateness p50 %lld us, p99 %lld us, max %lld us, %lld "
-                 "deadline misses; %llu frames, %llu scans matched; phases %s\n",
+                 "deadline misses; %llu frames, %llu scans matched; steal %lld us (all CPUs), "
+                 "the node's thread waited %lld us for a CPU and was preempted %lld times; "
+                 "phases %s\n",
                  mode, static_cast<unsigned long long>(f.ticks), static_cast<long long>(f.p50),
                  static_cast<long long>(f.p99), static_cast<long long>(f.max),
                  static_cast<long long>(f.misses), static_cast<unsigned long long>(f.frames),
                  static_cast<unsigned long long>(f.scans_matched),
-                 dbhg::json::Dump(f.phases).c_str());
+                 static_cast<long long>(f.cpu.steal_us), static_cast<long long>(f.cpu.run_delay_us),
+                 static_cast<long long>(f.cpu.involuntary), dbhg::json::Dump(f.phases).c_str());
     const std::string m = mode;
     json[m + "_ticks"] = f.ticks;
     json[m + "_deadline_misses"] = f.misses;
@@ -194,6 +257,9 @@ int main(int argc, char** argv) {
     json[m + "_lateness_max_us"] = f.max;
     json[m + "_frames"] = f.frames;
     json[m + "_scans_matched"] = f.scans_matched;
+    json[m + "_steal_us"] = f.cpu.steal_us;
+    json[m + "_run_delay_us"] = f.cpu.run_delay_us;
+    json[m + "_involuntary_switches"] = f.cpu.involuntary;
     // The phases' figures under the mode's prefix: "receive_p50_us" -> "rt_phase_receive_p50_us"
     // (the frames count left out: it is the ticks).
     for (const auto& [key, value] : f.phases.items()) {
@@ -205,6 +271,7 @@ int main(int argc, char** argv) {
     waitpid(stressor, nullptr, 0);
   }
   json["rt_period_us"] = period_us;
+  json["rt_sched_rt_runtime_us"] = RtRuntimeUs();
   json["rt_stress"] = stress;
   std::printf("%s\n", dbhg::json::Dump(json).c_str());
   return 0;
