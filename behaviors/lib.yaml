@@ -13,7 +13,7 @@ behaviors:
     post:
       add: [desired-x-location, desired-y-location, all-stop]
       delete: []
-    data: [position, odometry]
+    data: [position, odometry, pose-estimate]
     goals: [XY_LOCATION]
     controls: [velocity, rotation_velocity]
     vote: {min: 3, max: 3}              # 3 constant
@@ -25,7 +25,7 @@ behaviors:
     post:
       add: [desired-x-location, desired-y-location, desired-theta, all-stop]
       delete: []
-    data: [position, odometry]
+    data: [position, odometry, pose-estimate]
     goals: [GOTO_XYT]
     controls: [velocity, rotation_velocity]
     vote: {min: 3, max: 3}
@@ -37,7 +37,7 @@ behaviors:
     post:
       add: [desired-theta]
       delete: []
-    data: [odometry]
+    data: [odometry, pose-estimate]
     goals: [TURN_TO_HEADING]
     controls: [velocity, rotation_velocity]
     vote: {min: 0, max: 3}
@@ -118,7 +118,7 @@ behaviors:
     post:
       add: [moving]
       delete: []
-    data: [sonar, odometry]
+    data: [sonar, odometry, pose-estimate, map]
     goals: [EXPLORE]
     controls: [velocity, rotation_velocity]
     vote: {min: 0, max: 2}
@@ -132,7 +132,7 @@ behaviors:
     post:
       add: [moving]
       delete: []
-    data: [laser, sonar, odometry]
+    data: [laser, sonar, odometry, pose-estimate, map]
     goals: [EXPLORE]
     controls: [velocity, rotation_velocity]
     vote: {min: 0, max: 3}

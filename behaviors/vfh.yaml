@@ -15,7 +15,7 @@ behaviors:
     post:
       add: [desired-x-location, desired-y-location, all-stop, desired-theta]
       delete: []
-    data: [position, laser, odometry]
+    data: [position, laser, odometry, pose-estimate]
     goals: [XY_LOCATION, GOTO_XYT, AVOID_OBSTACLE_TARGET]
     controls: [velocity, rotation_velocity]
     vote: {min: 6, max: 6}                        # 6 constant (Table 3)

@@ -189,6 +189,11 @@ struct State {
         return gripper.stamp_us;
       case DataSource::kBumpers:
         return bumpers.stamp_us;
+      case DataSource::kPoseEstimate:
+      case DataSource::kMap:
+        // Both follow every odometry message: the estimate corrects it on entry, the grid marks
+        // the cell it reaches (Controller::OnOdometry).
+        return odometry.stamp_us;
     }
     return kNever;
   }

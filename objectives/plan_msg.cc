@@ -21,8 +21,7 @@ bool FromMessage(const dbhg::op_t& m, Op* op, OpCommand* command, std::string* e
     for (const auto& name : m.allowed_data) {
       const auto data = core::ParseDataSource(name);
       if (!data) {
-        *error = "allowed_data '" + name +
-                 "' unknown; valid: position, odometry, sonar, laser, blobfinder, gripper, bumpers";
+        *error = "allowed_data '" + name + "' unknown; valid: " + core::DataSourceNameList();
         return false;
       }
       allowed.insert(*data);

@@ -801,7 +801,9 @@ PlanContext OfflineContext(const Op& op, const std::vector<core::DataSource>& wi
   PlanContext context;
   for (int i = 0; i < core::kDataSourceCount; ++i) {
     const auto d = static_cast<core::DataSource>(i);
-    if (!Contains(without, d)) context.available.insert(d);
+    // A derived source (pose-estimate, map) goes with what it is made from (core::DerivedFrom).
+    const auto from = core::DerivedFrom(d);
+    if (!Contains(without, d) && !(from && Contains(without, *from))) context.available.insert(d);
   }
   context.state = op.state;
   return context;

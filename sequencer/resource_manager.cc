@@ -20,6 +20,15 @@ bool PolicyForbids(PowerPolicy policy, bool low_charge, core::DataSource data) {
   return false;
 }
 
+// An OP's allowed data: a derived source (pose-estimate, map) is allowed with what it is made
+// from, so that an OP written before they existed, or one that lists only devices' data, does
+// not forbid the behaviors that read them.
+bool Allowed(const std::optional<std::set<core::DataSource>>& allowed, core::DataSource data) {
+  if (!allowed.has_value() || allowed->count(data) != 0) return true;
+  const auto from = core::DerivedFrom(data);
+  return from.has_value() && allowed->count(*from) != 0;
+}
+
 }  // namespace
 
 std::string DeviceName(Device device) { return kDeviceNames[static_cast<int>(device)]; }
@@ -51,6 +60,8 @@ Device DeviceFor(core::DataSource data) {
   switch (data) {
     case core::DataSource::kPosition:
     case core::DataSource::kOdometry:
+    case core::DataSource::kPoseEstimate:  // derived from the odometry (core/vocabulary.h)
+    case core::DataSource::kMap:
       return Device::kEncoders;
     case core::DataSource::kSonar:
       return Device::kSonar;
@@ -113,7 +124,7 @@ std::set<core::DataSource> ResourceManager::Available(
   std::set<core::DataSource> available;
   for (int i = 0; i < core::kDataSourceCount; ++i) {
     const auto data = static_cast<core::DataSource>(i);
-    if (allowed.has_value() && allowed->count(data) == 0) continue;
+    if (!Allowed(allowed, data)) continue;
     if (PolicyForbids(policy, low_charge_, data)) continue;
     if (!DeviceUsable(DeviceFor(data))) continue;
     available.insert(data);
@@ -128,7 +139,7 @@ std::vector<std::string> ResourceManager::Unavailable(
     const auto data = static_cast<core::DataSource>(i);
     const std::string name(core::Name(data));
     const Device device = DeviceFor(data);
-    if (allowed.has_value() && allowed->count(data) == 0) {
+    if (!Allowed(allowed, data)) {
       reasons.push_back(name + ": not allowed by the OP");
     } else if (PolicyForbids(policy, low_charge_, data)) {
       reasons.push_back(name + ": forbidden by power policy " + PolicyName(policy) +

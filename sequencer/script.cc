@@ -195,9 +195,7 @@ class Reader : public objectives::Reader {
         const auto data = core::ParseDataSource(name);
         if (!data) {
           Fail(list[i], field + ".allowed",
-               "'" + name +
-                   "' unknown; valid: position, odometry, sonar, laser, blobfinder, gripper, "
-                   "bumpers");
+               "'" + name + "' unknown; valid: " + core::DataSourceNameList());
         }
         allowed.insert(*data);
       }

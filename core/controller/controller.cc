@@ -42,6 +42,8 @@ std::int8_t DeviceOf(core::DataSource d) noexcept {
   switch (d) {
     case core::DataSource::kPosition:
     case core::DataSource::kOdometry:
+    case core::DataSource::kPoseEstimate:  // derived from the odometry
+    case core::DataSource::kMap:
       return dbhg::device_t::ENCODERS;
     case core::DataSource::kSonar:
       return dbhg::device_t::SONAR;

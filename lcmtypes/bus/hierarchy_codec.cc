@@ -7,6 +7,7 @@
 #include "core/vocabulary.h"
 #include "dbhg/ubf_hierarchy_t.hpp"
 #include "lcmtypes/bus/hierarchy_input.h"
+#include "lcmtypes/bus/limits.h"
 
 namespace dbhg::bus {
 namespace {
@@ -29,7 +30,11 @@ static_assert(core::Bit(core::DataSource::kLaser) == H::DATA_LASER);
 static_assert(core::Bit(core::DataSource::kBlobfinder) == H::DATA_BLOBFINDER);
 static_assert(core::Bit(core::DataSource::kGripper) == H::DATA_GRIPPER);
 static_assert(core::Bit(core::DataSource::kBumpers) == H::DATA_BUMPERS);
-static_assert(core::kDataSourceCount == 7, "a new data source needs its DATA_* constant");
+static_assert(core::Bit(core::DataSource::kPoseEstimate) == H::DATA_POSE_ESTIMATE);
+static_assert(core::Bit(core::DataSource::kMap) == H::DATA_MAP);
+static_assert(core::kDataSourceCount == 9, "a new data source needs its DATA_* constant");
+static_assert(limits::kDataMaskBits == static_cast<std::int32_t>(core::kAllData),
+              "the input check's data bits must be the vocabulary's");
 static_assert(core::Bit(core::Control::kVelocity) == H::CONTROL_VELOCITY);
 static_assert(core::Bit(core::Control::kRotationVelocity) == H::CONTROL_ROTATION_VELOCITY);
 static_assert(core::Bit(core::Control::kGripper) == H::CONTROL_GRIPPER);

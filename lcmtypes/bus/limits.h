@@ -81,7 +81,7 @@ inline constexpr double kMaxDrawW = 1'000.0;  // Table 4's whole robot draws und
 inline constexpr double kEnergyRoundingWh = 1e-6;
 
 // Hierarchy and status bit masks (ubf_hierarchy_t DATA_* and CONTROL_*).
-inline constexpr std::int32_t kDataMaskBits = 0x7F;
+inline constexpr std::int32_t kDataMaskBits = 0x1FF;  // 9 data sources, incl. the derived
 inline constexpr std::int32_t kControlBits = 0x0F;
 
 // Text-bearing messages (decoded into std::string and std::vector by lcm-gen, so capacity is not

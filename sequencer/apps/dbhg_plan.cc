@@ -34,9 +34,7 @@ constexpr char kAbout[] =
 // One item of --without (the option splits its values at commas).
 std::string CheckDataSource(const std::string& item) {
   if (item.empty() || dbhg::core::ParseDataSource(item)) return "";
-  return "'" + item +
-         "' is not a data source; valid: position, odometry, sonar, laser, blobfinder, gripper, "
-         "bumpers";
+  return "'" + item + "' is not a data source; valid: " + dbhg::core::DataSourceNameList();
 }
 
 std::vector<seq::PlanResult> PlanAll(const seq::Library& library, const std::vector<seq::Op>& ops,

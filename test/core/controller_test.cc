@@ -276,6 +276,28 @@ TEST_CASE("controller: a rejected hierarchy leaves the running one, with its rea
   CHECK(o.status.hierarchy_id == 13);
 }
 
+TEST_CASE("controller: the derived pose-estimate and map are watched through the odometry",
+          "[controller]") {
+  // A hierarchy that declares only the derived data (docs/LIBRARY.md, "Derived data") stops
+  // when the odometry they are made from goes silent, and reports them stale by their own bits.
+  Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
+  Out o;
+  auto d = Desc(5);
+  d->data_mask = core::Bit(core::DataSource::kPoseEstimate) | core::Bit(core::DataSource::kMap);
+  c.OnHierarchy({}, *d);
+  c.OnOdometry(Odometry(0, 0.0), 0);
+  for (int k = 0; k <= 10; ++k) {
+    const std::int64_t t = k * 100'000;
+    if (k <= 2) c.OnOdometry(Odometry(t, 0.0), 0);  // silent after 0.2 s
+    c.Tick(t, t, k, &o.cmd, &o.status);
+    if (k <= 7) CHECK(o.status.state == S::STATE_RUNNING);  // age <= 0.5 s
+  }
+  CHECK(o.status.state == S::STATE_STALE_STOP);
+  CHECK(o.status.stale_mask ==
+        (dbhg::ubf_hierarchy_t::DATA_POSE_ESTIMATE | dbhg::ubf_hierarchy_t::DATA_MAP));
+  CHECK(o.cmd.velocity_m_s == 0.0);
+}
+
 TEST_CASE("controller: stale needed data stops the robot within 3 ticks, in sim time",
           "[controller]") {
   Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});

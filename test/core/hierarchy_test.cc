@@ -352,7 +352,7 @@ TEST_CASE("check: every rejection names its reason", "[core]") {
   SECTION("data mask outside the vocabulary") {
     auto dp = TwoLeavesOnHeap();
     HierarchyDescription& d = *dp;
-    d.data_mask = 0x100;
+    d.data_mask = 0x200;
     ExpectReject(d, RejectReason::kParameter, "data_mask");
   }
   SECTION("gate names a missing condition") {

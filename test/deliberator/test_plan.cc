@@ -128,7 +128,8 @@ TEST_CASE("the deliberator reads the OPs as dbhg_plan and the sequencer do", "[p
 
 TEST_CASE("a minimal plan gets the documented defaults", "[plan]") {
   const Plan plan = ParsePlan(WithDeliberator(kGoodDeliberator), "mini.yaml");
-  CHECK(plan.deliberator.fixed.at(StrategyKind::kNone).allowed.size() == 7);
+  CHECK(plan.deliberator.fixed.at(StrategyKind::kNone).allowed.size() ==
+        static_cast<std::size_t>(dbhg::core::kDataSourceCount));  // every data source;
   CHECK(plan.deliberator.predictive.size() == 2);
   CHECK(plan.deliberator.mdp.base_draw_w == Approx(45.09));
   CHECK(plan.ops[0].timeout_s == Approx(30.0));

@@ -271,7 +271,7 @@ TEST_CASE("UBF_HIERARCHY: capacities, names and values", "[lcmtypes][input]") {
          m->name_size = 3;
        },
        "NUL"},
-      {"unknown data bit", [](T* m) { m->data_mask = 0x80; }, "data_mask"},
+      {"unknown data bit", [](T* m) { m->data_mask = 0x200; }, "data_mask"},
       {"param NaN",
        [](T* m) {
          auto& p = m->params.at(0);
@@ -303,7 +303,7 @@ TEST_CASE("UBF_STATUS: the controller's report as the controller can make it",
       {"vote NaN", [](T* m) { m->node_vote[0] = static_cast<float>(kNaN); }, "node_vote"},
       {"winner beyond the nodes", [](T* m) { m->winner[1] = m->node_count; }, "winner"},
       {"condition value 2", [](T* m) { m->condition_value[0] = 2; }, "condition_value"},
-      {"unknown stale bit", [](T* m) { m->stale_mask = 0x100; }, "masks"},
+      {"unknown stale bit", [](T* m) { m->stale_mask = 0x200; }, "masks"},
       {"tick time NaN", [](T* m) { m->tick_us_p99 = static_cast<float>(kNaN); }, "tick durations"},
       {"phase time negative", [](T* m) { m->phase_us_p99[3] = -1.0F; }, "phase durations"},
       {"pose infinite", [](T* m) { m->pose_y_m = kInf; }, "pose"},

@@ -387,7 +387,7 @@ TEST_CASE("executive: resends on its clock, duplicate OPs ignored, DBHG_STATUS c
   CHECK(msg.items[0].status == dbhg::dbhg_item_t::RUNNING);
   CHECK(msg.items[0].behaviors == std::vector<std::string>{"Release"});
   CHECK(msg.items[0].arbiter == "highest_activation");
-  CHECK(msg.available_count == 7);
+  CHECK(msg.available_count == dbhg::core::kDataSourceCount);
 
   // Complete: net adds TRUE, net deletes FALSE.
   for (std::size_t i = 0; i < sent->conditions.size(); ++i) {

@@ -126,7 +126,8 @@ TEST_CASE("library errors name file, line, column, field and what is valid", "[l
   SECTION("data outside the vocabulary") {
     const auto e = ErrorOf(head + Entry("A", "", "[sonar, lidar]"));
     CHECK_THAT(e, Contains("lib.yaml:6:19: behaviors[0].data[1]: 'lidar' is not a data source"));
-    CHECK_THAT(e, Contains("valid: position, odometry, sonar, laser, blobfinder, gripper, bumpers"));
+    CHECK_THAT(e, Contains("valid: position, odometry, sonar, laser, blobfinder, gripper, bumpers, "
+                                "pose-estimate, map"));
   }
   SECTION("control outside the vocabulary") {
     const auto e = ErrorOf(head + Entry("A", "", "[sonar]", "[velocity, arm]"));

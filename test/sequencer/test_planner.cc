@@ -516,3 +516,18 @@ TEST_CASE("later steps: gated on the step before, a later delete overrides an ea
   REQUIRE(r.step_completion.size() == 3);
   CHECK(r.step_completion[0] == std::vector<std::pair<std::string, bool>>{{"p", true}});
 }
+
+TEST_CASE("the derived data go with the odometry offline: --without odometry takes them too",
+          "[planner]") {
+  seq::Op op;
+  const auto all = seq::OfflineContext(op, {});
+  CHECK(all.available.count(DataSource::kPoseEstimate) == 1);
+  CHECK(all.available.count(DataSource::kMap) == 1);
+  const auto no_odometry = seq::OfflineContext(op, {DataSource::kOdometry});
+  CHECK(no_odometry.available.count(DataSource::kOdometry) == 0);
+  CHECK(no_odometry.available.count(DataSource::kPoseEstimate) == 0);
+  CHECK(no_odometry.available.count(DataSource::kMap) == 0);
+  const auto no_map = seq::OfflineContext(op, {DataSource::kMap});
+  CHECK(no_map.available.count(DataSource::kOdometry) == 1);
+  CHECK(no_map.available.count(DataSource::kMap) == 0);
+}

@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "sequencer/resource_manager.h"
 
 namespace dbhg::sequencer {
@@ -43,8 +45,37 @@ TEST_CASE("off but allowed is plannable, failed and forbidden are not", "[resour
   const std::set<DataSource> allowed = {DataSource::kPosition, DataSource::kOdometry,
                                         DataSource::kSonar};
   available = rm.Available(PowerPolicy::kNone, allowed);
-  CHECK(available == allowed);
+  // The derived data come with the odometry they are made from (core::DerivedFrom).
+  std::set<DataSource> with_derived = allowed;
+  with_derived.insert({DataSource::kPoseEstimate, DataSource::kMap});
+  CHECK(available == with_derived);
   CHECK(rm.Unavailable(PowerPolicy::kNone, allowed).size() == 4);
+}
+
+TEST_CASE("pose-estimate and map: allowed, available and off with the odometry", "[resource]") {
+  CHECK(core::DerivedFrom(DataSource::kPoseEstimate) == DataSource::kOdometry);
+  CHECK(core::DerivedFrom(DataSource::kMap) == DataSource::kOdometry);
+  CHECK_FALSE(core::DerivedFrom(DataSource::kLaser).has_value());
+  CHECK(core::ParseDataSource("pose-estimate") == DataSource::kPoseEstimate);
+  CHECK(core::ParseDataSource("map") == DataSource::kMap);
+  CHECK(DeviceFor(DataSource::kMap) == Device::kEncoders);
+  CHECK(DevicesFor(core::Bit(DataSource::kMap) | core::Bit(DataSource::kPoseEstimate)).empty());
+
+  ResourceManager rm;
+  rm.OnPower(Report(80, {{Device::kSonar, DeviceState::kPublishing}}));
+  // An OP that does not allow the odometry does not get what is made from it.
+  const std::set<DataSource> sonar_only = {DataSource::kSonar};
+  auto available = rm.Available(PowerPolicy::kNone, sonar_only);
+  CHECK_FALSE(Has(available, DataSource::kMap));
+  CHECK_FALSE(Has(available, DataSource::kPoseEstimate));
+  const auto why = rm.Unavailable(PowerPolicy::kNone, sonar_only);
+  CHECK(std::count(why.begin(), why.end(), "map: not allowed by the OP") == 1);
+  // Failed encoders take them away with the odometry.
+  rm.OnPower(Report(80, {{Device::kEncoders, DeviceState::kFailed}}));
+  available = rm.Available(PowerPolicy::kNone, std::nullopt);
+  CHECK_FALSE(Has(available, DataSource::kOdometry));
+  CHECK_FALSE(Has(available, DataSource::kMap));
+  CHECK_FALSE(Has(available, DataSource::kPoseEstimate));
 }
 
 TEST_CASE("policies: strict never plans the laser, lenient until 15 % with hysteresis",

@@ -15,7 +15,8 @@ public final class Vocabulary {
   static final String[] CONTROLS = {"velocity", "rotation_velocity", "gripper", "camera"};
   /** Data sources in the order of the ubf_hierarchy_t DATA_* bits. */
   static final String[] DATA = {
-    "position", "odometry", "sonar", "laser", "blobfinder", "gripper", "bumpers"
+    "position", "odometry", "sonar", "laser", "blobfinder", "gripper", "bumpers",
+    "pose-estimate", "map"
   };
   private static final String[] REJECT_REASONS = {
     "none", "shape", "capacity", "unknown behavior", "unknown arbiter", "unknown predicate",
