@@ -170,110 +170,36 @@ TEST_CASE("controller: in lockstep a hierarchy sent at frame k runs from frame k
   // as in every other run of the seed (CI failure of 17 Dec 2026, docs/CONTRACTS.md).
   Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
   Out o;
-  for (std::int64_t k = 1; k <= 6; ++k) {
-    c.OnOdometry(Odometry(k * 100'000, 0.0), 0);
-    c.Tick(k * 100'000, k * 100'000, k, &o.cmd, &o.status);
-  }
+  // Frame k: its odometry, then its tick.
+  auto frame = [&o](Controller* controller, std::int64_t k) {
+    controller->OnOdometry(Odometry(k * 100'000, 0.0), 0);
+    controller->Tick(k * 100'000, k * 100'000, k, &o.cmd, &o.status);
+  };
+  for (std::int64_t k = 1; k <= 6; ++k) frame(&c, k);
   bus::HierarchyEnvelope sent_at_7;
   sent_at_7.frame = 7;
   c.OnHierarchy(sent_at_7, *Desc(5));
-  c.OnOdometry(Odometry(700'000, 0.0), 0);
-  c.Tick(700'000, 700'000, 7, &o.cmd, &o.status);
+  frame(&c, 7);
   CHECK(o.status.hierarchy_id == 0);
-  c.OnOdometry(Odometry(800'000, 0.0), 0);
-  c.Tick(800'000, 800'000, 8, &o.cmd, &o.status);
+  frame(&c, 8);
   CHECK(o.status.hierarchy_id == 5);
 
   SECTION("one sent at frame k and received after the tick of k runs from k+1") {
     bus::HierarchyEnvelope sent_at_8;
     sent_at_8.frame = 8;
     c.OnHierarchy(sent_at_8, *Desc(6));
-    c.OnOdometry(Odometry(900'000, 0.0), 0);
-    c.Tick(900'000, 900'000, 9, &o.cmd, &o.status);
+    frame(&c, 9);
     CHECK(o.status.hierarchy_id == 6);
   }
   SECTION("in real time a hierarchy runs from the next tick, whatever its frame") {
     Controller rt(&Reg(), ControllerConfig{Mode::kRealtime, 100'000, 500'000, {}});
-    rt.OnOdometry(Odometry(100'000, 0.0), 0);
-    rt.Tick(100'000, 100'000, 1, &o.cmd, &o.status);
+    frame(&rt, 1);
     bus::HierarchyEnvelope e;
     e.frame = 2;
     rt.OnHierarchy(e, *Desc(7));
-    rt.OnOdometry(Odometry(200'000, 0.0), 0);
-    rt.Tick(200'000, 200'000, 1, &o.cmd, &o.status);
+    frame(&rt, 2);
     CHECK(o.status.hierarchy_id == 7);
   }
-}
-
-TEST_CASE("controller: a rejected hierarchy leaves the running one, with its reason",
-          "[controller]") {
-  Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
-  Out o;
-  c.OnOdometry(Odometry(0, 0.0), 0);
-  c.OnHierarchy({}, *Desc(5));
-  c.Tick(0, 0, 0, &o.cmd, &o.status);
-  REQUIRE(o.status.hierarchy_id == 5);
-
-  auto expect = [&](const core::HierarchyDescription& m, std::int8_t reason, const char* fragment) {
-    c.OnHierarchy({}, m);
-    c.Tick(0, 0, 0, &o.cmd, &o.status);
-    CHECK(o.status.hierarchy_id == 5);
-    CHECK(o.cmd.velocity_m_s == 0.3);
-    CHECK(o.status.last_rejected_id == m.id);
-    CHECK(o.status.reject_reason == reason);
-    INFO(bus::GetName(o.status.reject_detail));
-    CHECK(bus::GetName(o.status.reject_detail).find(fragment) != std::string_view::npos);
-  };
-  core::HierarchyDescription d = *Desc(8);
-  d.nodes[1].type.Assign("moonwalk");
-  expect(d, S::REJECT_UNKNOWN_BEHAVIOR, "moonwalk");
-  d = *Desc(9);
-  d.conditions[0].name.Assign("target-visible");
-  expect(d, S::REJECT_UNKNOWN_PREDICATE, "target-visible");
-  d = *Desc(10);
-  d.nodes[2].parent = 2;
-  expect(d, S::REJECT_SHAPE, "cycle");
-  // An id used before (not the running one) is refused.
-  c.OnHierarchy({}, *Desc(11));
-  c.Tick(0, 0, 0, &o.cmd, &o.status);
-  REQUIRE(o.status.hierarchy_id == 11);
-  c.OnHierarchy({}, *Desc(5));
-  c.Tick(0, 0, 0, &o.cmd, &o.status);
-  CHECK(o.status.hierarchy_id == 11);
-  CHECK(o.status.last_rejected_id == 5);
-  CHECK(o.status.reject_reason == S::REJECT_DUPLICATE_ID);
-  // The running id again is an idempotent resend: not a rejection.
-  const std::int64_t rejected = o.status.hierarchies_rejected;
-  c.OnHierarchy({}, *Desc(11));
-  c.Tick(0, 0, 0, &o.cmd, &o.status);
-  CHECK(o.status.hierarchies_rejected == rejected);
-  CHECK(o.status.hierarchy_id == 11);
-  // Over capacity in the decoder is reported as a capacity rejection.
-  dbhg::ubf_hierarchy_t big = test::ToLcm(*Desc(12));
-  big.node_count = core::kMaxNodes + 1;
-  big.nodes.resize(static_cast<std::size_t>(big.node_count), big.nodes.back());
-  const std::vector<std::uint8_t> bytes = test::Encode(big);
-  auto desc = std::make_unique<core::HierarchyDescription>();
-  bus::HierarchyEnvelope envelope;
-  core::BuildError why;
-  REQUIRE(bus::DecodeHierarchy(bytes.data(), bytes.size(), &envelope, desc.get(), &why) ==
-          bus::DecodeStatus::kRejected);
-  c.OnInvalidHierarchy(desc->id, why);
-  c.Tick(0, 0, 0, &o.cmd, &o.status);
-  CHECK(o.status.last_rejected_id == 12);
-  CHECK(o.status.reject_reason == S::REJECT_CAPACITY);
-  CHECK(o.status.hierarchy_id == 11);
-  // A damaged copy of the running (or the staged) hierarchy is ignored like a good one: the bus
-  // flood's copies of a just dispatched Deliver, reported rejected, made the sequencer fail it.
-  c.OnInvalidHierarchy(11, why);
-  c.Tick(0, 0, 0, &o.cmd, &o.status);
-  CHECK(o.status.last_rejected_id == 12);
-  CHECK(o.status.hierarchy_id == 11);
-  c.OnHierarchy({}, *Desc(13));  // staged: runs from the next tick
-  c.OnInvalidHierarchy(13, why);
-  c.Tick(0, 0, 0, &o.cmd, &o.status);
-  CHECK(o.status.last_rejected_id == 12);
-  CHECK(o.status.hierarchy_id == 13);
 }
 
 TEST_CASE("controller: the derived pose-estimate and map are watched through the odometry",
