@@ -11,7 +11,8 @@ project(dbhg VERSION 0.1.0 LANGUAGES C CXX)
 #   core/      dbhg::core                  UBF runtime (no LCM, YAML or ODE)
 #   core/controller/                       ubf_controller (the only part of core that sees LCM)
 #   behaviors/ dbhg::behaviors             P2AT behaviors, predicates, registry, lib.yaml
-#   sequencer/ dbhg::sequencer             DBHG: library, resources, planner, arbitration, executive
+#   sequencer/ dbhg::planner                DBHG: library, planner, arbitration (no LCM)
+#              dbhg::sequencer              Resource Manager, Behavior Executive, LCM conversions
 #   sim_ode/   dbhg::sim, dbhg::wire       ODE P2AT simulator, worlds, p2at_sim; wire protocols
 #   tools/                                 deliberator, p2at_bridge, experiments, demo/test/bench
 #   test/                                  Catch2 tests per layer, integration tests, benchmarks
@@ -94,6 +95,7 @@ endif()
 # The layer table (README): the sequencer knows behaviors only by their descriptions, and the
 # runtime library core/ sees neither LCM, YAML, ODE nor the layers above it.
 dbhg_forbid_link(dbhg_sequencer_lib dbhg_behaviors)
+dbhg_forbid_link(dbhg_planner_lib dbhg_behaviors)
 # The controller process runs hierarchies it receives and never plans (tests may plan with the
 # sequencer to build what it receives: test/common/planned_hierarchy.h).
 foreach(target ubf_controller dbhg_controller)
@@ -104,6 +106,10 @@ dbhg_forbid_link(dbhg_objectives dbhg_behaviors dbhg_sequencer_lib dbhg_delibera
                  dbhg_controller dbhg_bus dbhg_sim PkgConfig::ODE)
 foreach(app dbhg_plan dbhg_sequencer)
   dbhg_forbid_link(${app} dbhg_behaviors)
+endforeach()
+# Planning is offline-capable: the planner library and dbhg_plan see no bus and no LCM.
+foreach(target dbhg_planner_lib dbhg_plan)
+  dbhg_forbid_link(${target} dbhg_bus dbhg_lcmtypes PkgConfig::LCM dbhg_sequencer_lib)
 endforeach()
 dbhg_forbid_link(dbhg_core dbhg_lcmtypes dbhg_bus dbhg_behaviors dbhg_sim yaml-cpp PkgConfig::LCM PkgConfig::ODE)
 dbhg_forbid_link(dbhg_behaviors dbhg_lcmtypes dbhg_bus dbhg_sim yaml-cpp PkgConfig::LCM PkgConfig::ODE)

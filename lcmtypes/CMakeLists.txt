@@ -56,12 +56,19 @@ add_custom_command(
 
 add_custom_target(dbhg_lcmtypes_cpp DEPENDS ${cpp_headers} ${fields_header})
 
+# The generated types alone: their encode and decode are inline (lcm/lcm_coretypes.h), so code
+# that only converts messages (the plan format's OP conversions, objectives/plan_msg.cc) needs
+# no LCM library, and the offline planner dbhg_plan links none.
+add_library(dbhg_lcmtypes_headers INTERFACE)
+add_library(dbhg::lcmtypes_headers ALIAS dbhg_lcmtypes_headers)
+add_dependencies(dbhg_lcmtypes_headers dbhg_lcmtypes_cpp)
+target_include_directories(dbhg_lcmtypes_headers SYSTEM INTERFACE ${cpp_dir})
+target_compile_features(dbhg_lcmtypes_headers INTERFACE cxx_std_17)
+
+# The types with LCM itself, for whatever talks on the bus.
 add_library(dbhg_lcmtypes INTERFACE)
 add_library(dbhg::lcmtypes ALIAS dbhg_lcmtypes)
-add_dependencies(dbhg_lcmtypes dbhg_lcmtypes_cpp)
-target_include_directories(dbhg_lcmtypes SYSTEM INTERFACE ${cpp_dir})
-target_link_libraries(dbhg_lcmtypes INTERFACE PkgConfig::LCM)
-target_compile_features(dbhg_lcmtypes INTERFACE cxx_std_17)
+target_link_libraries(dbhg_lcmtypes INTERFACE dbhg::lcmtypes_headers PkgConfig::LCM)
 
 # Real-time transport: preallocated encode/publish, raw subscribe/decode, meaning checks of
 # every field, the stamp rule, drop counters and rate-limited logs (docs/RELIABILITY.md), the

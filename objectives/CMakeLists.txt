@@ -9,5 +9,5 @@ add_library(dbhg_objectives STATIC
   plan_msg.cc)
 add_library(dbhg::objectives ALIAS dbhg_objectives)
 target_include_directories(dbhg_objectives PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dbhg_objectives PUBLIC dbhg::lcmtypes dbhg::yaml)
+target_link_libraries(dbhg_objectives PUBLIC dbhg::lcmtypes_headers dbhg::yaml)
 dbhg_target_warnings(dbhg_objectives)

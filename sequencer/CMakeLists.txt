@@ -1,32 +1,37 @@
-# DBHG sequencer: behavior library, planner, arbitration, validation (and the executive).
-# Depends on core's vocabulary (header-only), yaml-cpp and LCM; never on behaviors/: the
-# sequencer knows behaviors only by their library descriptions (DESIGN.md section 1).
-add_library(dbhg_sequencer_lib STATIC
+# DBHG sequencer, in two libraries (DESIGN.md section 1). Both depend on core's vocabulary and
+# arbiters, never on behaviors/: the sequencer knows behaviors only by their library
+# descriptions.
+#  - dbhg::planner: behavior library, planner, arbitration, validation, their JSON. No bus, no
+#    LCM: the offline planner dbhg_plan links only this.
+#  - dbhg::sequencer: the executive side on top of it: Resource Manager, Behavior Executive, the
+#    LCM conversions, the --script runner; the live process dbhg_sequencer.
+add_library(dbhg_planner_lib STATIC
   arbitration.cc
   json_writer.cc
   library_loader.cc
   planner.cc
   validation.cc)
-add_library(dbhg::sequencer ALIAS dbhg_sequencer_lib)
-target_include_directories(dbhg_sequencer_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dbhg_sequencer_lib PUBLIC dbhg::core dbhg::objectives yaml-cpp)
-target_link_libraries(dbhg_sequencer_lib PRIVATE dbhg::json)
-dbhg_target_warnings(dbhg_sequencer_lib)
+add_library(dbhg::planner ALIAS dbhg_planner_lib)
+target_include_directories(dbhg_planner_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dbhg_planner_lib PUBLIC dbhg::core dbhg::objectives yaml-cpp)
+target_link_libraries(dbhg_planner_lib PRIVATE dbhg::json)
+dbhg_target_warnings(dbhg_planner_lib)
 
 add_executable(dbhg_plan apps/dbhg_plan.cc)
-target_link_libraries(dbhg_plan PRIVATE dbhg::sequencer dbhg::cli dbhg::json)
+target_link_libraries(dbhg_plan PRIVATE dbhg::planner dbhg::cli dbhg::json)
 dbhg_target_warnings(dbhg_plan)
 
-# The executive side: Resource Manager, Behavior Executive, LCM conversions, --script runner,
-# and the live process dbhg_sequencer.
-target_sources(dbhg_sequencer_lib PRIVATE
+add_library(dbhg_sequencer_lib STATIC
   executive.cc
   hierarchy_msg.cc
   status_fit.cc
   resource_manager.cc
   robot_clock.cc
   script.cc)
-target_link_libraries(dbhg_sequencer_lib PUBLIC dbhg::bus dbhg::hierarchy_codec)
+add_library(dbhg::sequencer ALIAS dbhg_sequencer_lib)
+target_link_libraries(dbhg_sequencer_lib PUBLIC dbhg::planner dbhg::bus dbhg::hierarchy_codec)
+target_link_libraries(dbhg_sequencer_lib PRIVATE dbhg::json)
+dbhg_target_warnings(dbhg_sequencer_lib)
 
 add_executable(dbhg_sequencer apps/dbhg_sequencer.cc apps/sequencer_node.cc)
 target_link_libraries(dbhg_sequencer PRIVATE dbhg::sequencer dbhg::bus dbhg::cli)
