@@ -43,7 +43,21 @@ void WallHeading::Reset() noexcept {
   sum_ss_ = 0.0;
   sum_es_ = 0.0;
   kappa_ = 0.0;
+  learnt_count_ = 0;
+  base_bound_rad_ = 0.0;
+  ++segment_id_;
   ClearSides();
+}
+
+void WallHeading::AddToKappa(double distance_m, double error_rad) noexcept {
+  sum_ss_ += distance_m * distance_m;
+  sum_es_ += error_rad * distance_m;
+  kappa_ = std::clamp(sum_es_ / (sum_ss_ + config_.kappa_prior_m2), -config_.max_kappa_rad_m,
+                      config_.max_kappa_rad_m);
+}
+
+double WallHeading::HeadingBound() const noexcept {
+  return base_bound_rad_ + config_.learn_rad_m * driven_m_ + config_.learn_rad_rad * turned_rad_;
 }
 
 double WallHeading::OnOdometry(double forward_m, double turn_rad) noexcept {
@@ -126,11 +140,12 @@ void WallHeading::LearnFromScan(const core::LaserData& l, const core::Pose2& pos
   }
 }
 
-bool WallHeading::NearestKnown(double direction_rad, double max_rad, double* known_rad) const noexcept {
+int WallHeading::LaserKnown(double direction_rad, double max_rad, double* nearest_rad,
+                            double* nearest_diff) const noexcept {
   const double d = Fold(direction_rad);
-  double best = 2.0 * max_rad;
-  double best_dir = 0.0;
-  int within = 0;  // known directions within 2 max_rad
+  *nearest_diff = kPi;
+  *nearest_rad = 0.0;
+  int within = 0;
   for (int b = 0; b < kBins; ++b) {
     const float s = support_m_[static_cast<std::size_t>(b)];
     if (static_cast<double>(s) < config_.min_support_m) continue;
@@ -153,14 +168,59 @@ bool WallHeading::NearestKnown(double direction_rad, double max_rad, double* kno
     if (!(sw > 0.0)) continue;
     const double dir = swa / sw;
     const double diff = std::abs(LineDifference(d, dir));
+    if (diff < max_rad) ++within;
+    if (diff < *nearest_diff) {
+      *nearest_diff = diff;
+      *nearest_rad = Fold(dir);
+    }
+  }
+  return within;
+}
+
+bool WallHeading::NearestKnown(double direction_rad, double max_rad, double* known_rad,
+                               int* learnt) const noexcept {
+  double best_dir = 0.0;
+  double best = kPi;
+  int best_learnt = -1;
+  int within = LaserKnown(direction_rad, 2.0 * max_rad, &best_dir, &best);  // within 2 max_rad
+  for (int i = 0; i < learnt_count_; ++i) {
+    const double l = learnt_[static_cast<std::size_t>(i)].rad;
+    double laser_dir = 0.0;
+    double laser_diff = 0.0;
+    // A direction learnt from the sonar gives way to one the laser saw near it (since).
+    if (LaserKnown(l, 2.0 * max_rad, &laser_dir, &laser_diff) > 0) continue;
+    const double diff = std::abs(LineDifference(direction_rad, l));
     if (diff < 2.0 * max_rad) ++within;
     if (diff < best) {
       best = diff;
-      best_dir = dir;
+      best_dir = l;
+      best_learnt = i;
     }
   }
   if (within != 1 || best > max_rad) return false;
   *known_rad = Fold(best_dir);
+  if (learnt != nullptr) *learnt = best_learnt;
+  return true;
+}
+
+bool WallHeading::Learn(double direction_rad) noexcept {
+  if (!config_.learn_from_sonar || learnt_count_ >= kMaxLearnt) return false;
+  const double bound = HeadingBound();
+  if (bound > config_.learn_max_rad) return false;
+  // Only a new direction: none known (the laser's or learnt) where it could be confused with it.
+  const double apart = 2.0 * config_.max_error_rad;
+  double nearest = 0.0;
+  double diff = 0.0;
+  if (LaserKnown(direction_rad, apart, &nearest, &diff) > 0) return false;
+  for (int i = 0; i < learnt_count_; ++i) {
+    if (std::abs(LineDifference(direction_rad, learnt_[static_cast<std::size_t>(i)].rad)) < apart) return false;
+  }
+  Learnt& l = learnt_[static_cast<std::size_t>(learnt_count_++)];
+  l.rad = Fold(direction_rad);
+  l.bound_rad = bound;
+  l.segment_m = segment_m_;
+  l.segment_rad = segment_rad_;
+  l.segment = segment_id_;
   return true;
 }
 
@@ -215,19 +275,22 @@ bool WallHeading::FitWall(const Side& s, double* direction_rad, bool* too_rough)
 double WallHeading::OnSonar(const core::SonarData& sonar, const core::Pose2& estimate,
                             std::int64_t stamp_us) noexcept {
   if (!config_.enabled) return 0.0;
-  if (last_scan_us_ < 0 || stamp_us - last_scan_us_ < config_.laser_quiet_us) {
+  if (last_scan_us_ >= 0 && stamp_us - last_scan_us_ < config_.laser_quiet_us) {
     ClearSides();  // the laser keeps the heading; walls start when it is quiet
     quiet_ = false;
     return 0.0;
   }
   if (!quiet_) {
-    // The laser has just gone quiet: the estimate is as the last scan left it, the reference
-    // the first wall's error is measured from.
+    // The laser has just gone quiet (or no scan came yet: the start): the estimate is as the
+    // last scan (or the odometry's origin) left it, the reference the first wall's error is
+    // measured from.
     quiet_ = true;
     segment_m_ = 0.0;
     segment_rad_ = 0.0;
     driven_m_ = 0.0;
     turned_rad_ = 0.0;
+    base_bound_rad_ = 0.0;
+    ++segment_id_;
   }
   const double c = std::cos(estimate.theta_rad);
   const double sn = std::sin(estimate.theta_rad);
@@ -272,8 +335,9 @@ double WallHeading::OnSonar(const core::SonarData& sonar, const core::Pose2& est
     s.count = 0;
     if (std::abs(LineDifference(dir, estimate.theta_rad)) > config_.max_wall_angle_rad) continue;
     double known = 0.0;
-    if (!NearestKnown(dir, config_.max_error_rad, &known)) {
-      ++refused_;
+    int learnt = -1;
+    if (!NearestKnown(dir, config_.max_error_rad, &known, &learnt)) {
+      if (!Learn(dir)) ++refused_;
       continue;
     }
     const double error = LineDifference(dir, known);
@@ -283,23 +347,35 @@ double WallHeading::OnSonar(const core::SonarData& sonar, const core::Pose2& est
       ++refused_;
       continue;
     }
-    driven_m_ = 0.0;
-    turned_rad_ = 0.0;
     // The odometry's own error since the segment began (the estimate right there): what was
     // found less every turn applied since. It enters kappa unless kappa cannot explain it; then
-    // a new segment begins here.
+    // a new segment begins here. Against a learnt direction, its change since the direction was
+    // learnt, against the distance driven since.
     const double raw = error - segment_rad_;
     const double correction = -config_.gain * error;
-    if (std::abs(raw - kappa_ * segment_m_) <= config_.max_residual_rad) {
-      sum_ss_ += segment_m_ * segment_m_;
-      sum_es_ += raw * segment_m_;
-      kappa_ = std::clamp(sum_es_ / (sum_ss_ + config_.kappa_prior_m2), -config_.max_kappa_rad_m,
-                          config_.max_kappa_rad_m);
+    if (learnt >= 0) {
+      const Learnt& l = learnt_[static_cast<std::size_t>(learnt)];
+      const double ds = segment_m_ - l.segment_m;
+      const double de = raw + l.segment_rad;
+      if (l.segment == segment_id_ && std::abs(de - kappa_ * ds) <= config_.max_residual_rad) {
+        AddToKappa(ds, de);
+      }
+      // Only a direction known better than the heading is now corrects it.
+      if (l.bound_rad + config_.learn_gain_rad > HeadingBound()) continue;
+      base_bound_rad_ = l.bound_rad;
+      segment_rad_ += correction;
+    } else if (std::abs(raw - kappa_ * segment_m_) <= config_.max_residual_rad) {
+      AddToKappa(segment_m_, raw);
+      base_bound_rad_ = 0.0;
       segment_rad_ += correction;
     } else {
+      base_bound_rad_ = 0.0;
       segment_m_ = 0.0;
       segment_rad_ = 0.0;
+      ++segment_id_;
     }
+    driven_m_ = 0.0;
+    turned_rad_ = 0.0;
     ++corrections_;
     corrected_rad_ += std::abs(correction);
     ClearSides();  // their echoes were placed with the heading about to change

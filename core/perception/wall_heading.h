@@ -27,11 +27,24 @@
 // `max_residual_rad`: a collision, a wheel slipping against an obstacle) is corrected, does not
 // enter kappa, and starts the count again from itself.
 //
-// Nothing here knows a world: the directions are the laser's, and a wall the laser never saw
-// counts when it is parallel to one it saw, as walls of one building are. A sonar line whose
-// direction is no known one (a diagonal board, an object) changes nothing. Fixed memory, no
-// allocation; a scan costs one atan2 per straight stretch of four beams, a sonar message a line
-// fit over at most kMaxPoints echoes per side transducer.
+// Directions from the sonar itself (learn_from_sonar): when the laser never ran (a mission that
+// starts on sonar) or never saw a wall's direction, a sonar wall of no known direction (none
+// within 2 max_error_rad) becomes a known direction, carrying the bound of the heading it was
+// measured with. That bound is 0 at the start (the odometry's origin), when the laser goes quiet
+// and after a correction by one of the laser's directions, the learnt direction's own bound after
+// a correction by it, and grows by learn_rad_m per metre driven and learn_rad_rad per radian
+// turned; a wall is learnt while the bound is at most learn_max_rad, and a learnt direction
+// corrects the heading only when its bound is smaller than the heading's by learn_gain_rad
+// (the correction can only make it better). Its walls enter kappa by their error's change since
+// the direction was learnt, against the distance driven since. A learnt direction never competes
+// with the laser's: one within 2 max_error_rad of a direction the laser saw gives way to it.
+//
+// Nothing here knows a world: the directions are the laser's, or the sonar's own from while the
+// heading was good, and a wall counts when it is parallel to one seen before, as walls of one
+// building are. A sonar line whose direction is no known one (a diagonal board, an object) and
+// comes too late to be learnt changes nothing. Fixed memory, no allocation; a scan costs one
+// atan2 per straight stretch of four beams, a sonar message a line fit over at most kMaxPoints
+// echoes per side transducer.
 
 #include <array>
 #include <cstdint>
@@ -65,8 +78,18 @@ struct WallHeadingConfig {
   double plausible_rad_rad = 0.03;
   double max_residual_rad = 0.05;  ///< a wall's error that kappa leaves unexplained, for kappa
   double max_kappa_rad_m = 0.05;   ///< kappa is kept within +-this (3 deg per metre)
-  /// Sonar walls correct only when no scan matched for this long (the laser off or failing).
+  /// Sonar walls correct only when no scan matched for this long (the laser off or failing),
+  /// or when no scan ever came.
   std::int64_t laser_quiet_us = 1'000'000;
+  /// A sonar wall of no known direction becomes one while the heading's bound (learn_rad_m per
+  /// metre driven plus learn_rad_rad per radian turned since the reference: the start, the laser
+  /// going quiet, a laser direction's correction) is at most learn_max_rad: 8 m straight at the
+  /// defaults (kappa's spread is 0.008 rad/m, docs/MISSIONS.md).
+  bool learn_from_sonar = true;
+  double learn_max_rad = 0.1;
+  double learn_rad_m = 0.012;
+  double learn_rad_rad = 0.005;
+  double learn_gain_rad = 0.015;  ///< a learnt direction corrects when this much better
   std::int64_t max_gap_us = 500'000;  ///< a transducer silent this long starts a new wall
 };
 
@@ -75,6 +98,7 @@ class WallHeading {
   static constexpr int kBins = 180;      ///< 1 deg, modulo 180 deg
   static constexpr int kMaxPoints = 64;  ///< echoes per side transducer
   static constexpr int kMaxSides = 4;    ///< side transducers followed
+  static constexpr int kMaxLearnt = 8;   ///< directions learnt from the sonar
 
   explicit WallHeading(const WallHeadingConfig& config = {}) noexcept : config_(config) {}
 
@@ -94,8 +118,12 @@ class WallHeading {
                  std::int64_t stamp_us) noexcept;
 
   /// The known direction nearest `direction_rad` (modulo pi) within `max_rad`, and whether it
-  /// stands alone (no second known one within 2 max_rad). False when none.
-  bool NearestKnown(double direction_rad, double max_rad, double* known_rad) const noexcept;
+  /// stands alone (no second known one within 2 max_rad). False when none. `learnt` (optional):
+  /// the index of the learnt direction it is, -1 for one of the laser's.
+  bool NearestKnown(double direction_rad, double max_rad, double* known_rad,
+                    int* learnt = nullptr) const noexcept;
+  /// The bound of the heading's error now (learn_from_sonar's bookkeeping), rad.
+  double HeadingBound() const noexcept;
 
   /// Forgets the histogram and the walls being collected.
   void Reset() noexcept;
@@ -103,6 +131,8 @@ class WallHeading {
   const WallHeadingConfig& config() const noexcept { return config_; }
   /// Sonar walls that corrected the heading, and the ones refused (no known direction).
   std::int64_t corrections() const noexcept { return corrections_; }
+  /// Directions learnt from sonar walls (learn_from_sonar).
+  int learnt() const noexcept { return learnt_count_; }
   std::int64_t refused() const noexcept { return refused_; }
   /// Sum of |correction| applied by walls, rad.
   double corrected_rad() const noexcept { return corrected_rad_; }
@@ -123,6 +153,14 @@ class WallHeading {
   /// lie on it.
   bool FitWall(const Side& s, double* direction_rad, bool* too_rough) const noexcept;
   static void DropOldest(Side* s, int n) noexcept;
+  /// The laser's known directions (histogram peaks) within `max_rad` of `direction_rad`: how
+  /// many, and the nearest one's direction and distance.
+  int LaserKnown(double direction_rad, double max_rad, double* nearest_rad,
+                 double* nearest_diff) const noexcept;
+  /// One observation of the odometry's heading error against the signed distance driven.
+  void AddToKappa(double distance_m, double error_rad) noexcept;
+  /// A wall of no known direction, found while the heading was trustworthy: learnt.
+  bool Learn(double direction_rad) noexcept;
 
   WallHeadingConfig config_;
   std::array<float, kBins> support_m_{};      ///< longest straight length one scan saw
@@ -131,6 +169,17 @@ class WallHeading {
   std::array<float, kBins> scan_m_{};         ///< one scan's lengths (scratch)
   std::int64_t last_scan_us_ = -1;
   std::array<Side, kMaxSides> sides_{};
+  struct Learnt {
+    double rad = 0.0;        ///< folded to [0, pi)
+    double bound_rad = 0.0;  ///< the heading's bound when it was learnt
+    double segment_m = 0.0;  ///< the segment's distance and turns then (for kappa)
+    double segment_rad = 0.0;
+    int segment = 0;         ///< which segment
+  };
+  std::array<Learnt, kMaxLearnt> learnt_{};
+  int learnt_count_ = 0;
+  double base_bound_rad_ = 0.0;  ///< the heading's bound at the last reference
+  int segment_id_ = 0;
   bool quiet_ = false;          ///< the laser quiet at the last sonar message
   // The segment: from the laser going quiet (or from a wall kappa could not explain) on, the
   // signed distance driven and the turns applied (walls' and kappa's).

@@ -495,6 +495,41 @@ TEST_CASE("Second target, in the cluttered room (informational)", "[.][sim]") {
                 loop.sim().collisions(), loop.sim().battery().charge_pct());
   }
 }
+// The laser fails for good once the first target is delivered (tools/fault-trials laser_fails,
+// docs/RELIABILITY.md): the second Find/Get runs on the sonar from the delivery corner, where
+// the first cycle's visits crowd the grid.
+TEST_CASE("Second Find/Get on the sonar after the laser failed at the delivery corner", "[sim]") {
+  Loop loop(kWorlds + "/power.yaml", 259.2);
+  DispatchFindGet(&loop, 2, true);
+  REQUIRE(loop.RunUntilAll(300.0) > 0.0);
+  loop.Dispatch(3, Deliver(), {{"desired-x-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                               {"desired-y-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                               {"desired-theta", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}}});
+  REQUIRE(loop.RunUntilAll(loop.sim().now_s() + 120.0) > 0.0);
+  loop.Dispatch(4, {{"root", "highest_activation", -1, 1, 0, 5, kGrip, {}, {}, {}},
+                    {"Release", "release", 0, 1, 0, 5, kGrip, {}, {}, {}}},
+                {{"not-carrying", {}}, {"gripper-open", {}}, {"lift-down", {}}});
+  REQUIRE(loop.RunUntilAll(loop.sim().now_s() + 30.0) > 0.0);
+  dbhg::device_cmd_t off{};
+  off.request_id = 1;
+  off.count = 1;
+  off.device[0] = dbhg::device_t::LASER;
+  loop.sim().ApplyDeviceCommand(off);
+  const double t0 = loop.sim().now_s();
+  DispatchFindGet(&loop, 5, false);
+  double t = -1.0;
+  for (double until = t0 + 10.0; until <= t0 + 200.0 + 1e-9 && t < 0.0; until += 10.0) {
+    t = loop.RunUntilAll(until);
+    const sim::Pose2 p = loop.sim().truth_pose();
+    std::printf("  %.0f s: (%.2f, %.2f) %.2f rad\n", loop.sim().now_s() - t0, p.x_m, p.y_m, p.theta_rad);
+  }
+  const sim::Pose2 p = loop.sim().truth_pose();
+  std::printf("laser failed, sonar second find/get: %.1f s (from %.1f s), at (%.2f, %.2f), collisions %d\n",
+              t < 0 ? -1.0 : t - t0, t0, p.x_m, p.y_m, loop.sim().collisions());
+  CHECK(t > 0.0);
+  CHECK(loop.sim().gripper().holding());
+}
+
 TEST_CASE("Collection cycle, sonar only: Find/Get, Deliver and Drop the first target", "[sim]") {
   CollectFirstTarget(false);
 }
@@ -509,12 +544,21 @@ constexpr double kOdometryScale = 0.006;
 // it worse: 13.2 deg raw, 23.9 estimated.) The side sonars' walls (core/perception/wall_heading.h) keep the controller's estimate:
 // at the end of Deliver its heading and position are compared with the truth and with the raw
 // odometry's.
-TEST_CASE("Sonar legs after a glimpse of the laser: the walls keep the heading and the drift rate",
-          "[sim]") {
+struct SonarLegs {
+  double raw_rad = 0.0;  ///< heading error of the raw odometry at the end of Deliver
+  double est_rad = 0.0;  ///< and of the controller's estimate
+  double raw_m = 0.0;
+  double est_m = 0.0;
+  std::int64_t walls = 0;
+  int learnt = 0;
+};
+
+// The laser on for `glimpse_s` (0: never), then sonar Find/Get and Deliver.
+SonarLegs RunSonarLegs(double glimpse_s) {
   sim::WorldSpec world = WithCapacity(sim::LoadWorld(kWorlds + "/power.yaml"), 259.2);
   world.noise.odometry_scale = kOdometryScale;
   Loop loop(world);
-  while (loop.sim().now_s() < 0.5) loop.Step();  // the laser's glimpse: the start's scans
+  while (loop.sim().now_s() < glimpse_s) loop.Step();  // the laser's glimpse: the start's scans
   dbhg::device_cmd_t off{};
   off.request_id = 1;
   off.count = 1;
@@ -534,17 +578,71 @@ TEST_CASE("Sonar legs after a glimpse of the laser: the walls keep the heading a
   const sim::Pose2 odometry = loop.sim().odometry_pose();
   const core::Pose2 estimate = loop.controller().state().odometry.pose;
   const auto& walls = loop.controller().laser_odometry().walls();
-  const double raw_rad = std::abs(std::remainder(odometry.theta_rad - truth.theta_rad, 2 * 3.14159265358979));
-  const double est_rad = std::abs(std::remainder(estimate.theta_rad - truth.theta_rad, 2 * 3.14159265358979));
-  const double raw_m = std::hypot(odometry.x_m - truth.x_m, odometry.y_m - truth.y_m);
-  const double est_m = std::hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m);
-  std::printf("sonar legs: find/get %.1f s, deliver %.1f s; heading error raw %.1f deg, estimate %.1f deg; "
-              "position error raw %.2f m, estimate %.2f m; %lld walls, kappa %.4f rad/m\n",
-              t_get, t_deliver, raw_rad * 57.2958, est_rad * 57.2958, raw_m, est_m,
+  SonarLegs r;
+  r.raw_rad = std::abs(std::remainder(odometry.theta_rad - truth.theta_rad, 2 * 3.14159265358979));
+  r.est_rad = std::abs(std::remainder(estimate.theta_rad - truth.theta_rad, 2 * 3.14159265358979));
+  r.raw_m = std::hypot(odometry.x_m - truth.x_m, odometry.y_m - truth.y_m);
+  r.est_m = std::hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m);
+  r.walls = walls.corrections();
+  r.learnt = walls.learnt();
+  std::printf("sonar legs (laser %.1f s): find/get %.1f s, deliver %.1f s; heading error raw %.1f deg, "
+              "estimate %.1f deg; position error raw %.2f m, estimate %.2f m; %lld walls, %d directions "
+              "learnt from the sonar, kappa %.4f rad/m\n",
+              glimpse_s, t_get, t_deliver, r.raw_rad * 57.2958, r.est_rad * 57.2958, r.raw_m, r.est_m,
+              static_cast<long long>(r.walls), r.learnt, walls.kappa());
+  return r;
+}
+
+TEST_CASE("Sonar legs after a glimpse of the laser: the walls keep the heading and the drift rate",
+          "[sim]") {
+  const SonarLegs r = RunSonarLegs(0.5);
+  CHECK(r.walls >= 3);
+  CHECK(r.est_rad < 0.5 * r.raw_rad);
+  CHECK(r.est_m < 0.5 * r.raw_m);
+}
+
+// With the laser off from the start (predictive's first cycle when no scan came before the
+// laser went off, results/power_real30 seed 30) the walls' directions come from the sonar's own
+// (WallHeadingConfig::learn_from_sonar). GoToXYT with its sonar avoider takes the robot 4 m
+// south to the south wall and then 5.5 m west along it, 1 m off: the wall is learnt when first seen, and its later
+// stretches hold the heading from there, and measure kappa, while the raw odometry drifts on.
+TEST_CASE("Sonar walls with no laser at all: a direction learnt from the sonar holds the heading",
+          "[sim]") {
+  sim::WorldSpec world = WithCapacity(sim::LoadWorld(kWorlds + "/power.yaml"), 259.2);
+  world.noise.odometry_scale = kOdometryScale;
+  Loop loop(world);
+  dbhg::device_cmd_t off{};
+  off.request_id = 1;
+  off.count = 1;
+  off.device[0] = dbhg::device_t::LASER;
+  loop.sim().ApplyDeviceCommand(off);
+  double heading_at_wall = -1.0;
+  std::int64_t id = 2;
+  for (const auto& [x, y] : {std::pair{0.0, -6.0}, std::pair{-5.5, -6.0}}) {
+    std::vector<NodeSpec> go = Deliver(false, x, y);
+    go.erase(go.begin() + 1);  // no LaserAroundObstacle
+    loop.Dispatch(id++, go, {{"desired-x-location", {{"x", x}, {"y", y}, {"theta", 0.0}}},
+                             {"desired-y-location", {{"x", x}, {"y", y}, {"theta", 0.0}}},
+                             {"desired-theta", {{"x", x}, {"y", y}, {"theta", 0.0}}}});
+    REQUIRE(loop.RunUntilAll(loop.sim().now_s() + 120.0) > 0.0);
+    if (heading_at_wall < 0.0) {
+      heading_at_wall = std::abs(std::remainder(loop.controller().state().odometry.pose.theta_rad -
+                                                loop.sim().truth_pose().theta_rad, 2 * 3.14159265358979));
+    }
+  }
+  const sim::Pose2 truth = loop.sim().truth_pose();
+  const auto& walls = loop.controller().laser_odometry().walls();
+  const double raw_rad = std::abs(std::remainder(loop.sim().odometry_pose().theta_rad - truth.theta_rad,
+                                                 2 * 3.14159265358979));
+  const double est_rad = std::abs(std::remainder(loop.controller().state().odometry.pose.theta_rad -
+                                                 truth.theta_rad, 2 * 3.14159265358979));
+  std::printf("sonar walls, no laser: heading error at the wall %.1f deg; at its end raw %.1f deg, estimate "
+              "%.1f deg; %d directions learnt, %lld walls, kappa %.4f rad/m\n",
+              heading_at_wall * 57.2958, raw_rad * 57.2958, est_rad * 57.2958, walls.learnt(),
               static_cast<long long>(walls.corrections()), walls.kappa());
+  CHECK(walls.learnt() >= 1);
   CHECK(walls.corrections() >= 3);
   CHECK(est_rad < 0.5 * raw_rad);
-  CHECK(est_m < 0.5 * raw_m);
 }
 
 }  // namespace

@@ -117,16 +117,62 @@ TEST_CASE("WallHeading ignores open space and walls of no known direction", "[wa
   WallHeading w;
   const core::Pose2 start{0.0, -2.0, 90.0 * kDeg};
   w.LearnFromScan(laser_scene::Scan(World(), start), start, 0);
-  // A long diagonal wall the laser never saw: running along it at 45 deg.
+  // A long diagonal wall the laser never saw: running along it at 45 deg, after 9 m of open
+  // ground since the laser went quiet (too late for the sonar to learn its direction).
   std::vector<Segment> world = World();
   world.push_back({-4.0, -3.0, 1.0, 2.0});
-  const double left = DriveAlong(&w, world, core::Pose2{-3.8, -2.2, 45.0 * kDeg}, 2.0 * kDeg, 4.0, 2'000'000);
+  DriveAlong(&w, {}, core::Pose2{-3.0, 0.0, 0.0}, 0.0, 9.0, 2'000'000);
+  const double left = DriveAlong(&w, world, core::Pose2{-3.8, -2.2, 45.0 * kDeg}, 2.0 * kDeg, 4.0, 30'000'000);
+  CHECK(w.learnt() == 0);
   CHECK(w.corrections() == 0);
   CHECK(left == Approx(2.0 * kDeg));
   CHECK(w.refused() >= 1);
   // Open space: no echo on either side.
-  const double open = DriveAlong(&w, {}, core::Pose2{-3.0, 0.0, 0.0}, 2.0 * kDeg, 4.0, 9'000'000);
+  const double open = DriveAlong(&w, {}, core::Pose2{-3.0, 0.0, 0.0}, 2.0 * kDeg, 4.0, 50'000'000);
   CHECK(open == Approx(2.0 * kDeg));
+}
+
+TEST_CASE("WallHeading learns a direction from the sonar while the heading is good, with no laser",
+          "[wall_heading]") {
+  // No scan ever: the start's heading is the reference. Along the south wall, 1 m from it.
+  const core::Pose2 along{-4.0, -3.0, 0.0};
+  SECTION("a wall in the first metres is learnt, and later walls of it hold the heading") {
+    WallHeading w;
+    const double first = DriveAlong(&w, World(), along, 0.0, 2.0, 0);
+    CHECK(std::abs(first) < 0.2 * kDeg);
+    REQUIRE(w.learnt() == 1);
+    double known = 0.0;
+    REQUIRE(w.NearestKnown(3.0 * kDeg, 5.0 * kDeg, &known));
+    CHECK(std::abs(std::remainder(known, geometry::kPi)) < 0.5 * kDeg);
+    // Later, the odometry 3 deg off: the learnt direction takes it out, as a laser's would.
+    const double left = DriveAlong(&w, World(), core::Pose2{-4.0, -3.0, 0.0}, 3.0 * kDeg, 6.0,
+                                   6'000'000);
+    INFO("left " << left / kDeg << " deg after " << w.corrections() << " walls");
+    CHECK(w.corrections() >= 3);
+    CHECK(std::abs(left) < 1.0 * kDeg);
+  }
+  SECTION("after metres of open ground the heading is no longer trusted: nothing is learnt") {
+    WallHeading w;
+    DriveAlong(&w, {}, core::Pose2{-3.0, 0.0, 0.0}, 0.0, 9.0, 0);
+    const double left = DriveAlong(&w, World(), along, 3.0 * kDeg, 6.0, 30'000'000);
+    CHECK(w.learnt() == 0);
+    CHECK(w.corrections() == 0);
+    CHECK(left == Approx(3.0 * kDeg));
+  }
+  SECTION("a direction the laser saw since wins over a learnt one near it") {
+    WallHeading w;
+    // Learnt 2 deg off (the odometry already off when it was learnt)...
+    DriveAlong(&w, World(), along, 2.0 * kDeg, 2.0, 0);
+    REQUIRE(w.learnt() == 1);
+    double known = 0.0;
+    REQUIRE(w.NearestKnown(0.0, 5.0 * kDeg, &known));
+    CHECK(std::abs(std::remainder(known - 2.0 * kDeg, geometry::kPi)) < 0.5 * kDeg);
+    // ...then the laser sees the room: its 0 deg is the one known, not a second one beside it.
+    const core::Pose2 start{0.0, -2.0, 90.0 * kDeg};
+    w.LearnFromScan(laser_scene::Scan(World(), start), start, 30'000'000);
+    REQUIRE(w.NearestKnown(0.0, 5.0 * kDeg, &known));
+    CHECK(std::abs(std::remainder(known, geometry::kPi)) < 0.3 * kDeg);
+  }
 }
 
 TEST_CASE("LaserOdometry turns its estimate by the sonar's wall correction, about its position",
