@@ -194,6 +194,9 @@ core::ConfigureResult CoverageExplore::DoConfigure(const core::Params& params) n
   if (!ReadNumber(params, "opening_gain", 0.0, 100.0, &c.opening_gain)) return ConfigureResult::Bad("opening_gain: a number in [0, 100]");
   if (!ReadNumber(params, "frontier_gain", 0.0, 100.0, &c.frontier_gain)) return ConfigureResult::Bad("frontier_gain: a number in [0, 100]");
   if (!ReadNumber(params, "vote", 0.0, 100.0, &c.vote)) return ConfigureResult::Bad("vote: a number in [0, 100]");
+  double map_clip = 1.0;
+  if (!ReadNumber(params, "map_clip", 0.0, 1.0, &map_clip)) return ConfigureResult::Bad("map_clip: 0 or 1");
+  c.map_clip = map_clip >= 0.5;
   double decide_s = 1.0;
   double stuck_s = 5.0;
   if (!ReadNumber(params, "decide_s", 0.1, 30.0, &decide_s)) return ConfigureResult::Bad("decide_s: a number in [0.1, 30] s");
@@ -363,6 +366,23 @@ void CoverageExplore::FindDoorways(const core::State& state) noexcept {
   }
 }
 
+double CoverageExplore::MapFreeM(const core::VisitGrid& grid, const core::Pose2& pose, int k) const noexcept {
+  // Half-cell steps out to what Decide looks at; the first occupied cell ends the ray, a half cell
+  // before the sample that found it (the cell's near edge is at most that much nearer).
+  const double heading = pose.theta_rad + DirectionRad(k);
+  const double ux = std::cos(heading);
+  const double uy = std::sin(heading);
+  const double step = 0.5 * core::VisitGrid::kCellM;
+  const double far = config_.look_m + kFrontReachM;
+  for (double d = step; d <= far + 1e-9; d += step) {
+    int ix = 0;
+    int iy = 0;
+    if (!grid.CellOf(pose.x_m + d * ux, pose.y_m + d * uy, &ix, &iy)) break;
+    if (grid.Occupied(ix, iy)) return std::max(0.0, d - step - kFrontReachM);
+  }
+  return kInf;
+}
+
 void CoverageExplore::Decide(const core::State& state, const core::Pose2& pose) noexcept {
   const core::VisitGrid& grid = state.visits;
   const double step = core::VisitGrid::kCellM;
@@ -379,6 +399,8 @@ void CoverageExplore::Decide(const core::State& state, const core::Pose2& pose) 
     // Behind the laser's half-plane only the sonar ring judges (sparse, blind to oblique faces):
     // the laser explorer trusts it for a short way, enough to turn round, not to plan on.
     if (config_.sensor == RangeSensor::kLaser && std::abs(DirectionRad(k)) > 0.5 * kPi + 1e-9) f = std::min(f, 1.0);
+    // The sonar explorer also plans by what the grid remembers (map_clip).
+    if (config_.map_clip && config_.sensor == RangeSensor::kSonar) f = std::min(f, MapFreeM(grid, pose, k));
     if (f > widest) {
       widest = f;
       widest_k = k;

@@ -72,9 +72,18 @@ class WallFollow final : public core::Behavior {
 /// cos(difference) to each heading's score towards the search path's waypoint 2 m out: the way
 /// to ground not yet seen (round the end of a wall that hides a doorway) even when no free ray of
 /// look_m reaches it.
+/// Remembered walls (map_clip, the sonar explorer): a sonar ring sees a wall only when a
+/// transducer faces it within about 40 deg, so what a heading looks like free depends on where
+/// the robot faces, and near walls every turn towards the chosen heading showed it closed and
+/// another open (in a corner, a new heading every second or two and no progress, the laser
+/// failed: docs/MISSIONS.md). When choosing, each heading's free distance is also cut at the
+/// first cell the state's grid holds as occupied (what the laser saw before it went off, and
+/// the sonar's own returns), which does not turn with the robot. Steering still goes by the
+/// sensor alone.
 /// Votes `vote` whenever its range sensor has data. Params: sensor (sonar|laser, required),
 /// look_m (4.0), open_m (0.7), margin_m (0.08), decide_s (1.0), turn_cost (0.6),
-/// discount (0.8 per cell), opening_gain (3), frontier_gain (2; 0: off), stuck_s (5), max_speed_m_s (0.5), max_rot_rad_s (0.8), vote (2).
+/// discount (0.8 per cell), opening_gain (3), frontier_gain (2; 0: off), stuck_s (5),
+/// map_clip (1; 0: off), max_speed_m_s (0.5), max_rot_rad_s (0.8), vote (2).
 class CoverageExplore final : public core::Behavior {
  public:
   static constexpr int kDirections = 72;  ///< candidate headings, 5 deg apart
@@ -92,6 +101,9 @@ class CoverageExplore final : public core::Behavior {
   int Visits(const core::VisitGrid& grid, double x_m, double y_m) const noexcept;
   void FindDoorways(const core::State& state) noexcept;
   void Decide(const core::State& state, const core::Pose2& pose) noexcept;
+  /// Free distance (for the paddle tips) along candidate heading k before the first occupied
+  /// cell of the grid; kInf when none within look_m.
+  double MapFreeM(const core::VisitGrid& grid, const core::Pose2& pose, int k) const noexcept;
   bool SwingBlocked(const core::State& state, double turn_sign) const noexcept;
 
   struct Config {
@@ -103,6 +115,7 @@ class CoverageExplore final : public core::Behavior {
     double opening_gain = 3.0;
     double frontier_gain = 2.0;
     double discount = 0.8;
+    bool map_clip = true;
     double vote = 2.0;
     std::int64_t decide_us = 1000000;
     std::int64_t stuck_us = 5000000;
