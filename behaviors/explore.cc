@@ -367,8 +367,8 @@ void CoverageExplore::FindDoorways(const core::State& state) noexcept {
 }
 
 double CoverageExplore::MapFreeM(const core::VisitGrid& grid, const core::Pose2& pose, int k) const noexcept {
-  // Half-cell steps out to what Decide looks at; the first occupied cell ends the ray, a half cell
-  // before the sample that found it (the cell's near edge is at most that much nearer).
+  // Half-cell steps out to what Decide looks at; the first cell the laser saw as a wall ends the
+  // ray, a half cell before the sample that found it (its near edge is at most that much nearer).
   const double heading = pose.theta_rad + DirectionRad(k);
   const double ux = std::cos(heading);
   const double uy = std::sin(heading);
@@ -378,7 +378,7 @@ double CoverageExplore::MapFreeM(const core::VisitGrid& grid, const core::Pose2&
     int ix = 0;
     int iy = 0;
     if (!grid.CellOf(pose.x_m + d * ux, pose.y_m + d * uy, &ix, &iy)) break;
-    if (grid.Occupied(ix, iy)) return std::max(0.0, d - step - kFrontReachM);
+    if (grid.Walled(ix, iy)) return std::max(0.0, d - step - kFrontReachM);
   }
   return kInf;
 }

@@ -77,9 +77,9 @@ class WallFollow final : public core::Behavior {
 /// the robot faces, and near walls every turn towards the chosen heading showed it closed and
 /// another open (in a corner, a new heading every second or two and no progress, the laser
 /// failed: docs/MISSIONS.md). When choosing, each heading's free distance is also cut at the
-/// first cell the state's grid holds as occupied (what the laser saw before it went off, and
-/// the sonar's own returns), which does not turn with the robot. Steering still goes by the
-/// sensor alone.
+/// first cell the state's grid holds as a wall by the laser's returns (VisitGrid::Walled: what
+/// the laser saw before it went off; a sonar's return lies anywhere across its cone and is not
+/// used), which does not turn with the robot. Steering still goes by the sensor alone.
 /// Votes `vote` whenever its range sensor has data. Params: sensor (sonar|laser, required),
 /// look_m (4.0), open_m (0.7), margin_m (0.08), decide_s (1.0), turn_cost (0.6),
 /// discount (0.8 per cell), opening_gain (3), frontier_gain (2; 0: off), stuck_s (5),
@@ -101,8 +101,8 @@ class CoverageExplore final : public core::Behavior {
   int Visits(const core::VisitGrid& grid, double x_m, double y_m) const noexcept;
   void FindDoorways(const core::State& state) noexcept;
   void Decide(const core::State& state, const core::Pose2& pose) noexcept;
-  /// Free distance (for the paddle tips) along candidate heading k before the first occupied
-  /// cell of the grid; kInf when none within look_m.
+  /// Free distance (for the paddle tips) along candidate heading k before the first cell of the
+  /// grid the laser saw as a wall; kInf when none within look_m.
   double MapFreeM(const core::VisitGrid& grid, const core::Pose2& pose, int k) const noexcept;
   bool SwingBlocked(const core::State& state, double turn_sign) const noexcept;
 

@@ -68,9 +68,10 @@ class VisitGrid {
   }
 
   /// A range beam from (x0, y0) to (x1, y1) (odometry frame): the cells it crosses count one
-  /// pass (seen free), the cell at its end one hit when `hit` (a return), else one pass. Cells
-  /// outside the grid and a grid not anchored yet (no Mark()) are left alone.
-  void SeeRay(double x0, double y0, double x1, double y1, bool hit) noexcept {
+  /// pass (seen free), the cell at its end one hit when `hit` (a return), else one pass; `exact`:
+  /// the return lies where the beam ends (a laser beam; a sonar's lies anywhere across its cone).
+  /// Cells outside the grid and a grid not anchored yet (no Mark()) are left alone.
+  void SeeRay(double x0, double y0, double x1, double y1, bool hit, bool exact = false) noexcept {
     if (!anchored_) return;
     const double dx = x1 - x0;
     const double dy = y1 - y0;
@@ -92,6 +93,7 @@ class VisitGrid {
       Bump(&passes_[static_cast<std::size_t>(i)]);
     }
     if (end >= 0) Bump(hit ? &hits_[static_cast<std::size_t>(end)] : &passes_[static_cast<std::size_t>(end)]);
+    if (end >= 0 && hit && exact) Bump(&exact_hits_[static_cast<std::size_t>(end)]);
   }
 
   /// Cell (ix, iy) has been seen (a beam passed or ended in it) or visited.
@@ -105,6 +107,11 @@ class VisitGrid {
   bool Occupied(int ix, int iy) const noexcept {
     const std::size_t i = Index(ix, iy);
     return hits_[i] > 0 && 4 * hits_[i] >= passes_[i] && driven_[i] == 0;
+  }
+  /// Occupied by exact returns alone (the laser's): a wall where it is, not a sonar cone's guess.
+  bool Walled(int ix, int iy) const noexcept {
+    const std::size_t i = Index(ix, iy);
+    return exact_hits_[i] > 0 && 4 * exact_hits_[i] >= passes_[i] && driven_[i] == 0;
   }
   /// Seen or visited, and not occupied: ground the robot can plan over.
   bool Free(int ix, int iy) const noexcept { return Seen(ix, iy) && !Occupied(ix, iy); }
@@ -167,6 +174,7 @@ class VisitGrid {
   std::array<std::uint8_t, kCells * kCells> driven_{};  // 1: the robot's centre has been in it
   std::array<std::uint8_t, kCells * kCells> passes_{};  // beams through the cell (saturating)
   std::array<std::uint8_t, kCells * kCells> hits_{};    // beams ending in a return in it
+  std::array<std::uint8_t, kCells * kCells> exact_hits_{};  // of which exact (laser) returns
   bool sightings_ = false;
   Frontier frontier_;
   bool anchored_ = false;

@@ -168,7 +168,7 @@ void See(const core::LaserData& l, const core::Pose2& pose, core::VisitGrid* gri
     l.Direction(i, &bc, &bs);
     const double wx = c * bc - s * bs;  // the beam's direction, odometry frame
     const double wy = s * bc + c * bs;
-    grid->SeeRay(ox, oy, ox + reach * wx, oy + reach * wy, hit);
+    grid->SeeRay(ox, oy, ox + reach * wx, oy + reach * wy, hit, /*exact=*/true);
   }
 }
 

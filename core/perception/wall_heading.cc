@@ -204,7 +204,9 @@ bool WallHeading::NearestKnown(double direction_rad, double max_rad, double* kno
 }
 
 bool WallHeading::Learn(double direction_rad) noexcept {
-  if (!config_.learn_from_sonar || learnt_count_ >= kMaxLearnt) return false;
+  // Only while the laser never ran: with its directions, a sonar line of another one is a box
+  // row or a board more often than a wall.
+  if (!config_.learn_from_sonar || last_scan_us_ >= 0 || learnt_count_ >= kMaxLearnt) return false;
   const double bound = HeadingBound();
   if (bound > config_.learn_max_rad) return false;
   // Only a new direction: none known (the laser's or learnt) where it could be confused with it.
