@@ -148,6 +148,21 @@ TEST_CASE("VisitGrid counts entries and dwell, marks the cells around, and knows
   CHECK_FALSE(g.anchored());
 }
 
+TEST_CASE("VisitGrid holds a cell as walled only by exact (laser) returns", "[visit_grid]") {
+  core::VisitGrid g;
+  g.Mark(0.1, 0.1, 0);
+  int ix = 0;
+  int iy = 0;
+  REQUIRE(g.CellOf(3.2, 0.1, &ix, &iy));
+  g.SeeRay(0.1, 0.1, 3.2, 0.1, true);  // a sonar's return: occupied, not walled
+  CHECK(g.Occupied(ix, iy));
+  CHECK_FALSE(g.Walled(ix, iy));
+  g.SeeRay(0.1, 0.1, 3.2, 0.1, true, /*exact=*/true);  // the laser's
+  CHECK(g.Walled(ix, iy));
+  for (int i = 0; i < 8; ++i) g.SeeRay(0.1, 0.1, 4.5, 0.1, false);  // beams through it since
+  CHECK_FALSE(g.Walled(ix, iy));
+}
+
 // The grid as the controller fills it from scans taken at the centre of a 4 m x 4 m room whose
 // east wall has a doorway (y in [-0.5, 0.5]) or none: 720 beams all round, ray cast, hits at the
 // walls, nothing returned through the doorway (seen free to 6 m).
