@@ -195,7 +195,9 @@ core::ConfigureResult CoverageExplore::DoConfigure(const core::Params& params) n
   if (!ReadNumber(params, "frontier_gain", 0.0, 100.0, &c.frontier_gain)) return ConfigureResult::Bad("frontier_gain: a number in [0, 100]");
   if (!ReadNumber(params, "vote", 0.0, 100.0, &c.vote)) return ConfigureResult::Bad("vote: a number in [0, 100]");
   double map_clip = 1.0;
-  if (!ReadNumber(params, "map_clip", 0.0, 1.0, &map_clip)) return ConfigureResult::Bad("map_clip: 0 or 1");
+  if (!ReadNumber(params, "map_clip", 0.0, 1.0, &map_clip)) {
+    return ConfigureResult::Bad("map_clip: 0 or 1");
+  }
   c.map_clip = map_clip >= 0.5;
   double decide_s = 1.0;
   double stuck_s = 5.0;
@@ -366,7 +368,8 @@ void CoverageExplore::FindDoorways(const core::State& state) noexcept {
   }
 }
 
-double CoverageExplore::MapFreeM(const core::VisitGrid& grid, const core::Pose2& pose, int k) const noexcept {
+double CoverageExplore::MapFreeM(const core::VisitGrid& grid, const core::Pose2& pose,
+                                 int k) const noexcept {
   // Half-cell steps out to what Decide looks at; the first cell the laser saw as a wall ends the
   // ray, a half cell before the sample that found it (its near edge is at most that much nearer).
   const double heading = pose.theta_rad + DirectionRad(k);
@@ -400,7 +403,9 @@ void CoverageExplore::Decide(const core::State& state, const core::Pose2& pose) 
     // the laser explorer trusts it for a short way, enough to turn round, not to plan on.
     if (config_.sensor == RangeSensor::kLaser && std::abs(DirectionRad(k)) > 0.5 * kPi + 1e-9) f = std::min(f, 1.0);
     // The sonar explorer also plans by what the grid remembers (map_clip).
-    if (config_.map_clip && config_.sensor == RangeSensor::kSonar) f = std::min(f, MapFreeM(grid, pose, k));
+    if (config_.map_clip && config_.sensor == RangeSensor::kSonar) {
+      f = std::min(f, MapFreeM(grid, pose, k));
+    }
     if (f > widest) {
       widest = f;
       widest_k = k;

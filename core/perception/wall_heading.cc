@@ -215,7 +215,8 @@ bool WallHeading::Learn(double direction_rad) noexcept {
   double diff = 0.0;
   if (LaserKnown(direction_rad, apart, &nearest, &diff) > 0) return false;
   for (int i = 0; i < learnt_count_; ++i) {
-    if (std::abs(LineDifference(direction_rad, learnt_[static_cast<std::size_t>(i)].rad)) < apart) return false;
+    const double d = LineDifference(direction_rad, learnt_[static_cast<std::size_t>(i)].rad);
+    if (std::abs(d) < apart) return false;
   }
   Learnt& l = learnt_[static_cast<std::size_t>(learnt_count_++)];
   l.rad = Fold(direction_rad);

@@ -469,22 +469,36 @@ TEST_CASE("Collection cycle, laser and sonar: Find/Get, Deliver and Drop the fir
   CollectFirstTarget(true);
 }
 
+// The first target's Find/Get, Deliver and Drop (with the laser, or on the sonar alone).
+void FirstCycle(Loop* loop, bool laser) {
+  DispatchFindGet(loop, 2, laser);
+  REQUIRE(loop->RunUntilAll(300.0) > 0.0);
+  std::vector<NodeSpec> deliver = Deliver();
+  if (!laser) deliver.erase(deliver.begin() + 1);
+  loop->Dispatch(3, deliver, {{"desired-x-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                              {"desired-y-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                              {"desired-theta", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}}});
+  REQUIRE(loop->RunUntilAll(loop->sim().now_s() + 120.0) > 0.0);
+  loop->Dispatch(4, {{"root", "highest_activation", -1, 1, 0, 5, kGrip, {}, {}, {}},
+                     {"Release", "release", 0, 1, 0, 5, kGrip, {}, {}, {}}},
+                 {{"not-carrying", {}}, {"gripper-open", {}}, {"lift-down", {}}});
+  REQUIRE(loop->RunUntilAll(loop->sim().now_s() + 30.0) > 0.0);
+}
+
+// The laser switched off in the simulator (no Resource Manager in this loop).
+void LaserOff(Loop* loop) {
+  dbhg::device_cmd_t off{};
+  off.request_id = 1;
+  off.count = 1;
+  off.device[0] = dbhg::device_t::LASER;
+  loop->sim().ApplyDeviceCommand(off);
+}
+
 TEST_CASE("Second target, in the cluttered room (informational)", "[.][sim]") {
   for (bool laser : {true, false}) {
     // The real pack (259.2 Wh): the world's scaled 2.7 Wh is empty after about 180 s.
     Loop loop(kWorlds + "/power.yaml", 259.2);
-    DispatchFindGet(&loop, 2, laser);
-    REQUIRE(loop.RunUntilAll(300.0) > 0.0);
-    std::vector<NodeSpec> deliver = Deliver();
-    if (!laser) deliver.erase(deliver.begin() + 1);
-    loop.Dispatch(3, deliver, {{"desired-x-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
-                               {"desired-y-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
-                               {"desired-theta", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}}});
-    REQUIRE(loop.RunUntilAll(loop.sim().now_s() + 120.0) > 0.0);
-    loop.Dispatch(4, {{"root", "highest_activation", -1, 1, 0, 5, kGrip, {}, {}, {}},
-                      {"Release", "release", 0, 1, 0, 5, kGrip, {}, {}, {}}},
-                  {{"not-carrying", {}}, {"gripper-open", {}}, {"lift-down", {}}});
-    REQUIRE(loop.RunUntilAll(loop.sim().now_s() + 30.0) > 0.0);
+    FirstCycle(&loop, laser);
     const double t0 = loop.sim().now_s();
     DispatchFindGet(&loop, 5, laser);
     const double t = loop.RunUntilAll(t0 + 600.0);
@@ -500,32 +514,20 @@ TEST_CASE("Second target, in the cluttered room (informational)", "[.][sim]") {
 // the first cycle's visits crowd the grid.
 TEST_CASE("Second Find/Get on the sonar after the laser failed at the delivery corner", "[sim]") {
   Loop loop(kWorlds + "/power.yaml", 259.2);
-  DispatchFindGet(&loop, 2, true);
-  REQUIRE(loop.RunUntilAll(300.0) > 0.0);
-  loop.Dispatch(3, Deliver(), {{"desired-x-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
-                               {"desired-y-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
-                               {"desired-theta", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}}});
-  REQUIRE(loop.RunUntilAll(loop.sim().now_s() + 120.0) > 0.0);
-  loop.Dispatch(4, {{"root", "highest_activation", -1, 1, 0, 5, kGrip, {}, {}, {}},
-                    {"Release", "release", 0, 1, 0, 5, kGrip, {}, {}, {}}},
-                {{"not-carrying", {}}, {"gripper-open", {}}, {"lift-down", {}}});
-  REQUIRE(loop.RunUntilAll(loop.sim().now_s() + 30.0) > 0.0);
-  dbhg::device_cmd_t off{};
-  off.request_id = 1;
-  off.count = 1;
-  off.device[0] = dbhg::device_t::LASER;
-  loop.sim().ApplyDeviceCommand(off);
+  FirstCycle(&loop, true);
+  LaserOff(&loop);
   const double t0 = loop.sim().now_s();
   DispatchFindGet(&loop, 5, false);
   double t = -1.0;
   for (double until = t0 + 10.0; until <= t0 + 200.0 + 1e-9 && t < 0.0; until += 10.0) {
     t = loop.RunUntilAll(until);
     const sim::Pose2 p = loop.sim().truth_pose();
-    std::printf("  %.0f s: (%.2f, %.2f) %.2f rad\n", loop.sim().now_s() - t0, p.x_m, p.y_m, p.theta_rad);
+    std::printf("  %.0f s: (%.2f, %.2f) %.2f rad\n", loop.sim().now_s() - t0, p.x_m, p.y_m,
+                p.theta_rad);
   }
   const sim::Pose2 p = loop.sim().truth_pose();
-  std::printf("laser failed, sonar second find/get: %.1f s (from %.1f s), at (%.2f, %.2f), collisions %d\n",
-              t < 0 ? -1.0 : t - t0, t0, p.x_m, p.y_m, loop.sim().collisions());
+  std::printf("laser failed, sonar second find/get: %.1f s (from %.1f s), at (%.2f, %.2f), "
+              "collisions %d\n", t < 0 ? -1.0 : t - t0, t0, p.x_m, p.y_m, loop.sim().collisions());
   CHECK(t > 0.0);
   CHECK(loop.sim().gripper().holding());
 }
@@ -559,11 +561,7 @@ SonarLegs RunSonarLegs(double glimpse_s) {
   world.noise.odometry_scale = kOdometryScale;
   Loop loop(world);
   while (loop.sim().now_s() < glimpse_s) loop.Step();  // the laser's glimpse: the start's scans
-  dbhg::device_cmd_t off{};
-  off.request_id = 1;
-  off.count = 1;
-  off.device[0] = dbhg::device_t::LASER;
-  loop.sim().ApplyDeviceCommand(off);
+  LaserOff(&loop);
   DispatchFindGet(&loop, 2, false);
   const double t_get = loop.RunUntilAll(300.0);
   REQUIRE(t_get > 0.0);
@@ -585,11 +583,11 @@ SonarLegs RunSonarLegs(double glimpse_s) {
   r.est_m = std::hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m);
   r.walls = walls.corrections();
   r.learnt = walls.learnt();
-  std::printf("sonar legs (laser %.1f s): find/get %.1f s, deliver %.1f s; heading error raw %.1f deg, "
-              "estimate %.1f deg; position error raw %.2f m, estimate %.2f m; %lld walls, %d directions "
-              "learnt from the sonar, kappa %.4f rad/m\n",
-              glimpse_s, t_get, t_deliver, r.raw_rad * 57.2958, r.est_rad * 57.2958, r.raw_m, r.est_m,
-              static_cast<long long>(r.walls), r.learnt, walls.kappa());
+  std::printf("sonar legs (laser %.1f s): find/get %.1f s, deliver %.1f s; heading error raw "
+              "%.1f deg, estimate %.1f deg; position error raw %.2f m, estimate %.2f m; %lld "
+              "walls, %d directions learnt from the sonar, kappa %.4f rad/m\n",
+              glimpse_s, t_get, t_deliver, r.raw_rad * 57.2958, r.est_rad * 57.2958, r.raw_m,
+              r.est_m, static_cast<long long>(r.walls), r.learnt, walls.kappa());
   return r;
 }
 
@@ -604,18 +602,19 @@ TEST_CASE("Sonar legs after a glimpse of the laser: the walls keep the heading a
 // With the laser off from the start (predictive's first cycle when no scan came before the
 // laser went off, results/power_real30 seed 30) the walls' directions come from the sonar's own
 // (WallHeadingConfig::learn_from_sonar). GoToXYT with its sonar avoider takes the robot 4 m
-// south to the south wall and then 5.5 m west along it, 1 m off: the wall is learnt when first seen, and its later
-// stretches hold the heading from there, and measure kappa, while the raw odometry drifts on.
+// south to the south wall and then 5.5 m west along it, 1 m off: the wall is learnt when first
+// seen, and its later stretches hold the heading from there, and measure kappa, while the raw
+// odometry drifts on.
 TEST_CASE("Sonar walls with no laser at all: a direction learnt from the sonar holds the heading",
           "[sim]") {
   sim::WorldSpec world = WithCapacity(sim::LoadWorld(kWorlds + "/power.yaml"), 259.2);
   world.noise.odometry_scale = kOdometryScale;
   Loop loop(world);
-  dbhg::device_cmd_t off{};
-  off.request_id = 1;
-  off.count = 1;
-  off.device[0] = dbhg::device_t::LASER;
-  loop.sim().ApplyDeviceCommand(off);
+  LaserOff(&loop);
+  auto heading_error = [&loop](double theta_rad) {
+    const double truth = loop.sim().truth_pose().theta_rad;
+    return std::abs(std::remainder(theta_rad - truth, 2 * 3.14159265358979));
+  };
   double heading_at_wall = -1.0;
   std::int64_t id = 2;
   for (const auto& [x, y] : {std::pair{0.0, -6.0}, std::pair{-5.5, -6.0}}) {
@@ -626,18 +625,14 @@ TEST_CASE("Sonar walls with no laser at all: a direction learnt from the sonar h
                              {"desired-theta", {{"x", x}, {"y", y}, {"theta", 0.0}}}});
     REQUIRE(loop.RunUntilAll(loop.sim().now_s() + 120.0) > 0.0);
     if (heading_at_wall < 0.0) {
-      heading_at_wall = std::abs(std::remainder(loop.controller().state().odometry.pose.theta_rad -
-                                                loop.sim().truth_pose().theta_rad, 2 * 3.14159265358979));
+      heading_at_wall = heading_error(loop.controller().state().odometry.pose.theta_rad);
     }
   }
-  const sim::Pose2 truth = loop.sim().truth_pose();
   const auto& walls = loop.controller().laser_odometry().walls();
-  const double raw_rad = std::abs(std::remainder(loop.sim().odometry_pose().theta_rad - truth.theta_rad,
-                                                 2 * 3.14159265358979));
-  const double est_rad = std::abs(std::remainder(loop.controller().state().odometry.pose.theta_rad -
-                                                 truth.theta_rad, 2 * 3.14159265358979));
-  std::printf("sonar walls, no laser: heading error at the wall %.1f deg; at its end raw %.1f deg, estimate "
-              "%.1f deg; %d directions learnt, %lld walls, kappa %.4f rad/m\n",
+  const double raw_rad = heading_error(loop.sim().odometry_pose().theta_rad);
+  const double est_rad = heading_error(loop.controller().state().odometry.pose.theta_rad);
+  std::printf("sonar walls, no laser: heading error at the wall %.1f deg; at its end raw %.1f deg, "
+              "estimate %.1f deg; %d directions learnt, %lld walls, kappa %.4f rad/m\n",
               heading_at_wall * 57.2958, raw_rad * 57.2958, est_rad * 57.2958, walls.learnt(),
               static_cast<long long>(walls.corrections()), walls.kappa());
   CHECK(walls.learnt() >= 1);

@@ -122,7 +122,8 @@ TEST_CASE("WallHeading ignores open space and walls of no known direction", "[wa
   std::vector<Segment> world = World();
   world.push_back({-4.0, -3.0, 1.0, 2.0});
   DriveAlong(&w, {}, core::Pose2{-3.0, 0.0, 0.0}, 0.0, 9.0, 2'000'000);
-  const double left = DriveAlong(&w, world, core::Pose2{-3.8, -2.2, 45.0 * kDeg}, 2.0 * kDeg, 4.0, 30'000'000);
+  const double left =
+      DriveAlong(&w, world, core::Pose2{-3.8, -2.2, 45.0 * kDeg}, 2.0 * kDeg, 4.0, 30'000'000);
   CHECK(w.learnt() == 0);
   CHECK(w.corrections() == 0);
   CHECK(left == Approx(2.0 * kDeg));
