@@ -112,6 +112,8 @@ foreach(target dbhg_planner_lib dbhg_plan)
   dbhg_forbid_link(${target} dbhg_bus dbhg_lcmtypes PkgConfig::LCM dbhg_sequencer_lib)
 endforeach()
 dbhg_forbid_link(dbhg_core dbhg_lcmtypes dbhg_bus dbhg_behaviors dbhg_sim yaml-cpp PkgConfig::LCM PkgConfig::ODE)
+dbhg_forbid_link(dbhg_perception dbhg_lcmtypes dbhg_bus dbhg_behaviors dbhg_sim yaml-cpp PkgConfig::LCM
+                 PkgConfig::ODE)
 dbhg_forbid_link(dbhg_behaviors dbhg_lcmtypes dbhg_bus dbhg_sim yaml-cpp PkgConfig::LCM PkgConfig::ODE)
 dbhg_forbid_link(dbhg_sim dbhg_core dbhg_behaviors)
 dbhg_forbid_link(dbhg_wire dbhg_lcmtypes dbhg_bus dbhg_sim PkgConfig::LCM PkgConfig::ODE)

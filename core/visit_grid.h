@@ -14,7 +14,7 @@
 namespace dbhg::core {
 
 /// The nearest frontier (a free cell beside one never seen) and the way to it, as the controller
-/// last found it (controller::FindFrontier): `waypoint` is the cell 2 m along the breadth-first
+/// last found it (perception::FindFrontier): `waypoint` is the cell 2 m along the breadth-first
 /// path from the robot's cell, or the frontier itself when nearer.
 struct Frontier {
   bool valid = false;

@@ -4,7 +4,6 @@ add_library(dbhg_controller STATIC
   controller.cc
   controller_node.cc
   convert.cc
-  frontier.cc
   pose_state.cc
   replay.cc)
 add_library(dbhg::controller ALIAS dbhg_controller)

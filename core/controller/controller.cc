@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "core/controller/convert.h"
+#include "core/perception/sightings.h"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
 #include "lcmtypes/bus/limits.h"
@@ -104,7 +105,7 @@ void Controller::SeeSonar() noexcept {
   sonar_pending_ = false;
   if (state_.odometry.stamp_us == core::kNever) return;
   laser_odometry_.OnSonar(state_.sonar, state_.sonar.stamp_us);
-  See(state_.sonar, laser_odometry_.estimate(), &state_.visits);
+  perception::See(state_.sonar, laser_odometry_.estimate(), &state_.visits);
   UpdateFrontier(state_.sonar.stamp_us);
 }
 void Controller::OnLaser(const dbhg::laser_t& m, std::int64_t receive_us) noexcept {
@@ -149,7 +150,7 @@ void Controller::MatchPendingScan() noexcept {
   // What the scan saw, from the pose as now corrected (the grid is in that frame).
   if (state_.odometry.stamp_us == core::kNever) return;
   const core::Pose2 pose = laser_odometry_.estimate();
-  See(state_.laser, pose, &state_.visits);
+  perception::See(state_.laser, pose, &state_.visits);
   UpdateFrontier(state_.laser.stamp_us);
 }
 
@@ -159,7 +160,7 @@ void Controller::UpdateFrontier(std::int64_t now_us) noexcept {
   constexpr std::int64_t kFrontierPeriodUs = 500'000;
   if (frontier_us_ != core::kNever && now_us - frontier_us_ < kFrontierPeriodUs && now_us >= frontier_us_) return;
   frontier_us_ = now_us;
-  state_.visits.SetFrontier(FindFrontier(state_.visits, laser_odometry_.estimate(), now_us, &frontier_scratch_));
+  state_.visits.SetFrontier(perception::FindFrontier(state_.visits, laser_odometry_.estimate(), now_us, &frontier_scratch_));
 }
 void Controller::OnBlobs(const dbhg::blobs_t& m, std::int64_t receive_us) noexcept {
   PerceiveEarlier();

@@ -9,7 +9,7 @@
 #include <array>
 #include <cstdint>
 
-#include "core/controller/frontier.h"
+#include "core/perception/frontier.h"
 #include "core/hierarchy.h"
 #include "core/perception/frozen_scan.h"
 #include "core/perception/laser_odometry.h"
@@ -140,7 +140,7 @@ class Controller {
   core::State state_;
   LaserOdometry laser_odometry_;
   perception::FrozenScan frozen_scan_;  // a laser repeating its scan while the robot moves
-  FrontierScratch frontier_scratch_;
+  perception::FrontierScratch frontier_scratch_;
   std::int64_t frontier_us_ = core::kNever;  // when the frontier was last searched
   bool scan_pending_ = false;   // lockstep: a scan waiting for its odometry, or the command
   bool sonar_pending_ = false;  // lockstep, deferred: sonar sightings waiting for the command

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "core/controller/frontier.h"
+#include "core/perception/frontier.h"
 #include "core/controller/pose_state.h"
 #include "core/visit_grid.h"
 #include "test/core/laser_scene.h"
@@ -185,9 +185,9 @@ core::VisitGrid SeenRoom(bool doorway) {
 }
 
 TEST_CASE("FindFrontier leads out through the doorway, and finds none in a closed room", "[visit_grid]") {
-  controller::FrontierScratch scratch;
+  perception::FrontierScratch scratch;
   const core::Pose2 centre{0.1, 0.1, 0.0};
-  const core::Frontier open = controller::FindFrontier(SeenRoom(true), centre, 5, &scratch);
+  const core::Frontier open = perception::FindFrontier(SeenRoom(true), centre, 5, &scratch);
   REQUIRE(open.valid);
   CHECK(open.stamp_us == 5);
   CHECK(open.x_m > 2.0);  // beyond the east wall
@@ -198,11 +198,11 @@ TEST_CASE("FindFrontier leads out through the doorway, and finds none in a close
   // The walls' cells are occupied, so the search does not leak through them.
   const core::VisitGrid closed = SeenRoom(false);
   CHECK(closed.HasSightings());
-  CHECK_FALSE(controller::FindFrontier(closed, centre, 5, &scratch).valid);
+  CHECK_FALSE(perception::FindFrontier(closed, centre, 5, &scratch).valid);
   // No sightings at all (a sonar-only run): no frontier.
   core::VisitGrid blind;
   blind.Mark(0.0, 0.0, 0);
-  CHECK_FALSE(controller::FindFrontier(blind, centre, 5, &scratch).valid);
+  CHECK_FALSE(perception::FindFrontier(blind, centre, 5, &scratch).valid);
 }
 
 

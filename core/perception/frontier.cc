@@ -1,6 +1,6 @@
-#include "core/controller/frontier.h"
+#include "core/perception/frontier.h"
 
-namespace dbhg::controller {
+namespace dbhg::perception {
 
 core::Frontier FindFrontier(const core::VisitGrid& grid, const core::Pose2& pose, std::int64_t now_us,
                             FrontierScratch* scratch, double min_m, double waypoint_m) noexcept {
@@ -66,4 +66,4 @@ core::Frontier FindFrontier(const core::VisitGrid& grid, const core::Pose2& pose
   return result;
 }
 
-}  // namespace dbhg::controller
+}  // namespace dbhg::perception

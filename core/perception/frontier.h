@@ -12,7 +12,7 @@
 
 #include "core/state.h"
 
-namespace dbhg::controller {
+namespace dbhg::perception {
 
 struct FrontierScratch {
   static constexpr int kCells = core::VisitGrid::kCells * core::VisitGrid::kCells;
@@ -26,4 +26,4 @@ struct FrontierScratch {
 core::Frontier FindFrontier(const core::VisitGrid& grid, const core::Pose2& pose, std::int64_t now_us,
                             FrontierScratch* scratch, double min_m = 1.5, double waypoint_m = 2.0) noexcept;
 
-}  // namespace dbhg::controller
+}  // namespace dbhg::perception
