@@ -631,6 +631,63 @@ TEST_CASE("a deliberator restarted from its state file repeats no delivered targ
   CHECK(second.records()[0].lost == 0);
 }
 
+TEST_CASE("a deliberator restarted from its state file keeps the OP's timeout where it stood",
+          "[mission][recovery]") {
+  const Plan plan = CollectPlan();
+  const double timeout_s = plan.ops[0].timeout_s;  // Find/Get's
+  auto strategy = MakeStrategy(StrategyKind::kNone, plan);
+  auto first = std::make_unique<Mission>(plan, strategy.get(), 1, 0.0);
+  // The second target's Find/Get (op_id 4) never completes: the search is stuck.
+  ScriptedSequencer seq([](const OpMessage& m) {
+    return m.op_id == 4 ? ScriptedSequencer::Verdict::kRun : ScriptedSequencer::Verdict::kComplete;
+  });
+  RunMission(first.get(), &seq, 60);
+  REQUIRE(first->records().back().op_id == 4);
+  const double sent_s = first->records().back().sent_time_s;
+  REQUIRE(sent_s > 0.0);
+  REQUIRE(seq.time_s - sent_s > 30.0);  // killed well into the OP
+  const std::string saved = FormatProgress(first->progress());
+  const double start_s = first->start_time_s().value();
+  first.reset();
+
+  std::string error;
+  const auto progress = ParseProgress(saved, &error);
+  REQUIRE(progress.has_value());
+  Mission second(plan, strategy.get(), 1000, 0.0);
+  second.Resume(*progress);
+  RunMission(&second, &seq, 400);
+  REQUIRE(second.phase() == Mission::Phase::kFailed);
+  const OpRecord& resumed = second.records()[0];
+  CHECK(resumed.op_id == 4);
+  CHECK(resumed.outcome == Outcome::kTimeout);
+  CHECK(resumed.sent_time_s == Approx(sent_s));
+  // Timed out when it would have without the restart (the first tick past the timeout), not a
+  // whole timeout after the restart.
+  CHECK(resumed.end_time_s > sent_s + timeout_s);
+  CHECK(resumed.end_time_s <= sent_s + timeout_s + 1.0);
+  REQUIRE(second.start_time_s().has_value());
+  CHECK(*second.start_time_s() == Approx(start_s));
+
+  // A state file of before the times were kept still resumes; its OP's timeout then counts from
+  // the restart (nothing better is known).
+  std::string old_file;
+  for (const char* line : {"target=1", "op_index=0", "targets_completed=1", "failures_at_target=0",
+                           "op_id=4", "command=enqueue", "option=none", "policy=none"}) {
+    old_file += std::string(line) + "\n";
+  }
+  const auto old = ParseProgress(old_file + "allowed=position,odometry\n", &error);
+  REQUIRE(old.has_value());
+  CHECK(old->sent_time_us == -1);
+  CHECK(old->timeout_from_us == -1);
+  CHECK(old->start_time_us == -1);
+  Mission third(plan, strategy.get(), 2000, 0.0);
+  third.Resume(*old);
+  const double restart_s = seq.time_s;
+  RunMission(&third, &seq, 400);
+  REQUIRE(third.phase() == Mission::Phase::kFailed);
+  CHECK(third.records()[0].end_time_s > restart_s + timeout_s);
+}
+
 TEST_CASE("state files: what is written reads back, anything else is refused", "[recovery]") {
   Progress p;
   p.target = 1;
@@ -642,16 +699,26 @@ TEST_CASE("state files: what is written reads back, anything else is refused", "
   p.option.name = "laser";
   p.option.policy = PowerPolicy::kLenient;
   p.option.allowed = {core::DataSource::kPosition, core::DataSource::kLaser};
+  p.start_time_us = 100000;
+  p.sent_time_us = 70600000;
+  p.timeout_from_us = 97800000;
   std::string error;
   const auto back = ParseProgress(FormatProgress(p), &error);
   REQUIRE(back.has_value());
   CHECK(FormatProgress(*back) == FormatProgress(p));
   CHECK(back->option.allowed == p.option.allowed);
+  CHECK(back->sent_time_us == 70600000);
+  CHECK(back->timeout_from_us == 97800000);
   for (const char* bad : {"target=x\n", "garbage", "target=1\nop_index=0\n"}) {
     error.clear();
     CHECK_FALSE(ParseProgress(bad, &error).has_value());
     CHECK_FALSE(error.empty());
   }
+  const std::string text = FormatProgress(p);
+  const std::string bad_time = text.substr(0, text.find("sent_time_us=")) + "sent_time_us=-5\n";
+  error.clear();
+  CHECK_FALSE(ParseProgress(bad_time, &error).has_value());
+  CHECK(error.find("sent_time_us") != std::string::npos);
 }
 }  // namespace
 }  // namespace dbhg::deliberator

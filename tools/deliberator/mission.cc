@@ -75,6 +75,7 @@ std::vector<Event> Mission::TakeEvents() {
 void Mission::ClockKnown() {
   if (clock_known_) return;
   clock_known_ = true;
+  if (times_resumed_) return;  // stamps of the run before the restart, on the same clock
   for (OpRecord& rec : records_) rec.sent_time_s = now_s_;
   if (start_time_s_) start_time_s_ = now_s_;
 }
@@ -427,6 +428,14 @@ Progress Mission::progress() const {
     p.command = last_message_.command;
   }
   p.option = option_;
+  if (clock_known_ || times_resumed_) {
+    const auto us = [](double s) { return static_cast<std::int64_t>(std::llround(s * 1e6)); };
+    if (start_time_s_) p.start_time_us = us(*start_time_s_);
+    if (!records_.empty()) {
+      p.sent_time_us = us(records_.back().sent_time_s);
+      p.timeout_from_us = us(records_.back().timeout_from_s);
+    }
+  }
   return p;
 }
 
@@ -446,7 +455,16 @@ void Mission::Resume(const Progress& p) {
   rec.acknowledged = true;  // shown to the sequencer before the restart, as far as we know
   next_reset_ = false;
   phase_ = Phase::kRunning;
-  start_time_s_ = now_s_;  // re-timed with the first stamp (ClockKnown)
+  if (p.sent_time_us >= 0 && p.timeout_from_us >= 0 && p.start_time_us >= 0) {
+    // The OP goes on on the sequencer as it was: its timeout counts from its send (or its last
+    // resend after a loss) before the restart, and the mission's time from its start.
+    rec.sent_time_s = static_cast<double>(p.sent_time_us) * 1e-6;
+    rec.timeout_from_s = static_cast<double>(p.timeout_from_us) * 1e-6;
+    start_time_s_ = static_cast<double>(p.start_time_us) * 1e-6;
+    times_resumed_ = true;
+  } else {
+    start_time_s_ = now_s_;  // a state file without times: re-timed with the first stamp
+  }
   Emit("resume",
        {{"op_id", std::to_string(rec.op_id)},
         {"op", rec.name},

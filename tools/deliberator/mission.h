@@ -127,6 +127,12 @@ struct Progress {
   std::int64_t op_id = 0;  ///< the OP in flight (0: none sent yet)
   OpMessage::Command command = OpMessage::Command::kReset;
   SensorOption option;     ///< name, policy and allowed data of the OP in flight
+  /// Sim times (us; -1: unknown, the clock was not known when written) of the mission's start,
+  /// of the OP in flight's send and of its last resend after a loss: a restarted deliberator
+  /// keeps counting the OP's timeout from where it stood, not from its restart.
+  std::int64_t start_time_us = -1;
+  std::int64_t sent_time_us = -1;
+  std::int64_t timeout_from_us = -1;
 };
 
 struct DecisionRecord {
@@ -243,6 +249,7 @@ class Mission {
   double last_send_wall_s_ = 0.0;
   double now_s_ = 0.0;
   bool clock_known_ = false;  // now_s_ came from a message (before that, OPs sent at 0 are re-timed)
+  bool times_resumed_ = false;  // Resume took the OP's times from the state file: never re-timed
   std::optional<double> start_time_s_;
   std::optional<double> end_time_s_;
   std::optional<double> charge_pct_;

@@ -31,7 +31,10 @@ std::string FormatProgress(const Progress& p) {
       << "command=" << (p.command == OpMessage::Command::kReset ? "reset" : "enqueue") << "\n"
       << "option=" << p.option.name << "\n"
       << "policy=" << PolicyName(p.option.policy) << "\n"
-      << "allowed=" << JoinData(p.option.allowed) << "\n";
+      << "allowed=" << JoinData(p.option.allowed) << "\n"
+      << "start_time_us=" << p.start_time_us << "\n"
+      << "sent_time_us=" << p.sent_time_us << "\n"
+      << "timeout_from_us=" << p.timeout_from_us << "\n";
   return out.str();
 }
 
@@ -93,6 +96,20 @@ std::optional<Progress> ParseProgress(const std::string& text, std::string* erro
       return std::nullopt;
     }
     p.option.allowed.push_back(*d);
+  }
+  // Sim times, absent from the files of before 18 Dec 2026 (then -1: unknown).
+  const std::pair<const char*, std::int64_t*> times[] = {{"start_time_us", &p.start_time_us},
+                                                         {"sent_time_us", &p.sent_time_us},
+                                                         {"timeout_from_us", &p.timeout_from_us}};
+  for (const auto& [key, field] : times) {
+    const auto it = kv.find(key);
+    if (it == kv.end()) continue;
+    const auto v = Integer(it->second);
+    if (!v || *v < -1) {
+      *error = std::string(key) + ": expected a time in us or -1, got '" + it->second + "'";
+      return std::nullopt;
+    }
+    *field = *v;
   }
   return p;
 }

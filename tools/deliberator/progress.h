@@ -6,6 +6,7 @@
 // target. One `key=value` per line:
 //   target=1  op_index=0  targets_completed=1  failures_at_target=0  op_id=2000000001012
 //   command=reset|enqueue  option=laser  policy=none|strict|lenient  allowed=position,sonar,...
+//   start_time_us=100000  sent_time_us=70600000  timeout_from_us=0   (sim time; -1: unknown)
 
 #include <optional>
 #include <string>
