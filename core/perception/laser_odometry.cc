@@ -37,28 +37,30 @@ void LaserOdometry::Reset() noexcept {
   map_.Clear();
   walls_.Reset();
   have_odometry_ = false;
+  last_step_ = core::Pose2{};
   have_keyframe_ = false;
   last_scan_us_ = -1;
 }
 
 core::Pose2 LaserOdometry::Correct(const core::Pose2& odometry) noexcept {
-  if (have_odometry_ && config_.max_odometry_step_m > 0.0) {
-    const core::Pose2 step = Compose(Invert(odometry_), odometry);
-    if (std::hypot(step.x_m, step.y_m) > config_.max_odometry_step_m) {
+  if (have_odometry_) {
+    core::Pose2 step = Compose(Invert(odometry_), odometry);
+    if (config_.max_odometry_step_m > 0.0 &&
+        std::hypot(step.x_m, step.y_m) > config_.max_odometry_step_m) {
       // No wheel moves the robot this far between two odometry messages: a glitch (a slip
-      // counted wrong, an encoder fault). The estimate stays where it was: the correction takes
-      // the jump J up, and so does the keyframe's odometry (the next match's guess is then the
-      // motion since the keyframe without the jump).
-      const core::Pose2 jump = Compose(odometry, Invert(odometry_));
+      // counted wrong, an encoder fault). This message's own motion is unknown, so the
+      // estimate goes on by the step before it (the robot keeps its speed for 100 ms): the
+      // correction takes up the rest, the jump J, and so does the keyframe's odometry (the next
+      // match's guess is then the motion since the keyframe without the jump).
+      const core::Pose2 jump = Compose(odometry, Invert(Compose(odometry_, last_step_)));
       correction_ = Compose(correction_, Invert(jump));
       keyframe_odometry_ = Compose(jump, keyframe_odometry_);
       ++odometry_jumps_;
+      step = last_step_;
     }
-  }
-  if (have_odometry_) {
+    last_step_ = step;
     // While the laser is quiet the walls' kappa turns the estimate with every step driven,
     // about the estimate's position (so that the position integrates the corrected heading).
-    const core::Pose2 step = Compose(Invert(odometry_), odometry);
     const double turn = walls_.OnOdometry(step.x_m, step.theta_rad);
     if (turn != 0.0) {
       core::Pose2 e = Compose(correction_, odometry);

@@ -11,7 +11,8 @@
 // laser off, failed, or a scan that does not match) the estimate follows the odometry's
 // increments, C unchanged, which is what the robot would do without this class; but an
 // odometry message that jumps further than max_odometry_step_m from the one before is a glitch
-// the estimate does not follow (C takes it up), with laser odometry on or off.
+// the estimate does not follow (C takes it up; the estimate advances by the step before it),
+// with laser odometry on or off.
 //
 // A match is accepted only when enough points pair up, their residual is small and the result
 // stays within a bound of the odometry's guess (a few cm and a degree or two per scan); a prior
@@ -118,6 +119,7 @@ class LaserOdometry {
   core::Pose2 correction_{};   // estimate = correction_ * odometry
   core::Pose2 odometry_{};     // last raw odometry
   bool have_odometry_ = false;
+  core::Pose2 last_step_{};    // the last odometry increment followed (robot frame)
   std::int64_t odometry_jumps_ = 0;
 
   // The keyframe: its points with their normals (keyframe robot frame), indexed by beam so that

@@ -202,14 +202,35 @@ TEST_CASE("LaserOdometry does not follow an odometry jump no wheel could make", 
     const double jump = i == 20 ? 1.0 : 0.0;
     odometry = Compose(odometry, core::Pose2{0.05 + jump, 0.0, 0.0});
     const core::Pose2 next = lo.Correct(odometry);
-    CHECK(std::hypot(next.x_m - estimate.x_m, next.y_m - estimate.y_m) <
-          (i == 20 ? 1e-9 : 0.05 + 1e-9));
+    // Every message, the jump's included, moves the estimate 5 cm: the jump's message by the
+    // step before it (its own motion is unknown), never by the jump.
+    CHECK(std::hypot(next.x_m - estimate.x_m, next.y_m - estimate.y_m) ==
+          Approx(0.05).margin(1e-9));
     estimate = next;
   }
   CHECK(lo.odometry_jumps() == 1);
-  // 39 steps of 5 cm along heading 0.3 (the jump's message counted as no motion).
-  CHECK(estimate.x_m == Approx(39 * 0.05 * std::cos(0.3)).margin(1e-9));
-  CHECK(estimate.y_m == Approx(39 * 0.05 * std::sin(0.3)).margin(1e-9));
+  // 40 steps of 5 cm along heading 0.3: the robot's path, without the jump.
+  CHECK(estimate.x_m == Approx(40 * 0.05 * std::cos(0.3)).margin(1e-9));
+  CHECK(estimate.y_m == Approx(40 * 0.05 * std::sin(0.3)).margin(1e-9));
+  CHECK(estimate.theta_rad == Approx(0.3).margin(1e-9));
+
+  // A jump while turning: the jump's message goes on by the step before it (5 cm and 0.02 rad),
+  // and the later messages turn on from there.
+  LaserOdometry turning(config);
+  core::Pose2 odo{0.0, 0.0, 0.0};
+  core::Pose2 truth = odo;
+  turning.Correct(odo);
+  const core::Pose2 step{0.05, 0.0, 0.02};
+  for (int i = 0; i < 30; ++i) {
+    truth = Compose(truth, step);
+    odo = Compose(odo, step);
+    if (i == 10) odo = Compose(odo, core::Pose2{-1.0, 0.3, 0.0});
+    const core::Pose2 e = turning.Correct(odo);
+    CHECK(e.x_m == Approx(truth.x_m).margin(1e-9));
+    CHECK(e.y_m == Approx(truth.y_m).margin(1e-9));
+    CHECK(e.theta_rad == Approx(truth.theta_rad).margin(1e-9));
+  }
+  CHECK(turning.odometry_jumps() == 1);
 
   perception::LaserOdometryConfig follow;
   follow.max_odometry_step_m = 0.0;
