@@ -28,7 +28,7 @@ target_sources(dbhg_sequencer_lib PRIVATE
   script.cc)
 target_link_libraries(dbhg_sequencer_lib PUBLIC dbhg::bus dbhg::hierarchy_codec)
 
-add_executable(dbhg_sequencer apps/dbhg_sequencer.cc apps/sequencer_node.cc)
+add_executable(dbhg_sequencer apps/dbhg_sequencer.cc apps/sequencer_node.cc apps/journal.cc)
 target_link_libraries(dbhg_sequencer PRIVATE dbhg::sequencer dbhg::bus dbhg::cli)
 dbhg_target_warnings(dbhg_sequencer)
 

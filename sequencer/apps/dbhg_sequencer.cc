@@ -25,6 +25,7 @@
 #include "lcmtypes/bus/lcm_log.h"
 #include "lcmtypes/bus/lockstep.h"
 #include "lcmtypes/bus/replay.h"
+#include "sequencer/apps/journal.h"
 #include "sequencer/apps/sequencer_node.h"
 #include "sequencer/executive.h"
 #include "sequencer/hierarchy_msg.h"
@@ -44,7 +45,8 @@ constexpr char kAbout[] =
     "                      [--script EVENTS.yaml | --replay BUS.lcmlog] [--lcm-url URL]\n"
     "                      [--resend-ms N]\n"
     "                      [--switch-on-timeout-s S] [--status-period-ms N]\n"
-    "                      [--keep-on DEVICE ...] [--lockstep] [--id-base N] [--quiet]\n"
+    "                      [--keep-on DEVICE ...] [--lockstep [--journal PATH]] [--id-base N]\n"
+    "                      [--quiet]\n"
     "\n"
     "The DBHG Behavior Executive. Live (no --script): reads DBHG_OP, P2AT_POWER, UBF_STATUS;\n"
     "sends UBF_HIERARCHY, P2AT_DEVICE_CMD, DBHG_STATUS; logs its decisions as JSON lines on\n"
@@ -102,8 +104,29 @@ class BusOutputs : public dbhg::sequencer::NodeOutputs {
   int published_ = 0;
 };
 
+// The node's outputs, silenced while a journal is replayed.
+class GatedOutputs : public dbhg::sequencer::NodeOutputs {
+ public:
+  explicit GatedOutputs(dbhg::sequencer::NodeOutputs* live) : live_(live) {}
+  void Open() { open_ = true; }
+  void Hierarchy(const std::vector<std::uint8_t>& bytes) override {
+    if (open_) live_->Hierarchy(bytes);
+  }
+  void Devices(const dbhg::device_cmd_t& msg) override {
+    if (open_) live_->Devices(msg);
+  }
+  void Status(const dbhg::dbhg_status_t& msg) override {
+    if (open_) live_->Status(msg);
+  }
+
+ private:
+  dbhg::sequencer::NodeOutputs* live_;
+  bool open_ = false;
+};
+
 int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
-            const dbhg::sequencer::NodeOptions& options, bool quiet, const std::string& key) {
+            const dbhg::sequencer::NodeOptions& options, bool quiet, const std::string& key,
+            const std::string& journal_path) {
   namespace auth = dbhg::bus::auth;
   std::unique_ptr<auth::Session> session;
   if (!key.empty()) {
@@ -116,13 +139,26 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
   if (!bus) BadInput(error);
   BusOutputs outputs(bus.get());
   if (session) outputs.Authenticate(session.get());
-  dbhg::sequencer::SequencerNode node(&library, options, &outputs, quiet ? nullptr : &std::cout);
+  GatedOutputs gated(&outputs);
+  std::ostream* log = quiet ? nullptr : &std::cout;
+  dbhg::sequencer::SequencerNode node(&library, options, &gated, log);
 
+  // The journal subscribes first, so that a datagram is in it before the node acts on it.
+  dbhg::sequencer::SequencerJournal journal;
+  if (!journal_path.empty()) {
+    if (!journal.Open(journal_path, &error)) BadInput(error);
+    journal.Subscribe(bus.get());
+  }
+  std::int64_t replayed_to = -1;  // frames up to it were acted on by the process before
   std::unique_ptr<dbhg::bus::LockstepParticipant> lockstep;
   if (options.lockstep) {
     lockstep = std::make_unique<dbhg::bus::LockstepParticipant>(
         bus.get(), "sequencer", [&](const dbhg::frame_t& frame) {
+          // Acted on before the restart, its acknowledgement lost with the process: answer it,
+          // do not act again.
+          if (frame.header.frame <= replayed_to) return;
           node.ActOnFrame(frame);
+          if (!journal_path.empty()) journal.MarkActed(frame.header.frame);
           lockstep->CountPublished(outputs.TakePublished());
         });
     lockstep->Require(dbhg::frame_t::HAS_POWER);
@@ -131,6 +167,15 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
                                                    lockstep.get());
   node.SetStatusFill([&](dbhg::dbhg_status_t* m) { subscriptions.FillInputRejects(m); });
   if (session) subscriptions.Authenticate(session.get());
+  if (!journal.previous().empty()) {
+    node.SetLog(nullptr);
+    replayed_to = dbhg::sequencer::ReplayJournal(journal.previous(), &node, &subscriptions);
+    node.SetLog(log);
+    std::cerr << "dbhg_sequencer: --journal " << journal_path << ": took up frames 1 to "
+              << replayed_to << " of the process before (first hierarchy id "
+              << node.first_hierarchy_id() << ")\n";
+  }
+  gated.Open();
 
   std::cerr << "dbhg_sequencer: " << library.behaviors.size() << " behaviors, on " << url << ", "
             << (options.lockstep ? "lockstep" : "real time");
@@ -302,6 +347,7 @@ int Main(int argc, char** argv) {
   std::vector<std::string> keep_on;
   std::int64_t id_base = 0;
   std::string key;
+  std::string journal_path;
 
   dbhg::cli::Program program("dbhg_sequencer", kAbout);
   CLI::App& app = program.app();
@@ -343,6 +389,10 @@ int Main(int argc, char** argv) {
                      "default: the start time in microseconds (real time), 1 (lockstep)")
           ->check(dbhg::cli::Integer(1, 4'000'000'000'000'000'000LL));
   app.add_flag("--quiet", quiet, "no log lines on stdout (live only)");
+  app.add_option("--journal", journal_path,
+                 "lockstep: keep every input and each frame acted on in PATH; started again "
+                 "with the same PATH after a crash, take up where the process before stood "
+                 "(docs/RELIABILITY.md)");
   program.AddKey(&key);
   program.AddRobot();
   if (auto rc = program.Parse(argc, argv)) return *rc;
@@ -391,7 +441,12 @@ int Main(int argc, char** argv) {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
-  return RunLive(library, url, node_options, quiet, key);
+  if (!journal_path.empty() && !node_options.lockstep) BadInput("--journal needs --lockstep");
+  if (!journal_path.empty() && !key.empty()) {
+    // A restarted process would sign with counters its receivers have seen already.
+    BadInput("--journal and --key exclude each other");
+  }
+  return RunLive(library, url, node_options, quiet, key, journal_path);
 }
 
 int main(int argc, char** argv) {

@@ -75,6 +75,8 @@ class SequencerNode : public ExecutiveOutput {
     status_fill_ = std::move(fill);
   }
   const Executive* executive() const { return executive_.get(); }
+  /// Where the log lines go from now on (nullptr: nowhere); a journal's replay silences them.
+  void SetLog(std::ostream* log) { log_ = log; }
 
  private:
   void SendHierarchy(const HierarchyDispatch& dispatch) override;

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Kill -9 and restart during a lockstep collection mission (docs/RELIABILITY.md): the sequencer
-# killed during the first Deliver (the OP is resent to the new one with its op_id), the
-# deliberator during the first Deliver (it resumes from its state file), the controller during
-# the second Find/Get. Each mission must finish the OP the kill interrupted (the first Deliver,
-# then its Drop: one target delivered; the second Find/Get) without failing it, and the deliberator's
-# log must show the recovery: `lost` then `ack` of the same op_id, or `resume` and no target sent
-# again. Whether the whole mission then succeeds is a figure, not a test: the restarted process
-# rejoins the lockstep at a frame that depends on the machine's load, so the rest of the mission
-# differs run to run; tools/fault-trials reports the completion rate over 20 seeds
-# (docs/RELIABILITY.md). Kill times are sim times (run_trial.sh --kill); the assertions are on
+# killed during the first Deliver (the new one takes up where it stood from its --journal: no OP
+# lost and resent, no OP dispatched twice), the deliberator during the first Deliver (it resumes
+# from its state file), the controller during the second Find/Get. Each mission must finish the
+# OP the kill interrupted (the first Deliver, then its Drop: one target delivered; the second
+# Find/Get) without failing it, and the logs must show the recovery: the journal taken up, or
+# `resume` and no target sent again. Whether the whole mission then succeeds is a figure, not a
+# test: a restarted controller rejoins the lockstep at a frame that depends on the machine's
+# load, so the rest of the mission differs run to run; tools/fault-trials reports the completion
+# rate over 20 seeds (docs/RELIABILITY.md). Kill times are sim times (run_trial.sh --kill); the assertions are on
 # events, not wall time.
 # Run through tools/netns-run by ctest.
 #   kill_test.sh BUILD_DIR SOURCE_DIR
@@ -47,13 +47,27 @@ trial sequencer sequencer@40 "Deliver#1"
 python3 -c 'import json, sys; sys.exit(json.load(open(sys.argv[1]))["delivered"] not in (1, 2))' \
   "$work/sequencer/summary.json" ||
   { echo "kill_test: sequencer: the first target was not delivered"; exit 1; }
-lost=$(grep -o 'event=lost op_id=[0-9]*' "$work/sequencer/deliberator.log" | head -n 1 | cut -d= -f3)
-[[ -n "$lost" ]] || { echo "kill_test: sequencer: the deliberator never resent the lost OP"; exit 1; }
-awk -v id="$lost" '/event=lost/ {l=1} l && $0 ~ "event=ack op_id=" id " " {found=1} END {exit !found}' \
-  "$work/sequencer/deliberator.log" ||
-  { echo "kill_test: sequencer: the restarted sequencer never acknowledged OP $lost"; exit 1; }
-! grep -q "event=failed op_id=$lost " "$work/sequencer/deliberator.log" ||
-  { echo "kill_test: sequencer: the lost OP failed"; grep 'event=failed' "$work/sequencer/deliberator.log"; exit 1; }
+# The restarted sequencer took up the killed one's frames from its journal (run_trial.sh gives
+# --journal with --kill) ...
+grep -q 'dbhg_sequencer: --journal .*: took up frames 1 to [1-9]' "$work/sequencer/sequencer.log" ||
+  { echo "kill_test: sequencer: the restarted sequencer did not take up its journal"; exit 1; }
+# ... so the deliberator never saw its OP gone (no resend as lost) ...
+! grep -q 'event=lost' "$work/sequencer/deliberator.log" ||
+  { echo "kill_test: sequencer: the deliberator saw the OP lost"; grep 'event=lost' "$work/sequencer/deliberator.log"; exit 1; }
+# ... and no OP was dispatched twice, under any id, by the two processes together (their log
+# lines are in one file): the interrupted Deliver's hierarchy ran on, it was not sent again.
+python3 - "$work/sequencer/sequencer.log" <<'PY' || exit 1
+import json, sys
+ops = []
+for line in open(sys.argv[1]):
+    if line.startswith("{"):
+        e = json.loads(line)
+        if e["event"] == "dispatch":
+            ops.append(e["op_id"])
+if not ops or len(ops) != len(set(ops)):
+    print("kill_test: sequencer: OPs dispatched more than once:", ops)
+    sys.exit(1)
+PY
 
 trial deliberator deliberator@40 "Deliver#1"
 python3 -c 'import json, sys; sys.exit(json.load(open(sys.argv[1]))["delivered"] not in (1, 2))' \

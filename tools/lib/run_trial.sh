@@ -123,9 +123,12 @@ start_controller() {  # with --kill, the controller keeps its pose correction in
   "${on_b[@]}" "${pin_rest[@]}" "$(exe ubf_controller)" --lcm-url "$url" "${cmode[@]}" --max-odometry-step-m 0.5 \
     "${robot[@]}" "${key_args[@]}" "${controller_args[@]}" "${keep[@]}" >>"$out/controller.log" 2>&1 &
 }
-start_sequencer() {
+start_sequencer() {  # with --kill, the sequencer keeps its inputs in a journal to take up again
+  local keep=()
+  [[ -n "$kill_spec" && ${#key_args[@]} == 0 ]] && "$(exe dbhg_sequencer)" --help | grep -q -- --journal &&
+    keep=(--journal "$out/sequencer.journal")
   "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_sequencer)" --lcm-url "$url" "${robot[@]}" "${key_args[@]}" "${behaviors[@]}" "${qmode[@]}" \
-    "${sequencer_args[@]}" >>"$out/sequencer.log" 2>&1 &
+    "${sequencer_args[@]}" "${keep[@]}" >>"$out/sequencer.log" 2>&1 &
 }
 start_deliberator() {  # --quiet only; keeps where the mission stands in a state file
   "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_deliberator)" --lcm-url "$url" "${robot[@]}" "${key_args[@]}" --plan "$plan" --strategy "$strategy" "${dmode[@]}" \
@@ -140,7 +143,7 @@ if [[ $bus_logs == 1 ]]; then
 fi
 : >"$out/controller.log"
 : >"$out/sequencer.log"
-rm -f "$out/controller.state"
+rm -f "$out/controller.state" "$out/sequencer.journal"
 start_controller
 pids+=($!)
 echo "$!" >"$out/controller.pid"
