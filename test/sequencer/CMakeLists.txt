@@ -50,3 +50,13 @@ add_test(NAME sequencer_it_bus
   COMMAND ${DBHG_NETNS_RUN} $<TARGET_FILE:it_sequencer_bus> $<TARGET_FILE:dbhg_sequencer>
           ${DBHG_FIXTURES_DIR}/sequencer/scripts/lib.yaml)
 set_tests_properties(sequencer_it_bus PROPERTIES LABELS "sequencer;netns" TIMEOUT 120)
+
+# dbhg_sequencer --journal: its reading of a torn journal and its replay (sources of the process).
+add_executable(sequencer_journal_tests test_journal.cc ${PROJECT_SOURCE_DIR}/sequencer/apps/journal.cc
+               ${PROJECT_SOURCE_DIR}/sequencer/apps/sequencer_node.cc)
+target_link_libraries(sequencer_journal_tests PRIVATE dbhg::sequencer dbhg::bus dbhg_catch_main)
+target_include_directories(sequencer_journal_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sequencer_journal_tests PRIVATE
+  DBHG_SEQ_FIXTURES="${DBHG_FIXTURES_DIR}/sequencer")
+dbhg_target_warnings(sequencer_journal_tests)
+catch_discover_tests(sequencer_journal_tests PROPERTIES LABELS sequencer)
