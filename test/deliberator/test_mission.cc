@@ -467,7 +467,16 @@ TEST_CASE("a status stamped 0 (no clock yet) does not fix the clock", "[mission]
 TEST_CASE("an OP is resent with the same op_id until the sequencer shows it", "[mission]") {
   const Plan plan = CollectPlan();
   auto strategy = MakeStrategy(StrategyKind::kNone, plan);
-  Mission mission(plan, strategy.get(), 1, 0.0);
+  // Lockstep's dbhg_deliberator times on sim time and reports on the steady clock (tens of
+  // thousands of seconds since boot): the resend must follow the timers' clock. (Until 17 Dec
+  // 2026 it compared sim time with the steady clock and never resent in lockstep: an OP lost
+  // on its way to a restarted sequencer hung the mission until the OP's timeout.)
+  std::function<double()> report_wall;
+  SECTION("one clock") {}
+  SECTION("a report clock far from the timers' clock") {
+    report_wall = [] { return 49'500.0; };
+  }
+  Mission mission(plan, strategy.get(), 1, 0.0, report_wall);
   int deliveries = 0;
   ScriptedSequencer seq([&](const OpMessage& m) {
     // The first two copies of the first OP are "lost".

@@ -8,8 +8,8 @@
 # `resume` and no target sent again. Whether the whole mission then succeeds is a figure, not a
 # test: a restarted controller rejoins the lockstep at a frame that depends on the machine's
 # load, so the rest of the mission differs run to run; tools/fault-trials reports the completion
-# rate over 20 seeds (docs/RELIABILITY.md). Kill times are sim times (run_trial.sh --kill); the assertions are on
-# events, not wall time.
+# rate over 20 seeds (docs/RELIABILITY.md). Kill times are sim times (run_trial.sh --kill); the
+# assertions are on events, not wall time.
 # Run through tools/netns-run by ctest.
 #   kill_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
@@ -53,7 +53,8 @@ grep -q 'dbhg_sequencer: --journal .*: took up frames 1 to [1-9]' "$work/sequenc
   { echo "kill_test: sequencer: the restarted sequencer did not take up its journal"; exit 1; }
 # ... so the deliberator never saw its OP gone (no resend as lost) ...
 ! grep -q 'event=lost' "$work/sequencer/deliberator.log" ||
-  { echo "kill_test: sequencer: the deliberator saw the OP lost"; grep 'event=lost' "$work/sequencer/deliberator.log"; exit 1; }
+  { echo "kill_test: sequencer: the deliberator saw the OP lost"
+    grep 'event=lost' "$work/sequencer/deliberator.log"; exit 1; }
 # ... and no OP was dispatched twice, under any id, by the two processes together (their log
 # lines are in one file): the interrupted Deliver's hierarchy ran on, it was not sent again.
 python3 - "$work/sequencer/sequencer.log" <<'PY' || exit 1

@@ -52,7 +52,8 @@ add_test(NAME sequencer_it_bus
 set_tests_properties(sequencer_it_bus PROPERTIES LABELS "sequencer;netns" TIMEOUT 120)
 
 # dbhg_sequencer --journal: its reading of a torn journal and its replay (sources of the process).
-add_executable(sequencer_journal_tests test_journal.cc ${PROJECT_SOURCE_DIR}/sequencer/apps/journal.cc
+add_executable(sequencer_journal_tests test_journal.cc
+               ${PROJECT_SOURCE_DIR}/sequencer/apps/journal.cc
                ${PROJECT_SOURCE_DIR}/sequencer/apps/sequencer_node.cc)
 target_link_libraries(sequencer_journal_tests PRIVATE dbhg::sequencer dbhg::bus dbhg_catch_main)
 target_include_directories(sequencer_journal_tests PRIVATE ${PROJECT_SOURCE_DIR})

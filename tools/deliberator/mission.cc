@@ -238,7 +238,7 @@ std::vector<OpMessage> Mission::Step(double wall_s) {
           break;
         }
         ++rec.resends;
-        last_send_wall_s_ = ReportWall(wall_s);
+        last_send_wall_s_ = wall_s;  // the timers' clock (sim time in lockstep), not the report's
         outbox_.push_back(last_message_);
         Emit("resend",
              {{"op_id", std::to_string(rec.op_id)},
@@ -368,7 +368,7 @@ void Mission::Send(OpMessage::Command command, double wall_s, std::vector<OpMess
   rec.sent_time_s = now_s_;
   rec.sent_wall_s = ReportWall(wall_s) - start_wall_s_;
   rec.charge_at_send_pct = charge_pct_.value_or(-1.0);
-  last_send_wall_s_ = ReportWall(wall_s);
+  last_send_wall_s_ = wall_s;  // the timers' clock (sim time in lockstep), not the report's
   phase_ = Phase::kAwaitingAck;
   out->push_back(msg);
   Emit("send",
@@ -406,7 +406,7 @@ void Mission::CheckLost(bool shown, double wall_s) {
   phase_ = Phase::kAwaitingAck;
   last_message_.command = OpMessage::Command::kReset;
   last_message_.time_s = now_s_;
-  last_send_wall_s_ = ReportWall(wall_s);
+  last_send_wall_s_ = wall_s;  // the timers' clock (sim time in lockstep), not the report's
   last_item_status_ = static_cast<ItemStatus>(-1);
   outbox_.push_back(last_message_);
   Emit("lost",

@@ -125,8 +125,8 @@ start_controller() {  # with --kill, the controller keeps its pose correction in
 }
 start_sequencer() {  # with --kill, the sequencer keeps its inputs in a journal to take up again
   local keep=()
-  [[ -n "$kill_spec" && ${#key_args[@]} == 0 ]] && "$(exe dbhg_sequencer)" --help | grep -q -- --journal &&
-    keep=(--journal "$out/sequencer.journal")
+  [[ -n "$kill_spec" && ${#key_args[@]} == 0 ]] &&
+    "$(exe dbhg_sequencer)" --help | grep -q -- --journal && keep=(--journal "$out/sequencer.journal")
   "${on_a[@]}" "${pin_rest[@]}" "$(exe dbhg_sequencer)" --lcm-url "$url" "${robot[@]}" "${key_args[@]}" "${behaviors[@]}" "${qmode[@]}" \
     "${sequencer_args[@]}" "${keep[@]}" >>"$out/sequencer.log" 2>&1 &
 }
