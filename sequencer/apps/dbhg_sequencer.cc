@@ -414,6 +414,9 @@ int Main(int argc, char** argv) {
     std::cerr << "dbhg_sequencer: warning: " << warning << "\n";
   }
 
+  if (!journal_path.empty() && (!replay_path.empty() || !script_path.empty())) {
+    BadInput("--journal is for the live process, not with --replay or --script");
+  }
   if (!replay_path.empty()) {
     if (!script_path.empty()) BadInput("--replay and --script exclude each other");
     return RunReplay(library, replay_path, node_options, node_options.id_base.has_value());

@@ -1,5 +1,6 @@
 #include "sequencer/apps/journal.h"
 
+#include <cstdio>
 #include <cstdlib>
 #include <set>
 #include <sys/stat.h>
@@ -35,14 +36,21 @@ bool SequencerJournal::Open(const std::string& path, std::string* error) {
     *error = "--journal " + path + ": " + *error;
     return false;
   }
-  if (!writer_.Open(path)) {
-    *error = "--journal " + path + ": cannot write it";
+  // Written again whole beside PATH and renamed over it: a kill meanwhile leaves PATH as it was
+  // (the writer's file goes on under its new name).
+  const std::string tmp = path + ".tmp";
+  if (!writer_.Open(tmp)) {
+    *error = "--journal " + path + ": cannot write " + tmp;
     return false;
   }
   for (const bus::LogEvent& e : previous_) {
     writer_.WriteRaw(e.channel.c_str(), e.data.data(), e.data.size(), e.timestamp);
   }
   writer_.Flush();
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    *error = "--journal " + path + ": cannot replace it with " + tmp;
+    return false;
+  }
   return true;
 }
 

@@ -37,8 +37,9 @@ class SequencerJournal {
   SequencerJournal& operator=(const SequencerJournal&) = delete;
 
   /// Reads what PATH holds (nothing when it does not exist; a torn last event, left by a kill
-  /// during a write, is not read), writes it back and appends from then on. False with *error
-  /// set when PATH cannot be read or written.
+  /// during a write, is not read), writes it again to PATH.tmp, renames that over PATH (a kill
+  /// meanwhile leaves PATH as it was) and appends from then on. False with *error set when PATH
+  /// cannot be read or written.
   bool Open(const std::string& path, std::string* error);
   /// Records the four channels' datagrams from `bus`. Call it before the node's subscriptions
   /// and the lockstep participant subscribe: LCM calls a channel's handlers in the order they
