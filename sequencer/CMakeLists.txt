@@ -33,7 +33,7 @@ target_link_libraries(dbhg_sequencer_lib PUBLIC dbhg::planner dbhg::bus dbhg::hi
 target_link_libraries(dbhg_sequencer_lib PRIVATE dbhg::json)
 dbhg_target_warnings(dbhg_sequencer_lib)
 
-add_executable(dbhg_sequencer apps/dbhg_sequencer.cc apps/sequencer_node.cc)
+add_executable(dbhg_sequencer apps/dbhg_sequencer.cc apps/sequencer_node.cc apps/journal.cc)
 target_link_libraries(dbhg_sequencer PRIVATE dbhg::sequencer dbhg::bus dbhg::cli)
 dbhg_target_warnings(dbhg_sequencer)
 

@@ -75,6 +75,7 @@ std::vector<Event> Mission::TakeEvents() {
 void Mission::ClockKnown() {
   if (clock_known_) return;
   clock_known_ = true;
+  if (times_resumed_) return;  // stamps of the run before the restart, on the same clock
   for (OpRecord& rec : records_) rec.sent_time_s = now_s_;
   if (start_time_s_) start_time_s_ = now_s_;
 }
@@ -237,7 +238,7 @@ std::vector<OpMessage> Mission::Step(double wall_s) {
           break;
         }
         ++rec.resends;
-        last_send_wall_s_ = ReportWall(wall_s);
+        last_send_wall_s_ = wall_s;  // the timers' clock (sim time in lockstep), not the report's
         outbox_.push_back(last_message_);
         Emit("resend",
              {{"op_id", std::to_string(rec.op_id)},
@@ -367,7 +368,7 @@ void Mission::Send(OpMessage::Command command, double wall_s, std::vector<OpMess
   rec.sent_time_s = now_s_;
   rec.sent_wall_s = ReportWall(wall_s) - start_wall_s_;
   rec.charge_at_send_pct = charge_pct_.value_or(-1.0);
-  last_send_wall_s_ = ReportWall(wall_s);
+  last_send_wall_s_ = wall_s;  // the timers' clock (sim time in lockstep), not the report's
   phase_ = Phase::kAwaitingAck;
   out->push_back(msg);
   Emit("send",
@@ -405,7 +406,7 @@ void Mission::CheckLost(bool shown, double wall_s) {
   phase_ = Phase::kAwaitingAck;
   last_message_.command = OpMessage::Command::kReset;
   last_message_.time_s = now_s_;
-  last_send_wall_s_ = ReportWall(wall_s);
+  last_send_wall_s_ = wall_s;  // the timers' clock (sim time in lockstep), not the report's
   last_item_status_ = static_cast<ItemStatus>(-1);
   outbox_.push_back(last_message_);
   Emit("lost",
@@ -427,6 +428,14 @@ Progress Mission::progress() const {
     p.command = last_message_.command;
   }
   p.option = option_;
+  if (clock_known_ || times_resumed_) {
+    const auto us = [](double s) { return static_cast<std::int64_t>(std::llround(s * 1e6)); };
+    if (start_time_s_) p.start_time_us = us(*start_time_s_);
+    if (!records_.empty()) {
+      p.sent_time_us = us(records_.back().sent_time_s);
+      p.timeout_from_us = us(records_.back().timeout_from_s);
+    }
+  }
   return p;
 }
 
@@ -446,7 +455,16 @@ void Mission::Resume(const Progress& p) {
   rec.acknowledged = true;  // shown to the sequencer before the restart, as far as we know
   next_reset_ = false;
   phase_ = Phase::kRunning;
-  start_time_s_ = now_s_;  // re-timed with the first stamp (ClockKnown)
+  if (p.sent_time_us >= 0 && p.timeout_from_us >= 0 && p.start_time_us >= 0) {
+    // The OP goes on on the sequencer as it was: its timeout counts from its send (or its last
+    // resend after a loss) before the restart, and the mission's time from its start.
+    rec.sent_time_s = static_cast<double>(p.sent_time_us) * 1e-6;
+    rec.timeout_from_s = static_cast<double>(p.timeout_from_us) * 1e-6;
+    start_time_s_ = static_cast<double>(p.start_time_us) * 1e-6;
+    times_resumed_ = true;
+  } else {
+    start_time_s_ = now_s_;  // a state file without times: re-timed with the first stamp
+  }
   Emit("resume",
        {{"op_id", std::to_string(rec.op_id)},
         {"op", rec.name},
