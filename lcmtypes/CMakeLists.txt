@@ -4,7 +4,7 @@ set(DBHG_LCM_TYPES
   header_t odometry_t sonar_t laser_t blob_t blobs_t gripper_t bumpers_t frame_t cmd_t
   device_t device_cmd_t power_t truth_t
   ubf_param_t ubf_gate_t ubf_node_t ubf_condition_t ubf_hierarchy_t ubf_status_t
-  op_param_t op_task_t op_t dbhg_item_t dbhg_status_t ack_t)
+  op_param_t op_task_t op_t dbhg_item_t dbhg_status_t ack_t ubf_chunk_t)
 set(DBHG_LCM_TYPES ${DBHG_LCM_TYPES} PARENT_SCOPE)
 
 set(cpp_dir ${CMAKE_CURRENT_BINARY_DIR}/cpp)
@@ -75,9 +75,11 @@ target_link_libraries(dbhg_bus PUBLIC dbhg::lcmtypes dbhg::geometry Threads::Thr
   PRIVATE PkgConfig::SODIUM)
 dbhg_target_warnings(dbhg_bus)
 
-# The UBF_HIERARCHY codec: core::HierarchyDescription to and from the wire, allocation free.
+# The UBF_HIERARCHY codec: core::HierarchyDescription to and from the wire, allocation free,
+# and its chunked delivery on UBF_CHUNK (bus/chunks.h).
 # Its own target because it needs core, which the simulator (a dbhg::bus user) may not link.
-add_library(dbhg_hierarchy_codec STATIC bus/hierarchy_codec.cc bus/hierarchy_input.cc)
+add_library(dbhg_hierarchy_codec STATIC bus/hierarchy_codec.cc bus/hierarchy_input.cc
+  bus/chunks.cc)
 add_library(dbhg::hierarchy_codec ALIAS dbhg_hierarchy_codec)
 target_link_libraries(dbhg_hierarchy_codec PUBLIC dbhg::bus dbhg::core)
 dbhg_target_warnings(dbhg_hierarchy_codec)

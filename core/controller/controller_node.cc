@@ -6,6 +6,7 @@
 
 #include <poll.h>
 
+#include "lcmtypes/bus/chunks.h"
 #include "lcmtypes/bus/ubf_status.h"
 
 namespace dbhg::controller {
@@ -32,6 +33,8 @@ struct ControllerNode::Subscriptions {
   bus::Subscriber<dbhg::power_t> power;
   bus::Subscriber<dbhg::frame_t> frame;
   bus::HierarchySubscriber hierarchy;
+  // A hierarchy larger than one fragment, in pieces: each complete datagram goes to `hierarchy`.
+  bus::ChunkSubscriber chunks;
 
   Subscriptions(bus::Bus* b, ControllerNode* n)
       : odometry(b, bus::kChannelOdometry,
@@ -84,7 +87,12 @@ struct ControllerNode::Subscriptions {
             },
             [n](std::int64_t id, const core::BuildError& error) {
               n->controller_->OnInvalidHierarchy(id, error);
-            }) {
+            }),
+        chunks(b, bus::kChannelHierarchyChunk, [this](const std::uint8_t* data, std::size_t size) {
+          hierarchy.Deliver(data, size);
+          const bus::auth::Verifier* v = hierarchy.verifier();
+          return v == nullptr || v->last_verdict() == bus::auth::Verdict::kAccepted;
+        }) {
     // Where each message's receive and checks end (the node's phases).
     odometry.SetMarks(&n->marks_);
     sonar.SetMarks(&n->marks_);
@@ -116,6 +124,7 @@ struct ControllerNode::Subscriptions {
     if (is(bus::kChannelPower)) power.Receive(data, size);
     if (is(bus::kChannelFrame)) frame.Receive(data, size);
     if (is(bus::kChannelHierarchy)) hierarchy.Receive(data, size);
+    if (is(bus::kChannelHierarchyChunk)) chunks.Receive(data, size);
   }
 
   template <class F>
@@ -129,11 +138,13 @@ struct ControllerNode::Subscriptions {
     f(power.counters());
     f(frame.counters());
     f(hierarchy.counters());
+    f(chunks.counters());
   }
   void FillInputRejects(dbhg::ubf_status_t* s) const noexcept {
     bus::FillInputRejects({&odometry.rejects(), &sonar.rejects(), &laser.rejects(),
                            &blobs.rejects(), &gripper.rejects(), &bumpers.rejects(),
-                           &power.rejects(), &frame.rejects(), &hierarchy.rejects()},
+                           &power.rejects(), &frame.rejects(), &hierarchy.rejects(),
+                           &chunks.rejects()},
                           s);
   }
 };
@@ -261,6 +272,9 @@ void ControllerNode::OnFrame(const dbhg::frame_t& frame) noexcept {
   UpdateCounters();
   controller_->Tick(frame.header.utime, frame.header.utime, frame.header.frame, cmd_.get(),
                     status_.get());
+  // The chunks as of those sent before this frame: the ones sent while acting on it may or may
+  // not be here yet (docs/CONTRACTS.md, "Chunked hierarchies").
+  bus::WriteChunkAck(subs_->chunks.assembler().AckBefore(frame.header.frame), status_.get());
   answered_ = true;
   answered_frame_ = frame.header.frame;
   answered_utime_ = frame.header.utime;
@@ -277,6 +291,7 @@ void ControllerNode::OnFrame(const dbhg::frame_t& frame) noexcept {
 void ControllerNode::TickNow() noexcept {
   UpdateCounters();
   controller_->Tick(monotonic_(), realtime_(), last_frame_seen_, cmd_.get(), status_.get());
+  bus::WriteChunkAck(subs_->chunks.assembler().Ack(), status_.get());
   Publish();
   if (pose_state_ != nullptr) pose_state_->Save(controller_->laser_odometry().correction(),
                                                 &controller_->state().visits);

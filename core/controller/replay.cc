@@ -15,13 +15,15 @@ std::int64_t g_replay_us = 0;  // the recorded time the replayed node reads
 std::int64_t ReplayClock() noexcept { return g_replay_us; }
 
 // What the live controller receives within a frame, in the order it arrives: the sequencer's
-// hierarchies (sent while acting on the frame before), then the frame's sensor messages in the
+// hierarchies and their chunks (sent while acting on the frame before), then the frame's sensor messages in the
 // simulator's publishing order (docs/CONTRACTS.md).
 const std::vector<std::string>& InputOrder() {
   static const std::vector<std::string> order{
-      bus::kChannelHierarchy.name(), bus::kChannelOdometry.name(), bus::kChannelSonar.name(),
-      bus::kChannelLaser.name(),     bus::kChannelBlobs.name(),    bus::kChannelGripper.name(),
-      bus::kChannelBumpers.name(),   bus::kChannelPower.name()};
+      bus::kChannelHierarchy.name(), bus::kChannelHierarchyChunk.name(),
+      bus::kChannelOdometry.name(),  bus::kChannelSonar.name(),
+      bus::kChannelLaser.name(),     bus::kChannelBlobs.name(),
+      bus::kChannelGripper.name(),   bus::kChannelBumpers.name(),
+      bus::kChannelPower.name()};
   return order;
 }
 

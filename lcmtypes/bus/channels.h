@@ -16,7 +16,7 @@ namespace dbhg::bus {
 inline constexpr std::size_t kMaxChannelName = 15;
 inline constexpr std::size_t kMaxRobotName = 4;
 inline constexpr std::size_t kMaxShortName = kMaxChannelName - kMaxRobotName - 1;
-inline constexpr int kChannelCount = 16;
+inline constexpr int kChannelCount = 17;
 
 namespace internal {
 constexpr std::size_t Length(const char* s) {
@@ -90,13 +90,16 @@ inline constexpr Channel kChannelFrame{13, "P2AT_FRAME", "FRAME"};
 inline constexpr Channel kChannelTruth{14, "SIM_TRUTH", "SIM_TRUTH"};
 /// Lockstep acknowledgements of the participants other than the controller (ack_t).
 inline constexpr Channel kChannelAck{15, "LOCKSTEP_ACK", "ACK"};
+/// A UBF_HIERARCHY datagram larger than one fragment, in pieces (ubf_chunk_t, bus/chunks.h).
+inline constexpr Channel kChannelHierarchyChunk{16, "UBF_CHUNK", "CHUNK"};
 
 /// Every channel, in index order.
 inline constexpr const Channel* kAllChannels[kChannelCount] = {
     &kChannelOp,      &kChannelDbhgStatus, &kChannelHierarchy, &kChannelUbfStatus,
     &kChannelCmd,     &kChannelDeviceCmd,  &kChannelPower,     &kChannelOdometry,
     &kChannelSonar,   &kChannelLaser,      &kChannelBlobs,     &kChannelGripper,
-    &kChannelBumpers, &kChannelFrame,      &kChannelTruth,     &kChannelAck};
+    &kChannelBumpers, &kChannelFrame,      &kChannelTruth,     &kChannelAck,
+    &kChannelHierarchyChunk};
 
 namespace internal {
 constexpr bool NamesFit() {

@@ -19,7 +19,7 @@ namespace dbhg::bus {
 
 namespace status_wire {
 /// Every field of ubf_status_t that is not a variable-length array, with the fingerprint.
-inline constexpr std::size_t kFixed = 372;
+inline constexpr std::size_t kFixed = 396;
 inline constexpr std::size_t kPerNode = 4 /*node_vote*/ + 1 /*node_gate*/;
 inline constexpr std::size_t kPerCondition = 1;
 /// One input reject without its key's bytes: the string's length and NUL, and its total.

@@ -384,6 +384,9 @@ const char* Check(const dbhg::ubf_status_t& m) noexcept {
   if (m.state < S::STATE_ALL_STOP || m.state > S::STATE_STALE_STOP)
     return "ubf_status_t.state unknown";
   if (m.hierarchy_id < 0 || m.last_rejected_id < 0) return "ubf_status_t hierarchy id < 0";
+  if (m.chunk_hierarchy_id < 0 || (m.chunk_hierarchy_id == 0 && m.chunk_missing != 0)) {
+    return "ubf_status_t.chunk_hierarchy_id < 0, or chunks missing of no hierarchy";
+  }
   if (m.reject_reason < S::REJECT_NONE || m.reject_reason > S::REJECT_NAME) {
     return "ubf_status_t.reject_reason unknown";
   }

@@ -1,8 +1,8 @@
 // dbhg_sequencer: the DBHG Sequencer's Behavior Executive on the bus, or over a script.
 //   dbhg_sequencer --behaviors LIB.yaml [--behaviors ADDON.yaml] [--lcm-url URL]
 //   dbhg_sequencer --behaviors LIB.yaml --script EVENTS.yaml
-// Live, it reads DBHG_OP, P2AT_POWER and UBF_STATUS, and sends UBF_HIERARCHY, P2AT_DEVICE_CMD and
-// DBHG_STATUS (docs/CONTRACTS.md, docs/EXECUTIVE.md). With --script it runs the same executive
+// Live, it reads DBHG_OP, P2AT_POWER and UBF_STATUS, and sends UBF_HIERARCHY (UBF_CHUNK for one
+// larger than a fragment), P2AT_DEVICE_CMD and DBHG_STATUS (docs/CONTRACTS.md, docs/EXECUTIVE.md). With --script it runs the same executive
 // over a timeline with no bus and prints the dispatch log as JSON, one object per line.
 
 #include <cerrno>
@@ -21,6 +21,7 @@
 #include "common/cli.h"
 #include "lcmtypes/bus/auth.h"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/chunks.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
 #include "lcmtypes/bus/lcm_log.h"
 #include "lcmtypes/bus/lockstep.h"
@@ -66,16 +67,23 @@ class BusOutputs : public dbhg::sequencer::NodeOutputs {
  public:
   explicit BusOutputs(dbhg::bus::Bus* bus)
       : hierarchy_(bus, dbhg::bus::kChannelHierarchy, dbhg::bus::kMaxHierarchyBytes),
+        chunks_(bus, dbhg::bus::kChannelHierarchyChunk, dbhg::bus::kMaxChunkBytes),
         devices_(bus, dbhg::bus::kChannelDeviceCmd),
         status_(bus, dbhg::bus::kChannelDbhgStatus) {}
   /// UBF_HIERARCHY and P2AT_DEVICE_CMD carry `session`'s trailer (DBHG_STATUS stays plain).
   void Authenticate(dbhg::bus::auth::Session* session) {
-    hierarchy_.Authenticate(session->MakeSigner());
+    hierarchy_signer_ = session->MakeSigner();
+    hierarchy_.Authenticate(hierarchy_signer_);
     devices_.Authenticate(session->MakeSigner());
   }
   void Hierarchy(const std::vector<std::uint8_t>& bytes) override {
     Count(hierarchy_.Publish(bytes.data(), bytes.size()), "UBF_HIERARCHY");
   }
+  // The chunks carry the signed hierarchy's bytes; the controller verifies the whole datagram.
+  void HierarchyChunk(const std::uint8_t* data, std::size_t size) override {
+    Count(chunks_.Publish(data, size), "UBF_CHUNK");
+  }
+  dbhg::bus::auth::Signer* HierarchySigner() override { return hierarchy_signer_; }
   void Devices(const dbhg::device_cmd_t& msg) override {
     Count(devices_.Publish(msg), "P2AT_DEVICE_CMD");
   }
@@ -97,6 +105,8 @@ class BusOutputs : public dbhg::sequencer::NodeOutputs {
     }
   }
   dbhg::bus::RawPublisher hierarchy_;
+  dbhg::bus::RawPublisher chunks_;
+  dbhg::bus::auth::Signer* hierarchy_signer_ = nullptr;
   dbhg::bus::Publisher<dbhg::device_cmd_t> devices_;
   dbhg::bus::Publisher<dbhg::dbhg_status_t> status_;
   int published_ = 0;
@@ -164,6 +174,10 @@ class ReplayOutputs : public dbhg::sequencer::NodeOutputs {
   void Hierarchy(const std::vector<std::uint8_t>& bytes) override {
     check_->CheckBytes<dbhg::ubf_hierarchy_t>(dbhg::bus::kChannelHierarchy.name(), bytes);
   }
+  void HierarchyChunk(const std::uint8_t* data, std::size_t size) override {
+    check_->CheckBytes<dbhg::ubf_chunk_t>(dbhg::bus::kChannelHierarchyChunk.name(),
+                                          std::vector<std::uint8_t>(data, data + size));
+  }
   void Devices(const dbhg::device_cmd_t& msg) override {
     check_->Check(dbhg::bus::kChannelDeviceCmd.name(), msg);
   }
@@ -185,6 +199,9 @@ std::int64_t FirstRecordedId(const std::vector<dbhg::bus::LogEvent>& events) {
     if (e.channel == dbhg::bus::kChannelHierarchy) {
       dbhg::ubf_hierarchy_t m;
       if (m.decode(e.data.data(), 0, static_cast<int>(e.data.size())) > 0) take(m.hierarchy_id);
+    } else if (e.channel == dbhg::bus::kChannelHierarchyChunk) {
+      dbhg::bus::ChunkView c;
+      if (dbhg::bus::DecodeChunk(e.data.data(), e.data.size(), &c)) take(c.hierarchy_id);
     } else if (e.channel == dbhg::bus::kChannelDeviceCmd) {
       dbhg::device_cmd_t m;
       if (m.decode(e.data.data(), 0, static_cast<int>(e.data.size())) > 0) take(m.request_id);
@@ -200,6 +217,7 @@ int RunReplay(const dbhg::sequencer::Library& library, const std::string& path,
   using dbhg::bus::kChannelDbhgStatus;
   using dbhg::bus::kChannelDeviceCmd;
   using dbhg::bus::kChannelHierarchy;
+  using dbhg::bus::kChannelHierarchyChunk;
   std::vector<dbhg::bus::LogEvent> events;
   std::string error;
   if (!dbhg::bus::ReadLog(path, &events, &error)) BadInput("--replay: " + error);
@@ -227,7 +245,9 @@ int RunReplay(const dbhg::sequencer::Library& library, const std::string& path,
                                          : std::numeric_limits<std::int64_t>::max();
   const std::int64_t first_compared = lockstep ? 1 : std::numeric_limits<std::int64_t>::min();
   dbhg::bus::OutputCheck check(
-      events, {kChannelHierarchy.name(), kChannelDeviceCmd.name(), kChannelDbhgStatus.name()},
+      events,
+      {kChannelHierarchy.name(), kChannelHierarchyChunk.name(), kChannelDeviceCmd.name(),
+       kChannelDbhgStatus.name()},
       first_compared, last_frame);
   ReplayOutputs outputs(&check);
   std::int64_t replay_clock_us = 0;

@@ -117,6 +117,7 @@ void SequencerNode::OnStatus(const dbhg::ubf_status_t& msg) {
   const std::int64_t mono = options_.monotonic_us();
   clock_.OnStamp(msg.header.utime, msg.mode == dbhg::ubf_status_t::MODE_LOCKSTEP, mono);
   stamp_ = clock_.stamp();
+  chunk_ack_ = bus::ReadChunkAck(msg);
   executive_->OnStatus(clock_.Now(mono), FromMessage(msg));
 }
 
@@ -130,7 +131,10 @@ void SequencerNode::ActOnFrame(const dbhg::frame_t& frame) {
                [&](const dbhg::power_t& m) { executive_->OnPower(now, FromMessage(m)); });
   bus::TakeDue(
       bus::kChannelUbfStatus, k, &statuses_, [](const dbhg::ubf_status_t& m) { return m.header; },
-      [&](const dbhg::ubf_status_t& m) { executive_->OnStatus(now, FromMessage(m)); });
+      [&](const dbhg::ubf_status_t& m) {
+        chunk_ack_ = bus::ReadChunkAck(m);
+        executive_->OnStatus(now, FromMessage(m));
+      });
   bus::TakeDue(bus::kChannelOp, k, &ops_, [](const PendingOp& o) { return o.msg.header; },
                [&](const PendingOp& o) { HandleOp(now, o.msg, o.reject_reason); });
   executive_->Tick(now);
@@ -163,14 +167,43 @@ void SequencerNode::PublishStatus() {
 }
 
 void SequencerNode::SendHierarchy(const HierarchyDispatch& dispatch) {
+  const std::int64_t id = dispatch.hierarchy_id;
+  // A resend of a chunked hierarchy the controller is assembling: the chunks it still misses,
+  // from the bytes sent first (docs/CONTRACTS.md, "Chunked hierarchies").
+  if (chunks_.active() && chunks_.hierarchy_id() == id) {
+    if (const std::uint64_t missing = chunks_.Missing(chunk_ack_)) {
+      SendChunkSet(missing);
+      return;
+    }
+  }
   std::string error;
-  if (!EncodeDispatch(dispatch, stamp_, hierarchy_seq_++, &hierarchy_bytes_, &error, frame_)) {
+  const std::int64_t transfer = hierarchy_seq_++;
+  if (!EncodeDispatch(dispatch, stamp_, transfer, &hierarchy_bytes_, &error, frame_)) {
     // CheckFits ran when the item was planned; reaching here is a programming error.
-    std::cerr << "dbhg_sequencer: hierarchy " << dispatch.hierarchy_id << " not sent: " << error
-              << "\n";
+    std::cerr << "dbhg_sequencer: hierarchy " << id << " not sent: " << error << "\n";
     return;
   }
-  outputs_->Hierarchy(hierarchy_bytes_);
+  switch (chunks_.Prepare(id, transfer, &hierarchy_bytes_, outputs_->HierarchySigner())) {
+    case bus::ChunkSender::Route::kWhole:
+      outputs_->Hierarchy(hierarchy_bytes_);
+      return;
+    case bus::ChunkSender::Route::kChunks:
+      // Too large for one fragment: a new transfer, every chunk.
+      SendChunkSet(chunks_.all());
+      return;
+    case bus::ChunkSender::Route::kTooLarge:
+      std::cerr << "dbhg_sequencer: hierarchy " << id << " not sent: " << hierarchy_bytes_.size()
+                << " bytes exceed the chunks' capacity\n";
+      return;
+  }
+}
+
+void SequencerNode::SendChunkSet(std::uint64_t chunks) {
+  for (int i = 0; i < chunks_.count(); ++i) {
+    if (((chunks >> i) & 1U) == 0) continue;
+    const std::size_t n = chunks_.Encode(i, stamp_, chunk_seq_++, frame_);
+    if (n > 0) outputs_->HierarchyChunk(chunks_.chunk(), n);
+  }
 }
 
 void SequencerNode::SendDevices(const DeviceCommand& command) {

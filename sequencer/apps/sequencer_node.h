@@ -25,6 +25,7 @@
 #include "dbhg/ubf_hierarchy_t.hpp"
 #include "dbhg/ubf_status_t.hpp"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/chunks.h"
 #include "lcmtypes/bus/lockstep.h"
 #include "sequencer/executive.h"
 #include "sequencer/library_loader.h"
@@ -38,6 +39,11 @@ class NodeOutputs {
   virtual ~NodeOutputs() = default;
   /// An encoded UBF_HIERARCHY (the codec of lcmtypes/bus/hierarchy_codec.h).
   virtual void Hierarchy(const std::vector<std::uint8_t>& bytes) = 0;
+  /// One UBF_CHUNK datagram of a hierarchy too large for one fragment (lcmtypes/bus/chunks.h).
+  virtual void HierarchyChunk(const std::uint8_t* data, std::size_t size) = 0;
+  /// The signer of UBF_HIERARCHY, or nullptr: a chunked hierarchy is signed before it is split
+  /// (with the signer that signs the whole ones, so its counter only grows).
+  virtual bus::auth::Signer* HierarchySigner() { return nullptr; }
   virtual void Devices(const dbhg::device_cmd_t& msg) = 0;
   virtual void Status(const dbhg::dbhg_status_t& msg) = 0;
 };
@@ -78,6 +84,7 @@ class SequencerNode : public ExecutiveOutput {
 
  private:
   void SendHierarchy(const HierarchyDispatch& dispatch) override;
+  void SendChunkSet(std::uint64_t chunks);
   void SendDevices(const DeviceCommand& command) override;
   void Log(const LogEntry& entry) override;
   void EnsureExecutive(std::int64_t first_id);
@@ -99,6 +106,11 @@ class SequencerNode : public ExecutiveOutput {
   std::int64_t devices_seq_ = 0;
   std::int64_t status_seq_ = 0;
   std::vector<std::uint8_t> hierarchy_bytes_;
+  // Hierarchies larger than one fragment: the transfer under way and the controller's latest
+  // acknowledgement of it (UBF_STATUS, taken like every status).
+  bus::ChunkSender chunks_;
+  bus::ChunkAck chunk_ack_;
+  std::int64_t chunk_seq_ = 0;
   std::function<void(dbhg::dbhg_status_t*)> status_fill_;
   std::unique_ptr<dbhg::dbhg_status_t> status_msg_;
   // Lockstep: what arrived since the last frame.

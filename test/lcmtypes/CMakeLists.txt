@@ -1,7 +1,7 @@
 # lcmtypes/ and the bus transport: round trips for every type, zero-allocation publish and
 # receive over UDP, lcm-spy and Java decoding of C++ traffic.
 add_executable(lcmtypes_tests test_lcmtypes.cc test_hierarchy_codec.cc test_input_checks.cc
-  test_auth.cc test_hierarchy_input.cc test_datagram_sizes.cc test_lockstep.cc)
+  test_auth.cc test_hierarchy_input.cc test_datagram_sizes.cc test_lockstep.cc test_chunks.cc)
 target_link_libraries(lcmtypes_tests PRIVATE dbhg::hierarchy_codec dbhg::bus dbhg_catch_main)
 target_include_directories(lcmtypes_tests PRIVATE ${PROJECT_SOURCE_DIR})
 dbhg_target_warnings(lcmtypes_tests)
@@ -30,7 +30,7 @@ dbhg_add_jar(TARGET dbhg_checks_jar JAR ${check_jar} CLASSPATH ${LCM_JAR}:${DBHG
 
 list(JOIN DBHG_LCM_TYPES "," type_list)
 list(LENGTH DBHG_LCM_TYPES type_count)
-set(channel_count 16)
+set(channel_count 17)
 set(check_cp "${LCM_JAR}:${JCHART2D_JAR}:${DBHG_TYPES_JAR}:${check_jar}")
 add_test(NAME lcmtypes.lcm_spy_decodes_every_channel
   COMMAND ${DBHG_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/spy_test.sh ${check_cp}

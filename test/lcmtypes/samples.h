@@ -28,6 +28,7 @@
 #include "dbhg/power_t.hpp"
 #include "dbhg/sonar_t.hpp"
 #include "dbhg/truth_t.hpp"
+#include "dbhg/ubf_chunk_t.hpp"
 #include "dbhg/ubf_hierarchy_t.hpp"
 #include "dbhg/ubf_status_t.hpp"
 #include "lcmtypes/bus/bus.h"
@@ -139,6 +140,18 @@ inline void Fill(dbhg::ack_t* m, std::int64_t seq = 7) {
   bus::SetName(m->participant, "sequencer");
   m->leaving = false;
   m->published = 2;
+}
+
+inline void Fill(dbhg::ubf_chunk_t* m, std::int64_t seq = 7) {
+  Fill(&m->header, seq);
+  m->hierarchy_id = 1'700'000'000'009LL;
+  m->transfer = 3;
+  m->total_size = 3000;
+  m->chunk_count = 3;
+  m->chunk_index = 2;
+  m->data_size = 3000 - 2 * dbhg::ubf_chunk_t::MAX_DATA;
+  m->data.resize(static_cast<std::size_t>(m->data_size));
+  for (std::size_t i = 0; i < m->data.size(); ++i) m->data[i] = static_cast<std::uint8_t>(i * 7);
 }
 
 inline void Fill(dbhg::cmd_t* m, std::int64_t seq = 7) {
@@ -309,6 +322,9 @@ inline void Fill(dbhg::ubf_status_t* m, std::int64_t seq = 7) {
   bus::SetName(m->reject_detail, "condition 4 'target-visible': no predicate");
   m->hierarchies_accepted = 2;
   m->hierarchies_rejected = 1;
+  m->chunk_hierarchy_id = 1'700'000'000'009LL;
+  m->chunk_transfer = 3;
+  m->chunk_missing = 0x5;
   m->node_count = dbhg::ubf_hierarchy_t::MAX_NODES;
   for (int i = 0; i < m->node_count; ++i) {
     m->node_vote[i] = static_cast<float>(i % 8);
@@ -425,8 +441,9 @@ void ForEachChannel(F&& f, std::int64_t seq = 7) {
   one(bus::kChannelFrame, dbhg::frame_t{});
   one(bus::kChannelTruth, dbhg::truth_t{});
   one(bus::kChannelAck, dbhg::ack_t{});
+  one(bus::kChannelHierarchyChunk, dbhg::ubf_chunk_t{});
 }
 
-inline constexpr int kChannelCount = 16;
+inline constexpr int kChannelCount = 17;
 
 }  // namespace dbhg::samples

@@ -48,7 +48,7 @@ TEST_CASE("UBF_STATUS encodes only the nodes, conditions and reject keys in use"
     dbhg::samples::Fill(&m);
     REQUIRE(dbhg::bus::Check(m) == nullptr);
     CHECK(Encoded(m) == dbhg::bus::kMaxUbfStatusBytes);
-    CHECK(dbhg::bus::kMaxUbfStatusBytes == 3636);
+    CHECK(dbhg::bus::kMaxUbfStatusBytes == 3660);
     CHECK(Fragments(dbhg::bus::kMaxUbfStatusBytes, "UBF_STATUS") == 3);
   }
   SECTION("the size follows the counts") {
@@ -62,9 +62,9 @@ TEST_CASE("UBF_STATUS encodes only the nodes, conditions and reject keys in use"
     CHECK(Encoded(m) == UbfStatusBytes(17, 9, 2, keys));
     CHECK(Fragments(Encoded(m), "UBF_STATUS") == 1);
   }
-  SECTION("the bound: up to 180 nodes and 180 conditions stay one datagram without rejects") {
-    CHECK(UbfStatusBytes(180, 180, 0, 0) <= OneFragmentPayload("UBF_STATUS"));
-    CHECK(UbfStatusBytes(181, 181, 0, 0) > OneFragmentPayload("UBF_STATUS"));
+  SECTION("the bound: up to 176 nodes and 176 conditions stay one datagram without rejects") {
+    CHECK(UbfStatusBytes(176, 176, 0, 0) <= OneFragmentPayload("UBF_STATUS"));
+    CHECK(UbfStatusBytes(177, 177, 0, 0) > OneFragmentPayload("UBF_STATUS"));
     // 16 keys of 95 bytes take 1,728 bytes: more than one datagram on their own.
     CHECK(UbfStatusBytes(0, 0, 16, 16 * 95) > OneFragmentPayload("UBF_STATUS"));
   }
