@@ -1,5 +1,6 @@
 #include "lcmtypes/bus/chunks.h"
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -24,9 +25,12 @@ std::uint64_t Get(const std::uint8_t** p, int bytes) noexcept {
 
 std::uint64_t Fingerprint() noexcept { return static_cast<std::uint64_t>(ubf_chunk_t::getHash()); }
 
-// The size chunk `index` of a transfer of `total` bytes in `count` chunks has.
+// The size chunk `index` of a transfer of `total` bytes in `count` chunks has (0: none fits).
 std::size_t ExpectedSize(std::size_t total, int count, int index) noexcept {
-  return index + 1 < count ? kChunkData : total - static_cast<std::size_t>(count - 1) * kChunkData;
+  const std::size_t each = ChunkSize(total, count);
+  const std::size_t before = static_cast<std::size_t>(count - 1) * each;
+  if (index + 1 < count) return each;
+  return total > before ? total - before : 0;
 }
 
 bool Before(std::int64_t id_a, std::int64_t tr_a, std::int64_t id_b, std::int64_t tr_b) noexcept {
@@ -90,27 +94,34 @@ void WriteChunkAck(const ChunkAck& ack, dbhg::ubf_status_t* s) noexcept {
 ChunkSender::ChunkSender() : bytes_(kMaxChunkedBytes), chunk_(kMaxChunkBytes) {}
 
 bool ChunkSender::Start(std::int64_t hierarchy_id, std::int64_t transfer,
-                        const std::uint8_t* datagram, std::size_t size) noexcept {
-  if (size > bytes_.size() || size <= kChunkData) return false;
+                        const std::uint8_t* datagram, std::size_t size,
+                        std::size_t max_chunk) noexcept {
+  if (size > bytes_.size() || size == 0 || max_chunk == 0 || max_chunk > kChunkData) return false;
+  const std::size_t count = (size + max_chunk - 1) / max_chunk;
+  if (count > static_cast<std::size_t>(kMaxChunks)) return false;
   if (datagram != bytes_.data()) std::memcpy(bytes_.data(), datagram, size);
   size_ = size;
   id_ = hierarchy_id;
   transfer_ = transfer;
-  count_ = ChunkCount(size);
+  count_ = static_cast<int>(count);
   return true;
 }
 
 ChunkSender::Route ChunkSender::Prepare(std::int64_t hierarchy_id, std::int64_t transfer,
-                                       std::vector<std::uint8_t>* bytes,
-                                       auth::Signer* signer) noexcept {
+                                       std::vector<std::uint8_t>* bytes, auth::Signer* signer,
+                                       std::size_t chunk_above) noexcept {
   const std::size_t trailer = signer != nullptr ? auth::kTrailerBytes : 0;
   std::size_t size = bytes->size();
-  if (FitsOneDatagram(size + trailer)) return Route::kWhole;
+  const bool whole = chunk_above == 0 ? FitsOneDatagram(size + trailer)
+                                      : size + trailer <= chunk_above;
+  if (whole) return Route::kWhole;
   if (size + trailer > bytes_.size()) return Route::kTooLarge;
   // The exact bytes UBF_HIERARCHY would carry: signed for its channel, then split.
   std::memcpy(bytes_.data(), bytes->data(), size);
   if (signer != nullptr) size += signer->Sign(kChannelHierarchy, bytes_.data(), size);
-  return Start(hierarchy_id, transfer, bytes_.data(), size) ? Route::kChunks : Route::kTooLarge;
+  const std::size_t max_chunk = chunk_above == 0 ? kChunkData : std::min(chunk_above, kChunkData);
+  return Start(hierarchy_id, transfer, bytes_.data(), size, max_chunk) ? Route::kChunks
+                                                                         : Route::kTooLarge;
 }
 
 std::uint64_t ChunkSender::Missing(const ChunkAck& ack) const noexcept {
@@ -130,7 +141,7 @@ std::size_t ChunkSender::Encode(int index, std::int64_t utime, std::int64_t seq,
   c.total_size = static_cast<std::int32_t>(size_);
   c.count = count_;
   c.index = index;
-  c.data = bytes_.data() + static_cast<std::size_t>(index) * kChunkData;
+  c.data = bytes_.data() + static_cast<std::size_t>(index) * ChunkSize(size_, count_);
   c.size = ExpectedSize(size_, count_, index);
   return EncodeChunk(c, chunk_.data(), chunk_.size());
 }
@@ -160,8 +171,9 @@ ChunkAssembler::Outcome ChunkAssembler::Offer(const ChunkView& c, const char** r
     return Outcome::kRejected;
   };
   const auto total = static_cast<std::size_t>(c.total_size);
-  if (c.count < 2 || c.count > kMaxChunks || c.index < 0 || c.index >= c.count ||
-      c.total_size <= 0 || total > buffer_.size() || ChunkCount(total) != c.count ||
+  if (c.count < 1 || c.count > kMaxChunks || c.index < 0 || c.index >= c.count ||
+      c.total_size <= 0 || total > buffer_.size() || ChunkSize(total, c.count) > kChunkData ||
+      ExpectedSize(total, c.count, c.count - 1) == 0 ||
       c.size != ExpectedSize(total, c.count, c.index)) {
     return reject(kReasonChunkShape);
   }
@@ -174,7 +186,7 @@ ChunkAssembler::Outcome ChunkAssembler::Offer(const ChunkView& c, const char** r
   if (id_ == c.hierarchy_id && c.transfer < transfer_) return reject(kReasonChunkOlder);
   const bool same = id_ == c.hierarchy_id && c.transfer == transfer_;
   if (same && (count_ != c.count || size_ != total)) return reject(kReasonChunkTotals);
-  const std::size_t offset = static_cast<std::size_t>(c.index) * kChunkData;
+  const std::size_t offset = static_cast<std::size_t>(c.index) * ChunkSize(total, c.count);
   const std::uint64_t bit = std::uint64_t{1} << c.index;
   if (same && (have_ & bit) != 0) {
     if (std::memcmp(buffer_.data() + offset, c.data, c.size) != 0) {

@@ -43,7 +43,7 @@ void OnSignal(int /*signal*/) { g_stop = 1; }
 constexpr char kAbout[] =
     "usage: dbhg_sequencer --behaviors LIB.yaml [--behaviors ADDON.yaml ...]\n"
     "                      [--script EVENTS.yaml | --replay BUS.lcmlog] [--lcm-url URL]\n"
-    "                      [--resend-ms N]\n"
+    "                      [--resend-ms N] [--chunk-above N]\n"
     "                      [--switch-on-timeout-s S] [--status-period-ms N]\n"
     "                      [--keep-on DEVICE ...] [--lockstep] [--id-base N] [--quiet]\n"
     "\n"
@@ -362,10 +362,16 @@ int Main(int argc, char** argv) {
                      "hierarchy and request ids start at N (+1000 x the first lockstep frame); "
                      "default: the start time in microseconds (real time), 1 (lockstep)")
           ->check(dbhg::cli::Integer(1, 4'000'000'000'000'000'000LL));
+  std::int64_t chunk_above = 0;
+  app.add_option("--chunk-above", chunk_above,
+                 "send every hierarchy datagram above N bytes in UBF_CHUNKs of at most N bytes "
+                 "(default: those above one 1,500-byte fragment, in chunks of 1,392; for tests)")
+      ->check(dbhg::cli::Integer(1, static_cast<std::int64_t>(dbhg::bus::kChunkData)));
   app.add_flag("--quiet", quiet, "no log lines on stdout (live only)");
   program.AddKey(&key);
   program.AddRobot();
   if (auto rc = program.Parse(argc, argv)) return *rc;
+  node_options.chunk_above = static_cast<std::size_t>(chunk_above);
   options.resend_period_us = resend_ms * 1000;
   options.switch_on_timeout_us = switch_on_timeout_s * 1'000'000;
   node_options.status_period_us = status_period_ms * 1000;

@@ -54,6 +54,9 @@ struct NodeOptions {
   bool lockstep = false;
   /// Ids derive from it; without it (real time only) from the start time.
   std::optional<std::int64_t> id_base;
+  /// A hierarchy datagram above this many bytes goes in UBF_CHUNKs of at most this many (0: above
+  /// one fragment, in chunks of ubf_chunk_t::MAX_DATA; `--chunk-above`, for tests).
+  std::size_t chunk_above = 0;
   /// Real time: the monotonic clock [us] (a replay substitutes the recorded receive times).
   std::function<std::int64_t()> monotonic_us;
 };

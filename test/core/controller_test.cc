@@ -9,6 +9,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <random>
+#include <string>
+#include <sys/stat.h>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -16,6 +21,7 @@
 #include "core/controller/controller_node.h"
 #include "core/controller/convert.h"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/chunks.h"
 #include "lcmtypes/bus/ubf_status.h"
 #include "test/common/hierarchy_wire.h"
 #include "lcmtypes/bus/limits.h"
@@ -687,6 +693,212 @@ TEST_CASE("node: in real time the status reports each phase per frame", "[contro
   CHECK(rig.statuses.back().phase_us_p99[S::PHASE_TICK] > 0.0F);
   CHECK(rig.statuses.back().phase_us_p99[S::PHASE_PUBLISH] > 0.0F);
   CHECK(rig.statuses.back().phase_us_p50[S::PHASE_PERCEPTION] == 0.0F);  // nothing arrived
+}
+
+
+// --- chunked hierarchies (lcmtypes/bus/chunks.h) ---
+
+// Desc() grown to `nodes` nodes: leaves under the root, every one named apart.
+std::unique_ptr<core::HierarchyDescription> BigDesc(std::int64_t id, int nodes) {
+  auto d = Desc(id);
+  for (int i = static_cast<int>(d->nodes.size()); i < nodes; ++i) {
+    core::NodeDescription n = Leaf(0, 1, {{"vote", 1}, {"v", 0.1}}, kV | kW);
+    n.name.Assign(("leaf-with-a-long-name-" + std::to_string(i)).c_str());
+    d->nodes.push(n);
+  }
+  return d;
+}
+
+std::vector<std::uint8_t> Encoded(const core::HierarchyDescription& d, std::int64_t frame) {
+  bus::HierarchyEnvelope e;
+  e.utime = frame * 100'000;
+  e.frame = frame;
+  e.seq = frame;
+  std::string error;
+  return bus::EncodeHierarchy(e, d, &error);
+}
+
+// The sequencer's transport side against a lockstep controller over a link that loses each
+// chunk with probability `loss`: the chunks sent while acting on frame k reach the controller
+// before its frame k+1; every `resend_frames` frames the missing ones go again (all of them,
+// freshly encoded, when the status shows nothing of the transfer). @return frames until the
+// status echoed the id (-1: not within `max_frames`); the chunk datagrams sent in `*sent`.
+int ChunkedDispatch(MemqRig* rig, const core::HierarchyDescription& d, double loss,
+                    unsigned seed, int resend_frames, int max_frames, int* sent) {
+  std::mt19937 rng(seed);
+  std::bernoulli_distribution lost(loss);
+  bus::ChunkSender sender;
+  std::int64_t transfer = 0;
+  std::int64_t chunk_seq = 0;
+  *sent = 0;
+  const std::int64_t first = rig->node->controller().ticks();
+  for (int f = 0; f < max_frames; ++f) {
+    const std::int64_t k = first + f;
+    if (f % resend_frames == 0) {
+      const bus::ChunkAck ack =
+          rig->statuses.empty() ? bus::ChunkAck{} : bus::ReadChunkAck(rig->statuses.back());
+      std::uint64_t send = sender.hierarchy_id() == d.id ? sender.Missing(ack) : 0;
+      if (send == 0) {
+        std::vector<std::uint8_t> bytes = Encoded(d, k);
+        REQUIRE(sender.Prepare(d.id, ++transfer, &bytes, nullptr) ==
+                bus::ChunkSender::Route::kChunks);
+        send = sender.all();
+      }
+      for (int i = 0; i < sender.count(); ++i) {
+        if (((send >> i) & 1U) == 0) continue;
+        const std::size_t n = sender.Encode(i, k * 100'000, chunk_seq++, k);
+        ++*sent;
+        if (!lost(rng)) rig->node->Inject(bus::kChannelHierarchyChunk, sender.chunk(), n);
+      }
+    }
+    rig->Frame(k);
+    if (!rig->statuses.empty() && rig->statuses.back().hierarchy_id == d.id) return f + 1;
+  }
+  return -1;
+}
+
+TEST_CASE("node: a 256-node hierarchy in chunks runs as the same hierarchy sent whole",
+          "[controller][chunks]") {
+  auto big = BigDesc(41, core::kMaxNodes);
+  const std::vector<std::uint8_t> whole = Encoded(*big, 0);
+  INFO("UBF_HIERARCHY " << whole.size() << " bytes");
+  REQUIRE(!bus::FitsOneDatagram(whole.size()));
+  REQUIRE(bus::ChunkCount(whole.size()) >= 5);
+
+  // Sent whole while acting on frame 0: echoed after `frames_whole` frames.
+  MemqRig plain(Mode::kLockstep);
+  plain.node->Inject(bus::kChannelHierarchy, whole.data(), whole.size());
+  int frames_whole = 0;
+  while (frames_whole < 5 &&
+         (plain.statuses.empty() || plain.statuses.back().hierarchy_id != big->id)) {
+    plain.Frame(frames_whole++);
+  }
+  MemqRig rig(Mode::kLockstep);
+  int sent = 0;
+  CHECK(ChunkedDispatch(&rig, *big, 0.0, 1, 3, 5, &sent) == frames_whole);
+  CHECK(sent == bus::ChunkCount(whole.size()));
+  CHECK(rig.statuses.back().node_vote == plain.statuses.back().node_vote);
+  const auto& s = rig.statuses.back();
+  CHECK(s.state == S::STATE_RUNNING);
+  CHECK(s.node_count == core::kMaxNodes);
+  CHECK(s.chunk_hierarchy_id == 0);  // nothing being assembled any more
+  CHECK(s.hierarchies_accepted == 1);
+  CHECK(s.rejected_messages == 0);
+}
+
+TEST_CASE("node: at 10 % loss per chunk a 256-node hierarchy gets through, resending only "
+          "what the status names missing", "[controller][chunks][link]") {
+  auto big = BigDesc(42, core::kMaxNodes);
+  const int count = bus::ChunkCount(Encoded(*big, 0).size());
+  int total_sent = 0;
+  int worst = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    MemqRig rig(Mode::kLockstep);
+    int sent = 0;
+    const int frames = ChunkedDispatch(&rig, *big, 0.10, seed, 3, 60, &sent);
+    INFO("seed " << seed << ": " << sent << " chunks sent");
+    REQUIRE(frames > 0);
+    CHECK(rig.statuses.back().node_count == core::kMaxNodes);
+    worst = std::max(worst, frames);
+    total_sent += sent;
+  }
+  // Whole resends would send `count` chunks per round; the missing ones are about a tenth.
+  CHECK(total_sent < 20 * count * 13 / 10);
+  CHECK(worst <= 12);
+}
+
+TEST_CASE("node: the status names the chunks missing; bad chunks are dropped and counted",
+          "[controller][chunks]") {
+  auto big = BigDesc(43, core::kMaxNodes);
+  std::vector<std::uint8_t> bytes = Encoded(*big, 0);
+  bus::ChunkSender sender;
+  REQUIRE(sender.Prepare(43, 1, &bytes, nullptr) == bus::ChunkSender::Route::kChunks);
+  MemqRig rig(Mode::kLockstep);
+  rig.Frame(0);
+  for (int i = 0; i < sender.count(); ++i) {
+    if (i == 1 || i == 3) continue;  // lost
+    const std::size_t n = sender.Encode(i, 0, i, 0);
+    rig.node->Inject(bus::kChannelHierarchyChunk, sender.chunk(), n);
+  }
+  // Chunks that cannot be: an index out of range, a fingerprint of another type.
+  bus::ChunkView c;
+  std::size_t n = sender.Encode(0, 0, 99, 0);
+  REQUIRE(bus::DecodeChunk(sender.chunk(), n, &c));
+  std::vector<std::uint8_t> copy(c.data, c.data + c.size);
+  c.data = copy.data();
+  c.index = 70;
+  std::vector<std::uint8_t> bad(bus::kMaxChunkBytes);
+  n = bus::EncodeChunk(c, bad.data(), bad.size());
+  rig.node->Inject(bus::kChannelHierarchyChunk, bad.data(), n);
+  bad[0] ^= 1;
+  rig.node->Inject(bus::kChannelHierarchyChunk, bad.data(), n);
+  rig.Frame(1);
+  const auto& s = rig.statuses.back();
+  CHECK(s.hierarchy_id == 0);
+  CHECK(s.chunk_hierarchy_id == 43);
+  CHECK(s.chunk_transfer == 1);
+  CHECK(s.chunk_missing == 0xa);
+  CHECK(s.rejected_messages == 1);
+  CHECK(s.undecodable_messages == 1);
+  bool counted = false;
+  for (int i = 0; i < s.input_reject_count; ++i) {
+    counted = counted || s.input_reject_key[static_cast<std::size_t>(i)] ==
+                             std::string("UBF_CHUNK: ") + bus::kReasonChunkShape;
+  }
+  CHECK(counted);
+  // The two missing ones complete it.
+  for (int i : {3, 1}) {
+    n = sender.Encode(i, 100'000, 100 + i, 1);
+    rig.node->Inject(bus::kChannelHierarchyChunk, sender.chunk(), n);
+  }
+  rig.Frame(2);
+  rig.Frame(3);
+  CHECK(rig.statuses.back().hierarchy_id == 43);
+  CHECK(rig.statuses.back().chunk_hierarchy_id == 0);
+}
+
+TEST_CASE("node: with --key a chunked hierarchy is verified whole; an altered chunk is refused",
+          "[controller][chunks][auth]") {
+  char dir[] = "/tmp/dbhg_chunk_auth_XXXXXX";
+  REQUIRE(mkdtemp(dir) != nullptr);
+  const std::string key = std::string(dir) + "/key";
+  std::ofstream(key) << "key 7 " << std::string(64, 'c') << "\n";
+  chmod(key.c_str(), 0600);
+  std::string error;
+  auto node_session = bus::auth::Session::Open(key, "ubf_controller",
+                                               bus::auth::CounterMode::kSequence, &error);
+  auto seq_session = bus::auth::Session::Open(key, "dbhg_sequencer",
+                                              bus::auth::CounterMode::kSequence, &error);
+  REQUIRE((node_session && seq_session));
+  bus::auth::Signer* signer = seq_session->MakeSigner();
+  MemqRig rig(Mode::kLockstep);
+  rig.node->Authenticate(node_session.get());
+  auto send = [&](std::int64_t id, std::int64_t frame, bool alter) {
+    std::vector<std::uint8_t> bytes = Encoded(*BigDesc(id, 200), frame);
+    bus::ChunkSender sender;
+    REQUIRE(sender.Prepare(id, frame, &bytes, signer) == bus::ChunkSender::Route::kChunks);
+    for (int i = 0; i < sender.count(); ++i) {
+      const std::size_t n = sender.Encode(i, frame * 100'000, i, frame);
+      std::vector<std::uint8_t> chunk(sender.chunk(), sender.chunk() + n);
+      if (alter && i == 1) chunk[n - 5] ^= 0x20;  // a byte of the hierarchy, not the header
+      rig.node->Inject(bus::kChannelHierarchyChunk, chunk.data(), chunk.size());
+    }
+  };
+  rig.Frame(0);
+  send(50, 0, true);
+  rig.Frame(1);
+  rig.Frame(2);
+  CHECK(rig.statuses.back().hierarchy_id == 0);
+  const auto* v = node_session->FindVerifier(bus::kChannelHierarchy);
+  REQUIRE(v != nullptr);
+  CHECK(v->counters().bad_mac == 1);
+  // The genuine transfer of the same id is not taken for one delivered already.
+  send(50, 2, false);
+  rig.Frame(3);
+  rig.Frame(4);
+  CHECK(rig.statuses.back().hierarchy_id == 50);
+  CHECK(v->counters().accepted == 1);
+  (void)std::system((std::string("rm -rf ") + dir).c_str());
 }
 
 }  // namespace

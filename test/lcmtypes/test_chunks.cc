@@ -156,11 +156,12 @@ TEST_CASE("chunks: reassembly in every order gives the datagram back", "[lcmtype
       REQUIRE(Holds(a, datagram));
     }
   }
-  SECTION("a datagram one byte over one chunk: two chunks, the last of one byte") {
+  SECTION("a datagram one byte over one chunk: two chunks of half of it each") {
     const auto datagram = Pattern(bus::kChunkData + 1, 2);
     const Split s = SplitOf(datagram, 5, 2);
     REQUIRE(s.chunks.size() == 2);
-    CHECK(s.chunks[1].size == 1);
+    CHECK(s.chunks[0].size == bus::kChunkData / 2 + 1);
+    CHECK(s.chunks[1].size == bus::kChunkData / 2);
     bus::ChunkAssembler a;
     CHECK(OfferAll(&a, s, {1, 0}) == Outcome::kComplete);
     CHECK(Holds(a, datagram));
@@ -302,9 +303,9 @@ TEST_CASE("chunks: chunks that cannot be are dropped with their reason", "[lcmty
   CHECK(a.Ack() == bus::ChunkAck{});  // none of them started anything
 
   REQUIRE(a.Offer(s.chunks[0], &reason) == Outcome::kTaken);
-  // Same transfer, other totals (4 chunks of 3 * 1392 + 50 bytes: the last one's size differs).
+  // Same transfer, other totals (one byte less: the same chunk size, a shorter last chunk).
   c = s.chunks[1];
-  c.total_size -= 50;
+  c.total_size -= 1;
   CHECK(rejected(c, bus::kReasonChunkTotals));
   // A copy of a chunk held, with other bytes.
   std::vector<std::uint8_t> altered(s.chunks[0].data, s.chunks[0].data + s.chunks[0].size);
