@@ -2,6 +2,7 @@
 add_subdirectory(recorder)
 add_subdirectory(deliberator)
 add_subdirectory(linkemu)
+add_subdirectory(dispatch_probe)
 add_subdirectory(spy_plugins)
 add_subdirectory(bridge)
 add_subdirectory(faults)
