@@ -80,7 +80,8 @@ bool DecodeChunk(const void* data, std::size_t size, ChunkView* out) noexcept {
 }
 
 ChunkAck ReadChunkAck(const dbhg::ubf_status_t& s) noexcept {
-  return ChunkAck{s.chunk_hierarchy_id, s.chunk_transfer, static_cast<std::uint64_t>(s.chunk_missing)};
+  return ChunkAck{s.chunk_hierarchy_id, s.chunk_transfer,
+                  static_cast<std::uint64_t>(s.chunk_missing)};
 }
 
 void WriteChunkAck(const ChunkAck& ack, dbhg::ubf_status_t* s) noexcept {
@@ -108,20 +109,19 @@ bool ChunkSender::Start(std::int64_t hierarchy_id, std::int64_t transfer,
 }
 
 ChunkSender::Route ChunkSender::Prepare(std::int64_t hierarchy_id, std::int64_t transfer,
-                                       std::vector<std::uint8_t>* bytes, auth::Signer* signer,
-                                       std::size_t chunk_above) noexcept {
+                                        const std::uint8_t* bytes, std::size_t size,
+                                        auth::Signer* signer, std::size_t chunk_above) noexcept {
   const std::size_t trailer = signer != nullptr ? auth::kTrailerBytes : 0;
-  std::size_t size = bytes->size();
-  const bool whole = chunk_above == 0 ? FitsOneDatagram(size + trailer)
-                                      : size + trailer <= chunk_above;
+  const bool whole =
+      chunk_above == 0 ? FitsOneDatagram(size + trailer) : size + trailer <= chunk_above;
   if (whole) return Route::kWhole;
   if (size + trailer > bytes_.size()) return Route::kTooLarge;
   // The exact bytes UBF_HIERARCHY would carry: signed for its channel, then split.
-  std::memcpy(bytes_.data(), bytes->data(), size);
+  std::memcpy(bytes_.data(), bytes, size);
   if (signer != nullptr) size += signer->Sign(kChannelHierarchy, bytes_.data(), size);
   const std::size_t max_chunk = chunk_above == 0 ? kChunkData : std::min(chunk_above, kChunkData);
   return Start(hierarchy_id, transfer, bytes_.data(), size, max_chunk) ? Route::kChunks
-                                                                         : Route::kTooLarge;
+                                                                       : Route::kTooLarge;
 }
 
 std::uint64_t ChunkSender::Missing(const ChunkAck& ack) const noexcept {
@@ -179,8 +179,8 @@ ChunkAssembler::Outcome ChunkAssembler::Offer(const ChunkView& c, const char** r
   }
   if (c.hierarchy_id <= 0) return reject(kReasonChunkId);
   if (done_ && (c.hierarchy_id < done_id_ ||
-                (c.hierarchy_id == done_id_ && !Before(done_id_, done_transfer_, c.hierarchy_id,
-                                                       c.transfer)))) {
+                (c.hierarchy_id == done_id_ &&
+                 !Before(done_id_, done_transfer_, c.hierarchy_id, c.transfer)))) {
     return reject(kReasonChunkDelivered);
   }
   if (id_ == c.hierarchy_id && c.transfer < transfer_) return reject(kReasonChunkOlder);

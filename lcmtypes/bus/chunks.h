@@ -54,7 +54,9 @@ constexpr int ChunkCount(std::size_t size) {
 /// The bytes of every chunk but the last of a transfer of `total` bytes in `count` chunks: chunk
 /// i holds bytes [i * ChunkSize, ...) of the datagram. At most kChunkData.
 constexpr std::size_t ChunkSize(std::size_t total, int count) {
-  return count <= 0 ? 0 : (total + static_cast<std::size_t>(count) - 1) / static_cast<std::size_t>(count);
+  return count <= 0
+             ? 0
+             : (total + static_cast<std::size_t>(count) - 1) / static_cast<std::size_t>(count);
 }
 /// Bit i set for each of `count` chunks.
 constexpr std::uint64_t AllChunks(int count) {
@@ -109,20 +111,19 @@ class ChunkSender {
   bool Start(std::int64_t hierarchy_id, std::int64_t transfer, const std::uint8_t* datagram,
              std::size_t size, std::size_t max_chunk = kChunkData) noexcept;
   enum class Route : std::uint8_t { kWhole, kChunks, kTooLarge };
-  /// A fresh encoding of hierarchy `hierarchy_id` (`bytes`: its LCM bytes, `transfer`: their
-  /// header.seq). kWhole: it fits one fragment with the trailer `signer` (nullptr: none) adds, and
-  /// goes out on UBF_HIERARCHY as it is. kChunks: a copy, signed, becomes the
-  /// transfer under way; send all(). kTooLarge: beyond kMaxChunkedBytes. `chunk_above` > 0 (a
-  /// test's knob, `dbhg_sequencer --chunk-above`): chunk every datagram above that many bytes,
-  /// in chunks of at most that many.
-  Route Prepare(std::int64_t hierarchy_id, std::int64_t transfer, std::vector<std::uint8_t>* bytes,
-                auth::Signer* signer, std::size_t chunk_above = 0) noexcept;
+  /// A fresh encoding of hierarchy `hierarchy_id` (`bytes[0, size)`: its LCM bytes, `transfer`:
+  /// their header.seq). kWhole: it fits one fragment with the trailer `signer` (nullptr: none)
+  /// adds, and goes out on UBF_HIERARCHY as it is. kChunks: a copy, signed, becomes the transfer
+  /// under way; send all(). kTooLarge: beyond kMaxChunkedBytes. `chunk_above` > 0 (a test's knob,
+  /// `dbhg_sequencer --chunk-above`): chunk every datagram above that many bytes, in chunks of at
+  /// most that many.
+  Route Prepare(std::int64_t hierarchy_id, std::int64_t transfer, const std::uint8_t* bytes,
+                std::size_t size, auth::Signer* signer, std::size_t chunk_above = 0) noexcept;
   /// The chunks of this transfer that `ack` reports missing; 0 when it reports nothing of it
   /// (another id or transfer, or nothing at all): then the caller starts a fresh transfer.
   std::uint64_t Missing(const ChunkAck& ack) const noexcept;
   /// Encodes chunk `index` stamped (utime, seq, frame). @return its bytes (chunk()), or 0.
-  std::size_t Encode(int index, std::int64_t utime, std::int64_t seq,
-                     std::int64_t frame) noexcept;
+  std::size_t Encode(int index, std::int64_t utime, std::int64_t seq, std::int64_t frame) noexcept;
   const std::uint8_t* chunk() const noexcept { return chunk_.data(); }
 
   bool active() const noexcept { return count_ > 0; }

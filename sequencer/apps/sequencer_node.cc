@@ -183,8 +183,8 @@ void SequencerNode::SendHierarchy(const HierarchyDispatch& dispatch) {
     std::cerr << "dbhg_sequencer: hierarchy " << id << " not sent: " << error << "\n";
     return;
   }
-  switch (chunks_.Prepare(id, transfer, &hierarchy_bytes_, outputs_->HierarchySigner(),
-                          options_.chunk_above)) {
+  switch (chunks_.Prepare(id, transfer, hierarchy_bytes_.data(), hierarchy_bytes_.size(),
+                          outputs_->HierarchySigner(), options_.chunk_above)) {
     case bus::ChunkSender::Route::kWhole:
       outputs_->Hierarchy(hierarchy_bytes_);
       return;

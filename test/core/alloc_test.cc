@@ -28,6 +28,7 @@
 #include "core/controller/controller_node.h"
 #include "lcmtypes/bus/auth.h"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/chunks.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
 #include "test/common/alloc_counter.h"
 #include "test/common/hierarchy_wire.h"
@@ -60,6 +61,11 @@ constexpr int kKinds = static_cast<int>(sizeof(kShipped) / sizeof(kShipped[0]));
 constexpr std::int64_t kIdsPerKind = 100'000;
 constexpr std::int64_t IdOf(int kind, int j) { return kIdsPerKind * (kind + 1) + j; }
 constexpr int KindOf(std::int64_t id) { return static_cast<int>(id / kIdsPerKind) - 1; }
+// Ids of the enlarged hierarchies, larger than one fragment: they go in UBF_CHUNKs.
+constexpr int kChunkedJ = 80'000;
+constexpr bool IsChunked(std::int64_t id) {
+  return id % kIdsPerKind >= kChunkedJ && id % kIdsPerKind < kChunkedJ + 10'000;
+}
 
 struct Sim {
   explicit Sim(bus::Bus* b)
@@ -72,6 +78,7 @@ struct Sim {
         power(b, bus::kChannelPower),
         frame(b, bus::kChannelFrame),
         hierarchy(b, bus::kChannelHierarchy, bus::kMaxHierarchyBytes),
+        chunks(b, bus::kChannelHierarchyChunk, bus::kMaxChunkBytes),
         cmd(b, bus::kChannelCmd,
             [this](const dbhg::cmd_t& m) {
               last_cmd_frame = m.header.frame;
@@ -83,8 +90,14 @@ struct Sim {
           const int kind = KindOf(m.hierarchy_id);
           if (m.state == dbhg::ubf_status_t::STATE_RUNNING && kind >= 0 && kind < kKinds) {
             ++ran[static_cast<std::size_t>(kind)];
+            if (IsChunked(m.hierarchy_id)) ++chunked_ran;
           }
+          if (m.chunk_hierarchy_id != 0) ++statuses_assembling;
           last_hierarchy_id = m.hierarchy_id;
+          if (IsChunked(m.last_rejected_id) && m.last_rejected_id != last_rejected_id) {
+            ++chunked_rejects;
+            std::memcpy(chunked_reject_detail.data(), m.reject_detail, sizeof(m.reject_detail));
+          }
           last_rejected_id = m.last_rejected_id;
           last_reject_reason = m.reject_reason;
           rejected = m.hierarchies_rejected;
@@ -104,6 +117,19 @@ struct Sim {
     }
     data.frame.republished = republished;
     frame.Publish(data.frame);
+  }
+  /// Publishes a hierarchy datagram as the sequencer does: whole when it fits one fragment (with
+  /// the trailer), otherwise signed and in UBF_CHUNKs. @return whether it went in chunks.
+  bool PublishHierarchy(const std::vector<std::uint8_t>& bytes, std::int64_t id, std::int64_t k) {
+    if (chunk_sender.Prepare(id, k, bytes.data(), bytes.size(), signer) ==
+        bus::ChunkSender::Route::kWhole) {
+      hierarchy.Publish(bytes.data(), bytes.size());
+      return false;
+    }
+    for (int i = 0; i < chunk_sender.count(); ++i) {
+      chunks.Publish(chunk_sender.chunk(), chunk_sender.Encode(i, k * 100'000, chunk_seq++, k));
+    }
+    return true;
   }
   /// Publishes frame k and handles until its command came back (republishing every 200 ms).
   bool Step(bus::Bus* b, std::int64_t k) {
@@ -130,14 +156,20 @@ struct Sim {
   bus::Publisher<dbhg::power_t> power;
   bus::Publisher<dbhg::frame_t> frame;
   bus::RawPublisher hierarchy;
+  bus::RawPublisher chunks;
+  bus::ChunkSender chunk_sender;
+  bus::auth::Signer* signer = nullptr;  // the hierarchies' (with --key)
+  std::int64_t chunk_seq = 0;
   bus::Subscriber<dbhg::cmd_t> cmd;
   bus::Subscriber<dbhg::ubf_status_t> status;
   std::int64_t last_cmd_frame = -1;
   std::uint64_t cmds = 0, stale_cmds = 0, retransmissions = 0, hierarchy_changes = 0,
-                running_ticks = 0;
+                running_ticks = 0, chunked_ran = 0, statuses_assembling = 0;
   std::int64_t last_hierarchy_id = -1, last_rejected_id = 0, rejected = 0;
   std::int8_t last_reject_reason = 0;
   std::array<std::uint64_t, kKinds> ran{};  ///< statuses with a shipped hierarchy running
+  std::uint64_t chunked_rejects = 0;  ///< enlarged ones rejected (none), and why the last one
+  std::array<std::int8_t, 96> chunked_reject_detail{};
 };
 
 std::vector<core::HierarchyDescription> PlanShipped() {
@@ -172,15 +204,46 @@ core::Params WithNumber(const core::Params& params, const char* name, double val
   return out;
 }
 
+// `d` with its behavior leaves repeated (each copy named apart) until it encodes to more than
+// two fragments' worth, within 36 nodes (the behaviors' arena holds about that many): a planned
+// hierarchy that goes in 2 or 3 chunks.
+core::HierarchyDescription Enlarged(core::HierarchyDescription d) {
+  const int planned = static_cast<int>(d.nodes.size());
+  auto small = [&d] {
+    return d.nodes.size() < 36 &&
+           Encode(d).size() <= 2 * bus::OneFragmentPayload(bus::kChannelHierarchy.name());
+  };
+  for (int copy = 1; small(); ++copy) {
+    for (int i = 0; i < planned && small(); ++i) {
+      if (d.nodes[static_cast<std::size_t>(i)].kind != core::NodeKind::kBehavior) continue;
+      core::NodeDescription n = d.nodes[static_cast<std::size_t>(i)];
+      const std::string name = std::string(n.name.view()).substr(0, 24) + "#" +
+                               std::to_string(copy);
+      n.name.Assign(name);
+      d.nodes.push(n);
+    }
+  }
+  return d;
+}
+
 // The hierarchy traffic, prepared before counting: datagram j of the script.
 struct Script {
   std::vector<std::vector<std::uint8_t>> messages;
+  std::vector<std::int64_t> ids;  ///< the message's hierarchy id (0: not one to chunk)
   Script(const std::vector<core::HierarchyDescription>& shipped, int count) {
     const core::HierarchyDescription& find_get = shipped[0];
     for (int j = 0; j < count; ++j) {
       const int kind = (j / 5 * 2 + (j % 5 == 2 ? 1 : 0)) % kKinds;
       switch (j % 5) {
         case 0:
+          if ((j / 5) % 2 == 1) {  // enlarged beyond one fragment: in chunks
+            messages.push_back(
+                Encode(Enlarged(WithId(shipped[static_cast<std::size_t>(kind)],
+                                       IdOf(0, kChunkedJ + j)))));
+            ids.push_back(IdOf(0, kChunkedJ + j));  // growing, as the sequencer's
+            continue;
+          }
+          [[fallthrough]];
         case 2:  // a new planned hierarchy: configured, then swapped in
           messages.push_back(Encode(WithId(shipped[static_cast<std::size_t>(kind)], IdOf(kind, j))));
           break;
@@ -230,6 +293,7 @@ struct Script {
           break;
         }
       }
+      ids.resize(messages.size(), 0);
     }
   }
 };
@@ -267,7 +331,8 @@ struct Authenticated {
     stranger = bus::auth::Session::Open(other, "x", bus::auth::CounterMode::kClock, &error);
     REQUIRE((node_session && sim_session && stranger));
     node->Authenticate(node_session.get());
-    sim->hierarchy.Authenticate(sim_session->MakeSigner());
+    sim->signer = sim_session->MakeSigner();
+    sim->hierarchy.Authenticate(sim->signer);
     sim->cmd.Authenticate(sim_session->MakeVerifier(bus::kChannelCmd));
     strange = std::make_unique<bus::RawPublisher>(sim_bus, bus::kChannelHierarchy,
                                                   bus::kMaxHierarchyBytes);
@@ -336,13 +401,21 @@ void RunAllocationProof(bool authenticated) {
   } joiner{&stop, &controller_thread};
 
   int next_message = 0;
+  int chunked_sent = 0;
   auto step = [&](std::int64_t k) {
     if (k % kHierarchyEvery == 1 && next_message < hierarchy_messages) {
-      const auto& bytes = script.messages[static_cast<std::size_t>(next_message++)];
-      if (auth) auth->want = true;
-      sim->hierarchy.Publish(bytes.data(), bytes.size());
+      const auto j = static_cast<std::size_t>(next_message++);
+      const auto& bytes = script.messages[j];
+      const bool chunked = script.ids[j] != 0;
+      if (auth) auth->want = !chunked;
+      if (chunked) {
+        REQUIRE(sim->PublishHierarchy(bytes, script.ids[j], k));
+        ++chunked_sent;
+      } else {
+        sim->hierarchy.Publish(bytes.data(), bytes.size());
+      }
       if (auth) {
-        sim_bus->Handle(0);  // the genuine one seen, to be replayed next time
+        if (!chunked) sim_bus->Handle(0);  // the genuine one seen, to be replayed next time
         auth->Attack(sim_bus.get(), bytes);
       }
     }
@@ -366,6 +439,8 @@ void RunAllocationProof(bool authenticated) {
   const std::uint64_t repeated_before = node->repeated_frames();
   const std::int64_t rejected_before = sim->rejected;
   const std::array<std::uint64_t, kKinds> ran_before = sim->ran;
+  const std::uint64_t chunked_ran_before = sim->chunked_ran;
+  const int chunked_sent_before = chunked_sent;
 
   AllocationGuard guard;
   for (; k < kWarmupFrames + kCountedFrames && ok; ++k) ok = step(k);
@@ -395,6 +470,14 @@ void RunAllocationProof(bool authenticated) {
     INFO(kShipped[kind].plan << " " << kShipped[kind].op << (kShipped[kind].vfh ? " with VFH" : ""));
     CHECK(sim->ran[static_cast<std::size_t>(kind)] > ran_before[static_cast<std::size_t>(kind)]);
   }
+  // A fifth of the new planned hierarchies were enlarged beyond one fragment and went in chunks:
+  // reassembled without allocating, and run.
+  INFO("chunked hierarchies sent " << chunked_sent - chunked_sent_before);
+  CHECK(chunked_sent - chunked_sent_before >= 15);
+  CHECK(sim->chunked_ran - chunked_ran_before >= 15 * 40);
+  INFO("last enlarged hierarchy rejected: "
+       << reinterpret_cast<const char*>(sim->chunked_reject_detail.data()));
+  CHECK(sim->chunked_rejects == 0);
   CHECK(mallocs == 0);
   CHECK(news == 0);
   if (auth) {

@@ -740,7 +740,7 @@ int ChunkedDispatch(MemqRig* rig, const core::HierarchyDescription& d, double lo
       std::uint64_t send = sender.hierarchy_id() == d.id ? sender.Missing(ack) : 0;
       if (send == 0) {
         std::vector<std::uint8_t> bytes = Encoded(d, k);
-        REQUIRE(sender.Prepare(d.id, ++transfer, &bytes, nullptr) ==
+        REQUIRE(sender.Prepare(d.id, ++transfer, bytes.data(), bytes.size(), nullptr) ==
                 bus::ChunkSender::Route::kChunks);
         send = sender.all();
       }
@@ -812,7 +812,8 @@ TEST_CASE("node: the status names the chunks missing; bad chunks are dropped and
   auto big = BigDesc(43, core::kMaxNodes);
   std::vector<std::uint8_t> bytes = Encoded(*big, 0);
   bus::ChunkSender sender;
-  REQUIRE(sender.Prepare(43, 1, &bytes, nullptr) == bus::ChunkSender::Route::kChunks);
+  REQUIRE(sender.Prepare(43, 1, bytes.data(), bytes.size(), nullptr) ==
+          bus::ChunkSender::Route::kChunks);
   MemqRig rig(Mode::kLockstep);
   rig.Frame(0);
   for (int i = 0; i < sender.count(); ++i) {
@@ -876,7 +877,8 @@ TEST_CASE("node: with --key a chunked hierarchy is verified whole; an altered ch
   auto send = [&](std::int64_t id, std::int64_t frame, bool alter) {
     std::vector<std::uint8_t> bytes = Encoded(*BigDesc(id, 200), frame);
     bus::ChunkSender sender;
-    REQUIRE(sender.Prepare(id, frame, &bytes, signer) == bus::ChunkSender::Route::kChunks);
+    REQUIRE(sender.Prepare(id, frame, bytes.data(), bytes.size(), signer) ==
+            bus::ChunkSender::Route::kChunks);
     for (int i = 0; i < sender.count(); ++i) {
       const std::size_t n = sender.Encode(i, frame * 100'000, i, frame);
       std::vector<std::uint8_t> chunk(sender.chunk(), sender.chunk() + n);

@@ -221,8 +221,8 @@ TEST_CASE("chunks: duplicates change nothing; loss is acknowledged and the missi
     }
     CHECK(last == Outcome::kComplete);
     CHECK(Holds(a, datagram));
-    CHECK(rounds > 1);             // something was lost at this seed
-    CHECK(sent < 2 * count);       // and only the missing went again
+    CHECK(rounds > 1);        // something was lost at this seed
+    CHECK(sent < 2 * count);  // and only the missing went again
   }
   SECTION("the sender resends nothing of an acknowledgement of another transfer") {
     bus::ChunkSender sender;
@@ -347,14 +347,17 @@ TEST_CASE("chunks: the sender sends a small hierarchy whole, a large one signed 
 
   bus::ChunkSender sender;
   std::vector<std::uint8_t> small(bus::OneFragmentPayload("UBF_HIERARCHY") - auth::kTrailerBytes);
-  CHECK(sender.Prepare(1, 1, &small, &signer) == bus::ChunkSender::Route::kWhole);
+  CHECK(sender.Prepare(1, 1, small.data(), small.size(), &signer) ==
+        bus::ChunkSender::Route::kWhole);
   small.push_back(0);  // one byte more than fits with the trailer
-  CHECK(sender.Prepare(1, 1, &small, &signer) == bus::ChunkSender::Route::kChunks);
+  CHECK(sender.Prepare(1, 1, small.data(), small.size(), &signer) ==
+        bus::ChunkSender::Route::kChunks);
   CHECK(sender.count() == 2);
 
   auto full = dbhg::samples::HierarchyBytes();
   const auto plain = full;
-  REQUIRE(sender.Prepare(2, 4, &full, &signer) == bus::ChunkSender::Route::kChunks);
+  REQUIRE(sender.Prepare(2, 4, full.data(), full.size(), &signer) ==
+          bus::ChunkSender::Route::kChunks);
   CHECK(full == plain);  // the caller's bytes stay as they were
   REQUIRE(sender.count() == 46);
   bus::ChunkAssembler a;
@@ -374,5 +377,6 @@ TEST_CASE("chunks: the sender sends a small hierarchy whole, a large one signed 
   CHECK(std::equal(plain.begin(), plain.end(), a.data()));
 
   std::vector<std::uint8_t> huge(bus::kMaxChunkedBytes + 1);
-  CHECK(sender.Prepare(3, 5, &huge, nullptr) == bus::ChunkSender::Route::kTooLarge);
+  CHECK(sender.Prepare(3, 5, huge.data(), huge.size(), nullptr) ==
+        bus::ChunkSender::Route::kTooLarge);
 }

@@ -55,9 +55,9 @@ std::int64_t WallUs() {
 }
 
 // Predicates of behaviors/predicates.cc that take no parameters.
-constexpr const char* kConditions[] = {"carrying", "not-carrying", "gripper-open",
-                                       "gripper-closed", "lift-up", "lift-down", "moving",
-                                       "stalled", "not-stalled", "all-stop"};
+constexpr const char* kConditions[] = {
+    "carrying",  "not-carrying", "gripper-open", "gripper-closed", "lift-up",
+    "lift-down", "moving",       "stalled",      "not-stalled",    "all-stop"};
 constexpr int kMaxGatesEach = static_cast<int>(sizeof(kConditions) / sizeof(kConditions[0]));
 
 std::unique_ptr<core::HierarchyDescription> MakeHierarchy(int nodes, int gates) {
@@ -181,8 +181,8 @@ int main(int argc, char** argv) {
       std::string why;
       bytes = bus::EncodeHierarchy(e, *desc, &why);
       if (bytes.empty()) program.Fail("the probe's hierarchy does not encode: " + why);
-      if (!chunked ||
-          sender.Prepare(id, e.seq, &bytes, nullptr) == bus::ChunkSender::Route::kWhole) {
+      if (!chunked || sender.Prepare(id, e.seq, bytes.data(), bytes.size(), nullptr) ==
+                          bus::ChunkSender::Route::kWhole) {
         whole_pub.Publish(bytes.data(), bytes.size());
         ++datagrams;
         return;
@@ -213,8 +213,9 @@ int main(int argc, char** argv) {
     }
     std::cout << "dispatch " << d + 1 << " id " << id << ": " << (ok ? "" : "NOT ECHOED after ")
               << latency << " s, " << sends << " sends, " << datagrams << " datagrams\n";
-    if (out) out << id << "," << (ok ? std::to_string(latency) : "") << "," << sends << ","
-                 << datagrams << "\n";
+    if (out)
+      out << id << "," << (ok ? std::to_string(latency) : "") << "," << sends << "," << datagrams
+          << "\n";
     // The status of the next tick shows the new hierarchy running; then the next dispatch.
     const std::int64_t pause = NowUs();
     while (NowUs() - pause < 200'000) b->Handle(10);
