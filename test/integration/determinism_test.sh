@@ -55,4 +55,10 @@ check power_predictive --world "$src/sim_ode/worlds/power.yaml" --plan "$src/too
 check hallway_vfh --world "$src/sim_ode/worlds/hallway.yaml" --plan "$src/tools/plans/hallway.yaml" \
   --behaviors "$src/behaviors/lib.yaml" --behaviors "$src/behaviors/vfh.yaml" --strategy none \
   --seed 2 --until-sim-s 25
+# Every hierarchy in UBF_CHUNKs (dbhg_sequencer --chunk-above 200: 2 to 4 chunks each): the chunks
+# sent while acting on frame k are all there before k+1, and UBF_STATUS acknowledges as of them.
+check power_chunked --world "$src/sim_ode/worlds/power.yaml" --plan "$src/tools/plans/collect.yaml" \
+  --strategy predictive --seed 7 --until-sim-s 40 --sequencer-arg --chunk-above --sequencer-arg 200
+[[ $(grep -a -c UBF_CHUNK "$work/power_chunked/a/bus.lcmlog") -gt 0 ]] ||
+  { echo "determinism_test: power_chunked: no UBF_CHUNK on the bus"; exit 1; }
 ok=1

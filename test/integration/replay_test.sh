@@ -28,6 +28,26 @@ out=$("$controller" --replay "$log") || fail "controller replay: $out"
 echo "controller: $out"
 [[ "$out" =~ ^[1-9][0-9]*\ outputs\ reproduced ]] || fail "controller replay printed: $out"
 
+# Every hierarchy in UBF_CHUNKs: both replays reproduce the run, the chunks included.
+build_dir=$build bash "$src/tools/lib/run_trial.sh" --out "$work/chunked" --quiet \
+  --world "$src/sim_ode/worlds/power.yaml" --plan "$src/tools/plans/collect.yaml" \
+  --strategy predictive --seed 4 --until-sim-s 40 \
+  --sequencer-arg --chunk-above --sequencer-arg 200 >"$work/chunked.log" 2>&1 ||
+  { cat "$work/chunked.log"; fail "the chunked lockstep trial failed"; }
+clog="$work/chunked/bus.lcmlog"
+[[ $(grep -a -c UBF_CHUNK "$clog") -gt 0 ]] || fail "the chunked trial sent no UBF_CHUNK"
+out=$("$sequencer" --behaviors "$lib" --replay "$clog" --chunk-above 200) ||
+  fail "sequencer replay, chunked: $out"
+echo "sequencer, chunked: $out"
+[[ "$out" =~ ^[1-9][0-9]*\ outputs\ reproduced ]] || fail "sequencer replay printed: $out"
+out=$("$controller" --replay "$clog") || fail "controller replay, chunked: $out"
+echo "controller, chunked: $out"
+[[ "$out" =~ ^[1-9][0-9]*\ outputs\ reproduced ]] || fail "controller replay printed: $out"
+rc=0
+out=$("$sequencer" --behaviors "$lib" --replay "$clog") || rc=$?
+echo "sequencer, chunked log replayed without --chunk-above: $out"
+[[ $rc == 1 ]] || fail "a sequencer replay that sends the hierarchies whole should diverge"
+
 # Another configuration diverges, and the replay says where.
 rc=0
 out=$("$sequencer" --behaviors "$lib" --replay "$log" --resend-ms 100) || rc=$?
