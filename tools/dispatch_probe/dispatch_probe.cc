@@ -13,7 +13,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -42,17 +41,9 @@ constexpr char kAbout[] =
     "to echoed) and their p50/p99. chunked: in UBF_CHUNKs, resending the chunks the status names\n"
     "missing; whole: one UBF_HIERARCHY datagram, resent whole. Exit 1 when one timed out.";
 
-std::int64_t NowUs() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000 + t.tv_nsec / 1000;
-}
-
-std::int64_t WallUs() {
-  timespec t{};
-  clock_gettime(CLOCK_REALTIME, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000 + t.tv_nsec / 1000;
-}
+// The clocks every receiver's stamp rule reads (input_guard.h).
+std::int64_t NowUs() { return bus::SystemInputClocks().monotonic_us(); }
+std::int64_t WallUs() { return bus::SystemInputClocks().realtime_us(); }
 
 // Predicates of behaviors/predicates.cc that take no parameters.
 constexpr const char* kConditions[] = {
