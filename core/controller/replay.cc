@@ -15,8 +15,8 @@ std::int64_t g_replay_us = 0;  // the recorded time the replayed node reads
 std::int64_t ReplayClock() noexcept { return g_replay_us; }
 
 // What the live controller receives within a frame, in the order it arrives: the sequencer's
-// hierarchies and their chunks (sent while acting on the frame before), then the frame's sensor messages in the
-// simulator's publishing order (docs/CONTRACTS.md).
+// hierarchies and their chunks (sent while acting on the frame before), then the frame's sensor
+// messages in the simulator's publishing order (docs/CONTRACTS.md).
 const std::vector<std::string>& InputOrder() {
   static const std::vector<std::string> order{
       bus::kChannelHierarchy.name(), bus::kChannelHierarchyChunk.name(),

@@ -2,8 +2,9 @@
 //   dbhg_sequencer --behaviors LIB.yaml [--behaviors ADDON.yaml] [--lcm-url URL]
 //   dbhg_sequencer --behaviors LIB.yaml --script EVENTS.yaml
 // Live, it reads DBHG_OP, P2AT_POWER and UBF_STATUS, and sends UBF_HIERARCHY (UBF_CHUNK for one
-// larger than a fragment), P2AT_DEVICE_CMD and DBHG_STATUS (docs/CONTRACTS.md, docs/EXECUTIVE.md). With --script it runs the same executive
-// over a timeline with no bus and prints the dispatch log as JSON, one object per line.
+// larger than a fragment), P2AT_DEVICE_CMD and DBHG_STATUS (docs/CONTRACTS.md,
+// docs/EXECUTIVE.md). With --script it runs the same executive over a timeline with no bus and
+// prints the dispatch log as JSON, one object per line.
 
 #include <cerrno>
 #include <csignal>

@@ -2,8 +2,8 @@
 # Large hierarchies across the impaired link (docs/LINKS.md, "Large hierarchies"): run inside
 # tools/twohost-run, a real-time ubf_controller on host B and dbhg_dispatch_probe on host A, which
 # dispatches 256-node hierarchies (every leaf gated on 10 conditions) one after the other, each
-# resent every 250 ms until UBF_STATUS echoes it, once per MODE (chunked: UBF_CHUNK, the missing chunks resent; whole: one
-# UBF_HIERARCHY datagram resent whole). Fails when a dispatch is not echoed within 60 s.
+# resent every 250 ms until UBF_STATUS echoes it, once per MODE (chunked: UBF_CHUNK, the missing
+# chunks resent; whole: one UBF_HIERARCHY datagram resent whole). Fails when a dispatch is not echoed within 60 s.
 #   tools/twohost-run --loss 0.1 --delay-ms 20 --jitter-ms 5 -- \
 #     test/link/chunked_dispatch.sh BUILD_DIR DISPATCHES OUT_DIR MODE...
 set -euo pipefail

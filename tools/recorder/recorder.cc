@@ -20,6 +20,7 @@
 #include "common/cli.h"
 #include "common/json.h"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/chunks.h"
 #include "lcmtypes/bus/lcm_log.h"
 #include "lcmtypes/bus/lockstep.h"
 
@@ -101,6 +102,12 @@ class Recorder {
         },
         [this](const auto& m, const char*) { Seen(dbhg::frame_t::HAS_POWER, m.header); }),
         hierarchy_(bus, dbhg::bus::kChannelHierarchy, [this](const dbhg::ubf_hierarchy_t& m) { OnHierarchy(m); }),
+        // A hierarchy larger than one fragment arrives in UBF_CHUNKs: its node names all the same.
+        chunks_(bus, dbhg::bus::kChannelHierarchyChunk,
+                [this](const std::uint8_t* data, std::size_t size) {
+                  hierarchy_.Deliver(data, size);
+                  return true;
+                }),
         status_(bus, dbhg::bus::kChannelUbfStatus, [this](const dbhg::ubf_status_t& m) { OnStatus(m); }),
         dbhg_(bus, dbhg::bus::kChannelDbhgStatus, [this](const dbhg::dbhg_status_t& m) { OnDbhg(m); }) {
     // A republished frame repeats the simulator's messages: each is recorded once.
@@ -318,6 +325,7 @@ class Recorder {
   dbhg::bus::Subscriber<dbhg::odometry_t> odom_;
   dbhg::bus::Subscriber<dbhg::power_t> power_;
   dbhg::bus::Subscriber<dbhg::ubf_hierarchy_t> hierarchy_;
+  dbhg::bus::ChunkSubscriber chunks_;
   dbhg::bus::Subscriber<dbhg::ubf_status_t> status_;
   dbhg::bus::Subscriber<dbhg::dbhg_status_t> dbhg_;
   std::ofstream trajectory_, power_csv_, switches_, ops_csv_;
