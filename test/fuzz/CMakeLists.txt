@@ -4,8 +4,8 @@
 # target instead.
 set(DBHG_FUZZ_TARGETS
   lcm_odometry_t lcm_sonar_t lcm_laser_t lcm_blobs_t lcm_gripper_t lcm_bumpers_t lcm_frame_t
-  lcm_cmd_t lcm_device_cmd_t lcm_power_t lcm_truth_t lcm_ubf_hierarchy_t lcm_ubf_status_t
-  lcm_op_t lcm_dbhg_status_t
+  lcm_cmd_t lcm_device_cmd_t lcm_power_t lcm_truth_t lcm_ubf_hierarchy_t lcm_ubf_chunk_t
+  lcm_ubf_status_t lcm_op_t lcm_dbhg_status_t
   library op_plan world script)
 
 add_library(dbhg_fuzz_targets STATIC targets.cc targets_lcm.cc targets_files.cc)

@@ -11,10 +11,12 @@
 #include <map>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "lcmtypes/bus/channels.h"
+#include "lcmtypes/bus/chunks.h"
 #include "sequencer/hierarchy_msg.h"
 #include "sequencer/library_loader.h"
 #include "sequencer/planner.h"
@@ -41,6 +43,7 @@ const std::map<std::string, std::string> kTargetOfChannel = {
     {dbhg::bus::kChannelPower.name(), "lcm_power_t"},
     {dbhg::bus::kChannelTruth.name(), "lcm_truth_t"},
     {dbhg::bus::kChannelHierarchy.name(), "lcm_ubf_hierarchy_t"},
+    {dbhg::bus::kChannelHierarchyChunk.name(), "lcm_ubf_chunk_t"},
     {dbhg::bus::kChannelUbfStatus.name(), "lcm_ubf_status_t"},
     {dbhg::bus::kChannelOp.name(), "lcm_op_t"},
     {dbhg::bus::kChannelDbhgStatus.name(), "lcm_dbhg_status_t"},
@@ -104,6 +107,16 @@ void Samples() {
     Shrink(&msg);
     WriteMessage(target, msg);
   });
+  // Every chunk of the full-capacity hierarchy, last first: replayed in order they complete it.
+  const std::vector<std::uint8_t> full = dbhg::samples::HierarchyBytes();
+  dbhg::bus::ChunkSender sender;
+  if (!sender.Start(1'700'000'000'007LL, 7, full.data(), full.size())) {
+    throw std::runtime_error("the full hierarchy does not fit the chunks");
+  }
+  for (int i = sender.count() - 1; i >= 0; --i) {
+    const std::size_t n = sender.Encode(i, 1'000'000, i, 7);
+    Write("lcm_ubf_chunk_t", std::string(reinterpret_cast<const char*>(sender.chunk()), n));
+  }
 }
 
 void SimulatorFrames(const std::string& world_path) {

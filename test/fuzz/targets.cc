@@ -20,6 +20,7 @@ const Target* Targets() noexcept {
       {"lcm_power_t", &FuzzPower},
       {"lcm_truth_t", &FuzzTruth},
       {"lcm_ubf_hierarchy_t", &FuzzHierarchy},
+      {"lcm_ubf_chunk_t", &FuzzChunk},
       {"lcm_ubf_status_t", &FuzzUbfStatus},
       {"lcm_op_t", &FuzzOp},
       {"lcm_dbhg_status_t", &FuzzDbhgStatus},

@@ -36,6 +36,7 @@ int FuzzDeviceCmd(const std::uint8_t* d, std::size_t n);
 int FuzzPower(const std::uint8_t* d, std::size_t n);
 int FuzzTruth(const std::uint8_t* d, std::size_t n);
 int FuzzHierarchy(const std::uint8_t* d, std::size_t n);
+int FuzzChunk(const std::uint8_t* d, std::size_t n);
 int FuzzUbfStatus(const std::uint8_t* d, std::size_t n);
 int FuzzOp(const std::uint8_t* d, std::size_t n);
 int FuzzDbhgStatus(const std::uint8_t* d, std::size_t n);

@@ -14,6 +14,7 @@
 #include "behaviors/registry.h"
 #include "core/controller/controller.h"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/chunks.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
 #include "lcmtypes/bus/ubf_status.h"
 #include "sequencer/executive.h"
@@ -241,6 +242,28 @@ int FuzzHierarchy(const std::uint8_t* d, std::size_t n) {
       break;
     case bus::DecodeStatus::kUndecodable:
       break;
+  }
+  return 0;
+}
+int FuzzChunk(const std::uint8_t* d, std::size_t n) {
+  // The controller's UBF_CHUNK path: the hand-written decoder, the assembler, and a complete
+  // datagram into the UBF_HIERARCHY target (what HierarchySubscriber::Deliver does).
+  static bus::ChunkAssembler assembler;
+  bus::ChunkView c;
+  if (!bus::DecodeChunk(d, n, &c)) return 0;
+  const char* reason = nullptr;
+  const bus::ChunkAssembler::Outcome outcome = assembler.Offer(c, &reason);
+  if (outcome == bus::ChunkAssembler::Outcome::kRejected && reason == nullptr) {
+    Fail("a chunk rejected without a reason");
+  }
+  const bus::ChunkAck ack = assembler.Ack();
+  if (ack.hierarchy_id < 0 || (ack.hierarchy_id == 0 && ack.missing != 0)) {
+    Fail("the acknowledgement names chunks missing of no transfer");
+  }
+  if (outcome == bus::ChunkAssembler::Outcome::kComplete) {
+    if (assembler.size() != static_cast<std::size_t>(c.total_size)) Fail("a complete size");
+    assembler.MarkDelivered(c.hierarchy_id, c.transfer);
+    return FuzzHierarchy(assembler.data(), assembler.size());
   }
   return 0;
 }
