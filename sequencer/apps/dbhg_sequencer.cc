@@ -123,6 +123,10 @@ class GatedOutputs : public dbhg::sequencer::NodeOutputs {
   void Hierarchy(const std::vector<std::uint8_t>& bytes) override {
     if (open_) live_->Hierarchy(bytes);
   }
+  void HierarchyChunk(const std::uint8_t* data, std::size_t size) override {
+    if (open_) live_->HierarchyChunk(data, size);
+  }
+  dbhg::bus::auth::Signer* HierarchySigner() override { return live_->HierarchySigner(); }
   void Devices(const dbhg::device_cmd_t& msg) override {
     if (open_) live_->Devices(msg);
   }

@@ -38,6 +38,7 @@ std::vector<std::uint8_t> Encode(const T& msg) {
 class Recorded : public NodeOutputs {
  public:
   void Hierarchy(const std::vector<std::uint8_t>&) override {}
+  void HierarchyChunk(const std::uint8_t*, std::size_t) override {}
   void Devices(const dbhg::device_cmd_t&) override {}
   void Status(const dbhg::dbhg_status_t& msg) override {
     frames.push_back(msg.header.frame);
