@@ -62,6 +62,12 @@ if(DBHG_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
+# LCM 1.3.1's generated C++ decodes a double through an int64_t* and a float through an int32_t*
+# (lcm_coretypes.h, __double_decode_array): a strict-aliasing violation. At -O2, GCC may then keep
+# a value-initialized message's zeros across decode(): dbhg_localize read every SIM_TRUTH's x_m
+# as 0 after decoding into a `truth_t truth{}`. No target may rely on strict aliasing.
+add_compile_options(-fno-strict-aliasing)
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -220,6 +220,7 @@ void CoverageExplore::DoReset() noexcept {
   decided_us_ = 0;
   steer_sign_ = 0.0;
   turn_sign_ = 0.0;
+  turn_reversed_ = false;
   turn_until_us_ = -1;
   watch_us_ = -1;
   long_watch_us_ = -1;
@@ -596,9 +597,17 @@ double CoverageExplore::DoTick(const core::State& state, core::Action* action) n
     if (turn_sign_ == 0.0) {
       // A turn in place keeps its direction until it faces the heading (a full turn at most).
       turn_sign_ = steer >= 0.0 ? 1.0 : -1.0;
+      turn_reversed_ = false;
       turn_until_us_ = state.now_us + static_cast<std::int64_t>((2.0 * kPi / lim.max_rot_rad_s + 1.0) * 1e6);
     }
-    if (SwingBlocked(state, turn_sign_) && !SwingBlocked(state, -turn_sign_)) turn_sign_ = -turn_sign_;  // the long way round
+    // The long way round, once a turn: turning brings other returns into the swing's sectors,
+    // and a turn reversed each time its side closed would rock in place between two obstacles
+    // (the power world's doorway jamb and the wall beside it, 17 Dec: 60 s until the timeout).
+    // Reversed once and blocked again, it gets out of the spot below instead.
+    if (!turn_reversed_ && SwingBlocked(state, turn_sign_) && !SwingBlocked(state, -turn_sign_)) {
+      turn_sign_ = -turn_sign_;
+      turn_reversed_ = true;
+    }
     if (SwingBlocked(state, turn_sign_)) {
       // No room to swing either way (a flank against a wall): arc forward away from the nearer
       // side when there is room ahead, else reverse straight out, else wait for the progress

@@ -210,6 +210,23 @@ bool LaserOdometry::Match(const core::Pose2& guess, core::Pose2* result) noexcep
   return true;
 }
 
+bool LaserOdometry::LevelHeading(const core::LaserData& laser, const core::Pose2& relative,
+                                 double gain) noexcept {
+  if (!config_.walls.scan_heading || !walls_.config().enabled || !(gain > 0.0)) return false;
+  // The scan's walls against the directions the laser saw: the heading does not drift while
+  // scans match only each other or ground mapped from a pose already off.
+  const core::Pose2 e = Compose(correction_, odometry_);
+  double support = 0.0;
+  const double err = walls_.ScanHeadingError(laser, e, &support);
+  if (support < config_.walls.scan_min_support_m) return false;
+  core::Pose2 fixed = e;
+  fixed.theta_rad = Wrap(e.theta_rad - gain * err);
+  correction_ = Compose(fixed, Invert(odometry_));
+  keyframe_estimate_ = Compose(fixed, Invert(relative));
+  ++scan_heading_corrections_;
+  return true;
+}
+
 bool LaserOdometry::OnSonar(const core::SonarData& sonar, std::int64_t stamp_us) noexcept {
   if (!have_odometry_) return false;
   core::Pose2 e = estimate();
@@ -274,8 +291,12 @@ bool LaserOdometry::OnScan(const core::LaserData& laser, std::int64_t stamp_us) 
     } else {
       ++map_rejects_;
       // Ground the map has not seen yet (too few points on it): the scan extends the map from
-      // the keyframe match's pose. A scan that neither match accepted is not inserted.
-      if (ok && m.points < config_.map.min_points) map_.Insert(laser, estimate);
+      // the keyframe match's pose, its heading first levelled by the walls (what is mapped
+      // once stays as it was mapped). A scan that neither match accepted is not inserted.
+      if (ok && m.points < config_.map.min_points) {
+        LevelHeading(laser, relative, config_.walls.scan_gain);
+        map_.Insert(laser, Compose(correction_, odometry_));
+      }
     }
   }
   if (!ok || std::hypot(relative.x_m, relative.y_m) >= config_.keyframe_distance_m ||

@@ -90,6 +90,8 @@ class LaserOdometry {
   /// Scans the map matched (scan_to_map) and the ones it refused.
   std::int64_t map_matches() const noexcept { return map_matches_; }
   std::int64_t map_rejects() const noexcept { return map_rejects_; }
+  /// Scans whose walls corrected the heading (WallHeadingConfig::scan_heading).
+  std::int64_t scan_heading_corrections() const noexcept { return scan_heading_corrections_; }
   const ScanMap& map() const noexcept { return map_; }
   const WallHeading& walls() const noexcept { return walls_; }
   std::int64_t rejects() const noexcept { return rejects_; }
@@ -114,6 +116,11 @@ class LaserOdometry {
   /// ICP of the scan's points against the keyframe from `guess` (keyframe frame to scan frame);
   /// true with *result when accepted.
   bool Match(const core::Pose2& guess, core::Pose2* result) noexcept;
+  /// Turns the estimate by `gain` times the heading error the scan's walls show
+  /// (WallHeading::ScanHeadingError), keeping the keyframe consistent (`relative`: the scan's
+  /// pose in the keyframe's frame). True when it did.
+  bool LevelHeading(const core::LaserData& laser, const core::Pose2& relative,
+                    double gain) noexcept;
 
   LaserOdometryConfig config_;
   core::Pose2 correction_{};   // estimate = correction_ * odometry
@@ -149,8 +156,10 @@ class LaserOdometry {
   ScanMap map_;
   std::int64_t map_matches_ = 0;
   std::int64_t map_rejects_ = 0;
+  std::int64_t scan_heading_corrections_ = 0;
 
   WallHeading walls_;
+
 };
 
 // Rigid transforms written as poses (common/geometry.h).

@@ -77,19 +77,15 @@ void WallHeading::ClearSides() noexcept {
   }
 }
 
-void WallHeading::LearnFromScan(const core::LaserData& l, const core::Pose2& pose,
-                                std::int64_t stamp_us) noexcept {
-  if (!config_.enabled) return;
-  last_scan_us_ = stamp_us;
+int WallHeading::Stretches(const core::LaserData& l) noexcept {
   // Straight stretches: for each return i, the chord to the first return j at least kChordM
-  // away, when the return half-way lies within kStraightM of it. Each chord adds its length per
-  // beam to its direction's bin, so that a stretch adds about its own length.
+  // away, when the return half-way lies within kStraightM of it. Each chord weighs its length per
+  // beam, so that a stretch adds about its own length.
   constexpr double kChordM = 0.4;
   constexpr double kMaxChordM = 1.0;
   constexpr double kStraightM = 0.03;
   constexpr int kMaxBeams = 40;
   const int n = std::clamp(l.count, 0, core::LaserData::kCapacity);
-  scan_m_.fill(0.0F);
   auto point = [&l](int i, double* x, double* y) {
     const double r = static_cast<double>(l.range_m[static_cast<std::size_t>(i)]);
     double c = 0.0;
@@ -98,6 +94,7 @@ void WallHeading::LearnFromScan(const core::LaserData& l, const core::Pose2& pos
     *x = static_cast<double>(l.mount_x_m) + r * c;
     *y = static_cast<double>(l.mount_y_m) + r * s;
   };
+  int count = 0;
   for (int i = 0; i < n; ++i) {
     if (!ValidRange(l, i)) continue;
     double xi = 0.0;
@@ -126,9 +123,23 @@ void WallHeading::LearnFromScan(const core::LaserData& l, const core::Pose2& pos
     double ym = 0.0;
     point(m, &xm, &ym);
     if (std::abs(dx * (ym - yi) - dy * (xm - xi)) / len > kStraightM) continue;
-    const double dir = Fold(std::atan2(dy, dx) + pose.theta_rad);
+    stretch_rad_[static_cast<std::size_t>(count)] = std::atan2(dy, dx);
+    stretch_w_[static_cast<std::size_t>(count)] = len / static_cast<double>(j - i);
+    ++count;
+  }
+  return count;
+}
+
+void WallHeading::LearnFromScan(const core::LaserData& l, const core::Pose2& pose,
+                                std::int64_t stamp_us) noexcept {
+  if (!config_.enabled) return;
+  last_scan_us_ = stamp_us;
+  scan_m_.fill(0.0F);
+  const int count = Stretches(l);
+  for (int k = 0; k < count; ++k) {
+    const double dir = Fold(stretch_rad_[static_cast<std::size_t>(k)] + pose.theta_rad);
     const int b = BinOf(dir);
-    const double w = len / static_cast<double>(j - i);
+    const double w = stretch_w_[static_cast<std::size_t>(k)];
     scan_m_[static_cast<std::size_t>(b)] += static_cast<float>(w);
     weight_[static_cast<std::size_t>(b)] += w;
     weighted_rad_[static_cast<std::size_t>(b)] += w * (dir - (b + 0.5) * kBinRad);
@@ -140,12 +151,65 @@ void WallHeading::LearnFromScan(const core::LaserData& l, const core::Pose2& pos
   }
 }
 
-int WallHeading::LaserKnown(double direction_rad, double max_rad, double* nearest_rad,
-                            double* nearest_diff) const noexcept {
-  const double d = Fold(direction_rad);
-  *nearest_diff = kPi;
-  *nearest_rad = 0.0;
-  int within = 0;
+double WallHeading::ScanHeadingError(const core::LaserData& l, const core::Pose2& pose,
+                                     double* support_m) noexcept {
+  *support_m = 0.0;
+  if (!config_.enabled) return 0.0;
+  const int count = Stretches(l);
+  // Each stretch near one known direction (and no second within twice the bound) says the
+  // heading is off by its difference from it. Chords that cut a corner or run along a box's
+  // short face say something else a few degrees away, so the error is the weighted median of
+  // the differences, refined as the weighted mean of those within scan_inlier_rad of it; the
+  // support is the length of those inliers.
+  // A chord 0.4 m long is good to a degree or two (the ranges' noise): chords are taken up to
+  // the inlier window beyond the bound, so that those of an error near the bound are not cut
+  // off on one side only.
+  const double bound = config_.scan_max_error_rad + config_.scan_inlier_rad;
+  const int peaks = KnownPeaks(&peaks_);
+  int m = 0;
+  double total = 0.0;
+  for (int k = 0; k < count; ++k) {
+    const double dir = Fold(stretch_rad_[static_cast<std::size_t>(k)] + pose.theta_rad);
+    double known = 0.0;
+    double diff = 0.0;
+    if (NearestPeak(peaks_, peaks, dir, 2.0 * bound, &known, &diff) != 1 || diff > bound) continue;
+    const auto j = static_cast<std::size_t>(m++);
+    error_rad_[j] = LineDifference(dir, known);
+    error_w_[j] = stretch_w_[static_cast<std::size_t>(k)];
+    total += error_w_[j];
+  }
+  if (m == 0 || !(total > 0.0)) return 0.0;
+  // Weighted median: sort the pairs by error (insertion into index order, at most a few
+  // hundred stretches).
+  for (int i = 0; i < m; ++i) order_[static_cast<std::size_t>(i)] = i;
+  std::sort(order_.begin(), order_.begin() + m, [this](int x, int y) {
+    return error_rad_[static_cast<std::size_t>(x)] < error_rad_[static_cast<std::size_t>(y)];
+  });
+  double acc = 0.0;
+  double median = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const auto j = static_cast<std::size_t>(order_[static_cast<std::size_t>(i)]);
+    acc += error_w_[j];
+    if (acc >= 0.5 * total) {
+      median = error_rad_[j];
+      break;
+    }
+  }
+  double sw = 0.0;
+  double swe = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const auto j = static_cast<std::size_t>(i);
+    if (std::abs(error_rad_[j] - median) > config_.scan_inlier_rad) continue;
+    sw += error_w_[j];
+    swe += error_w_[j] * error_rad_[j];
+  }
+  if (!(sw > 0.0) || std::abs(median) > config_.scan_max_error_rad) return 0.0;
+  *support_m = sw;
+  return swe / sw;
+}
+
+int WallHeading::KnownPeaks(std::array<double, kBins>* out) const noexcept {
+  int count = 0;
   for (int b = 0; b < kBins; ++b) {
     const float s = support_m_[static_cast<std::size_t>(b)];
     if (static_cast<double>(s) < config_.min_support_m) continue;
@@ -166,15 +230,35 @@ int WallHeading::LaserKnown(double direction_rad, double max_rad, double* neares
       swa += weighted_rad_[r] + weight_[r] * (centre + k * kBinRad);
     }
     if (!(sw > 0.0)) continue;
-    const double dir = swa / sw;
+    (*out)[static_cast<std::size_t>(count++)] = Fold(swa / sw);
+  }
+  return count;
+}
+
+int WallHeading::NearestPeak(const std::array<double, kBins>& peaks, int count,
+                             double direction_rad, double max_rad, double* nearest_rad,
+                             double* nearest_diff) noexcept {
+  const double d = Fold(direction_rad);
+  *nearest_diff = kPi;
+  *nearest_rad = 0.0;
+  int within = 0;
+  for (int i = 0; i < count; ++i) {
+    const double dir = peaks[static_cast<std::size_t>(i)];
     const double diff = std::abs(LineDifference(d, dir));
     if (diff < max_rad) ++within;
     if (diff < *nearest_diff) {
       *nearest_diff = diff;
-      *nearest_rad = Fold(dir);
+      *nearest_rad = dir;
     }
   }
   return within;
+}
+
+int WallHeading::LaserKnown(double direction_rad, double max_rad, double* nearest_rad,
+                            double* nearest_diff) const noexcept {
+  std::array<double, kBins> peaks{};
+  const int count = KnownPeaks(&peaks);
+  return NearestPeak(peaks, count, direction_rad, max_rad, nearest_rad, nearest_diff);
 }
 
 bool WallHeading::NearestKnown(double direction_rad, double max_rad, double* known_rad,

@@ -91,6 +91,15 @@ struct WallHeadingConfig {
   double learn_rad_rad = 0.005;
   double learn_gain_rad = 0.015;  ///< a learnt direction corrects when this much better
   std::int64_t max_gap_us = 500'000;  ///< a transducer silent this long starts a new wall
+  /// Scans keep the heading of what they map (ScanHeadingError): before a scan extends the map
+  /// onto ground it has not seen, the scan's straight stretches within scan_max_error_rad of a
+  /// known direction measure the estimate's heading error, and scan_gain of it is taken out when
+  /// the stretches within scan_inlier_rad of their weighted median add up to scan_min_support_m.
+  bool scan_heading = true;
+  double scan_max_error_rad = 0.06;
+  double scan_inlier_rad = 0.03;
+  double scan_min_support_m = 2.0;
+  double scan_gain = 1.0;
 };
 
 class WallHeading {
@@ -106,6 +115,12 @@ class WallHeading {
   /// the direction histogram.
   void LearnFromScan(const core::LaserData& laser, const core::Pose2& pose,
                      std::int64_t stamp_us) noexcept;
+
+  /// The heading error of `pose` that the scan's straight stretches show against the known
+  /// directions of the laser (length-weighted mean, rad; subtract it from the heading), with the
+  /// stretches' length behind it in *support_m (0 when none, or when they disagree).
+  double ScanHeadingError(const core::LaserData& laser, const core::Pose2& pose,
+                          double* support_m) noexcept;
 
   /// The odometry moved `forward_m` (signed, along its heading) and turned `turn_rad`. Returns
   /// the heading change to
@@ -149,6 +164,9 @@ class WallHeading {
     std::array<double, kMaxPoints> heading{};
   };
   void ClearSides() noexcept;
+  /// The scan's straight stretches into stretch_rad_ (robot frame) and stretch_w_ (length per
+  /// beam); returns how many.
+  int Stretches(const core::LaserData& laser) noexcept;
   /// Fits a line to the side's echoes: true with its direction when they span min_span_m and
   /// lie on it.
   bool FitWall(const Side& s, double* direction_rad, bool* too_rough) const noexcept;
@@ -157,6 +175,11 @@ class WallHeading {
   /// many, and the nearest one's direction and distance.
   int LaserKnown(double direction_rad, double max_rad, double* nearest_rad,
                  double* nearest_diff) const noexcept;
+  /// The laser's known directions (histogram peaks, folded to [0, pi)) into *out; how many.
+  int KnownPeaks(std::array<double, kBins>* out) const noexcept;
+  /// Among `count` peaks, those within `max_rad` of `direction_rad`: how many, and the nearest.
+  static int NearestPeak(const std::array<double, kBins>& peaks, int count, double direction_rad,
+                         double max_rad, double* nearest_rad, double* nearest_diff) noexcept;
   /// One observation of the odometry's heading error against the signed distance driven.
   void AddToKappa(double distance_m, double error_rad) noexcept;
   /// A wall of no known direction, found while the heading was trustworthy: learnt.
@@ -167,6 +190,12 @@ class WallHeading {
   std::array<double, kBins> weight_{};        ///< sums over every scan, for the mean direction
   std::array<double, kBins> weighted_rad_{};  ///< sum of weight x (direction - bin centre)
   std::array<float, kBins> scan_m_{};         ///< one scan's lengths (scratch)
+  std::array<double, core::LaserData::kCapacity> stretch_rad_{};  ///< Stretches() (scratch)
+  std::array<double, core::LaserData::kCapacity> stretch_w_{};
+  std::array<double, core::LaserData::kCapacity> error_rad_{};  ///< ScanHeadingError (scratch)
+  std::array<double, core::LaserData::kCapacity> error_w_{};
+  std::array<int, core::LaserData::kCapacity> order_{};
+  std::array<double, kBins> peaks_{};
   std::int64_t last_scan_us_ = -1;
   std::array<Side, kMaxSides> sides_{};
   struct Learnt {

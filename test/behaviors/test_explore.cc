@@ -205,6 +205,52 @@ TEST_CASE("CoverageExplore takes a doorway the laser sees into unvisited space",
   CHECK(r.action.rotation_velocity_rad_s() > 0.3);
 }
 
+// Beside a doorway's jamb, with the open ground behind it visited: the explorer wants the
+// doorway, almost behind it, and turns in place towards it. The power world's geometry there
+// (none's seed 13 at real capacity, 17 Dec): the jamb and the room's wall 0.5 m to the north,
+// the baffle to the south-east. Turning one way brought the jamb into the swing, the other way
+// the wall, and the explorer reversed its turn each time: 60 s rocking in place until Find/Get's
+// timeout. A kinematic loop: the pose integrates each tick's command.
+TEST_CASE("CoverageExplore does not rock in place when both swings close in turn", "[explore]") {
+  Scene t;
+  t.Wall(-7.0, 1.0, -3.285, 1.0).Wall(-1.115, 1.0, -1.0, 1.0).Wall(-1.0, 1.0, -1.0, 7.0);
+  t.Wall(-0.091, 0.398, -1.252, -0.978);  // the baffle
+  t.Wall(-1.27, 1.08, -1.07, 1.80);       // the first board of the passage's louvre (80 deg)
+  // The open part, south and east of the baffle, visited.
+  std::int64_t now = 1000000;
+  for (double x = -6.0; x <= 6.0; x += 0.25) {
+    for (double y = -6.5; y <= -1.0; y += 0.25) t.Render({x, y, 0.0}, now);
+  }
+  for (double x = 0.5; x <= 6.0; x += 0.25) {
+    for (double y = -1.0; y <= 6.0; y += 0.25) t.Render({x, y, 0.0}, now);
+  }
+  CoverageExplore b;
+  REQUIRE(b.Configure(ExploreParams("laser")).ok());
+  b.Reset();
+  core::Pose2 pose{-1.15, 0.51, -0.25};
+  int reversals = 0;
+  double last_turn = 0.0;
+  double path_m = 0.0;
+  for (int i = 0; i < 300; ++i, now += 100000) {
+    const TickResult r = TickOnce(&b, t.Render(pose, now));
+    const double v = r.action.velocity_m_s();
+    const double w = r.action.rotation_velocity_rad_s();
+    if (std::abs(v) < 0.02 && std::abs(w) > 0.1) {
+      const double sign = w > 0.0 ? 1.0 : -1.0;
+      if (last_turn != 0.0 && sign != last_turn) ++reversals;
+      last_turn = sign;
+    }
+    pose.theta_rad += 0.1 * w;
+    pose.x_m += 0.1 * v * std::cos(pose.theta_rad);
+    pose.y_m += 0.1 * v * std::sin(pose.theta_rad);
+    path_m += 0.1 * std::abs(v);
+  }
+  INFO("30 s: " << reversals << " reversed turns in place, " << path_m << " m driven, at ("
+                << pose.x_m << ", " << pose.y_m << ")");
+  CHECK(reversals <= 4);
+  CHECK(path_m > 1.0);
+}
+
 TEST_CASE("CoverageExplore backs off when it makes no progress", "[explore]") {
   // Stalled: the odometry never moves although it keeps commanding forward motion.
   Scene open;

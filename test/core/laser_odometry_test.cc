@@ -131,6 +131,56 @@ TEST_CASE("LaserOdometry rejects a scan that does not fit and carries on with th
   CHECK(lo.correction().theta_rad == before.theta_rad);
 }
 
+// Two rooms 9 m apart, their walls along the same two directions. The laser sees room A, goes
+// quiet while the robot drives east on a biased odometry (its heading drifts 3 mrad per metre),
+// and comes back in room B, which no scan has seen: ground the map takes from the pose the
+// estimate then has.
+double HeadingAfterNewGround(bool scan_heading) {
+  const std::vector<Segment> world = {
+      {-3, -2, 3, -2}, {3, -2, 3, 2}, {3, 2, -3, 2}, {-3, 2, -3, -2},          // room A
+      {12, -2, 18, -2}, {18, -2, 18, 2}, {18, 2, 12, 2}, {12, 2, 12, -2}};  // room B
+  perception::LaserOdometryConfig config;
+  config.walls.scan_heading = scan_heading;
+  LaserOdometry lo(config);
+  core::Pose2 truth{0.0, 0.0, 0.0};
+  core::Pose2 odometry = truth;
+  std::int64_t now = 0;
+  lo.Correct(odometry);
+  auto drive = [&](const core::Pose2& step, bool scan) {
+    truth = Compose(truth, step);
+    core::Pose2 o = step;
+    o.theta_rad += 0.003 * std::hypot(step.x_m, step.y_m);
+    odometry = Compose(odometry, o);
+    lo.Correct(odometry);
+    if (scan) lo.OnScan(Scan(world, truth), now);
+    now += 100000;
+  };
+  for (int k = 0; k < 5; ++k) drive(core::Pose2{}, true);            // room A, standing
+  for (int k = 0; k < 350; ++k) drive(core::Pose2{0.04, 0.0, 0.0}, false);  // 14 m, laser off
+  // Room B: on east, then a turn to the north and across.
+  for (int k = 0; k < 25; ++k) drive(core::Pose2{0.04, 0.0, 0.0}, true);
+  for (int k = 0; k < 16; ++k) drive(core::Pose2{0.0, 0.0, 0.1}, true);
+  for (int k = 0; k < 25; ++k) drive(core::Pose2{0.04, 0.0, 0.0}, true);
+  CHECK(lo.map_matches() > 20);  // room B, once mapped, is matched
+  const core::Pose2 e = lo.estimate();
+  return std::abs(std::remainder(e.theta_rad - truth.theta_rad, 2 * kPi));
+}
+
+TEST_CASE("LaserOdometry maps new ground at the heading the walls give, not the drifted one",
+          "[laser_odometry][wall_heading]") {
+  const double levelled = HeadingAfterNewGround(true);
+  const double drifted = HeadingAfterNewGround(false);
+  INFO("heading error in room B: " << levelled << " rad levelled by the walls, " << drifted
+                                   << " rad without");
+  // 14 m at 3 mrad/m: 0.042 rad when the laser comes back, more by the end. Room B mapped at that
+  // heading keeps it (scan to map matches the map, which is off); levelled first, the map and the
+  // estimate agree with the walls the laser saw in room A.
+  // (Measured: 0.014 rad levelled, 0.098 without; the levelling leaves what one scan's chords
+  // can tell, and room B keeps the heading it was mapped at.)
+  CHECK(drifted > 0.06);
+  CHECK(levelled < 0.02);
+}
+
 TEST_CASE("VisitGrid counts entries and dwell, marks the cells around, and knows its bounds", "[visit_grid]") {
   core::VisitGrid g;
   CHECK(g.Visits(0.0, 0.0) == core::VisitGrid::kOutside);  // not anchored yet

@@ -84,6 +84,34 @@ TEST_CASE("WallHeading learns the directions the laser saw, and only those", "[w
   CHECK_FALSE(WallHeading{}.NearestKnown(0.0, 5.0 * kDeg, &known));  // before any scan
 }
 
+TEST_CASE("WallHeading measures a scan's heading error against the directions it knows",
+          "[wall_heading]") {
+  WallHeading w;
+  const core::Pose2 start{0.0, -2.0, 90.0 * kDeg};
+  w.LearnFromScan(laser_scene::Scan(World(), start), start, 0);
+  // Elsewhere in the room, facing north-east: the scan is the truth's, the pose it is read at
+  // carries the error.
+  const core::Pose2 truth{3.0, 1.0, 40.0 * kDeg};
+  const core::LaserData scan = laser_scene::Scan(World(), truth);
+  for (const double error_deg : {-3.0, -1.0, 0.0, 2.0, 3.0}) {
+    core::Pose2 pose = truth;
+    pose.theta_rad += error_deg * kDeg;
+    double support = 0.0;
+    const double e = w.ScanHeadingError(scan, pose, &support);
+    INFO("error " << error_deg << " deg: measured " << e / kDeg << " deg over " << support << " m");
+    CHECK(support > 2.0);
+    CHECK(std::abs(e - error_deg * kDeg) < 0.2 * kDeg);
+  }
+  // Beyond the bound (scan_max_error_rad, 3.4 deg) nothing is claimed.
+  core::Pose2 far = truth;
+  far.theta_rad += 8.0 * kDeg;
+  double support = 0.0;
+  CHECK(w.ScanHeadingError(scan, far, &support) == 0.0);
+  CHECK(support == 0.0);
+  // Before any scan was learnt there is nothing to measure against.
+  CHECK(WallHeading{}.ScanHeadingError(scan, truth, &support) == 0.0);
+}
+
 TEST_CASE("WallHeading takes a heading error out along a wall once the laser is quiet", "[wall_heading]") {
   WallHeading w;
   const core::Pose2 start{0.0, -2.0, 90.0 * kDeg};
