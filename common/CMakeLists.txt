@@ -27,3 +27,10 @@ add_library(dbhg::yaml ALIAS dbhg_yaml)
 target_include_directories(dbhg_yaml PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dbhg_yaml PUBLIC yaml-cpp)
 dbhg_target_warnings(dbhg_yaml)
+
+#   dbhg::process  a child process of a multi-process run (spawn, log file, stop and reap;
+#                  docs/ARCHITECTURE.md, "Starting a multi-process run"); std and POSIX only
+add_library(dbhg_process STATIC process.cc)
+add_library(dbhg::process ALIAS dbhg_process)
+target_include_directories(dbhg_process PUBLIC ${PROJECT_SOURCE_DIR})
+dbhg_target_warnings(dbhg_process)

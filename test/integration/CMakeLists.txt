@@ -1,19 +1,12 @@
 # Integration: the whole stack over the real bus, as separate processes in lockstep, each case
-# inside tools/netns-run (labels integration;netns). stack.{h,cc} starts the processes (as
-# tools/lib/run_trial.sh does) and records the bus; bench_stack uses it for tools/bench.
-set(integration_exes p2at_sim ubf_controller dbhg_sequencer dbhg_deliberator dbhg_recorder
+# inside tools/netns-run (labels integration;netns). stack.{h,cc} starts the processes through
+# tools/launch (the start order dbhg_launch runs) and records the bus; bench_stack uses it too.
+set(integration_exes p2at_sim ubf_controller dbhg_sequencer dbhg_deliberator dbhg_recorder dbhg_launch
   p2at_bridge)
 
 add_library(dbhg_integration_stack STATIC stack.cc)
-target_link_libraries(dbhg_integration_stack PUBLIC dbhg::bus)
+target_link_libraries(dbhg_integration_stack PUBLIC dbhg_launch_lib dbhg::bus)
 target_include_directories(dbhg_integration_stack PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(dbhg_integration_stack PRIVATE
-  DBHG_EXE_SIM="$<TARGET_FILE:p2at_sim>"
-  DBHG_EXE_CONTROLLER="$<TARGET_FILE:ubf_controller>"
-  DBHG_EXE_SEQUENCER="$<TARGET_FILE:dbhg_sequencer>"
-  DBHG_EXE_DELIBERATOR="$<TARGET_FILE:dbhg_deliberator>"
-  DBHG_EXE_RECORDER="$<TARGET_FILE:dbhg_recorder>"
-  DBHG_CONFIGURED_BUILD_DIR="${PROJECT_BINARY_DIR}")
 dbhg_target_warnings(dbhg_integration_stack)
 
 add_executable(integration_tests test_integration.cc)

@@ -1,13 +1,14 @@
 #pragma once
 
 // The whole stack as child processes over the real bus, for the integration tests and
-// bench_stack: p2at_sim, ubf_controller, dbhg_sequencer, dbhg_deliberator and, optionally,
-// dbhg_recorder, started in lockstep as tools/lib/run_trial.sh starts them, and a listener
-// (BusLog) that records what crosses the bus (DBHG_STATUS items, hierarchies, controller status,
-// power, ground truth). Run inside tools/netns-run: everything uses the default loopback URL.
+// bench_stack: started by tools/launch/stack.h (the one start order, the one readiness
+// handshake, what dbhg_launch runs for the experiments), with a listener (BusLog) that records
+// what crosses the bus (DBHG_STATUS items, hierarchies, controller status, power, ground truth).
+// Run inside tools/netns-run: everything uses the default loopback URL.
 //
-// Children die with the process that started them (PR_SET_PDEATHSIG), so a test killed by
-// ctest's TIMEOUT leaves nothing behind; Stack's destructor ends them all (SIGTERM, then SIGKILL).
+// Children die with the process that started them (PR_SET_PDEATHSIG, common/process.h), so a
+// test killed by ctest's TIMEOUT leaves nothing behind; Stack's destructor ends them all
+// (SIGTERM, then SIGKILL).
 
 #include <sys/types.h>
 
@@ -19,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/process.h"
 #include "dbhg/dbhg_status_t.hpp"
 #include "dbhg/op_t.hpp"
 #include "dbhg/power_t.hpp"
@@ -27,57 +29,17 @@
 #include "dbhg/ubf_status_t.hpp"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/lockstep.h"
+#include "tools/launch/stack.h"
 
 namespace dbhg::integration {
 
 /// Seconds on the monotonic clock.
-double WallNowS();
-/// Time [us] the process `pid` (every thread) has spent on a CPU (/proc/PID/task/*/schedstat),
-/// -1 when it cannot be read.
-std::int64_t ProcCpuUs(pid_t pid);
+inline double WallNowS() { return process::MonotonicS(); }
 
 /// A child process with stdout and stderr in a log file; killed and reaped on destruction.
-class Process {
- public:
-  /// Starts `args[0]` (an absolute path) with `args`, on the CPUs `cpus` (empty: wherever the
-  /// parent may run); throws std::runtime_error when fork fails.
-  Process(const std::vector<std::string>& args, const std::string& log_path,
-          const std::vector<int>& cpus = {});
-  ~Process();
-  Process(const Process&) = delete;
-  Process& operator=(const Process&) = delete;
-
-  /// @return true while the child has not exited (reaps it when it has).
-  bool Running();
-  /// Waits up to `timeout_s` of wall time. @return exit status (128 + signal when killed by
-  /// one), or -1 on timeout (the child keeps running).
-  int Wait(double timeout_s);
-  /// SIGTERM, then SIGKILL after `grace_s`. @return the exit status as Wait().
-  int Stop(double grace_s = 1.0);
-  /// Exit status once it has exited, -1 before.
-  int exit_status() const { return exit_status_; }
-  /// The child's pid (-1 before it started).
-  pid_t pid() const { return pid_; }
-  /// Time [us] the child (every thread) has spent on a CPU so far, -1 once it has gone.
-  std::int64_t CpuUs() const;
-  const std::string& name() const { return name_; }
-  const std::string& log_path() const { return log_path_; }
-
- private:
-  bool Reap(int options);
-  std::string name_;
-  std::string log_path_;
-  pid_t pid_ = -1;
-  int exit_status_ = -1;
-};
-
-/// Paths of the stack's executables.
-struct Executables {
-  std::string sim, controller, sequencer, deliberator, recorder;
-  /// The paths this build was configured with; when the environment names another build
-  /// directory (DBHG_BUILD_DIR, as tools/bench sets it), the same executables under that one.
-  static Executables FromBuild();
-};
+using Process = process::Child;
+/// Paths of the stack's executables (FromBuild(): this build's, or DBHG_BUILD_DIR's).
+using Executables = launch::Executables;
 
 /// One run of the stack.
 struct StackOptions {
@@ -90,7 +52,7 @@ struct StackOptions {
   std::vector<std::string> sim_args;   ///< extra p2at_sim arguments (--fail laser@20, ...)
   bool with_recorder = false;
   std::vector<std::string> recorder_args;  ///< --until-sim-s 150, ...
-  double start_timeout_s = 15.0;       ///< wall time for every process to show itself on the bus
+  double start_timeout_s = 15.0;       ///< wall time for the stack's bus handshake
   /// The test's BusLog takes part in the lockstep as `listener`: the simulator waits for it at
   /// every frame, so it hears every message (a benchmark turns it off to weigh nothing).
   bool listener_participates = true;
@@ -138,6 +100,8 @@ class BusLog {
   void Narrow();
   /// Takes part in the lockstep as `listener` (acknowledges every frame; see StackOptions).
   void JoinLockstep();
+  /// The bus it listens on.
+  bus::Bus* bus() const { return bus_; }
   /// Handles messages for up to `timeout_ms`.
   void Handle(int timeout_ms);
   /// Handles messages until `done()` holds or `timeout_s` of wall time passed.
@@ -201,32 +165,32 @@ class BusLog {
   std::unique_ptr<bus::LockstepParticipant> lockstep_;
 };
 
-/// The stack in lockstep, every process that decides a participant (as tools/lib/run_trial.sh
-/// starts it): all start at once, the simulator's roll call (frame 0) waits for each, and the
-/// stack is up when `log` sees the first DBHG_STATUS (frame 1: everyone has joined).
+/// The stack in lockstep, every process that decides a participant (launch::StartOrder): all
+/// start at once, the simulator's roll call (frame 0) waits for each, and the stack is up when
+/// `log` has heard frame 1 and its first DBHG_STATUS (everyone has joined).
 class Stack {
  public:
-  /// Throws std::runtime_error when a process does not come up within start_timeout_s.
+  /// Throws std::runtime_error naming who is not up within start_timeout_s (or who exited).
   Stack(const StackOptions& options, const Executables& exe, BusLog* log);
   ~Stack();
   Stack(const Stack&) = delete;
   Stack& operator=(const Stack&) = delete;
 
-  Process& deliberator() { return *deliberator_; }
-  Process* recorder() { return recorder_.get(); }
-  /// Every process of the stack (the recorder when there is one), simulator first.
-  std::vector<Process*> Processes();
+  Process& deliberator() { return *stack_.Get("deliberator"); }
+  Process* recorder() { return stack_.Get("recorder"); }
+  /// Every process of the stack (the recorder when there is one), in start order.
+  std::vector<Process*> Processes() { return stack_.Processes(); }
   /// Stops every process (deliberator first, simulator last).
-  void StopAll();
+  void StopAll() { stack_.StopAll(1.0); }
   /// After StopAll(): each process's name and exit status (0: a clean stop on SIGTERM).
-  std::vector<std::pair<std::string, int>> ExitStatuses() const;
+  std::vector<std::pair<std::string, int>> ExitStatuses() const { return stack_.ExitStatuses(); }
   /// The last `lines` lines of every process's log, for a failure message.
-  std::string LogTails(int lines = 15) const;
+  std::string LogTails(int lines = 15) const { return stack_.LogTails(lines); }
   const StackOptions& options() const { return options_; }
 
  private:
   StackOptions options_;
-  std::unique_ptr<Process> recorder_, controller_, sequencer_, sim_, deliberator_;
+  launch::Stack stack_;
 };
 
 /// `status` of dbhg_item_t as a word ("running", "complete", ...).
