@@ -19,12 +19,18 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dbhg::process {
 
 /// What to start.
 struct Spec {
+  Spec() = default;
+  // NOLINTNEXTLINE(google-explicit-constructor): Child({{"prog", "arg"}, "log"}) reads well
+  Spec(std::vector<std::string> argv_, std::string log_path_ = "", std::string stdout_path_ = "")
+      : argv(std::move(argv_)), log_path(std::move(log_path_)), stdout_path(std::move(stdout_path_)) {}
+
   std::vector<std::string> argv;  ///< argv[0]: a path, or a name looked up on PATH
   std::string log_path;           ///< stdout and stderr (empty: inherited from the parent)
   bool append_log = false;        ///< append to log_path instead of truncating it

@@ -38,7 +38,7 @@
 #include "core/phase_profile.h"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
-#include "test/core/child_process.h"
+#include "common/process.h"
 #include "test/core/find_get.h"
 #include "test/core/laser_scene.h"
 #include "test/core/sensor_script.h"
@@ -254,8 +254,7 @@ int main(int argc, char** argv) {
   for (int b = 0; b < blocks; ++b) {
     for (Side& side : sides) {
       {
-        dbhg::test::ChildProcess child(side.args, "", side.controller ? err_path : "");
-        if (child.pid() <= 0) Bad("cannot start a child");
+        dbhg::process::Child child({side.args, side.controller ? err_path : ""});
         // Until it answers (it may still be starting), then a warm-up.
         if (!step(false, nullptr, nullptr)) {
           std::fprintf(stderr, "bench_lcm: %s never answered\n", side.name);
@@ -272,7 +271,7 @@ int main(int argc, char** argv) {
             return 1;
           }
         }
-        side.exit_status = child.Stop(std::chrono::milliseconds(2000));
+        side.exit_status = child.Stop(2.0);
       }
       if (!side.controller) continue;
       // What the controller printed when it stopped: its phases, the scans it matched.

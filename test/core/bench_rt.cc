@@ -32,6 +32,7 @@
 
 #include "behaviors/registry.h"
 #include "common/cli.h"
+#include "common/process.h"
 #include "core/controller/controller_node.h"
 #include "core/controller/phase_json.h"
 #include "lcmtypes/bus/bus.h"
@@ -218,16 +219,17 @@ int main(int argc, char** argv) {
   if (std::getenv("DBHG_NETNS") == nullptr) Bad("run me inside tools/netns-run");
   auto registry = std::make_unique<dbhg::core::Registry>();
   if (!dbhg::behaviors::RegisterAll(registry.get())) Bad("RegisterAll failed");
-  pid_t stressor = -1;
+  // stress-ng (common/process.h: a missing one fails here, naming it), stopped at the end.
+  std::unique_ptr<dbhg::process::Child> stressor;
   if (stress) {
-    stressor = fork();
-    if (stressor == 0) {
-      execlp("stress-ng", "stress-ng", "--cpu", "2", "--quiet", static_cast<char*>(nullptr));
-      _exit(127);
+    try {
+      stressor = std::make_unique<dbhg::process::Child>(
+          dbhg::process::Spec{{"stress-ng", "--cpu", "2", "--quiet"}});
+    } catch (const dbhg::process::StartError& e) {
+      Bad(e.what());
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    int status = 0;
-    if (waitpid(stressor, &status, WNOHANG) == stressor) Bad("stress-ng did not start");
+    if (!stressor->Running()) Bad("stress-ng did not start");
   }
   const std::string url = dbhg::bus::kDefaultLcmUrl;
   dbhg::json::Json json = dbhg::json::Json::object();
@@ -266,10 +268,7 @@ int main(int argc, char** argv) {
       if (key != "frames") json[m + "_phase_" + key] = value;
     }
   }
-  if (stressor > 0) {
-    kill(stressor, SIGTERM);
-    waitpid(stressor, nullptr, 0);
-  }
+  stressor.reset();
   json["rt_period_us"] = period_us;
   json["rt_sched_rt_runtime_us"] = RtRuntimeUs();
   json["rt_stress"] = stress;

@@ -15,7 +15,7 @@
 #include "core/controller/convert.h"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
-#include "test/core/child_process.h"
+#include "common/process.h"
 
 namespace dbhg::test {
 namespace {
@@ -132,7 +132,7 @@ std::unique_ptr<core::HierarchyDescription> AllStopHierarchy(std::int64_t id, co
 
 TEST_CASE("ubf_controller: lockstep over UDP, hierarchies, watchdog, SIGTERM", "[controller]") {
   Sim sim;
-  ChildProcess controller({DBHG_UBF_CONTROLLER, "--lockstep", "--lcm-url", kUrl});
+  dbhg::process::Child controller({{DBHG_UBF_CONTROLLER, "--lockstep", "--lcm-url", kUrl}});
   REQUIRE(controller.pid() > 0);
   REQUIRE(sim.Frame(0));  // answers once it listens
   sim.Settle();
@@ -188,9 +188,7 @@ TEST_CASE("ubf_controller: lockstep over UDP, hierarchies, watchdog, SIGTERM", "
   CHECK(sim.statuses.back().stale_mask == dbhg::ubf_hierarchy_t::DATA_LASER);
   CHECK(sim.cmds.back().stale_stop);
 
-  const int status = controller.Stop(std::chrono::milliseconds(3000));
-  CHECK(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(controller.Stop(3.0) == 0);
 }
 
 }  // namespace

@@ -19,10 +19,10 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "common/process.h"
 #include "core/vocabulary.h"
 #include "lcmtypes/bus/bus.h"
 
@@ -44,68 +44,17 @@ int Count(const std::string& text, const std::string& what) {
   return n;
 }
 
-// A child process with stdout and stderr in files; killed (by its pid) if still running at the end.
-class Child {
- public:
-  Child(std::vector<std::string> args, const std::string& out_path) : out_path_(out_path) {
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    posix_spawn_file_actions_addopen(&actions, 2, (out_path + ".err").c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int rc = posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) pid_ = -1;
-  }
-  ~Child() {
-    if (running()) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    std::remove(out_path_.c_str());
-    std::remove((out_path_ + ".err").c_str());
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
-  bool started() const { return pid_ > 0; }
-  bool running() const { return pid_ > 0 && !exit_code_.has_value(); }
-  /// Polls for the exit; @return true once it has exited.
-  bool Poll() {
-    if (!running()) return true;
-    int status = 0;
-    if (waitpid(pid_, &status, WNOHANG) == pid_) {
-      exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      return true;
-    }
-    return false;
-  }
-  int Wait(double timeout_s) {
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (!Poll() && std::chrono::steady_clock::now() < deadline) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    if (!Poll()) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-      exit_code_ = -1;
-    }
-    return *exit_code_;
-  }
-  std::optional<int> exit_code() const { return exit_code_; }
-  std::string out() const { return ReadFile(out_path_); }
-  std::string err() const { return ReadFile(out_path_ + ".err"); }
-
- private:
-  std::string out_path_;
-  pid_t pid_ = -1;
-  std::optional<int> exit_code_;
-};
+// A deliberator as a child process (common/process.h): stdout in `out_path`, stderr in
+// `out_path`.err; stopped and reaped when it goes out of scope.
+process::Spec ChildSpec(std::vector<std::string> args, const std::string& out_path) {
+  process::Spec spec;
+  spec.argv = std::move(args);
+  spec.stdout_path = out_path;
+  spec.log_path = out_path + ".err";
+  return spec;
+}
+std::string Out(const process::Child& child) { return ReadFile(child.spec().stdout_path); }
+std::string Err(const process::Child& child) { return ReadFile(child.log_path()); }
 
 std::string TempPath(const std::string& name) {
   return "/tmp/dbhg_deliberator_test_" + std::to_string(getpid()) + "_" + name;
@@ -130,11 +79,11 @@ class FakeSequencer {
   }
 
   // Runs until `child` exits or `timeout_s` of wall time passes.
-  void Serve(Child* child, double timeout_s) {
+  void Serve(process::Child* child, double timeout_s) {
     const auto deadline =
         std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
     auto next = std::chrono::steady_clock::now();
-    while (std::chrono::steady_clock::now() < deadline && !child->Poll()) {
+    while (std::chrono::steady_clock::now() < deadline && child->Running()) {
       bus_->Handle(5);
       const auto now = std::chrono::steady_clock::now();
       if (now >= next) {
@@ -283,11 +232,10 @@ TEST_CASE("bus: predictive collection decides again after a FAILED and completes
                ? FakeSequencer::Verdict::kFail
                : FakeSequencer::Verdict::kComplete;
   });
-  Child child(DeliberatorArgs("predictive", summary), TempPath("predictive.out"));
-  REQUIRE(child.started());
+  process::Child child(ChildSpec(DeliberatorArgs("predictive", summary), TempPath("predictive.out")));
   seq.Serve(&child, 30.0);
   const int code = child.Wait(5.0);
-  INFO(child.out() << child.err());
+  INFO(Out(child) << Err(child));
   CHECK(code == 0);
 
   REQUIRE(Names(seq.ops) == std::vector<std::string>{"Find/Get", "Deliver", "Drop", "Find/Get",
@@ -311,7 +259,7 @@ TEST_CASE("bus: predictive collection decides again after a FAILED and completes
   CHECK(seq.ops[1].tasks[1].params[2].name == "x");
   CHECK(seq.ops[1].tasks[1].params[2].value == Approx(5.5));
 
-  const std::string out = child.out();
+  const std::string out = Out(child);
   CHECK(Count(out, "event=send ") == 7);
   CHECK(Count(out, "event=complete ") == 6);
   CHECK(Count(out, "event=failed ") == 1);
@@ -339,11 +287,10 @@ TEST_CASE("bus: strict gets stuck at the second target and reports the mission f
     return index >= 3 && op.name == "Find/Get" ? FakeSequencer::Verdict::kStuck
                                                : FakeSequencer::Verdict::kComplete;
   });
-  Child child(DeliberatorArgs("strict", summary), TempPath("strict.out"));
-  REQUIRE(child.started());
+  process::Child child(ChildSpec(DeliberatorArgs("strict", summary), TempPath("strict.out")));
   seq.Serve(&child, 30.0);
   const int code = child.Wait(5.0);
-  INFO(child.out() << child.err());
+  INFO(Out(child) << Err(child));
   CHECK(code == 1);
   // Never resent: the stuck OP is followed only by the RESET that clears the queue.
   REQUIRE(Names(seq.ops) ==
@@ -361,15 +308,14 @@ TEST_CASE("bus: strict gets stuck at the second target and reports the mission f
           return op.at("outcome") == "timeout";
         }) == 1);
   CHECK(json.at("targets_completed") == 1);
-  CHECK_THAT(child.out(), Catch::Contains("event=mission_failed"));
+  CHECK_THAT(Out(child), Catch::Contains("event=mission_failed"));
 }
 
 TEST_CASE("bus: with no sequencer the deliberator gives up by itself", "[bus]") {
   const std::string summary = TempPath("alone.json");
-  Child child({DBHG_DELIBERATOR_EXE, "--plan", DBHG_COLLECT_PLAN, "--strategy", "none",
+  process::Child child(ChildSpec({DBHG_DELIBERATOR_EXE, "--plan", DBHG_COLLECT_PLAN, "--strategy", "none",
                "--json-summary", summary},
-              TempPath("alone.out"));
-  REQUIRE(child.started());
+              TempPath("alone.out")));
   const int code = child.Wait(20.0);
   CHECK(code == 1);
   CHECK_THAT(ReadFile(summary), Catch::Contains("no DBHG_STATUS"));
@@ -378,27 +324,27 @@ TEST_CASE("bus: with no sequencer the deliberator gives up by itself", "[bus]") 
 
 TEST_CASE("cli: --help, bad input and the offline policy", "[cli]") {
   {
-    Child child({DBHG_DELIBERATOR_EXE, "--help"}, TempPath("help.out"));
+    process::Child child(ChildSpec({DBHG_DELIBERATOR_EXE, "--help"}, TempPath("help.out")));
     CHECK(child.Wait(10.0) == 0);
-    CHECK_THAT(child.out(), Catch::Contains("--strategy") && Catch::Contains("--json-summary"));
+    CHECK_THAT(Out(child), Catch::Contains("--strategy") && Catch::Contains("--json-summary"));
   }
   {
-    Child child({DBHG_DELIBERATOR_EXE, "--plan", DBHG_COLLECT_PLAN, "--strategy", "greedy"},
-                TempPath("bad.out"));
+    process::Child child(ChildSpec({DBHG_DELIBERATOR_EXE, "--plan", DBHG_COLLECT_PLAN, "--strategy", "greedy"},
+                TempPath("bad.out")));
     CHECK(child.Wait(10.0) == 2);
-    CHECK_THAT(child.err(), Catch::Contains("greedy") && Catch::Contains("predictive"));
+    CHECK_THAT(Err(child), Catch::Contains("greedy") && Catch::Contains("predictive"));
   }
   {
-    Child child({DBHG_DELIBERATOR_EXE, "--plan", "/nonexistent.yaml", "--strategy", "none"},
-                TempPath("missing.out"));
+    process::Child child(ChildSpec({DBHG_DELIBERATOR_EXE, "--plan", "/nonexistent.yaml", "--strategy", "none"},
+                TempPath("missing.out")));
     CHECK(child.Wait(10.0) == 2);
-    CHECK_THAT(child.err(), Catch::Contains("/nonexistent.yaml"));
+    CHECK_THAT(Err(child), Catch::Contains("/nonexistent.yaml"));
   }
   {
-    Child child({DBHG_DELIBERATOR_EXE, "--plan", DBHG_COLLECT_PLAN, "--print-policy", "--json"},
-                TempPath("policy.out"));
+    process::Child child(ChildSpec({DBHG_DELIBERATOR_EXE, "--plan", DBHG_COLLECT_PLAN, "--print-policy", "--json"},
+                TempPath("policy.out")));
     CHECK(child.Wait(10.0) == 0);
-    const auto policy = nlohmann::ordered_json::parse(child.out());
+    const auto policy = nlohmann::ordered_json::parse(Out(child));
     CHECK(policy.begin().key() == "capacity_wh");
     CHECK(policy.at("converged") == true);
     const auto& runs = policy.at("policy");

@@ -44,7 +44,7 @@ add_dependencies(sequencer_tests dbhg_sequencer)
 # Integration over the real bus in a private network namespace: dbhg_sequencer as a child,
 # against a scripted deliberator, controller and power board.
 add_executable(it_sequencer_bus it_sequencer_bus.cc)
-target_link_libraries(it_sequencer_bus PRIVATE dbhg::bus)
+target_link_libraries(it_sequencer_bus PRIVATE dbhg::process dbhg::bus)
 dbhg_target_warnings(it_sequencer_bus)
 add_test(NAME sequencer_it_bus
   COMMAND ${DBHG_NETNS_RUN} $<TARGET_FILE:it_sequencer_bus> $<TARGET_FILE:dbhg_sequencer>

@@ -18,11 +18,11 @@
 #include <vector>
 
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
+#include "common/process.h"
 #include "lcmtypes/bus/bus.h"
 
 extern char** environ;
@@ -44,27 +44,6 @@ double Now() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
-
-pid_t Spawn(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  return pid;
-}
-
-void Stop(pid_t pid) {
-  if (pid <= 0) return;
-  kill(pid, SIGTERM);
-  for (int i = 0; i < 50; ++i) {
-    int status = 0;
-    if (waitpid(pid, &status, WNOHANG) == pid) return;
-    usleep(20'000);
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
 }
 
 void OnAlarm(int /*signal*/) {
@@ -272,8 +251,8 @@ int main(int argc, char** argv) {
     return [&w, op, st] { return w.items.count(op) == 1 && w.items[op].status == st; };
   };
 
-  g_child = Spawn(args);
-  Expect(g_child > 0, "dbhg_sequencer started");
+  auto sequencer = std::make_unique<dbhg::process::Child>(dbhg::process::Spec{args});
+  g_child = sequencer->pid();
   Expect(w.RunUntil([&] { return w.status_count > 0; }, 10, &power, &status),
          "DBHG_STATUS published");
 
@@ -380,9 +359,9 @@ int main(int argc, char** argv) {
   // 5. Restart: ids stay unique.
   std::int64_t max_id = 0;
   for (const auto& h : w.robot.received) max_id = std::max(max_id, h.hierarchy_id);
-  Stop(g_child);
-  g_child = Spawn(args);
-  Expect(g_child > 0, "dbhg_sequencer restarted");
+  sequencer->Stop(1.0);
+  sequencer = std::make_unique<dbhg::process::Child>(dbhg::process::Spec{args});
+  g_child = sequencer->pid();
   const int statuses_before = w.status_count;
   Expect(w.RunUntil([&] { return w.status_count > statuses_before; }, 10, &power, &status),
          "the restarted sequencer publishes DBHG_STATUS");
@@ -413,7 +392,7 @@ int main(int argc, char** argv) {
   Expect(w.RunUntil(item_is(13, dbhg::dbhg_item_t::COMPLETE), 10, &power, &status),
          "Drop COMPLETE after the restart");
 
-  Stop(g_child);
+  sequencer->Stop(1.0);
   g_child = -1;
   std::printf("%d failure(s)\n", g_failures);
   return g_failures == 0 ? 0 : 1;

@@ -8,7 +8,7 @@ catch_discover_tests(sim_tests TEST_PREFIX "sim." PROPERTIES LABELS "sim" TIMEOU
 
 # Multi-process cases: one ctest test each, run inside a private network namespace.
 add_executable(sim_bus_tests test_sim_bus.cc)
-target_link_libraries(sim_bus_tests PRIVATE dbhg::bus dbhg_catch_main)
+target_link_libraries(sim_bus_tests PRIVATE dbhg::process dbhg::bus dbhg_catch_main)
 target_compile_definitions(sim_bus_tests PRIVATE
   DBHG_WORLDS_DIR="${PROJECT_SOURCE_DIR}/sim_ode/worlds"
   P2AT_SIM_PATH="$<TARGET_FILE:p2at_sim>"

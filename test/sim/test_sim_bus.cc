@@ -25,6 +25,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "common/process.h"
 #include "lcmtypes/bus/bus.h"
 
 namespace {
@@ -35,58 +36,6 @@ double NowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// A child process that is always reaped: killed on destruction if still running.
-class Child {
- public:
-  Child(const std::vector<std::string>& args, const std::string& stderr_path) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      if (!stderr_path.empty()) {
-        const int fd = open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd >= 0) dup2(fd, 2);
-      }
-      std::vector<char*> argv;
-      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ > 0 && !done_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
-  void Signal(int sig) {
-    if (pid_ > 0 && !done_) kill(pid_, sig);
-  }
-
-  /// Exit status, or -1 after `timeout_s` (the child is then killed).
-  int Wait(double timeout_s) {
-    const double end = NowS() + timeout_s;
-    while (NowS() < end) {
-      int status = 0;
-      const pid_t r = waitpid(pid_, &status, WNOHANG);
-      if (r == pid_) {
-        done_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    kill(pid_, SIGKILL);
-    waitpid(pid_, nullptr, 0);
-    done_ = true;
-    return -1;
-  }
-
- private:
-  pid_t pid_ = -1;
-  bool done_ = false;
-};
 
 // A scratch directory, removed with everything in it when the test case ends.
 class TempDir {
@@ -156,14 +105,14 @@ RunResult LockstepRun(const std::string& dir, const std::string& name, int seed)
   const std::string log_path = dir + "/" + name + ".lcmlog";
   const std::string drive_err = dir + "/" + name + ".drive.err";
   const std::string sim_err = dir + "/" + name + ".sim.err";
-  Child drive({P2AT_DRIVE_PATH, "--script", "wander", "--record", log_path, "--drop-frame", "20",
+  dbhg::process::Child drive({{P2AT_DRIVE_PATH, "--script", "wander", "--record", log_path, "--drop-frame", "20",
                "--device", "4.0:laser=off", "--device", "6.0:laser=on", "--gripper", "2.0:close",
                "--idle-timeout", "1.5", "--timeout", "60", "--lcm-url", kUrl},
-              drive_err);
+              drive_err});
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  Child sim({P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/power.yaml", "--lockstep", "--seed",
+  dbhg::process::Child sim({{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/power.yaml", "--lockstep", "--seed",
              std::to_string(seed), "--duration", "15", "--lcm-url", kUrl},
-            sim_err);
+            sim_err});
   REQUIRE(sim.Wait(60) == 0);
   REQUIRE(drive.Wait(30) == 0);
   return RunResult{ReadLog(log_path), Slurp(drive_err), Slurp(sim_err)};
@@ -251,9 +200,9 @@ TEST_CASE("bus: P2AT_DEVICE_CMD switches devices, P2AT_POWER reports them, --fai
                                             cmd_pub.Publish(c);
                                             last_frame = f.header.frame;
                                           });
-  Child sim({P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", "--lockstep", "--fail",
+  dbhg::process::Child sim({{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", "--lockstep", "--fail",
              "camera@1.0", "--duration", "3", "--lcm-url", kUrl},
-            dir + "/sim.err");
+            dir + "/sim.err"});
   const double end = NowS() + 30;
   while (last_frame < 30 && NowS() < end) bus->Handle(50);
   REQUIRE(sim.Wait(10) == 0);
@@ -298,9 +247,9 @@ TEST_CASE("bus: lockstep waits for every named participant, names a silent one, 
     ack_pub.Publish(a);
   };
   // No controller: the simulator waits for `ghost` and `test` only.
-  Child sim({P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", "--lockstep",
+  dbhg::process::Child sim({{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", "--lockstep",
              "--lockstep-with", "ghost,test", "--duration", "2", "--lcm-url", kUrl},
-            dir + "/sim.err");
+            dir + "/sim.err"});
   // `test` acknowledges whatever it gets; `ghost` stays silent: frame 0 is republished and
   // the simulator says whom it waits for, but never steps.
   const double end = NowS() + 20;
@@ -370,9 +319,9 @@ TEST_CASE("bus: in real time the firmware stops the motors 2 s after the last co
                                                   static_cast<double>(f.header.utime) * 1e-6;
                                             }
                                           });
-  Child sim({P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", "--realtime", "--duration",
+  dbhg::process::Child sim({{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", "--realtime", "--duration",
              "6", "--lcm-url", kUrl},
-            dir + "/sim.err");
+            dir + "/sim.err"});
   const double end = NowS() + 20;
   while ((sent_at < 0 || NowS() - sent_at < 5.0) && NowS() < end) bus->Handle(50);
   REQUIRE(sim.Wait(10) == 0);
@@ -405,9 +354,9 @@ TEST_CASE("bus: SIGINT and SIGTERM stop p2at_sim cleanly in lockstep and in real
     for (int sig : {SIGTERM, SIGINT}) {
       INFO(mode << ", signal " << sig);
       const std::string err = dir + "/sim_" + std::string(mode + 2) + std::to_string(sig) + ".err";
-      Child sim({P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", mode, "--lcm-url",
+      dbhg::process::Child sim({{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", mode, "--lcm-url",
                  kUrl},
-                err);
+                err});
       // Lockstep with no controller: it waits in the bus and republishes frame 0 every 200 ms.
       std::this_thread::sleep_for(std::chrono::milliseconds(700));
       sim.Signal(sig);
@@ -425,24 +374,24 @@ TEST_CASE("p2at_sim: --help, and bad input exits 2 naming the line and field", "
   const TempDir scratch;
   const std::string& dir = scratch;
   {
-    Child help({P2AT_SIM_PATH, "--help"}, dir + "/help.err");
+    dbhg::process::Child help({{P2AT_SIM_PATH, "--help"}, dir + "/help.err"});
     CHECK(help.Wait(10) == 0);
   }
   std::ofstream(dir + "/bad.yaml") << "name: bad\nstart: {x_m: 0, y_m: zero}\n";
   {
-    Child bad({P2AT_SIM_PATH, "--world", dir + "/bad.yaml"}, dir + "/bad.err");
+    dbhg::process::Child bad({{P2AT_SIM_PATH, "--world", dir + "/bad.yaml"}, dir + "/bad.err"});
     CHECK(bad.Wait(10) == 2);
     const std::string err = Slurp(dir + "/bad.err");
     CHECK_THAT(err, Catch::Contains("bad.yaml:2:") && Catch::Contains("start.y_m"));
   }
   {
-    Child flag({P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/power.yaml", "--fail", "lidar@3"},
-               dir + "/flag.err");
+    dbhg::process::Child flag({{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/power.yaml", "--fail", "lidar@3"},
+               dir + "/flag.err"});
     CHECK(flag.Wait(10) == 2);
     CHECK_THAT(Slurp(dir + "/flag.err"), Catch::Contains("unknown device"));
   }
   {
-    Child none({P2AT_SIM_PATH}, dir + "/none.err");
+    dbhg::process::Child none({{P2AT_SIM_PATH}, dir + "/none.err"});
     CHECK(none.Wait(10) == 2);
     CHECK_THAT(Slurp(dir + "/none.err"), Catch::Contains("--world"));
   }

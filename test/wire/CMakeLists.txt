@@ -8,7 +8,7 @@ dbhg_target_warnings(wire_tests)
 catch_discover_tests(wire_tests TEST_PREFIX "wire." PROPERTIES LABELS "wire" TIMEOUT 60)
 
 add_executable(wire_bus_tests test_wire_bus.cc)
-target_link_libraries(wire_bus_tests PRIVATE dbhg::bus dbhg::wire dbhg_catch_main)
+target_link_libraries(wire_bus_tests PRIVATE dbhg::process dbhg::bus dbhg::wire dbhg_catch_main)
 target_include_directories(wire_bus_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(wire_bus_tests PRIVATE
   DBHG_WORLDS_DIR="${PROJECT_SOURCE_DIR}/sim_ode/worlds"

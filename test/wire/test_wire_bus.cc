@@ -27,11 +27,10 @@
 #include "dbhg/device_t.hpp"
 #include "lcmtypes/bus/bus.h"
 #include "sim_ode/wire/serial_port.h"
-#include "test/core/child_process.h"
+#include "common/process.h"
 
 namespace {
 
-using dbhg::test::ChildProcess;
 using Clock = std::chrono::steady_clock;
 
 const std::string kWorld = DBHG_WORLDS_DIR "/hallway.yaml";
@@ -53,7 +52,6 @@ std::string Scratch(const std::string& name) {
   return dir;
 }
 
-int ExitCode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; }
 
 std::unique_ptr<dbhg::bus::Bus> OpenBus() {
   std::string error;
@@ -173,16 +171,17 @@ TEST_CASE("p2at_bridge over p2at_sim --serial-pty looks like p2at_sim --realtime
   std::set<int> sim_bits;
   {
     Watch sim_watch(bus.get());
-    ChildProcess sim({P2AT_SIM_PATH, "--world", kWorld, "--realtime", "--duration", "2"}, "",
-                     dir + "/sim_realtime.err");
+    dbhg::process::Child sim(
+        {{P2AT_SIM_PATH, "--world", kWorld, "--realtime", "--duration", "2"},
+         dir + "/sim_realtime.err"});
     Spin(bus.get(), 2.5);
-    REQUIRE(ExitCode(sim.Wait(std::chrono::milliseconds(5000), true)) == 0);
+    REQUIRE(sim.Wait(5.0) == 0);
     REQUIRE(sim_watch.frame_channels.size() > 5);
     for (int bits : sim_watch.frame_channels) sim_bits.insert(bits);
   }
 
-  ChildProcess sim({P2AT_SIM_PATH, "--world", kWorld, "--serial-pty"}, dir + "/sim.out",
-                   dir + "/sim.err");
+  dbhg::process::Child sim(
+      {{P2AT_SIM_PATH, "--world", kWorld, "--serial-pty"}, dir + "/sim.err", dir + "/sim.out"});
   const std::string out = AwaitPaths(dir + "/sim.out");
   INFO("p2at_sim stdout:\n" << out << "stderr:\n" << Slurp(dir + "/sim.err"));
   // The two paths come first, each on a line of its own.
@@ -193,9 +192,9 @@ TEST_CASE("p2at_bridge over p2at_sim --serial-pty looks like p2at_sim --realtime
 
   Watch watch(bus.get());
   // The hallway world starts at (0, 0) facing +x.
-  ChildProcess bridge(
-      {P2AT_BRIDGE_PATH, "--port", p2os, "--laser-port", lms, "--start-pose", "0,0,0"}, "",
-      dir + "/bridge.err");
+  dbhg::process::Child bridge(
+      {{P2AT_BRIDGE_PATH, "--port", p2os, "--laser-port", lms, "--start-pose", "0,0,0"},
+       dir + "/bridge.err"});
   Spin(bus.get(), 3.0);
   INFO("bridge:\n" << Slurp(dir + "/bridge.err"));
   REQUIRE(watch.frame_channels.size() > 10);
@@ -286,19 +285,19 @@ TEST_CASE("p2at_bridge over p2at_sim --serial-pty looks like p2at_sim --realtime
   CHECK(watch.last_power.state[D::LASER] == D::STATE_PUBLISHING);  // the scanner started again
   CHECK(watch.lasers > lasers_after_off);
 
-  CHECK(ExitCode(bridge.Stop(std::chrono::milliseconds(3000))) == 0);
+  CHECK(bridge.Stop(3.0) == 0);
   const std::string summary = Slurp(dir + "/bridge.err");
   CHECK(summary.find("1 watchdog stops") != std::string::npos);
   CHECK(summary.find("0 bad checksums") != std::string::npos);
-  CHECK(ExitCode(sim.Stop(std::chrono::milliseconds(3000))) == 0);
+  CHECK(sim.Stop(3.0) == 0);
 }
 
 TEST_CASE("p2at_bridge and p2at_sim --serial-pty: --help, bad input exits 2, a silent port 1",
           "[wire][netns][cli]") {
   const std::string dir = Scratch("cli");
   auto run = [&](const std::vector<std::string>& argv) {
-    ChildProcess p(argv, dir + "/out", dir + "/err");
-    return ExitCode(p.Wait(std::chrono::milliseconds(15000), true));
+    dbhg::process::Child p({argv, dir + "/err", dir + "/out"});
+    return p.Wait(15.0);
   };
   CHECK(run({P2AT_BRIDGE_PATH, "--help"}) == 0);
   CHECK(Slurp(dir + "/out").find("Usage: p2at_bridge --port DEV") != std::string::npos);
