@@ -27,6 +27,20 @@ foreach(tag IN ITEMS collect laser_loss vfh run_trial bridge)
   set_tests_properties(integration.${tag} PROPERTIES LABELS "integration;netns" TIMEOUT 180)
 endforeach()
 
+# dbhg_launch: nothing survives its SIGKILL, a silent controller is named within the limit, a
+# missing executable fails before anything starts.
+add_executable(launch_tests test_launch.cc)
+target_link_libraries(launch_tests PRIVATE dbhg::process dbhg_catch_main)
+target_compile_definitions(launch_tests PRIVATE
+  DBHG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DBHG_LAUNCH_EXE="$<TARGET_FILE:dbhg_launch>"
+  DBHG_INTEGRATION_RUNS_DIR="${CMAKE_CURRENT_BINARY_DIR}/runs")
+add_dependencies(launch_tests ${integration_exes})
+dbhg_target_warnings(launch_tests)
+add_test(NAME integration.launch
+  COMMAND ${DBHG_NETNS_RUN} $<TARGET_FILE:launch_tests> "[launch]" --warn NoTests)
+set_tests_properties(integration.launch PROPERTIES LABELS "integration;netns" TIMEOUT 240)
+
 # bench_stack: the power scenario over LCM with all five processes (tools/bench --only stack).
 add_executable(bench_stack bench_stack.cc)
 target_link_libraries(bench_stack PRIVATE dbhg_integration_stack dbhg::cli dbhg::json)
