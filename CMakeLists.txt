@@ -6,7 +6,7 @@ project(dbhg VERSION 0.1.0 LANGUAGES C CXX)
 #   lcmtypes/  dbhg::lcmtypes, dbhg::bus   LCM types, Java jar, real-time transport
 #   common/    dbhg::cli, dbhg::json,      what every layer shares: the command line (CLI11),
 #              dbhg::geometry, dbhg::yaml  JSON text (nlohmann-json), pi, angles and poses, YAML
-#                                          reading with one error format (yaml-cpp)
+#              dbhg::process               reading with one error format (yaml-cpp), child processes
 #   objectives/ dbhg::objectives           the plan format: OP model, YAML loading, DBHG_OP/STATUS
 #   core/      dbhg::core                  UBF runtime (no LCM, YAML or ODE)
 #   core/controller/                       ubf_controller (the only part of core that sees LCM)
@@ -14,7 +14,8 @@ project(dbhg VERSION 0.1.0 LANGUAGES C CXX)
 #   sequencer/ dbhg::planner                DBHG: library, planner, arbitration (no LCM)
 #              dbhg::sequencer              Resource Manager, Behavior Executive, LCM conversions
 #   sim_ode/   dbhg::sim, dbhg::wire       ODE P2AT simulator, worlds, p2at_sim; wire protocols
-#   tools/                                 deliberator, p2at_bridge, experiments, demo/test/bench
+#   tools/                                 deliberator, p2at_bridge, launch/ (dbhg_launch), experiments,
+#                                          demo/test/bench
 #   test/                                  Catch2 tests per layer, integration tests, benchmarks
 
 option(DBHG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
