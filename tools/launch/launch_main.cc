@@ -306,11 +306,18 @@ int main(int argc, char** argv) {
     bus.reset();
   }
   LogEcho echo(c.out_dir + "/deliberator.log");
+  bool kill_pending = !kill_role.empty();
+  // The kill lands on the first frame at or after T: checked after every message handled.
+  auto kill_due = [&] {
+    return kill_pending && readiness->frames_heard() > 0 &&
+           readiness->last_frame_utime() >= static_cast<std::int64_t>(kill_at_s * 1e6);
+  };
   auto pump = [&](double s) {
     const double end = MonotonicS() + s;
     do {
       if (bus) {
         bus->Handle(20);
+        if (kill_due()) return;
       } else {
         usleep(20000);
       }
@@ -321,13 +328,11 @@ int main(int argc, char** argv) {
     dbhg::process::Child* p = stack->Get(role);
     return p != nullptr && p->Running();
   };
-  bool kill_pending = !kill_role.empty();
   const double start = MonotonicS();
   int rc = 0;
   while (g_stop == 0) {
     pump(0.05);
-    if (kill_pending && readiness->frames_heard() > 0 &&
-        readiness->last_frame_utime() >= static_cast<std::int64_t>(kill_at_s * 1e6)) {
+    if (kill_due()) {
       kill_pending = false;
       char seen[96];
       std::snprintf(seen, sizeof seen, "seen_frame=%lld seen_t_s=%.3f",
