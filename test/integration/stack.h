@@ -60,7 +60,7 @@ struct StackOptions {
   /// Lockstep CPU placement (docs/RUNTIME.md, "The lockstep stack"): `FIRST:REST`, two lists
   /// of sim, controller, sequencer, deliberator, recorder: FIRST on the first CPU this process
   /// may use, REST on the others (a process in neither: anywhere); `split` (the simulator alone
-  /// on the first CPU, every other on the rest, as tools/lib/common.sh's dbhg_cpu_split),
+  /// on the first CPU, every other on the rest, as every lockstep trial),
   /// `controller` (the controller alone on the first), `none`. With one CPU nothing is pinned.
   std::string placement = "split";
 };

@@ -38,7 +38,10 @@ std::string ProgramOf(const std::string& role) {
   return "dbhg_" + role;
 }
 
-// Lockstep CPU placement (StackConfig::placement): per role, the CPUs it may run on.
+// Lockstep CPU placement (StackConfig::placement): per role, the CPUs it may run on. `split`,
+// the default: the simulator wakes every participant with each message it sends; kept off its
+// CPU, they no longer preempt it mid-frame (1.5-2x the frames per second on 2 cores;
+// docs/RUNTIME.md).
 std::map<std::string, std::vector<int>> PlaceOnCpus(std::string placement) {
   if (placement == "split") placement = "sim:controller,sequencer,deliberator,recorder";
   if (placement == "controller") placement = "controller:sim,sequencer,deliberator,recorder";

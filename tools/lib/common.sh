@@ -14,30 +14,6 @@ DBHG_PACKAGES=(
   python3 python3-matplotlib python3-numpy python3-yaml graphviz
 )
 
-# Lockstep CPU placement: the simulator alone on the first CPU this process may use, every other
-# process of the run on the rest. The simulator wakes every participant with each message it
-# sends; kept off its CPU, they no longer preempt it mid-frame (1.5-2x the frames per second on
-# 2 cores, measured with tools/lib/run_trial.sh; docs/RUNTIME.md). One CPU: no placement.
-# Sets dbhg_sim_cpus and dbhg_rest_cpus (taskset -c lists), empty when there is nothing to split.
-dbhg_cpu_split() {
-  local list cpus=() part a b
-  list=$(taskset -pc $$ 2>/dev/null | sed 's/.*: //')
-  IFS=, read -r -a parts <<<"$list"
-  for part in "${parts[@]}"; do
-    if [[ $part == *-* ]]; then
-      a=${part%-*} b=${part#*-}
-      for ((c = a; c <= b; c++)); do cpus+=("$c"); done
-    elif [[ -n $part ]]; then
-      cpus+=("$part")
-    fi
-  done
-  dbhg_sim_cpus="" dbhg_rest_cpus=""
-  if [[ ${#cpus[@]} -ge 2 ]]; then
-    dbhg_sim_cpus=${cpus[0]}
-    dbhg_rest_cpus=$(IFS=,; echo "${cpus[*]:1}")
-  fi
-}
-
 # dbhg_xvfb LOG [SCREEN]: starts Xvfb on a display no other X server holds, waits for it, exports
 # DISPLAY and sets DBHG_XVFB_PID (the caller stops it). For the headless GUI tests.
 dbhg_xvfb() {
