@@ -14,8 +14,8 @@ project(dbhg VERSION 0.1.0 LANGUAGES C CXX)
 #   sequencer/ dbhg::planner                DBHG: library, planner, arbitration (no LCM)
 #              dbhg::sequencer              Resource Manager, Behavior Executive, LCM conversions
 #   sim_ode/   dbhg::sim, dbhg::wire       ODE P2AT simulator, worlds, p2at_sim; wire protocols
-#   tools/                                 deliberator, p2at_bridge, launch/ (dbhg_launch), experiments,
-#                                          demo/test/bench
+#   tools/                                 deliberator, p2at_bridge, launch/ (dbhg_launch),
+#                                          experiments, demo/test/bench
 #   test/                                  Catch2 tests per layer, integration tests, benchmarks
 
 option(DBHG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

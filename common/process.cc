@@ -1,14 +1,5 @@
 #include "common/process.h"
 
-#include <dirent.h>
-#include <fcntl.h>
-#include <sched.h>
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -18,6 +9,15 @@
 #include <sstream>
 #include <thread>
 #include <utility>
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <sched.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace dbhg::process {
 
@@ -50,9 +50,9 @@ std::string ResolveExecutable(const std::string& program) {
     struct stat st {};
     const bool exists = stat(program.c_str(), &st) == 0;
     throw StartError("cannot start " + program + ": " +
-                     (!exists                  ? "no such file"
-                      : !S_ISREG(st.st_mode)   ? "not a regular file"
-                                               : "not executable"));
+                     (!exists                ? "no such file"
+                      : !S_ISREG(st.st_mode) ? "not a regular file"
+                                             : "not executable"));
   }
   const char* path_env = std::getenv("PATH");
   const std::string path = path_env != nullptr ? path_env : "/usr/bin:/bin";
@@ -66,8 +66,7 @@ std::string ResolveExecutable(const std::string& program) {
 }
 
 double MonotonicS() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 std::int64_t CpuUsOf(pid_t pid) {
@@ -170,9 +169,9 @@ bool Child::Reap(int options) {
     r = waitpid(pid_, &status, options);
   } while (r < 0 && errno == EINTR);
   if (r == pid_ || (r < 0 && errno == ECHILD)) {
-    exit_status_ = r != pid_             ? 128 + SIGKILL  // reaped by someone else: unknown
-                   : WIFEXITED(status)   ? WEXITSTATUS(status)
-                                         : 128 + WTERMSIG(status);
+    exit_status_ = r != pid_           ? 128 + SIGKILL  // reaped by someone else: unknown
+                   : WIFEXITED(status) ? WEXITSTATUS(status)
+                                       : 128 + WTERMSIG(status);
     pid_ = -1;
     return true;
   }

@@ -14,13 +14,13 @@
 //  - Destruction stops it (SIGTERM, then SIGKILL after a grace period) and reaps it.
 //  - Optional CPU affinity and SCHED_FIFO priority, set in the child before exec.
 
-#include <sys/types.h>
-
 #include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <sys/types.h>
 
 namespace dbhg::process {
 
@@ -29,7 +29,9 @@ struct Spec {
   Spec() = default;
   // NOLINTNEXTLINE(google-explicit-constructor): Child({{"prog", "arg"}, "log"}) reads well
   Spec(std::vector<std::string> argv_, std::string log_path_ = "", std::string stdout_path_ = "")
-      : argv(std::move(argv_)), log_path(std::move(log_path_)), stdout_path(std::move(stdout_path_)) {}
+      : argv(std::move(argv_)),
+        log_path(std::move(log_path_)),
+        stdout_path(std::move(stdout_path_)) {}
 
   std::vector<std::string> argv;  ///< argv[0]: a path, or a name looked up on PATH
   std::string log_path;           ///< stdout and stderr (empty: inherited from the parent)

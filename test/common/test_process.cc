@@ -4,14 +4,14 @@
 
 #include <catch2/catch.hpp>
 
-#include <signal.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "common/process.h"
 
@@ -79,8 +79,7 @@ TEST_CASE("a missing or non-executable program fails at once, naming its path", 
              Catch::Contains("/no_dir/x.log"));
 }
 
-TEST_CASE("the child's output goes to its log file and its exit status comes back",
-          "[process]") {
+TEST_CASE("the child's output goes to its log file and its exit status comes back", "[process]") {
   const std::string log = Dir() + "/both.log";
   {
     Child c({{"/bin/sh", "-c", "echo to-stdout; echo to-stderr >&2; exit 3"}, log});
@@ -104,8 +103,7 @@ TEST_CASE("the child's output goes to its log file and its exit status comes bac
   CHECK(killed.Wait(30.0) == 128 + SIGUSR1);
 }
 
-TEST_CASE("destruction stops and reaps the child, SIGKILL after the grace period",
-          "[process]") {
+TEST_CASE("destruction stops and reaps the child, SIGKILL after the grace period", "[process]") {
   pid_t polite = -1;
   pid_t stubborn = -1;
   {

@@ -14,7 +14,8 @@ catch_discover_tests(test_controller TEST_PREFIX "controller: " PROPERTIES LABEL
 
 # Multi-process: ubf_controller over UDP, inside the private network namespace.
 add_executable(test_controller_process controller_process_test.cc)
-target_link_libraries(test_controller_process PRIVATE dbhg::process dbhg::controller dbhg_catch_main)
+target_link_libraries(test_controller_process PRIVATE dbhg::process dbhg::controller
+  dbhg_catch_main)
 target_compile_definitions(test_controller_process PRIVATE DBHG_UBF_CONTROLLER="$<TARGET_FILE:ubf_controller>")
 add_dependencies(test_controller_process ubf_controller)
 dbhg_target_warnings(test_controller_process)
@@ -44,5 +45,6 @@ dbhg_target_warnings(bench_lcm)
 
 # bench_rt: the real-time loop at 1 ms under stress-ng, without and with SCHED_FIFO.
 add_executable(bench_rt bench_rt.cc)
-target_link_libraries(bench_rt PRIVATE dbhg::process dbhg::controller dbhg::behaviors dbhg::cli Threads::Threads)
+target_link_libraries(bench_rt PRIVATE dbhg::process dbhg::controller dbhg::behaviors dbhg::cli
+  Threads::Threads)
 dbhg_target_warnings(bench_rt)

@@ -34,11 +34,11 @@
 
 #include "common/cli.h"
 #include "common/json.h"
+#include "common/process.h"
 #include "core/controller/convert.h"
 #include "core/phase_profile.h"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
-#include "common/process.h"
 #include "test/core/find_get.h"
 #include "test/core/laser_scene.h"
 #include "test/core/sensor_script.h"

@@ -12,10 +12,10 @@
 
 #include <sys/wait.h>
 
+#include "common/process.h"
 #include "core/controller/convert.h"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/hierarchy_codec.h"
-#include "common/process.h"
 
 namespace dbhg::test {
 namespace {

@@ -5,7 +5,8 @@ add_executable(deliberator_tests
   test_power_mdp.cc
   test_mission.cc
   test_process.cc)
-target_link_libraries(deliberator_tests PRIVATE dbhg::process dbhg::deliberator dbhg::bus dbhg::json dbhg_catch_main)
+target_link_libraries(deliberator_tests PRIVATE dbhg::process dbhg::deliberator dbhg::bus dbhg::json
+  dbhg_catch_main)
 target_compile_definitions(deliberator_tests PRIVATE
   DBHG_COLLECT_PLAN="${PROJECT_SOURCE_DIR}/tools/plans/collect.yaml"
   DBHG_COLLECT_ONE_PLAN="${PROJECT_SOURCE_DIR}/tools/plans/collect_one.yaml"

@@ -3,7 +3,6 @@
 // battery on P2AT_POWER at 100x real time. [cli]: the command line, no bus.
 
 #include <catch2/catch.hpp>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -18,6 +17,7 @@
 #include <vector>
 
 #include <fcntl.h>
+#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -232,7 +232,8 @@ TEST_CASE("bus: predictive collection decides again after a FAILED and completes
                ? FakeSequencer::Verdict::kFail
                : FakeSequencer::Verdict::kComplete;
   });
-  process::Child child(ChildSpec(DeliberatorArgs("predictive", summary), TempPath("predictive.out")));
+  process::Child child(
+      ChildSpec(DeliberatorArgs("predictive", summary), TempPath("predictive.out")));
   seq.Serve(&child, 30.0);
   const int code = child.Wait(5.0);
   INFO(Out(child) << Err(child));
@@ -313,9 +314,9 @@ TEST_CASE("bus: strict gets stuck at the second target and reports the mission f
 
 TEST_CASE("bus: with no sequencer the deliberator gives up by itself", "[bus]") {
   const std::string summary = TempPath("alone.json");
-  process::Child child(ChildSpec({DBHG_DELIBERATOR_EXE, "--plan", DBHG_COLLECT_PLAN, "--strategy", "none",
-               "--json-summary", summary},
-              TempPath("alone.out")));
+  process::Child child(ChildSpec({DBHG_DELIBERATOR_EXE, "--plan", DBHG_COLLECT_PLAN, "--strategy",
+                                  "none", "--json-summary", summary},
+                                 TempPath("alone.out")));
   const int code = child.Wait(20.0);
   CHECK(code == 1);
   CHECK_THAT(ReadFile(summary), Catch::Contains("no DBHG_STATUS"));
@@ -329,20 +330,23 @@ TEST_CASE("cli: --help, bad input and the offline policy", "[cli]") {
     CHECK_THAT(Out(child), Catch::Contains("--strategy") && Catch::Contains("--json-summary"));
   }
   {
-    process::Child child(ChildSpec({DBHG_DELIBERATOR_EXE, "--plan", DBHG_COLLECT_PLAN, "--strategy", "greedy"},
-                TempPath("bad.out")));
+    process::Child child(
+        ChildSpec({DBHG_DELIBERATOR_EXE, "--plan", DBHG_COLLECT_PLAN, "--strategy", "greedy"},
+                  TempPath("bad.out")));
     CHECK(child.Wait(10.0) == 2);
     CHECK_THAT(Err(child), Catch::Contains("greedy") && Catch::Contains("predictive"));
   }
   {
-    process::Child child(ChildSpec({DBHG_DELIBERATOR_EXE, "--plan", "/nonexistent.yaml", "--strategy", "none"},
-                TempPath("missing.out")));
+    process::Child child(
+        ChildSpec({DBHG_DELIBERATOR_EXE, "--plan", "/nonexistent.yaml", "--strategy", "none"},
+                  TempPath("missing.out")));
     CHECK(child.Wait(10.0) == 2);
     CHECK_THAT(Err(child), Catch::Contains("/nonexistent.yaml"));
   }
   {
-    process::Child child(ChildSpec({DBHG_DELIBERATOR_EXE, "--plan", DBHG_COLLECT_PLAN, "--print-policy", "--json"},
-                TempPath("policy.out")));
+    process::Child child(
+        ChildSpec({DBHG_DELIBERATOR_EXE, "--plan", DBHG_COLLECT_PLAN, "--print-policy", "--json"},
+                  TempPath("policy.out")));
     CHECK(child.Wait(10.0) == 0);
     const auto policy = nlohmann::ordered_json::parse(Out(child));
     CHECK(policy.begin().key() == "capacity_wh");

@@ -1,8 +1,8 @@
 # Integration: the whole stack over the real bus, as separate processes in lockstep, each case
 # inside tools/netns-run (labels integration;netns). stack.{h,cc} starts the processes through
 # tools/launch (the start order dbhg_launch runs) and records the bus; bench_stack uses it too.
-set(integration_exes p2at_sim ubf_controller dbhg_sequencer dbhg_deliberator dbhg_recorder dbhg_launch
-  p2at_bridge)
+set(integration_exes p2at_sim ubf_controller dbhg_sequencer dbhg_deliberator dbhg_recorder
+  dbhg_launch p2at_bridge)
 
 add_library(dbhg_integration_stack STATIC stack.cc)
 target_link_libraries(dbhg_integration_stack PUBLIC dbhg_launch_lib dbhg::bus)

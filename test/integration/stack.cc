@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "dbhg/device_t.hpp"
 #include "dbhg/dbhg_item_t.hpp"
+#include "dbhg/device_t.hpp"
 #include "dbhg/ubf_node_t.hpp"
 
 namespace dbhg::integration {
@@ -27,10 +27,10 @@ BusLog::BusLog(bus::Bus* bus) : bus_(bus) {
       bus, bus::kChannelHierarchy, [this](const ubf_hierarchy_t& m) { OnHierarchy(m); });
   ubf_status_sub_ = std::make_unique<bus::Subscriber<ubf_status_t>>(
       bus, bus::kChannelUbfStatus, [this](const ubf_status_t& m) { OnUbfStatus(m); });
-  power_sub_ = std::make_unique<bus::Subscriber<power_t>>(
-      bus, bus::kChannelPower, [this](const power_t& m) { OnPower(m); });
-  truth_sub_ = std::make_unique<bus::Subscriber<truth_t>>(
-      bus, bus::kChannelTruth, [this](const truth_t& m) { OnTruth(m); });
+  power_sub_ = std::make_unique<bus::Subscriber<power_t>>(bus, bus::kChannelPower,
+                                                          [this](const power_t& m) { OnPower(m); });
+  truth_sub_ = std::make_unique<bus::Subscriber<truth_t>>(bus, bus::kChannelTruth,
+                                                          [this](const truth_t& m) { OnTruth(m); });
   op_sub_ = std::make_unique<bus::Subscriber<op_t>>(bus, bus::kChannelOp, [this](const op_t&) {
     if (op_count_++ == 0) first_op_wall_s_ = WallNowS();
   });
@@ -195,7 +195,8 @@ Stack::Stack(const StackOptions& o, const Executables& exe, BusLog* log)
   if (o.listener_participates) log->JoinLockstep();
   const launch::Readiness readiness(log->bus(), stack_.config());
   // Frame 1 follows the roll call; its DBHG_STATUS is the first the listener records.
-  stack_.Start(readiness, [log](int ms) { log->Handle(ms); }, o.start_timeout_s);
+  stack_.Start(
+      readiness, [log](int ms) { log->Handle(ms); }, o.start_timeout_s);
   if (!log->HandleUntil([&] { return log->seen_dbhg_status(); }, o.start_timeout_s)) {
     const std::string tails = stack_.LogTails();
     stack_.StopAll(0.5);
@@ -210,15 +211,24 @@ Stack::~Stack() { StopAll(); }
 
 const char* ItemStatusName(int status) {
   switch (status) {
-    case dbhg_item_t::QUEUED: return "queued";
-    case dbhg_item_t::PLANNED: return "planned";
-    case dbhg_item_t::PLAN_FAILED: return "plan_failed";
-    case dbhg_item_t::DISPATCHED: return "dispatched";
-    case dbhg_item_t::RUNNING: return "running";
-    case dbhg_item_t::COMPLETE: return "complete";
-    case dbhg_item_t::FAILED: return "failed";
-    case dbhg_item_t::CANCELLED: return "cancelled";
-    default: return "unknown";
+    case dbhg_item_t::QUEUED:
+      return "queued";
+    case dbhg_item_t::PLANNED:
+      return "planned";
+    case dbhg_item_t::PLAN_FAILED:
+      return "plan_failed";
+    case dbhg_item_t::DISPATCHED:
+      return "dispatched";
+    case dbhg_item_t::RUNNING:
+      return "running";
+    case dbhg_item_t::COMPLETE:
+      return "complete";
+    case dbhg_item_t::FAILED:
+      return "failed";
+    case dbhg_item_t::CANCELLED:
+      return "cancelled";
+    default:
+      return "unknown";
   }
 }
 
@@ -228,8 +238,8 @@ std::string Describe(const BusLog& log) {
   for (const OpHistory* op : log.Ops()) {
     s << "  OP " << op->op_id << " " << op->name << ":\n";
     for (const ItemChange& c : op->changes) {
-      s << "    t=" << c.sim_s << " " << ItemStatusName(c.status) << " hierarchy "
-        << c.hierarchy_id << " [";
+      s << "    t=" << c.sim_s << " " << ItemStatusName(c.status) << " hierarchy " << c.hierarchy_id
+        << " [";
       for (std::size_t i = 0; i < c.behaviors.size(); ++i) s << (i ? " " : "") << c.behaviors[i];
       s << "]";
       for (const std::string& e : c.explanation) s << " | " << e;

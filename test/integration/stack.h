@@ -10,8 +10,6 @@
 // test killed by ctest's TIMEOUT leaves nothing behind; Stack's destructor ends them all
 // (SIGTERM, then SIGKILL).
 
-#include <sys/types.h>
-
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -19,6 +17,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <sys/types.h>
 
 #include "common/process.h"
 #include "dbhg/dbhg_status_t.hpp"
@@ -43,16 +43,16 @@ using Executables = launch::Executables;
 
 /// One run of the stack.
 struct StackOptions {
-  std::string out_dir;                 ///< logs (one per process) and the recorder's files
-  std::string world;                   ///< p2at_sim --world
-  std::string plan;                    ///< dbhg_deliberator --plan
+  std::string out_dir;  ///< logs (one per process) and the recorder's files
+  std::string world;    ///< p2at_sim --world
+  std::string plan;     ///< dbhg_deliberator --plan
   std::string strategy = "none";
   int seed = 1;
   std::vector<std::string> behaviors;  ///< dbhg_sequencer --behaviors, in order (>= 1)
   std::vector<std::string> sim_args;   ///< extra p2at_sim arguments (--fail laser@20, ...)
   bool with_recorder = false;
   std::vector<std::string> recorder_args;  ///< --until-sim-s 150, ...
-  double start_timeout_s = 15.0;       ///< wall time for the stack's bus handshake
+  double start_timeout_s = 15.0;           ///< wall time for the stack's bus handshake
   /// The test's BusLog takes part in the lockstep as `listener`: the simulator waits for it at
   /// every frame, so it hears every message (a benchmark turns it off to weigh nothing).
   bool listener_participates = true;

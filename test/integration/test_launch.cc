@@ -5,11 +5,6 @@
 
 #include <catch2/catch.hpp>
 
-#include <dirent.h>
-#include <signal.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -17,6 +12,11 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <dirent.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "common/process.h"
 
@@ -75,9 +75,15 @@ std::vector<std::string> ProcessesOf(const std::string& robot) {
 }
 
 std::vector<std::string> TrialArgs(const std::string& out, const std::string& robot) {
-  return {"--out", out, "--world", kSource + "/sim_ode/worlds/power.yaml", "--plan",
-          kSource + "/tools/plans/collect.yaml", "--strategy", "none", "--seed", "1",
-          "--robot", robot, "--quiet", "--until-sim-s", "3000", "--timeout-s", "120"};
+  return {"--out",      out,
+          "--world",    kSource + "/sim_ode/worlds/power.yaml",
+          "--plan",     kSource + "/tools/plans/collect.yaml",
+          "--strategy", "none",
+          "--seed",     "1",
+          "--robot",    robot,
+          "--quiet",    "--until-sim-s",
+          "3000",       "--timeout-s",
+          "120"};
 }
 
 bool WaitFor(const std::function<bool()>& done, double timeout_s) {
@@ -170,7 +176,8 @@ TEST_CASE("a missing executable fails before anything starts, naming its path", 
   Child launcher({argv, out + "/launch.log"});
   CHECK(launcher.Wait(60.0) == 2);
   const std::string log = Slurp(out + "/launch.log");
-  CHECK_THAT(log, Catch::Contains("/nonexistent/dbhg_sequencer") && Catch::Contains("no such file"));
+  CHECK_THAT(log,
+             Catch::Contains("/nonexistent/dbhg_sequencer") && Catch::Contains("no such file"));
   // Nothing was started: no process wrote a log.
   for (const char* role : {"sim", "controller", "sequencer", "recorder", "deliberator"}) {
     INFO(role);

@@ -36,7 +36,6 @@ double NowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-
 // A scratch directory, removed with everything in it when the test case ends.
 class TempDir {
  public:
@@ -105,14 +104,15 @@ RunResult LockstepRun(const std::string& dir, const std::string& name, int seed)
   const std::string log_path = dir + "/" + name + ".lcmlog";
   const std::string drive_err = dir + "/" + name + ".drive.err";
   const std::string sim_err = dir + "/" + name + ".sim.err";
-  dbhg::process::Child drive({{P2AT_DRIVE_PATH, "--script", "wander", "--record", log_path, "--drop-frame", "20",
-               "--device", "4.0:laser=off", "--device", "6.0:laser=on", "--gripper", "2.0:close",
-               "--idle-timeout", "1.5", "--timeout", "60", "--lcm-url", kUrl},
-              drive_err});
+  dbhg::process::Child drive(
+      {{P2AT_DRIVE_PATH, "--script", "wander", "--record", log_path, "--drop-frame", "20",
+        "--device", "4.0:laser=off", "--device", "6.0:laser=on", "--gripper", "2.0:close",
+        "--idle-timeout", "1.5", "--timeout", "60", "--lcm-url", kUrl},
+       drive_err});
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  dbhg::process::Child sim({{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/power.yaml", "--lockstep", "--seed",
-             std::to_string(seed), "--duration", "15", "--lcm-url", kUrl},
-            sim_err});
+  dbhg::process::Child sim({{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/power.yaml", "--lockstep",
+                             "--seed", std::to_string(seed), "--duration", "15", "--lcm-url", kUrl},
+                            sim_err});
   REQUIRE(sim.Wait(60) == 0);
   REQUIRE(drive.Wait(30) == 0);
   return RunResult{ReadLog(log_path), Slurp(drive_err), Slurp(sim_err)};
@@ -200,9 +200,10 @@ TEST_CASE("bus: P2AT_DEVICE_CMD switches devices, P2AT_POWER reports them, --fai
                                             cmd_pub.Publish(c);
                                             last_frame = f.header.frame;
                                           });
-  dbhg::process::Child sim({{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", "--lockstep", "--fail",
-             "camera@1.0", "--duration", "3", "--lcm-url", kUrl},
-            dir + "/sim.err"});
+  dbhg::process::Child sim(
+      {{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", "--lockstep", "--fail",
+        "camera@1.0", "--duration", "3", "--lcm-url", kUrl},
+       dir + "/sim.err"});
   const double end = NowS() + 30;
   while (last_frame < 30 && NowS() < end) bus->Handle(50);
   REQUIRE(sim.Wait(10) == 0);
@@ -247,9 +248,10 @@ TEST_CASE("bus: lockstep waits for every named participant, names a silent one, 
     ack_pub.Publish(a);
   };
   // No controller: the simulator waits for `ghost` and `test` only.
-  dbhg::process::Child sim({{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", "--lockstep",
-             "--lockstep-with", "ghost,test", "--duration", "2", "--lcm-url", kUrl},
-            dir + "/sim.err"});
+  dbhg::process::Child sim(
+      {{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", "--lockstep", "--lockstep-with",
+        "ghost,test", "--duration", "2", "--lcm-url", kUrl},
+       dir + "/sim.err"});
   // `test` acknowledges whatever it gets; `ghost` stays silent: frame 0 is republished and
   // the simulator says whom it waits for, but never steps.
   const double end = NowS() + 20;
@@ -319,9 +321,9 @@ TEST_CASE("bus: in real time the firmware stops the motors 2 s after the last co
                                                   static_cast<double>(f.header.utime) * 1e-6;
                                             }
                                           });
-  dbhg::process::Child sim({{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", "--realtime", "--duration",
-             "6", "--lcm-url", kUrl},
-            dir + "/sim.err"});
+  dbhg::process::Child sim({{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml",
+                             "--realtime", "--duration", "6", "--lcm-url", kUrl},
+                            dir + "/sim.err"});
   const double end = NowS() + 20;
   while ((sent_at < 0 || NowS() - sent_at < 5.0) && NowS() < end) bus->Handle(50);
   REQUIRE(sim.Wait(10) == 0);
@@ -354,9 +356,9 @@ TEST_CASE("bus: SIGINT and SIGTERM stop p2at_sim cleanly in lockstep and in real
     for (int sig : {SIGTERM, SIGINT}) {
       INFO(mode << ", signal " << sig);
       const std::string err = dir + "/sim_" + std::string(mode + 2) + std::to_string(sig) + ".err";
-      dbhg::process::Child sim({{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", mode, "--lcm-url",
-                 kUrl},
-                err});
+      dbhg::process::Child sim(
+          {{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml", mode, "--lcm-url", kUrl},
+           err});
       // Lockstep with no controller: it waits in the bus and republishes frame 0 every 200 ms.
       std::this_thread::sleep_for(std::chrono::milliseconds(700));
       sim.Signal(sig);
@@ -385,8 +387,9 @@ TEST_CASE("p2at_sim: --help, and bad input exits 2 naming the line and field", "
     CHECK_THAT(err, Catch::Contains("bad.yaml:2:") && Catch::Contains("start.y_m"));
   }
   {
-    dbhg::process::Child flag({{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/power.yaml", "--fail", "lidar@3"},
-               dir + "/flag.err"});
+    dbhg::process::Child flag(
+        {{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/power.yaml", "--fail", "lidar@3"},
+         dir + "/flag.err"});
     CHECK(flag.Wait(10) == 2);
     CHECK_THAT(Slurp(dir + "/flag.err"), Catch::Contains("unknown device"));
   }

@@ -9,7 +9,6 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,10 +23,10 @@
 
 #include <sys/wait.h>
 
+#include "common/process.h"
 #include "dbhg/device_t.hpp"
 #include "lcmtypes/bus/bus.h"
 #include "sim_ode/wire/serial_port.h"
-#include "common/process.h"
 
 namespace {
 
@@ -51,7 +50,6 @@ std::string Scratch(const std::string& name) {
   REQUIRE(std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str()) == 0);
   return dir;
 }
-
 
 std::unique_ptr<dbhg::bus::Bus> OpenBus() {
   std::string error;
@@ -171,9 +169,8 @@ TEST_CASE("p2at_bridge over p2at_sim --serial-pty looks like p2at_sim --realtime
   std::set<int> sim_bits;
   {
     Watch sim_watch(bus.get());
-    dbhg::process::Child sim(
-        {{P2AT_SIM_PATH, "--world", kWorld, "--realtime", "--duration", "2"},
-         dir + "/sim_realtime.err"});
+    dbhg::process::Child sim({{P2AT_SIM_PATH, "--world", kWorld, "--realtime", "--duration", "2"},
+                              dir + "/sim_realtime.err"});
     Spin(bus.get(), 2.5);
     REQUIRE(sim.Wait(5.0) == 0);
     REQUIRE(sim_watch.frame_channels.size() > 5);

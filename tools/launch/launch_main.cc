@@ -9,11 +9,6 @@
 // one when it ends); inside one (DBHG_NETNS=1, a test, tools/twohost-run) every child has
 // PR_SET_PDEATHSIG (common/process.h).
 
-#include <fcntl.h>
-#include <sched.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -26,7 +21,11 @@
 #include <string>
 #include <vector>
 
+#include <fcntl.h>
 #include <nlohmann/json.hpp>
+#include <sched.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "common/cli.h"
 #include "common/process.h"
@@ -94,7 +93,8 @@ std::string ReadFrom(const std::string& path, std::size_t offset) {
   if (fd < 0) return r;
   if (lseek(fd, static_cast<off_t>(offset), SEEK_SET) >= 0) {
     char buf[8192];
-    for (ssize_t n; (n = read(fd, buf, sizeof buf)) > 0;) r.append(buf, static_cast<std::size_t>(n));
+    for (ssize_t n; (n = read(fd, buf, sizeof buf)) > 0;)
+      r.append(buf, static_cast<std::size_t>(n));
   }
   close(fd);
   return r;
@@ -129,7 +129,8 @@ class LogEcho {
 int main(int argc, char** argv) {
   // The namespace first: everything the launcher starts must end with it.
   const char* in_netns = std::getenv("DBHG_NETNS");
-  const bool help = argc > 1 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0);
+  const bool help =
+      argc > 1 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0);
   if (!help && (in_netns == nullptr || std::strcmp(in_netns, "1") != 0)) {
     std::vector<std::string> args{DBHG_NETNS_RUN, "/proc/self/exe"};
     char self[4096];
@@ -222,7 +223,8 @@ int main(int argc, char** argv) {
     const std::size_t at = kill_spec.find('@');
     kill_role = kill_spec.substr(0, at);
     if (kill_role != "controller" && kill_role != "sequencer" && kill_role != "deliberator") {
-      program.Fail("--kill: unknown process '" + kill_role + "' (controller, sequencer, deliberator)");
+      program.Fail("--kill: unknown process '" + kill_role +
+                   "' (controller, sequencer, deliberator)");
     }
     char* end = nullptr;
     const std::string t = at == std::string::npos ? "" : kill_spec.substr(at + 1);
@@ -230,7 +232,8 @@ int main(int argc, char** argv) {
     if (t.empty() || *end != '\0' || !(kill_at_s >= 0.0)) {
       program.Fail("--kill: '" + kill_spec + "' is not NAME@T with T >= 0");
     }
-    if (!quiet || c.realtime || two_hosts) program.Fail("--kill needs --quiet, lockstep and one host");
+    if (!quiet || c.realtime || two_hosts)
+      program.Fail("--kill needs --quiet, lockstep and one host");
     c.keep_state = true;
   }
   dbhg::launch::Executables exe = dbhg::launch::Executables::FromBuild(build_dir);
@@ -244,7 +247,8 @@ int main(int argc, char** argv) {
                         : role == "recorder"    ? &exe.recorder
                         : role == "bridge"      ? &exe.bridge
                                                 : nullptr;
-    if (slot == nullptr || eq == std::string::npos) program.Fail("--exe '" + o + "': not ROLE=PATH");
+    if (slot == nullptr || eq == std::string::npos)
+      program.Fail("--exe '" + o + "': not ROLE=PATH");
     *slot = o.substr(eq + 1);
   }
   mkdir(c.out_dir.c_str(), 0755);
@@ -291,7 +295,8 @@ int main(int argc, char** argv) {
   }
   open_bus();
   try {
-    stack->Start(*readiness, [&](int ms) { bus->Handle(ms); }, ready_timeout_s);
+    stack->Start(
+        *readiness, [&](int ms) { bus->Handle(ms); }, ready_timeout_s);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dbhg_launch: %s\n", e.what());
     return 1;
@@ -356,8 +361,9 @@ int main(int argc, char** argv) {
         std::snprintf(stalled, sizeof stalled, "stalled_frame=-1 stalled_t_s=-1");
       }
       std::ofstream log(c.out_dir + "/kill.log", std::ios::app);
-      log << "event=killed process=" << kill_role << " pid=" << old << " at_s="
-          << kill_spec.substr(kill_spec.find('@') + 1) << " " << seen << " " << stalled << "\n";
+      log << "event=killed process=" << kill_role << " pid=" << old
+          << " at_s=" << kill_spec.substr(kill_spec.find('@') + 1) << " " << seen << " " << stalled
+          << "\n";
       const dbhg::process::Child* restarted = stack->KillAndRestart(kill_role);
       WritePid(c.out_dir, kill_role, restarted->pid());
       WritePid(c.out_dir, "restarted", restarted->pid(), true);

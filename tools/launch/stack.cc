@@ -1,8 +1,5 @@
 #include "tools/launch/stack.h"
 
-#include <sched.h>
-#include <signal.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +10,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <sched.h>
+#include <signal.h>
 #include <yaml-cpp/yaml.h>
 
 #include "dbhg/ack_t.hpp"
@@ -26,7 +25,6 @@
 namespace dbhg::launch {
 
 namespace {
-
 
 // The program name of a role, for messages ("ubf_controller", not "controller").
 std::string ProgramOf(const std::string& role) {
@@ -81,8 +79,8 @@ void Append(std::vector<std::string>* a, const std::vector<std::string>& b) {
 // Executables
 
 Executables Executables::FromBuild(const std::string& build_dir) {
-  Executables e{DBHG_EXE_SIM,      DBHG_EXE_CONTROLLER, DBHG_EXE_SEQUENCER,
-                DBHG_EXE_DELIBERATOR, DBHG_EXE_RECORDER,  DBHG_EXE_BRIDGE};
+  Executables e{DBHG_EXE_SIM,         DBHG_EXE_CONTROLLER, DBHG_EXE_SEQUENCER,
+                DBHG_EXE_DELIBERATOR, DBHG_EXE_RECORDER,   DBHG_EXE_BRIDGE};
   std::string dir = build_dir;
   if (dir.empty()) {
     const char* env = std::getenv("DBHG_BUILD_DIR");
@@ -91,8 +89,8 @@ Executables Executables::FromBuild(const std::string& build_dir) {
   while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
   const std::string configured = DBHG_CONFIGURED_BUILD_DIR;
   if (!dir.empty() && dir != configured) {
-    for (std::string* p : {&e.sim, &e.controller, &e.sequencer, &e.deliberator, &e.recorder,
-                           &e.bridge}) {
+    for (std::string* p :
+         {&e.sim, &e.controller, &e.sequencer, &e.deliberator, &e.recorder, &e.bridge}) {
       if (p->compare(0, configured.size(), configured) == 0) {
         *p = dir + p->substr(configured.size());
       }
@@ -136,8 +134,8 @@ std::vector<ProcessPlan> StartOrder(const StackConfig& c, const Executables& exe
   const auto cpus = c.realtime || two_hosts ? std::map<std::string, std::vector<int>>{}
                                             : PlaceOnCpus(c.placement);
   std::vector<ProcessPlan> order;
-  auto add = [&](const std::string& role, const std::string& program,
-                 std::vector<std::string> args, const std::string& host, bool before_sim) {
+  auto add = [&](const std::string& role, const std::string& program, std::vector<std::string> args,
+                 const std::string& host, bool before_sim) {
     ProcessPlan p;
     p.role = role;
     p.program = program;
@@ -253,20 +251,20 @@ Readiness::Readiness(bus::Bus* bus, const StackConfig& config)
     : config_(config), participants_(Participants(config)) {
   for (const std::string& p : participants_) acked_roll_call_[p] = false;
   subs_ = std::make_unique<Subscriptions>();
-  subs_->ack = std::make_unique<bus::Subscriber<ack_t>>(
-      bus, bus::kChannelAck, [this](const ack_t& m) {
-        const std::string name(reinterpret_cast<const char*>(m.participant),
-                               strnlen(reinterpret_cast<const char*>(m.participant),
-                                       sizeof m.participant));
+  subs_->ack =
+      std::make_unique<bus::Subscriber<ack_t>>(bus, bus::kChannelAck, [this](const ack_t& m) {
+        const std::string name(
+            reinterpret_cast<const char*>(m.participant),
+            strnlen(reinterpret_cast<const char*>(m.participant), sizeof m.participant));
         const auto it = acked_roll_call_.find(name);
         if (it != acked_roll_call_.end() && m.header.frame == 0) it->second = true;
       });
-  subs_->cmd = std::make_unique<bus::Subscriber<cmd_t>>(
-      bus, bus::kChannelCmd, [this](const cmd_t& m) {
+  subs_->cmd =
+      std::make_unique<bus::Subscriber<cmd_t>>(bus, bus::kChannelCmd, [this](const cmd_t& m) {
         if (m.header.frame == 0) controller_answered_ = true;
       });
-  subs_->frame = std::make_unique<bus::Subscriber<frame_t>>(
-      bus, bus::kChannelFrame, [this](const frame_t& m) {
+  subs_->frame =
+      std::make_unique<bus::Subscriber<frame_t>>(bus, bus::kChannelFrame, [this](const frame_t& m) {
         frame_ = std::max(frame_, m.header.frame);
         last_frame_ = m.header.frame;
         last_frame_utime_ = m.header.utime;
@@ -276,8 +274,8 @@ Readiness::Readiness(bus::Bus* bus, const StackConfig& config)
       bus, bus::kChannelUbfStatus, [this](const ubf_status_t&) { ++ubf_status_; });
   subs_->dbhg_status = std::make_unique<bus::Subscriber<dbhg_status_t>>(
       bus, bus::kChannelDbhgStatus, [this](const dbhg_status_t&) { ++dbhg_status_; });
-  subs_->power = std::make_unique<bus::Subscriber<power_t>>(
-      bus, bus::kChannelPower, [this](const power_t&) { ++power_; });
+  subs_->power = std::make_unique<bus::Subscriber<power_t>>(bus, bus::kChannelPower,
+                                                            [this](const power_t&) { ++power_; });
 }
 
 Readiness::~Readiness() = default;
@@ -364,8 +362,8 @@ void Stack::StartBridge(ProcessPlan plan) {
   if (p2os.empty()) FailStart("p2at_sim --serial-pty printed no p2os path");
   const YAML::Node start = YAML::LoadFile(config_.world)["start"];
   char pose[96];
-  std::snprintf(pose, sizeof pose, "%g,%g,%g", start["x_m"].as<double>(),
-                start["y_m"].as<double>(), start["theta_deg"].as<double>() * M_PI / 180.0);
+  std::snprintf(pose, sizeof pose, "%g,%g,%g", start["x_m"].as<double>(), start["y_m"].as<double>(),
+                start["theta_deg"].as<double>() * M_PI / 180.0);
   Append(&plan.spec.argv, {"--port", p2os, "--laser-port", lms, "--start-pose", pose});
   children_.emplace_back(plan.role, std::make_unique<process::Child>(plan.spec));
 }

@@ -42,9 +42,9 @@ struct Executables {
 
 /// One run of the stack.
 struct StackConfig {
-  std::string out_dir;   ///< every process's log (ROLE.log) and the recorder's files
-  std::string world;     ///< p2at_sim --world
-  std::string plan;      ///< dbhg_deliberator --plan
+  std::string out_dir;  ///< every process's log (ROLE.log) and the recorder's files
+  std::string world;    ///< p2at_sim --world
+  std::string plan;     ///< dbhg_deliberator --plan
   std::string strategy = "none";
   int seed = 1;
   std::vector<std::string> behaviors;  ///< dbhg_sequencer --behaviors, in order (>= 1)

@@ -11,5 +11,8 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 build_dir=${build_dir:-$DBHG_ROOT/build}
 launch="$build_dir/tools/launch/dbhg_launch"
-[[ -x "$launch" ]] || { echo "run_trial.sh: $launch is not built (cmake --build $build_dir --target dbhg_launch)" >&2; exit 2; }
+if [[ ! -x "$launch" ]]; then
+  echo "run_trial.sh: $launch is not built (cmake --build $build_dir --target dbhg_launch)" >&2
+  exit 2
+fi
 exec "$launch" --build-dir "$build_dir" "$@"
