@@ -159,7 +159,6 @@ int main(int argc, char** argv) {
   bool two_hosts = false;
   std::string kill_spec, build_dir;
   std::vector<std::string> exe_overrides;
-  std::vector<std::string> until;
   std::string until_delivered, until_op, until_sim_s, until_ops_done;
   dbhg::cli::Program program("dbhg_launch", kAbout);
   CLI::App& app = program.app();
