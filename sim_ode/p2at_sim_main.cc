@@ -376,13 +376,14 @@ int main(int argc, char** argv) {
   bool gate_open = args.hold_until.empty();
   lcm_subscription_t* gate = nullptr;
   if (!gate_open) {
-    gate = lcm_subscribe(
-        bus->lcm(), args.hold_until.c_str(),
+    gate = bus->Subscribe(
+        args.hold_until.c_str(),
         [](const lcm_recv_buf_t*, const char*, void* open) { *static_cast<bool*>(open) = true; },
         &gate_open);
     if (gate == nullptr) BadInput("--hold-until '" + args.hold_until + "': cannot subscribe");
     if (!args.lockstep) BadInput("--hold-until needs --lockstep");
   }
+  dbhg::bus::FilterReceive(bus.get(), "p2at_sim");  // its own sensor datagrams never wake it
 
   const std::int64_t wall_start = MonotonicUs();
   std::uint64_t republications = 0;

@@ -39,6 +39,22 @@ class Bus {
   Bus& operator=(const Bus&) = delete;
 
   lcm_t* lcm() const { return lcm_; }
+  /// lcm_subscribe() through the bus, which remembers `channel` for FilterToSubscriptions().
+  /// Every subscription of this project's code goes through here. @return nullptr when LCM
+  /// refused.
+  lcm_subscription_t* Subscribe(const char* channel, lcm_msg_handler_t handler, void* user);
+  /// From now on the kernel drops every datagram of a channel no subscription of this bus names
+  /// before LCM's receive thread wakes for it (receive_filter.h; a regular-expression
+  /// subscription, such as the recorder's every channel, keeps every datagram). What reaches the
+  /// handlers is unchanged. Later subscriptions update the filter. Configure time; udpm only
+  /// (elsewhere it does nothing and returns true). @return false with `*error` set when LCM's
+  /// receive socket was not found or refused the filter: the bus then works unfiltered.
+  bool FilterToSubscriptions(std::string* error);
+  /// Whether FilterToSubscriptions() holds.
+  bool filtering() const { return filtering_; }
+  /// Datagrams the kernel dropped on LCM's receive socket (the filter's, and any for a full
+  /// buffer), or -1 when unknown.
+  std::int64_t KernelDrops() const;
   /// The file descriptor that becomes readable when messages are waiting.
   int fileno() const { return lcm_get_fileno(lcm_); }
   /// Waits up to `timeout_ms` (0: poll) and dispatches what arrived. @return >0 handled, 0 timeout,
@@ -48,9 +64,20 @@ class Bus {
   int Drain() noexcept;
 
  private:
-  explicit Bus(lcm_t* lcm) : lcm_(lcm) {}
+  Bus(lcm_t* lcm, std::uint16_t udpm_port) : lcm_(lcm), udpm_port_(udpm_port) {}
+  bool ApplyFilter(std::string* error);
   lcm_t* lcm_;
+  std::uint16_t udpm_port_;          // 0: not udpm
+  int recv_fd_ = -1;                 // LCM's receive socket, found at the first subscription
+  std::vector<std::string> channels_;  // every exact channel name subscribed to
+  bool any_pattern_ = false;         // a subscription is a pattern: keep every datagram
+  bool filtering_ = false;
 };
+
+/// For a process's main, once it has subscribed: Bus::FilterToSubscriptions(), unless the
+/// environment sets DBHG_NO_RECEIVE_FILTER=1 (to measure what the filter saves); a failure is
+/// said on stderr under `program`'s name and the bus works unfiltered.
+void FilterReceive(Bus* bus, const char* program);
 
 /// Messages a subscription may hold before LCM drops new ones (LCM's default is 30). LCM's
 /// receive thread keeps them in buffers it preallocates (2,000) and grows only beyond.
@@ -180,7 +207,7 @@ class Subscriber {
         msg_(std::make_unique<T>()),
         rejects_(channel) {
     ReserveDecoded(msg_.get());
-    subscription_ = lcm_subscribe(lcm_, channel_, &Subscriber::Dispatch, this);
+    subscription_ = bus->Subscribe(channel_, &Subscriber::Dispatch, this);
     if (subscription_ == nullptr) throw std::runtime_error(std::string("cannot subscribe to ") + channel);
     // LCM drops a subscription's messages beyond 30 waiting to be handled; a process that falls
     // behind for a few frames (a loaded machine) must not lose any (docs/CONTRACTS.md).

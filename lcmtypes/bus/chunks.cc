@@ -229,7 +229,7 @@ ChunkSubscriber::ChunkSubscriber(Bus* bus, const char* channel, OnComplete on_co
       on_complete_(std::move(on_complete)),
       assembler_(capacity),
       rejects_(channel) {
-  subscription_ = lcm_subscribe(lcm_, channel, &ChunkSubscriber::Dispatch, this);
+  subscription_ = bus->Subscribe(channel, &ChunkSubscriber::Dispatch, this);
   if (subscription_ == nullptr) {
     throw std::runtime_error(std::string("cannot subscribe to ") + channel);
   }

@@ -441,7 +441,7 @@ HierarchySubscriber::HierarchySubscriber(Bus* bus, const char* channel, OnMessag
       on_reject_(std::move(on_reject)),
       desc_(std::make_unique<core::HierarchyDescription>()),
       rejects_(channel) {
-  subscription_ = lcm_subscribe(lcm_, channel, &HierarchySubscriber::Dispatch, this);
+  subscription_ = bus->Subscribe(channel, &HierarchySubscriber::Dispatch, this);
   if (subscription_ == nullptr)
     throw std::runtime_error(std::string("cannot subscribe to ") + channel);
   lcm_subscription_set_queue_capacity(subscription_, kQueueCapacity);  // as bus::Subscriber

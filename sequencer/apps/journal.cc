@@ -58,7 +58,7 @@ void SequencerJournal::Subscribe(bus::Bus* bus) {
   lcm_ = bus->lcm();
   for (const bus::Channel* c : {&bus::kChannelOp, &bus::kChannelPower, &bus::kChannelUbfStatus,
                                 &bus::kChannelFrame}) {
-    subscriptions_.push_back(lcm_subscribe(lcm_, c->name(), &SequencerJournal::OnDatagram, this));
+    subscriptions_.push_back(bus->Subscribe(c->name(), &SequencerJournal::OnDatagram, this));
     lcm_subscription_set_queue_capacity(subscriptions_.back(), bus::kQueueCapacity);
   }
 }

@@ -397,8 +397,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "dbhg_recorder: --bus-log '%s': cannot create the file\n", o.bus_log.c_str());
       return 2;
     }
-    all = lcm_subscribe(
-        bus->lcm(), dbhg::bus::AllChannelsPattern().c_str(),  // this robot's channels
+    all = bus->Subscribe(
+        dbhg::bus::AllChannelsPattern().c_str(),  // this robot's channels
         [](const lcm_recv_buf_t* rbuf, const char* channel, void* log) {
           static_cast<dbhg::bus::LcmLogWriter*>(log)->WriteRaw(channel, rbuf->data, rbuf->data_size,
                                                                rbuf->recv_utime);
@@ -429,6 +429,7 @@ int main(int argc, char** argv) {
         });
     rec.SetLockstep(lockstep.get());
   }
+  dbhg::bus::FilterReceive(bus.get(), "dbhg_recorder");  // with --bus-log: every channel
   auto running = [&] { return o.lockstep ? !lockstep->left() : !rec.Done(); };
   timespec start{};
   clock_gettime(CLOCK_MONOTONIC, &start);
