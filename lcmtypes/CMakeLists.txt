@@ -75,7 +75,8 @@ target_link_libraries(dbhg_lcmtypes INTERFACE dbhg::lcmtypes_headers PkgConfig::
 # lockstep participant, LCM logs and replay checks (docs/CONTRACTS.md), and the MAC trailer of
 # authenticated channels (docs/SECURITY.md).
 add_library(dbhg_bus STATIC bus/bus.cc bus/channels.cc bus/validate.cc bus/input_guard.cc
-  bus/lockstep.cc bus/lcm_log.cc bus/replay.cc bus/auth.cc bus/ubf_status.cc bus/receive_filter.cc)
+  bus/lockstep.cc bus/lcm_log.cc bus/replay.cc bus/auth.cc bus/ubf_status.cc bus/receive_filter.cc
+  bus/direct_receive.cc)
 add_library(dbhg::bus ALIAS dbhg_bus)
 target_include_directories(dbhg_bus PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dbhg_bus PUBLIC dbhg::lcmtypes dbhg::geometry Threads::Threads

@@ -383,7 +383,8 @@ int main(int argc, char** argv) {
     if (gate == nullptr) BadInput("--hold-until '" + args.hold_until + "': cannot subscribe");
     if (!args.lockstep) BadInput("--hold-until needs --lockstep");
   }
-  dbhg::bus::FilterReceive(bus.get(), "p2at_sim");  // its own sensor datagrams never wake it
+  // Its own sensor datagrams never wake it (docs/RUNTIME.md, "The lockstep stack").
+  dbhg::bus::ConfigureReceive(bus.get(), "p2at_sim", dbhg::bus::ReceiveMode::kFilter);
 
   const std::int64_t wall_start = MonotonicUs();
   std::uint64_t republications = 0;

@@ -167,7 +167,7 @@ ControllerNode::ControllerNode(std::unique_ptr<bus::Bus> b, const core::Registry
       cmd_pub_(bus_.get(), bus::kChannelCmd),
       status_pub_(bus_.get(), bus::kChannelUbfStatus, bus::kMaxUbfStatusBytes) {
   subs_ = std::make_unique<Subscriptions>(bus_.get(), this);
-  bus::FilterReceive(bus_.get(), "ubf_controller");  // every channel it reads is subscribed
+  bus::ConfigureReceive(bus_.get(), "ubf_controller", bus::ReceiveMode::kFilter);
 }
 
 ControllerNode::~ControllerNode() = default;

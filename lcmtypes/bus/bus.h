@@ -24,6 +24,7 @@
 
 #include "lcmtypes/bus/auth.h"
 #include "lcmtypes/bus/channels.h"
+#include "lcmtypes/bus/direct_receive.h"
 #include "lcmtypes/bus/input_guard.h"
 #include "lcmtypes/bus/validate.h"
 
@@ -39,45 +40,68 @@ class Bus {
   Bus& operator=(const Bus&) = delete;
 
   lcm_t* lcm() const { return lcm_; }
-  /// lcm_subscribe() through the bus, which remembers `channel` for FilterToSubscriptions().
-  /// Every subscription of this project's code goes through here. @return nullptr when LCM
-  /// refused.
+  /// lcm_subscribe() through the bus, which remembers the subscription for the receive filter and
+  /// for ReceiveDirect(). Every subscription of this project's code goes through here, and ends
+  /// through Unsubscribe(). @return nullptr when LCM refused.
   lcm_subscription_t* Subscribe(const char* channel, lcm_msg_handler_t handler, void* user);
+  /// lcm_unsubscribe() of a subscription of Subscribe(). Never inside a handler.
+  void Unsubscribe(lcm_subscription_t* subscription);
   /// From now on the kernel drops every datagram of a channel no subscription of this bus names
-  /// before LCM's receive thread wakes for it (receive_filter.h; a regular-expression
-  /// subscription, such as the recorder's every channel, keeps every datagram). What reaches the
-  /// handlers is unchanged. Later subscriptions update the filter. Configure time; udpm only
-  /// (elsewhere it does nothing and returns true). @return false with `*error` set when LCM's
-  /// receive socket was not found or refused the filter: the bus then works unfiltered.
+  /// before anyone wakes for it (receive_filter.h; a regular-expression subscription, such as the
+  /// recorder's every channel, keeps every datagram). What reaches the handlers is unchanged.
+  /// Later subscriptions update the filter. Configure time; udpm only (elsewhere it does nothing
+  /// and returns true). @return false with `*error` set when LCM's receive socket was not found
+  /// or refused the filter: the bus then works unfiltered.
   bool FilterToSubscriptions(std::string* error);
-  /// Whether FilterToSubscriptions() holds.
+  /// From now on this bus receives on a socket of its own, read by the thread that calls
+  /// Handle() (direct_receive.h), filtered as FilterToSubscriptions() does; LCM's receive socket
+  /// gets a filter that drops everything, so its thread sleeps. The handlers get what LCM would
+  /// have given them, in the same order. Configure time; udpm only (elsewhere it does nothing
+  /// and returns true). @return false with `*error` set when a socket call failed: the bus then
+  /// stays on LCM's receive thread.
+  bool ReceiveDirect(std::string* error);
+  /// Whether the receive filter holds (on LCM's socket or, with ReceiveDirect(), on its own).
   bool filtering() const { return filtering_; }
-  /// Datagrams the kernel dropped on LCM's receive socket (the filter's, and any for a full
+  /// Whether ReceiveDirect() holds.
+  bool direct() const { return direct_ != nullptr; }
+  /// Datagrams the kernel dropped on the receiving socket (the filter's, and any for a full
   /// buffer), or -1 when unknown.
   std::int64_t KernelDrops() const;
   /// The file descriptor that becomes readable when messages are waiting.
-  int fileno() const { return lcm_get_fileno(lcm_); }
-  /// Waits up to `timeout_ms` (0: poll) and dispatches what arrived. @return >0 handled, 0 timeout,
-  /// <0 error.
+  int fileno() const;
+  /// Waits up to `timeout_ms` (0: poll) and dispatches one message. @return >0 handled, 0
+  /// timeout, <0 error (a signal too).
   int Handle(int timeout_ms) noexcept;
   /// Dispatches everything already waiting without blocking. @return messages handled.
   int Drain() noexcept;
 
  private:
-  Bus(lcm_t* lcm, std::uint16_t udpm_port) : lcm_(lcm), udpm_port_(udpm_port) {}
+  struct Route;
+  Bus(lcm_t* lcm, std::string url);
   bool ApplyFilter(std::string* error);
+  int Dispatch() noexcept;  // direct: one waiting message to its handlers; 1, 0 none, -1 error
   lcm_t* lcm_;
+  std::string url_;
   std::uint16_t udpm_port_;          // 0: not udpm
   int recv_fd_ = -1;                 // LCM's receive socket, found at the first subscription
-  std::vector<std::string> channels_;  // every exact channel name subscribed to
+  std::vector<std::unique_ptr<Route>> routes_;  // every subscription, in order
   bool any_pattern_ = false;         // a subscription is a pattern: keep every datagram
   bool filtering_ = false;
+  std::unique_ptr<DirectReceiver> direct_;
 };
 
-/// For a process's main, once it has subscribed: Bus::FilterToSubscriptions(), unless the
-/// environment sets DBHG_NO_RECEIVE_FILTER=1 (to measure what the filter saves); a failure is
-/// said on stderr under `program`'s name and the bus works unfiltered.
-void FilterReceive(Bus* bus, const char* program);
+/// How a process receives (docs/RUNTIME.md, "The lockstep stack"): on LCM's receive thread
+/// behind the receive filter (Bus::FilterToSubscriptions()), or directly in the handling thread
+/// (Bus::ReceiveDirect()). A process whose handling thread works hard (the simulator, the
+/// controller) keeps LCM's light thread as its waker: on a loaded machine the scheduler lets a
+/// thread that mostly sleeps preempt at once, a busy one waits out another task's slice.
+enum class ReceiveMode { kFilter, kDirect };
+
+/// For a process's main, once it has subscribed: `mode`, unless the environment's DBHG_RECEIVE
+/// says otherwise (to measure what each step saves): `direct`, `filter`, or `lcm` (LCM's receive
+/// thread and every datagram, as before both). A failure is said on stderr under `program`'s
+/// name and the bus falls back to the next of these.
+void ConfigureReceive(Bus* bus, const char* program, ReceiveMode mode);
 
 /// Messages a subscription may hold before LCM drops new ones (LCM's default is 30). LCM's
 /// receive thread keeps them in buffers it preallocates (2,000) and grows only beyond.
@@ -200,7 +224,7 @@ class Subscriber {
 
   /// Subscribes to exactly `channel` (which must outlive the subscriber).
   Subscriber(Bus* bus, const char* channel, OnMessage on_message, OnReject on_reject = nullptr)
-      : lcm_(bus->lcm()),
+      : bus_(bus),
         channel_(channel),
         on_message_(std::move(on_message)),
         on_reject_(std::move(on_reject)),
@@ -215,7 +239,7 @@ class Subscriber {
   }
   ~Subscriber() {
     // Never called from inside a handler (LCM 1.3.1 forbids unsubscribing there).
-    if (subscription_ != nullptr) lcm_unsubscribe(lcm_, subscription_);
+    bus_->Unsubscribe(subscription_);
   }
   Subscriber(const Subscriber&) = delete;
   Subscriber& operator=(const Subscriber&) = delete;
@@ -295,7 +319,7 @@ class Subscriber {
     static_cast<Subscriber*>(self)->Deliver(rbuf->data, rbuf->data_size);
   }
 
-  lcm_t* lcm_;
+  Bus* bus_;
   const char* channel_;
   OnMessage on_message_;
   OnReject on_reject_;

@@ -225,7 +225,7 @@ void ChunkAssembler::MarkDelivered(std::int64_t hierarchy_id, std::int64_t trans
 
 ChunkSubscriber::ChunkSubscriber(Bus* bus, const char* channel, OnComplete on_complete,
                                  std::size_t capacity)
-    : lcm_(bus->lcm()),
+    : bus_(bus),
       on_complete_(std::move(on_complete)),
       assembler_(capacity),
       rejects_(channel) {
@@ -237,7 +237,7 @@ ChunkSubscriber::ChunkSubscriber(Bus* bus, const char* channel, OnComplete on_co
 }
 
 ChunkSubscriber::~ChunkSubscriber() {
-  if (subscription_ != nullptr) lcm_unsubscribe(lcm_, subscription_);
+  bus_->Unsubscribe(subscription_);
 }
 
 void ChunkSubscriber::Dispatch(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* self) {

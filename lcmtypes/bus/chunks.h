@@ -223,7 +223,7 @@ class ChunkSubscriber {
  private:
   static void Dispatch(const lcm_recv_buf_t* rbuf, const char* channel, void* self);
 
-  lcm_t* lcm_;
+  Bus* bus_;
   OnComplete on_complete_;
   ChunkAssembler assembler_;
   lcm_subscription_t* subscription_ = nullptr;

@@ -435,7 +435,7 @@ DecodeStatus DecodeHierarchy(const void* data, std::size_t size, HierarchyEnvelo
 
 HierarchySubscriber::HierarchySubscriber(Bus* bus, const char* channel, OnMessage on_message,
                                          OnReject on_reject)
-    : lcm_(bus->lcm()),
+    : bus_(bus),
       channel_name_(channel),
       on_message_(std::move(on_message)),
       on_reject_(std::move(on_reject)),
@@ -448,7 +448,7 @@ HierarchySubscriber::HierarchySubscriber(Bus* bus, const char* channel, OnMessag
 }
 
 HierarchySubscriber::~HierarchySubscriber() {
-  if (subscription_ != nullptr) lcm_unsubscribe(lcm_, subscription_);
+  bus_->Unsubscribe(subscription_);
 }
 
 void HierarchySubscriber::Dispatch(const lcm_recv_buf_t* rbuf, const char* /*channel*/,

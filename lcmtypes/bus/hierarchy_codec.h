@@ -143,7 +143,7 @@ class HierarchySubscriber {
  private:
   static void Dispatch(const lcm_recv_buf_t* rbuf, const char* channel, void* self);
 
-  lcm_t* lcm_;
+  Bus* bus_;
   const char* channel_name_;  ///< must outlive the subscriber (the constants of channels.h)
   OnMessage on_message_;
   OnReject on_reject_;

@@ -70,6 +70,8 @@ std::vector<sock_filter> BuildChannelFilter(const std::vector<std::string>& chan
   return p;
 }
 
+std::vector<sock_filter> DropAllFilter() { return {Statement(BPF_RET | BPF_K, kDrop)}; }
+
 std::vector<int> SocketsBoundTo(std::uint16_t port) {
   std::vector<int> fds;
   DIR* d = opendir("/proc/self/fd");

@@ -29,6 +29,9 @@ namespace dbhg::bus {
 /// outside that: accepts every datagram.
 std::vector<sock_filter> BuildChannelFilter(const std::vector<std::string>& channels);
 
+/// The program that drops every datagram.
+std::vector<sock_filter> DropAllFilter();
+
 /// The UDP sockets of this process bound to `port` (IPv4, any address), as file descriptors.
 std::vector<int> SocketsBoundTo(std::uint16_t port);
 

@@ -190,7 +190,7 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
               << replayed_to << " of the process before (first hierarchy id "
               << node.first_hierarchy_id() << ")\n";
   }
-  dbhg::bus::FilterReceive(bus.get(), "dbhg_sequencer");
+  dbhg::bus::ConfigureReceive(bus.get(), "dbhg_sequencer", dbhg::bus::ReceiveMode::kDirect);
   gated.Open();
 
   std::cerr << "dbhg_sequencer: " << library.behaviors.size() << " behaviors, on " << url << ", "

@@ -27,7 +27,7 @@ bool IsInput(const std::string& channel) {
 }  // namespace
 
 SequencerJournal::~SequencerJournal() {
-  for (lcm_subscription_t* s : subscriptions_) lcm_unsubscribe(lcm_, s);
+  for (lcm_subscription_t* s : subscriptions_) bus_->Unsubscribe(s);
 }
 
 bool SequencerJournal::Open(const std::string& path, std::string* error) {
@@ -55,7 +55,7 @@ bool SequencerJournal::Open(const std::string& path, std::string* error) {
 }
 
 void SequencerJournal::Subscribe(bus::Bus* bus) {
-  lcm_ = bus->lcm();
+  bus_ = bus;
   for (const bus::Channel* c : {&bus::kChannelOp, &bus::kChannelPower, &bus::kChannelUbfStatus,
                                 &bus::kChannelFrame}) {
     subscriptions_.push_back(bus->Subscribe(c->name(), &SequencerJournal::OnDatagram, this));

@@ -55,7 +55,7 @@ class SequencerJournal {
   static void OnDatagram(const lcm_recv_buf_t* rbuf, const char* channel, void* self);
   bus::LcmLogWriter writer_;
   std::vector<bus::LogEvent> previous_;
-  lcm_t* lcm_ = nullptr;
+  bus::Bus* bus_ = nullptr;
   std::vector<lcm_subscription_t*> subscriptions_;
 };
 

@@ -7,6 +7,15 @@ target_include_directories(lcmtypes_tests PRIVATE ${PROJECT_SOURCE_DIR})
 dbhg_target_warnings(lcmtypes_tests)
 catch_discover_tests(lcmtypes_tests PROPERTIES LABELS "lcmtypes")
 
+# The kernel-side receive filter over real udpm sockets (lcmtypes/bus/receive_filter.h).
+add_executable(lcmtypes_filter_tests test_receive_filter.cc)
+target_link_libraries(lcmtypes_filter_tests PRIVATE dbhg::bus dbhg_catch_main)
+target_include_directories(lcmtypes_filter_tests PRIVATE ${PROJECT_SOURCE_DIR})
+dbhg_target_warnings(lcmtypes_filter_tests)
+add_test(NAME lcmtypes.receive_filter
+  COMMAND ${DBHG_NETNS_RUN} $<TARGET_FILE:lcmtypes_filter_tests>)
+set_tests_properties(lcmtypes.receive_filter PROPERTIES LABELS "lcmtypes;netns" TIMEOUT 60)
+
 # The allocation counter replaces malloc: its own executable, left out of sanitizer runs.
 add_executable(lcmtypes_alloc_tests test_bus_alloc.cc)
 target_link_libraries(lcmtypes_alloc_tests PRIVATE dbhg::hierarchy_codec dbhg_catch_main)

@@ -358,7 +358,7 @@ int Run(const Options& o) {
     lockstep->Require(frame_t::HAS_POWER);
   }
 
-  bus::FilterReceive(bus.get(), "dbhg_deliberator");
+  bus::ConfigureReceive(bus.get(), "dbhg_deliberator", bus::ReceiveMode::kDirect);
   // Lockstep: until the acknowledgement that leaves went out; real time: until the mission ends.
   auto running = [&] { return o.lockstep ? !lockstep->left() : !mission->done(); };
   while (running()) {

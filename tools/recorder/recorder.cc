@@ -429,7 +429,8 @@ int main(int argc, char** argv) {
         });
     rec.SetLockstep(lockstep.get());
   }
-  dbhg::bus::FilterReceive(bus.get(), "dbhg_recorder");  // with --bus-log: every channel
+  // With --bus-log it keeps every channel.
+  dbhg::bus::ConfigureReceive(bus.get(), "dbhg_recorder", dbhg::bus::ReceiveMode::kDirect);
   auto running = [&] { return o.lockstep ? !lockstep->left() : !rec.Done(); };
   timespec start{};
   clock_gettime(CLOCK_MONOTONIC, &start);
@@ -443,7 +444,7 @@ int main(int argc, char** argv) {
       break;
     }
   }
-  if (all != nullptr) lcm_unsubscribe(bus->lcm(), all);
+  bus->Unsubscribe(all);
   bus_log.Close();
   rec.Flush();
   rec.WriteSummary(rc == 3 ? "wall_timeout" : rec.ended_by());
