@@ -1,7 +1,8 @@
-// The kernel-side receive filter (lcmtypes/bus/receive_filter.h) over real udpm sockets: run
-// inside tools/netns-run (ctest does). A filtered bus gets exactly the datagrams of its channels,
-// short and fragmented, in order; the kernel drops the others on its socket; another bus of the
-// same process is not affected; a pattern subscription keeps everything.
+// The kernel-side receive filter (lcmtypes/bus/receive_filter.h) and direct reception
+// (direct_receive.h) over real udpm sockets: run inside tools/netns-run (ctest does). A filtered
+// bus gets exactly the messages of its channels, short and fragmented, in order; the kernel drops
+// the others on its socket; another bus of the same process is not affected; a pattern
+// subscription keeps everything. Direct reception hands the handlers what LCM would.
 
 #include <catch2/catch.hpp>
 
@@ -22,12 +23,13 @@ constexpr const char* kUrl = "udpm://239.255.76.67:7671?ttl=0";  // a port of th
 struct Received {
   std::string channel;
   std::vector<std::uint8_t> data;
+  std::int64_t utime = 0;
 };
 
 void Collect(const lcm_recv_buf_t* rbuf, const char* channel, void* user) {
   const auto* bytes = static_cast<const std::uint8_t*>(rbuf->data);
   static_cast<std::vector<Received>*>(user)->push_back(
-      {channel, std::vector<std::uint8_t>(bytes, bytes + rbuf->data_size)});
+      {channel, std::vector<std::uint8_t>(bytes, bytes + rbuf->data_size), rbuf->recv_utime});
 }
 
 std::unique_ptr<Bus> OpenBus() {
@@ -73,13 +75,16 @@ TEST_CASE("receive filter: the URL's port", "[receive_filter]") {
 
 TEST_CASE("receive filter: a filtered bus gets its channels only, the kernel drops the rest",
           "[receive_filter]") {
+  const bool direct = GENERATE(false, true);
+  CAPTURE(direct);
   auto receiver = OpenBus();
   std::vector<Received> got;
   REQUIRE(receiver->Subscribe("WANTED", &Collect, &got) != nullptr);
   REQUIRE(receiver->Subscribe("ROBO/ALSO", &Collect, &got) != nullptr);
   std::string error;
-  REQUIRE(receiver->FilterToSubscriptions(&error));
+  REQUIRE((direct ? receiver->ReceiveDirect(&error) : receiver->FilterToSubscriptions(&error)));
   CHECK(receiver->filtering());
+  CHECK(receiver->direct() == direct);
   // Another bus of this process on the same port: its own socket, unfiltered.
   auto other = OpenBus();
   std::vector<Received> other_got;
@@ -91,12 +96,12 @@ TEST_CASE("receive filter: a filtered bus gets its channels only, the kernel dro
   auto sender = OpenBus();
   const auto small = Payload(100, 1);
   const auto empty = Payload(0, 0);
-  const auto big = Payload(5000, 3);  // four fragments
+  const auto big = Payload(150000, 3);  // three fragments (LCM's datagram holds 65,499 bytes)
   Publish(sender.get(), "OTHER", small);      // dropped
   Publish(sender.get(), "WANTED", small);     // 1
   Publish(sender.get(), "WANTEDX", small);    // dropped: a longer name
   Publish(sender.get(), "WANTE", small);      // dropped: a shorter one
-  Publish(sender.get(), "OTHER", big);        // fragment 0 dropped, the other three pass
+  Publish(sender.get(), "OTHER", big);        // fragment 0 dropped, the other two pass
   Publish(sender.get(), "WANTED", big);       // 2
   Publish(sender.get(), "ROBO/ALSO", empty);  // 3: no payload at all
   Publish(sender.get(), "ROBO/ALS", small);   // dropped
@@ -124,6 +129,58 @@ TEST_CASE("receive filter: a filtered bus gets its channels only, the kernel dro
   REQUIRE(got.size() == 5);
   CHECK(got[4].channel == "OTHER");
   CHECK(got[4].data == big);
+
+  // Unsubscribed: nothing more reaches that handler.
+  std::vector<Received> late;
+  lcm_subscription_t* s = receiver->Subscribe("LATE", &Collect, &late);
+  REQUIRE(s != nullptr);
+  Publish(sender.get(), "LATE", small);
+  HandleUntil(receiver.get(), late, 1);
+  REQUIRE(late.size() == 1);
+  receiver->Unsubscribe(s);
+  Publish(sender.get(), "LATE", small);
+  Publish(sender.get(), "WANTED", small);
+  HandleUntil(receiver.get(), got, 6);
+  CHECK(got.size() == 6);
+  CHECK(late.size() == 1);
+}
+
+TEST_CASE("direct reception: every handler of a channel, in subscription order, with the "
+          "kernel's receive time", "[receive_filter]") {
+  auto receiver = OpenBus();
+  std::vector<Received> first, second;
+  REQUIRE(receiver->Subscribe("ORDER", &Collect, &first) != nullptr);
+  REQUIRE(receiver->Subscribe("ORD.*", &Collect, &second) != nullptr);  // a pattern
+  std::string error;
+  REQUIRE(receiver->ReceiveDirect(&error));
+  REQUIRE(receiver->direct());
+  auto sender = OpenBus();
+  const std::int64_t before_us =
+      std::chrono::duration_cast<std::chrono::microseconds>(
+          std::chrono::system_clock::now().time_since_epoch())
+          .count();
+  for (std::uint8_t i = 0; i < 50; ++i) {
+    Publish(sender.get(), i % 2 == 0 ? "ORDER" : "ORDERS", Payload(i % 7 == 0 ? 70000 : 10, i));
+  }
+  HandleUntil(receiver.get(), second, 50);
+  REQUIRE(second.size() == 50);
+  REQUIRE(first.size() == 25);
+  for (std::uint8_t i = 0; i < 50; ++i) {
+    CHECK(second[i].channel == (i % 2 == 0 ? "ORDER" : "ORDERS"));
+    CHECK(second[i].data == Payload(i % 7 == 0 ? 70000 : 10, i));
+  }
+  for (std::uint8_t i = 0; i < 25; ++i) CHECK(first[i].data == second[2 * i].data);
+  const std::int64_t after_us =
+      std::chrono::duration_cast<std::chrono::microseconds>(
+          std::chrono::system_clock::now().time_since_epoch())
+          .count();
+  for (const Received& r : second) {
+    CHECK(r.utime >= before_us);
+    CHECK(r.utime <= after_us);
+  }
+  // Nothing more waiting: Handle times out.
+  CHECK(receiver->Handle(10) == 0);
+  CHECK(receiver->Drain() == 0);
 }
 
 TEST_CASE("receive filter: a pattern subscription keeps every datagram", "[receive_filter]") {
