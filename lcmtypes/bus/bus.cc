@@ -88,7 +88,7 @@ lcm_subscription_t* Bus::Subscribe(const char* channel, lcm_msg_handler_t handle
     }
     if (fresh.size() == 1) recv_fd_ = fresh.front();
     // Direct reception: LCM's socket, new at this subscription, must not wake its thread.
-    if (direct_ != nullptr && recv_fd_ >= 0) AttachFilter(recv_fd_, DropAllFilter(), nullptr);
+    if (direct_ != nullptr && recv_fd_ >= 0) SilenceSocket(recv_fd_, url_, nullptr);
   }
   if (route->pattern) any_pattern_ = true;
   lcm_subscription_t* s = route->subscription;
@@ -125,7 +125,7 @@ bool Bus::ReceiveDirect(std::string* error) {
   filtering_ = true;
   // LCM's thread keeps its socket (lcm_t has no way to stop it) but gets nothing more. Without
   // a subscription yet it has no socket; Subscribe() silences the one it opens.
-  if (recv_fd_ >= 0 && !AttachFilter(recv_fd_, DropAllFilter(), error)) {
+  if (recv_fd_ >= 0 && !SilenceSocket(recv_fd_, url_, error)) {
     direct_.reset();
     return false;
   }

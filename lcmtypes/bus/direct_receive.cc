@@ -51,10 +51,8 @@ std::unique_ptr<DirectReceiver> DirectReceiver::Open(const std::string& url, int
   const std::uint16_t port = UdpmPort(url);
   const std::string scheme = "udpm://";
   if (port == 0 || url.compare(0, scheme.size(), scheme) != 0) return fail("not a udpm URL");
-  const std::string rest = url.substr(scheme.size());
-  const std::string group = rest.substr(0, rest.find_first_of(":?"));
   in_addr group_addr{};
-  if (inet_pton(AF_INET, group.c_str(), &group_addr) != 1) return fail("bad group '" + group + "'");
+  if (!UdpmGroup(url, &group_addr)) return fail("bad group in '" + url + "'");
   const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd < 0) return fail("socket");
   std::unique_ptr<DirectReceiver> r(new DirectReceiver(fd));

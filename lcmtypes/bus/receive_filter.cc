@@ -131,12 +131,39 @@ std::int64_t SocketDrops(int fd) {
   return info[SK_MEMINFO_DROPS];
 }
 
-std::uint16_t UdpmPort(const std::string& given) {
-  std::string url = given;
-  if (url.empty()) {
-    const char* env = std::getenv("LCM_DEFAULT_URL");
-    url = env != nullptr && *env != '\0' ? env : "udpm://239.255.76.67:7667";
+namespace {
+
+std::string EffectiveUrl(const std::string& given) {
+  if (!given.empty()) return given;
+  const char* env = std::getenv("LCM_DEFAULT_URL");
+  return env != nullptr && *env != '\0' ? env : "udpm://239.255.76.67:7667";
+}
+
+}  // namespace
+
+bool UdpmGroup(const std::string& given, in_addr* group) {
+  const std::string url = EffectiveUrl(given);
+  const std::string scheme = "udpm://";
+  if (url.compare(0, scheme.size(), scheme) != 0) return false;
+  const std::string rest = url.substr(scheme.size());
+  const std::string address = rest.substr(0, rest.find_first_of(":?"));
+  return inet_pton(AF_INET, address.c_str(), group) == 1;
+}
+
+bool SilenceSocket(int fd, const std::string& url, std::string* error) {
+  if (!AttachFilter(fd, DropAllFilter(), error)) return false;
+  const int zero = 0;
+  setsockopt(fd, IPPROTO_IP, IP_MULTICAST_ALL, &zero, sizeof(zero));
+  ip_mreq mreq{};
+  if (UdpmGroup(url, &mreq.imr_multiaddr)) {
+    mreq.imr_interface.s_addr = htonl(INADDR_ANY);
+    setsockopt(fd, IPPROTO_IP, IP_DROP_MEMBERSHIP, &mreq, sizeof(mreq));
   }
+  return true;
+}
+
+std::uint16_t UdpmPort(const std::string& given) {
+  const std::string url = EffectiveUrl(given);
   const std::string scheme = "udpm://";
   if (url.compare(0, scheme.size(), scheme) != 0) return 0;
   const std::string rest = url.substr(scheme.size());

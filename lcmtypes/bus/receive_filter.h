@@ -22,6 +22,7 @@
 #include <vector>
 
 #include <linux/filter.h>
+#include <netinet/in.h>
 
 namespace dbhg::bus {
 
@@ -42,6 +43,15 @@ bool AttachFilter(int fd, const std::vector<sock_filter>& program, std::string* 
 /// The datagrams the kernel dropped on socket `fd` (the filter's and a full buffer's:
 /// SO_MEMINFO's drop count), or -1 when it cannot tell.
 std::int64_t SocketDrops(int fd);
+
+/// The multicast group of a udpm LCM URL (`udpm://GROUP:PORT?...`; LCM's default group when
+/// `url` is empty). @return false when `url` is not udpm or the group is not an IPv4 address.
+bool UdpmGroup(const std::string& url, in_addr* group);
+
+/// Makes LCM's own receive socket `fd` take nothing more from the bus of `url`: a filter that
+/// drops everything, and out of the group (IP_MULTICAST_ALL off, the membership dropped) so that
+/// the kernel does not even copy the bus's datagrams to it. @return false when the filter failed.
+bool SilenceSocket(int fd, const std::string& url, std::string* error);
 
 /// The port of a udpm LCM URL (`udpm://GROUP:PORT?...`, LCM's default 7667 when none is given),
 /// or 0 when `url` is not udpm.

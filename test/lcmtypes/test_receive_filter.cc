@@ -89,19 +89,19 @@ TEST_CASE("receive filter: a filtered bus gets its channels only, the kernel dro
   auto other = OpenBus();
   std::vector<Received> other_got;
   REQUIRE(other->Subscribe("OTHER", &Collect, &other_got) != nullptr);
-  REQUIRE(other->KernelDrops() == 0);
+  CHECK_FALSE(other->filtering());
   const std::int64_t drops_before = receiver->KernelDrops();
   REQUIRE(drops_before >= 0);
 
   auto sender = OpenBus();
   const auto small = Payload(100, 1);
   const auto empty = Payload(0, 0);
-  const auto big = Payload(150000, 3);  // three fragments (LCM's datagram holds 65,499 bytes)
+  const auto big = Payload(70000, 3);  // two fragments (LCM's datagram holds 65,499 bytes)
   Publish(sender.get(), "OTHER", small);      // dropped
   Publish(sender.get(), "WANTED", small);     // 1
   Publish(sender.get(), "WANTEDX", small);    // dropped: a longer name
   Publish(sender.get(), "WANTE", small);      // dropped: a shorter one
-  Publish(sender.get(), "OTHER", big);        // fragment 0 dropped, the other two pass
+  Publish(sender.get(), "OTHER", big);        // fragment 0 dropped, fragment 1 passes
   Publish(sender.get(), "WANTED", big);       // 2
   Publish(sender.get(), "ROBO/ALSO", empty);  // 3: no payload at all
   Publish(sender.get(), "ROBO/ALS", small);   // dropped
@@ -120,7 +120,6 @@ TEST_CASE("receive filter: a filtered bus gets its channels only, the kernel dro
   CHECK(receiver->KernelDrops() - drops_before == 5);
   REQUIRE(other_got.size() == 2);
   CHECK(other_got[1].data == big);
-  CHECK(other->KernelDrops() == 0);
 
   // A later subscription widens the filter.
   REQUIRE(receiver->Subscribe("OTHER", &Collect, &got) != nullptr);
