@@ -12,6 +12,7 @@ DBHG_PACKAGES=(
   iproute2 util-linux procps stress-ng libsodium-dev
   clang-14 libfuzzer-14-dev
   python3 python3-matplotlib python3-numpy python3-yaml graphviz
+  linux-perf
 )
 
 # Lockstep CPU placement: the simulator alone on the first CPU this process may use, every other
