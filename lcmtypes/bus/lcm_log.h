@@ -23,6 +23,10 @@ class LcmLogWriter {
   /// @return false when the file cannot be created.
   bool Open(const std::string& path) {
     log_ = lcm_eventlog_create(path.c_str(), "w");
+    // A lockstep trial's log is 5-10 MB: written in 1 MiB blocks rather than stdio's 4 KiB, a
+    // write(2) every hundred frames instead of every frame (before the first write, as setvbuf
+    // requires).
+    if (log_ != nullptr) std::setvbuf(log_->f, nullptr, _IOFBF, kBufferBytes);
     return log_ != nullptr;
   }
   void Close() {
@@ -59,6 +63,7 @@ class LcmLogWriter {
   }
 
  private:
+  static constexpr std::size_t kBufferBytes = 1 << 20;
   lcm_eventlog_t* log_ = nullptr;
   std::int64_t events_ = 0;
   std::vector<std::uint8_t> buffer_;
