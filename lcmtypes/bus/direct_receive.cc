@@ -44,7 +44,9 @@ bool SameSender(const sockaddr_in& a, const sockaddr_in& b) {
 std::unique_ptr<DirectReceiver> DirectReceiver::Open(const std::string& url, int rcvbuf_bytes,
                                                      std::string* error) {
   auto fail = [&](const std::string& what) -> std::unique_ptr<DirectReceiver> {
-    if (error != nullptr) *error = what + (errno != 0 ? std::string(": ") + std::strerror(errno) : "");
+    if (error != nullptr) {
+      *error = what + (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string());
+    }
     return nullptr;
   };
   errno = 0;
