@@ -435,20 +435,20 @@ DecodeStatus DecodeHierarchy(const void* data, std::size_t size, HierarchyEnvelo
 
 HierarchySubscriber::HierarchySubscriber(Bus* bus, const char* channel, OnMessage on_message,
                                          OnReject on_reject)
-    : lcm_(bus->lcm()),
+    : bus_(bus),
       channel_name_(channel),
       on_message_(std::move(on_message)),
       on_reject_(std::move(on_reject)),
       desc_(std::make_unique<core::HierarchyDescription>()),
       rejects_(channel) {
-  subscription_ = lcm_subscribe(lcm_, channel, &HierarchySubscriber::Dispatch, this);
+  subscription_ = bus->Subscribe(channel, &HierarchySubscriber::Dispatch, this);
   if (subscription_ == nullptr)
     throw std::runtime_error(std::string("cannot subscribe to ") + channel);
   lcm_subscription_set_queue_capacity(subscription_, kQueueCapacity);  // as bus::Subscriber
 }
 
 HierarchySubscriber::~HierarchySubscriber() {
-  if (subscription_ != nullptr) lcm_unsubscribe(lcm_, subscription_);
+  bus_->Unsubscribe(subscription_);
 }
 
 void HierarchySubscriber::Dispatch(const lcm_recv_buf_t* rbuf, const char* /*channel*/,
