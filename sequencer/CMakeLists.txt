@@ -9,6 +9,7 @@ add_library(dbhg_planner_lib STATIC
   arbitration.cc
   json_writer.cc
   library_loader.cc
+  plan_output.cc
   planner.cc
   validation.cc)
 add_library(dbhg::planner ALIAS dbhg_planner_lib)
@@ -27,7 +28,8 @@ add_library(dbhg_sequencer_lib STATIC
   status_fit.cc
   resource_manager.cc
   robot_clock.cc
-  script.cc)
+  script.cc
+  script_loader.cc)
 add_library(dbhg::sequencer ALIAS dbhg_sequencer_lib)
 target_link_libraries(dbhg_sequencer_lib PUBLIC dbhg::planner dbhg::bus dbhg::hierarchy_codec)
 target_link_libraries(dbhg_sequencer_lib PRIVATE dbhg::json)

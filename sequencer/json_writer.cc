@@ -21,6 +21,12 @@ Json StringArray(const std::vector<std::string>& items) {
   return out;
 }
 
+Json DataArray(const std::vector<core::DataSource>& data) {
+  Json out = Json::array();
+  for (auto d : data) out.push_back(std::string(core::Name(d)));
+  return out;
+}
+
 Json Params(const ParamMap& params) {
   Json out = Json::object();
   for (const auto& [name, value] : params) {

@@ -26,6 +26,9 @@ std::string NumberText(double value);
 /// ["a","b",...]
 Json StringArray(const std::vector<std::string>& items);
 
+/// Data sources by their vocabulary names: ["sonar","odometry",...]
+Json DataArray(const std::vector<core::DataSource>& data);
+
 /// {"key":value,...} from a parameter map: numbers as numbers, symbols as strings.
 Json Params(const ParamMap& params);
 Json Params(const core::Params& params);

@@ -5,11 +5,9 @@
 #include <map>
 #include <numeric>
 #include <set>
-#include <sstream>
 #include <tuple>
 
 #include "sequencer/arbitration.h"
-#include "sequencer/json_writer.h"
 #include "sequencer/validation.h"
 
 namespace dbhg::sequencer {
@@ -163,6 +161,35 @@ class Planner {
   PlanResult Run();
 
  private:
+  // Task completion: the achievers in the plan and the adds (true) and deletes (false) they share.
+  struct TaskCompletion {
+    std::vector<int> achievers;
+    std::vector<std::pair<std::string, bool>> terms;
+  };
+
+  // Run's steps, in order.
+  std::vector<int> TaskOrder() const;
+  bool PlanTask(const Task& task, PlanState* state, PlanResult* result);
+  bool EnterAchiever(int a, PlanState* state, std::string* reason);
+  std::map<int, std::set<int>> ServedTasks(const PlanState& state) const;
+  std::vector<TaskCompletion> TaskCompletions(const PlanState& state,
+                                              std::vector<std::string>* explanation) const;
+  bool MergeOpParams(ParamMap* op_params, std::vector<std::string>* explanation) const;
+  std::vector<PlannedBehavior> PlanBehaviors(const PlanState& state,
+                                             const std::map<int, std::set<int>>& served,
+                                             std::map<int, int>* planned_of) const;
+  void AddGates(const PlanState& state, const std::vector<TaskCompletion>& completion,
+                const std::map<int, int>& planned_of, std::vector<PlannedBehavior>* planned) const;
+  CompositeDesc Compose(const PlanState& state,
+                        const std::vector<TaskCompletion>& completion) const;
+  bool BuildAndOrder(const PlanState& state, const std::vector<PlannedBehavior>& planned,
+                     const ParamMap& op_params, PlanResult* result);
+  ValidationProblem Problem(const std::vector<PlannedBehavior>& planned,
+                            const std::vector<TaskCompletion>& completion,
+                            PlanResult* result) const;
+  // A viable index's node in the built hierarchy.
+  int NodeOf(int viable_index) const { return node_of_.at(viable_[viable_index]->name); }
+
   bool Establishable(const BehaviorDesc& b) const {
     for (const auto& c : b.initial_active) {
       if (establishable_.count(c) == 0) return false;
@@ -263,6 +290,7 @@ class Planner {
   std::vector<std::string> failures_;  // reasons found while searching one achiever's subplan
   long search_nodes_ = 0;
   bool budget_exhausted_ = false;
+  std::map<std::string, int> node_of_;  // behavior name -> node, once the hierarchy is built
 };
 
 bool Planner::ResolveThreats(PlanState* state, const std::deque<OpenCondition>& agenda) {
@@ -358,86 +386,123 @@ bool Planner::Solve(PlanState* state, std::deque<OpenCondition> agenda) {
   return false;
 }
 
+// Planner::Run, step by step: each task's achievers into the plan, which tasks each step serves,
+// each task's completion, the OP's parameters, the planned behaviors and their gates, the
+// composite's description, then (when nothing failed) the hierarchy and its validation.
 PlanResult Planner::Run() {
   PlanResult result;
   result.op_name = op_.name;
   result.status = PlanStatus::kFailed;
-  std::vector<std::string>& explanation = result.explanation;
 
   PlanState state;
   state.in_plan.assign(viable_.size(), 0);
-
-  std::vector<int> task_order(op_.tasks.size());
-  std::iota(task_order.begin(), task_order.end(), 0);
-  std::stable_sort(task_order.begin(), task_order.end(),
-                   [&](int a, int b) { return op_.tasks[a].seq < op_.tasks[b].seq; });
-
   bool failed = false;
-  for (int ti : task_order) {
-    const Task& task = op_.tasks[ti];
-    const std::string task_label = "goal " + task.goal + " (seq " + std::to_string(task.seq) +
-                                   ", rank " + std::to_string(task.rank) +
-                                   (task.maintain ? ", maintain" : "") + ")";
-    std::vector<std::string> lacking;
-    for (const auto* b : unviable_) {
-      if (Contains(b->goals, task.goal)) {
-        const std::string missing = JoinNames(DataNames(missing_.at(b->name)), "+");
-        lacking.push_back(b->name + " lacks " + missing);
-        result.left_out.push_back({b->name, missing_.at(b->name), "lacks " + missing});
-      }
-    }
-    int entered = 0;
-    std::vector<std::string> dropped;
-    const auto it = achievers_.find(task.goal);
-    if (it != achievers_.end()) {
-      for (int a : it->second) {
-        if (state.in_plan[a] != 0) {
-          ++entered;
-          continue;
-        }
-        failures_.clear();
-        std::string reason;
-        if (!Establishable(*viable_[a])) {
-          for (const auto& c : viable_[a]->initial_active) {
-            if (establishable_.count(c) == 0) {
-              reason = "its active condition '" + c + "' cannot be established: " +
-                       WhyNotEstablishable(c);
-              break;
-            }
-          }
-        } else {
-          PlanState next = state;
-          std::deque<OpenCondition> agenda;
-          AddStep(a, &next, &agenda);
-          if (ResolveThreats(&next, agenda)) {
-            state = std::move(next);
-            ++entered;
-            continue;
-          }
-          reason = budget_exhausted_
-                       ? "the search budget of " + std::to_string(options_.max_search_nodes) +
-                             " nodes ran out"
-                       : JoinNames(failures_, "; ");
-        }
-        dropped.push_back(viable_[a]->name + " left out: " + reason);
-        result.left_out.push_back({viable_[a]->name, {}, reason});
-      }
-    }
-    if (entered == 0) {
-      failed = true;
-      std::string message = task_label + " has no viable achiever";
-      std::vector<std::string> parts = lacking;
-      parts.insert(parts.end(), dropped.begin(), dropped.end());
-      if (parts.empty()) parts.push_back("no behavior in the library has this goal");
-      explanation.push_back(message + ": " + JoinNames(parts, "; "));
-    } else {
-      for (const auto& d : dropped) explanation.push_back(task_label + ": " + d);
-      for (const auto& l : lacking) explanation.push_back(task_label + ": " + l + " (left out)");
+  for (int ti : TaskOrder()) failed |= !PlanTask(op_.tasks[ti], &state, &result);
+
+  const auto served = ServedTasks(state);
+  const auto completion = TaskCompletions(state, &result.explanation);
+  ParamMap op_params;
+  failed |= !MergeOpParams(&op_params, &result.explanation);
+  std::map<int, int> planned_of;  // viable index -> index into planned
+  std::vector<PlannedBehavior> planned = PlanBehaviors(state, served, &planned_of);
+  AddGates(state, completion, planned_of, &planned);
+  result.composite = Compose(state, completion);
+
+  if (failed) return result;
+  if (state.steps.empty()) {
+    if (result.explanation.empty()) result.explanation.push_back("the OP has no tasks");
+    return result;
+  }
+  if (!BuildAndOrder(state, planned, op_params, &result)) return result;
+  const ValidationProblem problem = Problem(planned, completion, &result);
+  result.validation = Validate(problem, &result.explanation);
+  if (result.validation.passed) result.status = PlanStatus::kOk;
+  return result;
+}
+
+// The tasks in sequence order (stable: equal sequence numbers keep the OP's order).
+std::vector<int> Planner::TaskOrder() const {
+  std::vector<int> order(op_.tasks.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return op_.tasks[a].seq < op_.tasks[b].seq; });
+  return order;
+}
+
+// Every viable achiever of the task's goal that a subplan can support enters the plan; those left
+// out and the unviable ones are explained. @return false when no achiever entered.
+bool Planner::PlanTask(const Task& task, PlanState* state, PlanResult* result) {
+  std::vector<std::string>& explanation = result->explanation;
+  const std::string task_label = "goal " + task.goal + " (seq " + std::to_string(task.seq) +
+                                 ", rank " + std::to_string(task.rank) +
+                                 (task.maintain ? ", maintain" : "") + ")";
+  std::vector<std::string> lacking;
+  for (const auto* b : unviable_) {
+    if (Contains(b->goals, task.goal)) {
+      const std::string missing = JoinNames(DataNames(missing_.at(b->name)), "+");
+      lacking.push_back(b->name + " lacks " + missing);
+      result->left_out.push_back({b->name, missing_.at(b->name), "lacks " + missing});
     }
   }
+  int entered = 0;
+  std::vector<std::string> dropped;
+  const auto it = achievers_.find(task.goal);
+  if (it != achievers_.end()) {
+    for (int a : it->second) {
+      if (state->in_plan[a] != 0) {
+        ++entered;
+        continue;
+      }
+      std::string reason;
+      if (EnterAchiever(a, state, &reason)) {
+        ++entered;
+        continue;
+      }
+      dropped.push_back(viable_[a]->name + " left out: " + reason);
+      result->left_out.push_back({viable_[a]->name, {}, reason});
+    }
+  }
+  if (entered == 0) {
+    std::string message = task_label + " has no viable achiever";
+    std::vector<std::string> parts = lacking;
+    parts.insert(parts.end(), dropped.begin(), dropped.end());
+    if (parts.empty()) parts.push_back("no behavior in the library has this goal");
+    explanation.push_back(message + ": " + JoinNames(parts, "; "));
+    return false;
+  }
+  for (const auto& d : dropped) explanation.push_back(task_label + ": " + d);
+  for (const auto& l : lacking) explanation.push_back(task_label + ": " + l + " (left out)");
+  return true;
+}
 
-  // Which tasks each step serves: its own goals, and through causal links its consumers' tasks.
-  const int n_steps = static_cast<int>(state.steps.size());
+// Plans achiever `a` with its subplan into `state`. @return false with `*reason` when it cannot.
+bool Planner::EnterAchiever(int a, PlanState* state, std::string* reason) {
+  failures_.clear();
+  if (!Establishable(*viable_[a])) {
+    for (const auto& c : viable_[a]->initial_active) {
+      if (establishable_.count(c) == 0) {
+        *reason = "its active condition '" + c + "' cannot be established: " +
+                  WhyNotEstablishable(c);
+        break;
+      }
+    }
+    return false;
+  }
+  PlanState next = *state;
+  std::deque<OpenCondition> agenda;
+  AddStep(a, &next, &agenda);
+  if (ResolveThreats(&next, agenda)) {
+    *state = std::move(next);
+    return true;
+  }
+  *reason = budget_exhausted_ ? "the search budget of " +
+                                    std::to_string(options_.max_search_nodes) + " nodes ran out"
+                              : JoinNames(failures_, "; ");
+  return false;
+}
+
+// Which tasks each step serves: its own goals, and through causal links its consumers' tasks.
+std::map<int, std::set<int>> Planner::ServedTasks(const PlanState& state) const {
   std::map<int, std::set<int>> served;  // viable index -> task indices
   for (int s : state.steps) {
     for (std::size_t ti = 0; ti < op_.tasks.size(); ++ti) {
@@ -451,12 +516,12 @@ PlanResult Planner::Run() {
       for (int ti : served[k.consumer]) changed |= served[k.producer].insert(ti).second;
     }
   }
+  return served;
+}
 
-  // Task completion: the adds (true) and deletes (false) common to the task's achievers.
-  struct TaskCompletion {
-    std::vector<int> achievers;
-    std::vector<std::pair<std::string, bool>> terms;
-  };
+// Task completion: the adds (true) and deletes (false) common to the task's achievers in the plan.
+std::vector<Planner::TaskCompletion> Planner::TaskCompletions(
+    const PlanState& state, std::vector<std::string>* explanation) const {
   std::vector<TaskCompletion> completion(op_.tasks.size());
   for (std::size_t ti = 0; ti < op_.tasks.size(); ++ti) {
     auto& tc = completion[ti];
@@ -477,37 +542,47 @@ PlanResult Planner::Run() {
     }
     std::sort(tc.terms.begin(), tc.terms.end());
     if (tc.terms.empty() && !op_.tasks[ti].maintain) {
-      explanation.push_back("goal " + op_.tasks[ti].goal +
-                            ": its achievers share no add or delete, so the task has no "
-                            "completion condition and counts as complete at once");
+      explanation->push_back("goal " + op_.tasks[ti].goal +
+                             ": its achievers share no add or delete, so the task has no "
+                             "completion condition and counts as complete at once");
     }
   }
+  return completion;
+}
 
-  // The planned behaviors: rank, step, params, gates.
-  // One hierarchy carries one value per parameter: its behaviors get the params of every task
-  // they serve, and its monitored conditions the OP's. Two tasks giving one key different values
-  // cannot both be honoured (a behavior serving both, or a condition such as desired-x-location,
-  // would get only one of them), so the OP fails and says so rather than pick by task order.
-  ParamMap op_params;
+// One hierarchy carries one value per parameter: its behaviors get the params of every task
+// they serve, and its monitored conditions the OP's. Two tasks giving one key different values
+// cannot both be honoured (a behavior serving both, or a condition such as desired-x-location,
+// would get only one of them), so the OP fails and says so rather than pick by task order.
+// @return false when two tasks disagree.
+bool Planner::MergeOpParams(ParamMap* op_params, std::vector<std::string>* explanation) const {
+  bool ok = true;
   std::map<std::string, std::string> param_goal;  // key -> goal of the task that gave it first
   for (const auto& t : op_.tasks) {
     for (const auto& [k, v] : t.params) {
-      const auto it = op_params.find(k);
-      if (it != op_params.end() &&
-          (it->second.is_text != v.is_text || it->second.number != v.number || it->second.text != v.text)) {
-        failed = true;
-        explanation.push_back("tasks " + param_goal[k] + " and " + t.goal + " give parameter '" + k +
-                              "' different values: one hierarchy carries one value per parameter "
-                              "(the behaviors serving both tasks and the monitored conditions share "
-                              "it); give them in separate OPs");
+      const auto it = op_params->find(k);
+      if (it != op_params->end() && (it->second.is_text != v.is_text ||
+                                     it->second.number != v.number || it->second.text != v.text)) {
+        ok = false;
+        explanation->push_back("tasks " + param_goal[k] + " and " + t.goal + " give parameter '" +
+                               k +
+                               "' different values: one hierarchy carries one value per "
+                               "parameter (the behaviors serving both tasks and the monitored "
+                               "conditions share it); give them in separate OPs");
         continue;
       }
-      op_params[k] = v;
+      (*op_params)[k] = v;
       param_goal.emplace(k, t.goal);
     }
   }
+  return ok;
+}
+
+// The planned behaviors: rank, sequence step and params from the tasks each serves.
+std::vector<PlannedBehavior> Planner::PlanBehaviors(const PlanState& state,
+                                                    const std::map<int, std::set<int>>& served,
+                                                    std::map<int, int>* planned_of) const {
   std::vector<PlannedBehavior> planned;
-  std::map<int, int> planned_of;  // viable index -> index into planned
   for (int s : state.steps) {
     PlannedBehavior p;
     p.desc = viable_[s];
@@ -515,7 +590,8 @@ PlanResult Planner::Run() {
     p.params = viable_[s]->params;
     bool first = true;
     bool all_maintain = true;
-    for (int ti : served[s]) {
+    const auto it = served.find(s);
+    for (int ti : it == served.end() ? std::set<int>{} : it->second) {
       const Task& t = op_.tasks[ti];
       p.rank = first ? t.rank : std::max(p.rank, t.rank);
       p.seq = first ? t.seq : std::min(p.seq, t.seq);
@@ -524,19 +600,25 @@ PlanResult Planner::Run() {
       for (const auto& [k, v] : t.params) p.params[k] = v;
     }
     p.maintain = !first && all_maintain;
-    planned_of[s] = static_cast<int>(planned.size());
+    (*planned_of)[s] = static_cast<int>(planned.size());
     planned.push_back(std::move(p));
   }
-  // Gates: a conjunction, evaluated live and not latched (DESIGN.md section 12), so two rules
-  // keep a gate from closing on the behavior's own progress:
-  // - no term on a condition the behavior itself adds or deletes: its own action would close
-  //   its gate half-way (Release, linked to Grab's `carrying`, deletes `carrying`; gated on it
-  //   it would stop as soon as the paddles open);
-  // - an ordering predecessor that is a maintain behavior gives no term: it serves its task for
-  //   the whole OP and has no completion (WallFollow ordered before Grab, as Grab deletes the
-  //   `not-carrying` it needs, must not gate Grab on `moving`).
+  return planned;
+}
+
+// Gates: a conjunction, evaluated live and not latched (DESIGN.md section 12), so two rules
+// keep a gate from closing on the behavior's own progress:
+// - no term on a condition the behavior itself adds or deletes: its own action would close
+//   its gate half-way (Release, linked to Grab's `carrying`, deletes `carrying`; gated on it
+//   it would stop as soon as the paddles open);
+// - an ordering predecessor that is a maintain behavior gives no term: it serves its task for
+//   the whole OP and has no completion (an explorer ordered before Grab, as Grab deletes the
+//   `not-carrying` it needs, must not gate Grab on `moving`).
+void Planner::AddGates(const PlanState& state, const std::vector<TaskCompletion>& completion,
+                       const std::map<int, int>& planned_of,
+                       std::vector<PlannedBehavior>* planned) const {
   for (int s : state.steps) {
-    auto& gates = planned[planned_of[s]].gates;
+    auto& gates = (*planned)[planned_of.at(s)].gates;
     const BehaviorDesc* self = viable_[s];
     auto add_gate = [&gates, self](const std::string& c, bool v) {
       if (Contains(self->adds, c) || Contains(self->deletes, c)) return;
@@ -544,14 +626,14 @@ PlanResult Planner::Run() {
     };
     for (const auto& c : viable_[s]->initial_active) add_gate(c, true);
     for (const auto& [a, b] : state.orderings) {
-      if (b != s || planned[planned_of[a]].maintain) continue;
+      if (b != s || (*planned)[planned_of.at(a)].maintain) continue;
       for (const auto& c : viable_[a]->adds) add_gate(c, true);
     }
     // The completion of the step before (the non-maintain tasks of the largest earlier seq).
     // Not of every earlier step: those were the gates of the step before, and once it is done
     // what they required may be gone (Find/Get's `target-visible` when Drop's release puts the
     // target in the bin), which would close a live gate half-way.
-    const int seq = planned[planned_of[s]].seq;
+    const int seq = (*planned)[planned_of.at(s)].seq;
     int before = 0;
     for (const auto& t : op_.tasks) {
       if (!t.maintain && t.seq < seq) before = std::max(before, t.seq);
@@ -563,15 +645,20 @@ PlanResult Planner::Run() {
     }
     for (const auto& [c, v] : MergeTerms(earlier)) add_gate(c, v);
   }
+}
 
-  // The composite's own description {I, P, D, G, C, v}.
-  CompositeDesc& composite = result.composite;
+// The composite's own description {I, P, D, G, C, v}.
+CompositeDesc Planner::Compose(const PlanState& state,
+                               const std::vector<TaskCompletion>& completion) const {
+  CompositeDesc composite;
   std::set<std::string> net_adds, net_deletes, active, passive;
   std::set<core::DataSource> data;
   std::set<core::Control> controls;
   std::map<int, std::vector<std::pair<std::string, bool>>> step_terms;
   for (std::size_t ti = 0; ti < op_.tasks.size(); ++ti) {
-    if (!Contains(composite.goals, op_.tasks[ti].goal)) composite.goals.push_back(op_.tasks[ti].goal);
+    if (!Contains(composite.goals, op_.tasks[ti].goal)) {
+      composite.goals.push_back(op_.tasks[ti].goal);
+    }
     if (op_.tasks[ti].maintain) continue;
     auto& terms = step_terms[op_.tasks[ti].seq];
     terms.insert(terms.end(), completion[ti].terms.begin(), completion[ti].terms.end());
@@ -596,57 +683,64 @@ PlanResult Planner::Run() {
   composite.deletes.assign(net_deletes.begin(), net_deletes.end());
   composite.data.assign(data.begin(), data.end());
   composite.controls.assign(controls.begin(), controls.end());
+  return composite;
+}
 
-  if (failed) return result;
-  if (n_steps == 0) {
-    if (explanation.empty()) explanation.push_back("the OP has no tasks");
-    return result;
-  }
-
-  // Arbitration and the hierarchy; monitored conditions: gates, then completion.
+// Arbitration and the hierarchy (monitored conditions: gates, then completion), then the
+// result's behaviors, orderings and links in hierarchy order. @return false when the hierarchy
+// exceeds UBF_HIERARCHY's capacity (explained).
+bool Planner::BuildAndOrder(const PlanState& state, const std::vector<PlannedBehavior>& planned,
+                            const ParamMap& op_params, PlanResult* result) {
+  const CompositeDesc& composite = result->composite;
   std::vector<std::string> extra(composite.adds.begin(), composite.adds.end());
   extra.insert(extra.end(), composite.deletes.begin(), composite.deletes.end());
   std::string capacity;
-  result.arbiter = BuildHierarchy(planned, extra, op_params, &result.hierarchy, &capacity);
-  if (result.arbiter.empty() || !FitsWireTotals(result.hierarchy, &capacity)) {
-    explanation.push_back("the hierarchy exceeds UBF_HIERARCHY's capacity: " + capacity);
-    result.arbiter.clear();
-    return result;
+  result->arbiter = BuildHierarchy(planned, extra, op_params, &result->hierarchy, &capacity);
+  if (result->arbiter.empty() || !FitsWireTotals(result->hierarchy, &capacity)) {
+    result->explanation.push_back("the hierarchy exceeds UBF_HIERARCHY's capacity: " + capacity);
+    result->arbiter.clear();
+    return false;
   }
-  std::map<std::string, int> node_of;
-  for (std::size_t i = 0; i < result.hierarchy.nodes.size(); ++i) {
-    const auto& node = result.hierarchy.nodes[i];
+  node_of_.clear();
+  for (std::size_t i = 0; i < result->hierarchy.nodes.size(); ++i) {
+    const auto& node = result->hierarchy.nodes[i];
     if (node.kind == core::NodeKind::kBehavior) {
       const std::string name(node.name.view());
-      result.behaviors.push_back(name);
-      node_of[name] = static_cast<int>(i);
+      result->behaviors.push_back(name);
+      node_of_[name] = static_cast<int>(i);
     }
   }
-  auto node_order = [&](int viable_index) { return node_of.at(viable_[viable_index]->name); };
   std::vector<std::pair<int, int>> orderings = state.orderings;
   std::sort(orderings.begin(), orderings.end(), [&](const auto& x, const auto& y) {
-    return std::make_pair(node_order(x.first), node_order(x.second)) <
-           std::make_pair(node_order(y.first), node_order(y.second));
+    return std::make_pair(NodeOf(x.first), NodeOf(x.second)) <
+           std::make_pair(NodeOf(y.first), NodeOf(y.second));
   });
-  for (const auto& [a, b] : orderings) result.ordering.emplace_back(viable_[a]->name, viable_[b]->name);
+  for (const auto& [a, b] : orderings) {
+    result->ordering.emplace_back(viable_[a]->name, viable_[b]->name);
+  }
   std::vector<Link> links = state.links;
   std::sort(links.begin(), links.end(), [&](const Link& x, const Link& y) {
-    return std::make_tuple(node_order(x.consumer), x.condition,
-                           x.producer == kInit ? -1 : node_order(x.producer)) <
-           std::make_tuple(node_order(y.consumer), y.condition,
-                           y.producer == kInit ? -1 : node_order(y.producer));
+    return std::make_tuple(NodeOf(x.consumer), x.condition,
+                           x.producer == kInit ? -1 : NodeOf(x.producer)) <
+           std::make_tuple(NodeOf(y.consumer), y.condition,
+                           y.producer == kInit ? -1 : NodeOf(y.producer));
   });
   for (const auto& k : links) {
-    result.links.push_back({k.producer == kInit ? "" : viable_[k.producer]->name, k.condition,
-                            viable_[k.consumer]->name});
+    result->links.push_back({k.producer == kInit ? "" : viable_[k.producer]->name, k.condition,
+                             viable_[k.consumer]->name});
   }
+  return true;
+}
 
-  // Validation over the abstract model.
+// Validation over the abstract model; fills the result's per-step completion on the way.
+ValidationProblem Planner::Problem(const std::vector<PlannedBehavior>& planned,
+                                   const std::vector<TaskCompletion>& completion,
+                                   PlanResult* result) const {
   ValidationProblem problem;
-  problem.hierarchy = &result.hierarchy;
+  problem.hierarchy = &result->hierarchy;
   problem.max_free_bits = options_.max_free_bits;
   for (const auto& p : planned) {
-    problem.behaviors.push_back({node_of.at(p.desc->name), p.desc->initial_passive, p.desc->adds,
+    problem.behaviors.push_back({node_of_.at(p.desc->name), p.desc->initial_passive, p.desc->adds,
                                  p.desc->deletes, p.maintain});
   }
   std::map<int, ValidationStep> steps;
@@ -660,133 +754,18 @@ PlanResult Planner::Run() {
       if (!Contains(step.completion, term)) step.completion.push_back(term);
     }
     for (int a : completion[ti].achievers) {
-      if (!Contains(step.achievers, node_order(a))) step.achievers.push_back(node_order(a));
+      if (!Contains(step.achievers, NodeOf(a))) step.achievers.push_back(NodeOf(a));
     }
   }
   for (auto& [seq, step] : steps) {
     step.completion = MergeTerms(step.completion);
     problem.steps.push_back(step);
-    result.step_completion.push_back(step.completion);
+    result->step_completion.push_back(step.completion);
   }
-  for (const auto& c : composite.adds) problem.completion.emplace_back(c, true);
-  for (const auto& c : composite.deletes) problem.completion.emplace_back(c, false);
+  for (const auto& c : result->composite.adds) problem.completion.emplace_back(c, true);
+  for (const auto& c : result->composite.deletes) problem.completion.emplace_back(c, false);
   problem.initial_state.assign(context_.state.begin(), context_.state.end());
-
-  result.validation = Validate(problem, &explanation);
-  if (!result.validation.passed) return result;
-
-  result.status = PlanStatus::kOk;
-  return result;
-}
-
-json::Json NodeJson(const core::HierarchyDescription& h, const core::NodeDescription& node) {
-  std::vector<std::string> controls;
-  for (int c = 0; c < core::kControlCount; ++c) {
-    if ((node.controls & (1U << c)) != 0) {
-      controls.emplace_back(core::Name(static_cast<core::Control>(c)));
-    }
-  }
-  json::Json out = {
-      {"kind", node.kind == core::NodeKind::kArbiter ? "arbiter" : "behavior"},
-      {"parent", node.parent},
-      {"type", std::string(node.type.view())},
-      {"name", std::string(node.name.view())},
-      {"rank", node.rank},
-      {"seq", node.seq},
-      {"vote", {{"min", json::Number(node.vote_min)}, {"max", json::Number(node.vote_max)}}},
-      {"controls", json::StringArray(controls)}};
-  if (node.kind == core::NodeKind::kBehavior) {
-    out["params"] = json::Params(node.params);
-    json::Json gates = json::Json::array();
-    for (const auto& gate : node.gates) {
-      gates.push_back(
-          {{"condition",
-            std::string(h.conditions[static_cast<std::size_t>(gate.condition)].name.view())},
-           {"value", gate.value}});
-    }
-    out["enable_when"] = std::move(gates);
-  }
-  return out;
-}
-
-json::Json CompositeJson(const CompositeDesc& c) {
-  std::vector<std::string> controls;
-  for (auto k : c.controls) controls.emplace_back(core::Name(k));
-  return {{"initial",
-           {{"active", json::StringArray(c.initial_active)},
-            {"passive", json::StringArray(c.initial_passive)}}},
-          {"post", {{"add", json::StringArray(c.adds)}, {"delete", json::StringArray(c.deletes)}}},
-          {"data", json::StringArray(DataNames(c.data))},
-          {"goals", json::StringArray(c.goals)},
-          {"controls", json::StringArray(controls)},
-          {"vote", {{"min", json::Number(c.vote_min)}, {"max", json::Number(c.vote_max)}}}};
-}
-
-json::Json PlanResultJson(const PlanResult& r) {
-  json::Json nodes = json::Json::array();
-  for (const auto& node : r.hierarchy.nodes) nodes.push_back(NodeJson(r.hierarchy, node));
-  json::Json conditions = json::Json::array();
-  for (const auto& c : r.hierarchy.conditions) {
-    conditions.push_back(
-        {{"name", std::string(c.name.view())}, {"params", json::Params(c.params)}});
-  }
-  std::vector<core::DataSource> data;
-  for (int i = 0; i < core::kDataSourceCount; ++i) {
-    if ((r.hierarchy.data_mask & (1U << i)) != 0) data.push_back(static_cast<core::DataSource>(i));
-  }
-  json::Json ordering = json::Json::array();
-  for (const auto& [before, after] : r.ordering) ordering.push_back({before, after});
-  json::Json links = json::Json::array();
-  for (const auto& k : r.links) {
-    links.push_back(
-        {{"producer", k.producer.empty() ? json::Json(nullptr) : json::Json(k.producer)},
-         {"condition", k.condition},
-         {"consumer", k.consumer}});
-  }
-  json::Json left_out = json::Json::array();
-  for (const auto& l : r.left_out) {
-    left_out.push_back({{"name", l.name},
-                        {"missing_data", json::StringArray(DataNames(l.missing_data))},
-                        {"reason", l.reason}});
-  }
-  json::Json witness = json::Json::object();
-  for (const auto& [condition, value] : r.validation.witness) witness[condition] = value;
-  return {{"name", r.op_name},
-          {"status", r.status == PlanStatus::kOk ? "ok" : "failed"},
-          {"arbiter", r.arbiter.empty() ? json::Json(nullptr) : json::Json(r.arbiter)},
-          {"behaviors", json::StringArray(r.behaviors)},
-          {"hierarchy",
-           {{"nodes", std::move(nodes)},
-            {"conditions", std::move(conditions)},
-            {"data", json::StringArray(DataNames(data))}}},
-          {"ordering", std::move(ordering)},
-          {"links", std::move(links)},
-          {"composite", CompositeJson(r.composite)},
-          {"left_out", std::move(left_out)},
-          {"validation",
-           {{"ran", r.validation.ran},
-            {"passed", r.validation.passed},
-            {"free_conditions", json::StringArray(r.validation.free_conditions)},
-            {"assignments_tried", r.validation.assignments_tried},
-            {"truncated", r.validation.truncated},
-            {"witness", std::move(witness)}}},
-          {"explanation", json::StringArray(r.explanation)}};
-}
-
-// A Graphviz string: quotes escaped, line breaks as \n.
-std::string DotQuote(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') {
-      out.push_back('\\');
-      out.push_back(c);
-    } else if (c == '\n') {
-      out += "\\n";
-    } else {
-      out.push_back(c);
-    }
-  }
-  return out + "\"";
+  return problem;
 }
 
 }  // namespace
@@ -807,84 +786,6 @@ PlanContext OfflineContext(const Op& op, const std::vector<core::DataSource>& wi
   }
   context.state = op.state;
   return context;
-}
-
-std::string PlanResultToJson(const PlanResult& r) { return json::Dump(PlanResultJson(r)); }
-
-std::string PlanResultsToJson(const std::vector<PlanResult>& results) {
-  json::Json ops = json::Json::array();
-  for (const auto& r : results) ops.push_back(PlanResultJson(r));
-  return json::Dump({{"ops", std::move(ops)}});
-}
-
-std::string PlanResultsToDot(const std::vector<PlanResult>& results) {
-  std::ostringstream out;
-  out << "digraph dbhg {\n  rankdir=TB;\n  node [fontname=\"Helvetica\", fontsize=10];\n";
-  for (std::size_t k = 0; k < results.size(); ++k) {
-    const auto& r = results[k];
-    const std::string prefix = "op" + std::to_string(k) + "_";
-    out << "  subgraph cluster_" << k << " {\n    label=" << DotQuote(
-        r.op_name + (r.status == PlanStatus::kOk ? "" : " (failed)")) << ";\n";
-    if (r.hierarchy.nodes.empty() || r.status != PlanStatus::kOk) {
-      std::string text = r.status == PlanStatus::kOk ? "empty" : "Failed";
-      for (const auto& e : r.explanation) {
-        // Wrap at spaces near 90 columns so long explanations stay readable.
-        std::string line;
-        for (char c : e) {
-          line.push_back(c);
-          if (c == ' ' && line.size() >= 90) {
-            text += "\n" + line;
-            line.clear();
-          }
-        }
-        text += "\n" + line;
-      }
-      out << "    " << prefix << "failed [shape=note, label=" << DotQuote(text) << "];\n";
-    }
-    if (r.status == PlanStatus::kOk) {
-      const auto& h = r.hierarchy;
-      for (std::size_t i = 0; i < h.nodes.size(); ++i) {
-        const auto& n = h.nodes[i];
-        std::string label;
-        if (n.kind == core::NodeKind::kArbiter) {
-          label = n.type.c_str();
-          out << "    " << prefix << i << " [shape=box, style=rounded, label="
-              << DotQuote(label) << "];\n";
-        } else {
-          label = std::string(n.name.view()) + "\n(" + n.type.c_str() + ", rank " +
-                  std::to_string(n.rank) + ", seq " + std::to_string(n.seq) + ")";
-          for (const auto& [c, v] : n.gates) {
-            label += "\nwhen " + std::string(v ? "" : "not ") +
-                     h.conditions[static_cast<std::size_t>(c)].name.c_str();
-          }
-          out << "    " << prefix << i << " [shape=ellipse, label=" << DotQuote(label)
-              << "];\n";
-        }
-        if (n.parent >= 0) out << "    " << prefix << n.parent << " -> " << prefix << i << ";\n";
-      }
-      std::map<std::string, std::size_t> index;
-      for (std::size_t i = 0; i < h.nodes.size(); ++i) {
-        if (h.nodes[i].kind == core::NodeKind::kBehavior) index[h.nodes[i].name.c_str()] = i;
-      }
-      // Orderings: a causal link's is labelled with its condition (blue), the others (threats
-      // resolved by ordering) "before".
-      for (const auto& [a, b] : r.ordering) {
-        std::string conditions;
-        for (const auto& link : r.links) {
-          if (link.producer != a || link.consumer != b) continue;
-          conditions += (conditions.empty() ? "" : ", ") + link.condition;
-        }
-        out << "    " << prefix << index[a] << " -> " << prefix << index[b]
-            << " [style=dashed, constraint=false, "
-            << (conditions.empty() ? std::string("color=gray40, label=\"before\"")
-                                   : "color=blue, fontcolor=blue, label=" + DotQuote(conditions))
-            << "];\n";
-      }
-    }
-    out << "  }\n";
-  }
-  out << "}\n";
-  return out.str();
 }
 
 }  // namespace dbhg::sequencer
