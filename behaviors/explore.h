@@ -1,7 +1,8 @@
 #pragma once
 
-// Exploration: WallFollow (sonar or laser; paper section 4.2), the coverage explorer that
-// serves EXPLORE in the library, and Wander.
+// Exploration: WallFollow (sonar or laser; paper section 4.2; the library's SonarWallFollow),
+// CoverageExplore, the coverage explorer that serves EXPLORE in the library (its
+// SonarCoverageExplore and LaserCoverageExplore), and Wander.
 
 #include <array>
 #include <cstdint>
@@ -53,7 +54,7 @@ class WallFollow final : public core::Behavior {
   std::int64_t wall_seen_us_ = -1;  ///< when a wall was last found on the side
 };
 
-/// Coverage explorer (serves EXPLORE as the library's WallFollow and LaserWallFollow): drives
+/// Coverage explorer (serves EXPLORE as SonarCoverageExplore and LaserCoverageExplore): drives
 /// towards the least-visited open direction. Where the robot has been comes from the state's
 /// visit grid (core::VisitGrid), which the controller keeps across hierarchies, so that a second
 /// search does not cover again what the first one did. Every tick it measures, for kDirections

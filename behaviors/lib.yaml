@@ -109,9 +109,9 @@ behaviors:
     vote: {min: 0, max: 8}
 
   # --- Exploring (needs range sensing all round to be safe) -----------------------------------
-  - name: WallFollow                    # sonar; paper section 4.2 and Table 6a
-    # The paper's name; the implementation is the coverage explorer (docs/BEHAVIORS.md): it
-    # follows the least-visited open direction over a visited grid kept on odometry.
+  - name: SonarCoverageExplore          # sonar; serves the paper's WallFollow (Table 6a)
+    # The coverage explorer (docs/BEHAVIORS.md): it follows the least-visited open direction
+    # over a visited grid kept on odometry. docs/LIBRARY.md maps the paper's names to entries.
     implementation: coverage_explore
     params: {sensor: sonar, look_m: 4.0, open_m: 0.7, max_speed_m_s: 0.6, vote: 2}
     initial: {active: [not-carrying], passive: []}   # searches only empty-handed (docs/LIBRARY.md)
@@ -123,7 +123,7 @@ behaviors:
     controls: [velocity, rotation_velocity]
     vote: {min: 0, max: 2}
 
-  - name: LaserWallFollow               # laser for free space ahead, sonar ring behind and for turns
+  - name: LaserCoverageExplore          # laser for free space ahead, sonar behind and for turns
     implementation: coverage_explore
     # Votes 3, above the sonar explorer's 2: with both in Find/Get the better-sighted one drives
     # (at equal votes the tie went to the earlier child, the sonar one, and the laser never drove).
@@ -137,7 +137,7 @@ behaviors:
     controls: [velocity, rotation_velocity]
     vote: {min: 0, max: 3}
 
-  - name: FollowWall                    # plain wall following on sonar, for OPs that want it
+  - name: SonarWallFollow               # wall following on sonar (paper 4.2), for OPs that want it
     implementation: wall_follow
     params: {sensor: sonar, side: left, follow_m: 0.5}
     initial: {active: [], passive: []}

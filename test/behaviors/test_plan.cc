@@ -69,7 +69,7 @@ TEST_CASE("Table 6 with both sensors", "[plan]") {
   auto r = Plan("");
   CHECK(r["Find/Get"].status == "ok");
   CHECK(r["Find/Get"].arbiter == "utility_fusion");
-  CHECK(r["Find/Get"].behaviors == Names{"WallFollow", "LaserWallFollow", "LocateTarget", "SonarApproachTarget",
+  CHECK(r["Find/Get"].behaviors == Names{"SonarCoverageExplore", "LaserCoverageExplore", "LocateTarget", "SonarApproachTarget",
                                          "LaserApproachTarget", "Grab"});
   CHECK(r["Deliver"].status == "ok");
   CHECK(r["Deliver"].arbiter == "highest_activation");
@@ -100,7 +100,7 @@ TEST_CASE("Table 6 with the sonar only", "[plan]") {
   auto r = Plan("--without laser");
   CHECK(r["Find/Get"].status == "ok");
   CHECK(r["Find/Get"].arbiter == "utility_fusion");
-  CHECK(r["Find/Get"].behaviors == Names{"WallFollow", "LocateTarget", "SonarApproachTarget", "Grab"});
+  CHECK(r["Find/Get"].behaviors == Names{"SonarCoverageExplore", "LocateTarget", "SonarApproachTarget", "Grab"});
   CHECK(r["Deliver"].behaviors == Names{"GoToXYT", "SonarAroundObstacle"});
   CHECK(r["Drop"].behaviors == Names{"Release"});
 }

@@ -59,7 +59,7 @@ TEST_CASE("Collection as one OP: the steps complete in order and the target is d
   REQUIRE(steps.size() == 3);
   const int go_to = NodeIndex(d, "GoToXYT");
   const int release = NodeIndex(d, "Release");
-  const int explorers[] = {NodeIndex(d, "WallFollow"), NodeIndex(d, "LaserWallFollow")};
+  const int explorers[] = {NodeIndex(d, "SonarCoverageExplore"), NodeIndex(d, "LaserCoverageExplore")};
 
   // The real pack: no Resource Manager here, every device stays on (as test_sim_loop.cc).
   sim::WorldSpec world = sim::LoadWorld(std::string(DBHG_WORLDS_DIR) + "/power.yaml");

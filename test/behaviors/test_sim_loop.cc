@@ -406,7 +406,7 @@ void DispatchFindGet(Loop* loop, std::int64_t id, bool laser) {
       {"root", "utility_fusion", -1, 1, 0, 6, core::kAllControls, {}, {}, {}},
       {"drive", "highest_activation", 0, 1, 0, 6, kDrive, {}, {}, {}},
       {"SonarApproachTarget", "approach_target", 1, 1, 0, 5, kDrive, {}, {{"sensor", "sonar"}, {"color", "yellow"}}, {}},
-      {"WallFollow", "coverage_explore", 1, 1, 0, 2, kDrive, kExploreParams, {{"sensor", "sonar"}}, {}},
+      {"SonarCoverageExplore", "coverage_explore", 1, 1, 0, 2, kDrive, kExploreParams, {{"sensor", "sonar"}}, {}},
       {"Grab", "grab", 0, 1, 0, 5, kGrip, {}, {}, {{0, true}}},
       {"LocateTarget", "locate_target", 0, 1, 0, 1, kCam, {}, {{"color", "yellow"}}, {}},
   };
@@ -415,7 +415,7 @@ void DispatchFindGet(Loop* loop, std::int64_t id, bool laser) {
                                      {{"sensor", "laser"}, {"color", "yellow"}}, {}});
     std::vector<std::pair<const char*, double>> laser_params = kExploreParams;
     laser_params.back().second = 3.0;  // vote 3, as lib.yaml
-    n.insert(n.begin() + 5, NodeSpec{"LaserWallFollow", "coverage_explore", 1, 1, 0, 3, kDrive, laser_params,
+    n.insert(n.begin() + 5, NodeSpec{"LaserCoverageExplore", "coverage_explore", 1, 1, 0, 3, kDrive, laser_params,
                                      {{"sensor", "laser"}}, {}});
   }
   loop->Dispatch(id, n, {{"target-visible", {}}, {"target-in-gripper", {}}, {"carrying", {}}, {"lift-up", {}}},

@@ -27,8 +27,8 @@ inline core::NodeDescription RealNode(int parent, const char* type, const char* 
 //       4 highest_activation   rank 1
 //         5 LaserApproachTarget approach_target 0..6
 //         6 SonarApproachTarget approach_target 0..5
-//         7 WallFollow           coverage_explore 0..2 (sonar)
-//         8 LaserWallFollow      coverage_explore 0..3 (laser)
+//         7 SonarCoverageExplore coverage_explore 0..2 (sonar)
+//         8 LaserCoverageExplore coverage_explore 0..3 (laser)
 //     9 LocateTarget           locate_target   0..1         (camera)
 //    10 Grab                   grab            0..5         (gripper) gate target-visible
 inline core::HierarchyDescription RealFindGet(std::int64_t id) {
@@ -62,9 +62,10 @@ inline core::HierarchyDescription RealFindGet(std::int64_t id) {
   d.nodes.push(RealNode(4, "approach_target", "SonarApproachTarget", 1, kVW, 5));
   d.nodes.back().params.AddText("sensor", "sonar");
   d.nodes.back().params.AddText("color", "yellow");
-  // The explorers as behaviors/lib.yaml has them (WallFollow and LaserWallFollow).
+  // The explorers as behaviors/lib.yaml has them (SonarCoverageExplore and LaserCoverageExplore).
   for (const auto& [name, sensor, vote] :
-       {std::tuple{"WallFollow", "sonar", 2}, std::tuple{"LaserWallFollow", "laser", 3}}) {
+       {std::tuple{"SonarCoverageExplore", "sonar", 2},
+        std::tuple{"LaserCoverageExplore", "laser", 3}}) {
     d.nodes.push(RealNode(4, "coverage_explore", name, 1, kVW, vote));
     d.nodes.back().params.AddText("sensor", sensor);
     d.nodes.back().params.AddNumber("look_m", 4.0);

@@ -72,7 +72,8 @@ TEST_CASE("collect.yaml is Table 5 with the deliberator's settings", "[plan]") {
   CHECK(d.predictive[0].spudd_cost == Approx(4.0));
   CHECK(d.predictive[1].spudd_cost == Approx(1.0));
   CHECK_FALSE(Has(d.predictive[0].allowed, core::DataSource::kLaser));
-  CHECK(Has(d.predictive[1].allowed, core::DataSource::kSonar));  // LaserWallFollow declares it
+  // LaserCoverageExplore declares the sonar.
+  CHECK(Has(d.predictive[1].allowed, core::DataSource::kSonar));
   CHECK(d.mdp.objective == Objective::kCharge);
   CHECK(d.mdp.max_attempts == 3);
   // The MDP's failed attempt lasts until the deliberator gives up on Find/Get (the OP where a

@@ -440,7 +440,7 @@ TEST_CASE("one OP for a collection: Grab's carrying links to Release, the threat
   CHECK(HasOrdering(r, "Grab", "Release"));
   // The threat: Grab deletes `not-carrying`, which the initial state gives the explorers and the
   // approachers; a condition of the initial state has no producer, so Grab comes after them.
-  for (const char* b : {"WallFollow", "LaserWallFollow", "SonarApproachTarget",
+  for (const char* b : {"SonarCoverageExplore", "LaserCoverageExplore", "SonarApproachTarget",
                         "LaserApproachTarget"}) {
     INFO(b);
     CHECK(HasLink(r, "", "not-carrying", b));

@@ -52,7 +52,7 @@ deliberator:
     none:    {policy: none,    allowed: [position, odometry, sonar, laser, blobfinder, gripper, bumpers]}
     strict:  {policy: strict,  allowed: [position, odometry, sonar, blobfinder, gripper, bumpers]}
     lenient: {policy: lenient, allowed: [position, odometry, sonar, laser, blobfinder, gripper, bumpers]}
-    # Paper 4.2 d: the MDP's actions. "laser" keeps the sonar too: LaserWallFollow declares it
+    # Paper 4.2 d: the MDP's actions. "laser" keeps the sonar too: LaserCoverageExplore declares it
     # (Table 6a's Laser cell, docs/TABLE6.md item 1). draw_w: Table 4 (sonar 0.7 W; laser 20 W plus the sonar). spudd_cost: the
     # paper's SPUDD costs (used only by objective spudd_costs; see docs/DELIBERATOR.md).
     predictive:

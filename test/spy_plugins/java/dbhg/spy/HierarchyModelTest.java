@@ -30,7 +30,7 @@ public class HierarchyModelTest {
     assertEquals("Find/Get", m.hierarchyName);
     assertEquals(41, m.hierarchyId);
     assertEquals(Arrays.asList("root", "group-1", "LaserApproachTarget", "SonarApproachTarget",
-        "LaserWallFollow", "group-2", "Grab", "LocateTarget"), names(m));
+        "LaserCoverageExplore", "group-2", "Grab", "LocateTarget"), names(m));
     HierarchyModel.Node root = m.node("root");
     assertTrue(root.arbiter);
     assertTrue(root.described);
@@ -45,13 +45,14 @@ public class HierarchyModelTest {
     assertEquals(Arrays.asList("gripper"), grab.controls);
     assertEquals(Arrays.asList("velocity", "rotation_velocity"),
         m.node("LaserApproachTarget").controls);
-    // Siblings: LaserWallFollow is the last child of group-1, group-2 the last of the root.
-    assertTrue(m.node("LaserWallFollow").isLastSibling());
+    // Siblings: LaserCoverageExplore is the last child of group-1, group-2 the last of the root.
+    assertTrue(m.node("LaserCoverageExplore").isLastSibling());
     assertFalse(m.node("SonarApproachTarget").isLastSibling());
     assertTrue(m.node("group-2").isLastSibling());
     assertEquals(Arrays.asList("color=yellow", "sensor=laser"),
         m.node("LaserApproachTarget").params);
-    assertEquals(Arrays.asList("look_m=4", "max_speed_m_s=0.6"), m.node("LaserWallFollow").params);
+    assertEquals(Arrays.asList("look_m=4", "max_speed_m_s=0.6"),
+        m.node("LaserCoverageExplore").params);
   }
 
   @Test

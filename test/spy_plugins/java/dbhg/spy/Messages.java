@@ -137,7 +137,7 @@ final class Messages {
       node(false, 1, "approach_target", "LaserApproachTarget", 1, 0, 6, V, new int[0],
           param("color", "yellow"), param("sensor", "laser")),
       node(false, 1, "approach_target", "SonarApproachTarget", 1, 0, 5, V, new int[0]),
-      node(false, 1, "coverage_explore", "LaserWallFollow", 1, 0, 3, V, new int[0],
+      node(false, 1, "coverage_explore", "LaserCoverageExplore", 1, 0, 3, V, new int[0],
           param("look_m", 4.0), param("max_speed_m_s", 0.6)),
       node(true, 0, "highest_activation", "group-2", 1, 0, 5, GRIPPER | CAMERA, new int[0]),
       node(false, 5, "grab", "Grab", 1, 0, 5, GRIPPER, new int[] {0, -1}),
