@@ -11,6 +11,7 @@ DBHG_PACKAGES=(
   openjdk-17-jdk-headless libjchart2d-java xvfb junit4 libhamcrest-java
   iproute2 util-linux procps stress-ng libsodium-dev
   clang-14 libfuzzer-14-dev
+  clang-format-14 clang-tidy-14 clang-tools-14
   python3 python3-matplotlib python3-numpy python3-yaml graphviz
 )
 
