@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <memory>
 #include <sstream>
 #include <utility>
@@ -104,6 +105,17 @@ void Fail(const std::string& program, const std::string& message) {
   std::fprintf(stderr, "%s: %s\n(see %s --help)\n", program.c_str(), message.c_str(),
                program.c_str());
   std::exit(2);
+}
+
+int Guarded(const char* program, int (*body)(int, char**), int argc, char** argv) noexcept {
+  try {
+    return body(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+  } catch (...) {
+    std::fprintf(stderr, "%s: unknown error\n", program);
+  }
+  return 1;
 }
 
 CLI::Validator Number(double lo, double hi, bool lo_open, bool hi_open) {

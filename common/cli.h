@@ -51,6 +51,10 @@ class Program {
 /// Reports bad input as PROGRAM does and exits 2 (for code outside main that has no Program).
 [[noreturn]] void Fail(const std::string& program, const std::string& message);
 
+/// Every program's main: `return dbhg::cli::Guarded("p2at_sim", Main, argc, argv);`. Runs
+/// `body`; an exception that escapes it ends the program with "PROGRAM: what" and exit 1.
+int Guarded(const char* program, int (*body)(int, char**), int argc, char** argv) noexcept;
+
 /// A finite number with lo <= x <= hi (lo < x when `lo_open`, x < hi when `hi_open`); rejects
 /// nan and inf, which CLI::Range lets through.
 CLI::Validator Number(double lo, double hi, bool lo_open = false, bool hi_open = false);

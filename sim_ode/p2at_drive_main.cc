@@ -64,7 +64,9 @@ std::int64_t NowMs() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int Main(int argc, char** argv) {
   dbhg::bus::TakeRobotOption(&argc, argv, "p2at_drive");  // --robot NAME (channels.h)
   std::string script = "wander";
   double velocity = 0.5;
@@ -243,4 +245,10 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "p2at_drive: answered %lld frames, saw %lld republications\n", answered,
                republished_seen);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return dbhg::cli::Guarded("p2at_drive", Main, argc, argv);
 }

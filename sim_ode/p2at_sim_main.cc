@@ -18,8 +18,9 @@
 #include <vector>
 
 #include <poll.h>
-#include <time.h>
+#include <ctime>
 
+#include "common/cli.h"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/lockstep.h"
 #include "sim_ode/cli.h"
@@ -289,7 +290,9 @@ void StampRealtime(std::int64_t utime, FrameMessages* m) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int Main(int argc, char** argv) {
   dbhg::bus::TakeRobotOption(&argc, argv, "p2at_sim");  // --robot NAME (channels.h)
   const Args args = ParseArgs(argc, argv);
   const dbhg::sim::WorldSpec world = BuildWorld(args);
@@ -510,4 +513,10 @@ int main(int argc, char** argv) {
   }
   if (auth) std::cerr << auth->Report();
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return dbhg::cli::Guarded("p2at_sim", Main, argc, argv);
 }

@@ -78,7 +78,9 @@ Json WorldJson(const dbhg::sim::WorldSpec& w) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int Main(int argc, char** argv) {
   std::string log_path, world_path, out_path;
   dbhg::cli::Program program("sim_log_extract", kAbout);
   CLI::App& app = program.app();
@@ -105,21 +107,21 @@ int main(int argc, char** argv) {
   while (lcm_eventlog_event_t* ev = lcm_eventlog_read_next_event(log)) {
     const std::string channel(ev->channel, static_cast<std::size_t>(ev->channellen));
     if (channel == "SIM_TRUTH") {
-      dbhg::truth_t m;
+      dbhg::truth_t m{};
       if (m.decode(ev->data, 0, ev->datalen) == ev->datalen) {
         truth.emplace(m.header.frame, m);
       } else {
         ++undecodable;
       }
     } else if (channel == "P2AT_ODOMETRY") {
-      dbhg::odometry_t m;
+      dbhg::odometry_t m{};
       if (m.decode(ev->data, 0, ev->datalen) == ev->datalen) {
         odometry.emplace(m.header.frame, m);
       } else {
         ++undecodable;
       }
     } else if (channel == "P2AT_POWER") {
-      dbhg::power_t m;
+      dbhg::power_t m{};
       if (m.decode(ev->data, 0, ev->datalen) == ev->datalen) {
         charge.emplace(m.header.frame, m.charge_pct);
       } else {
@@ -176,4 +178,10 @@ int main(int argc, char** argv) {
     out << text;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return dbhg::cli::Guarded("sim_log_extract", Main, argc, argv);
 }

@@ -35,7 +35,9 @@ constexpr char kAbout[] =
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int Main(int argc, char** argv) {
   dbhg::bus::TakeRobotOption(&argc, argv, "ubf_controller");  // --robot NAME (channels.h)
   using dbhg::controller::ControllerConfig;
   using dbhg::controller::Mode;
@@ -116,8 +118,9 @@ int main(int argc, char** argv) {
   }
   if (list_behaviors || list_predicates) {
     if (list_behaviors) {
-      for (const auto& t : registry->behaviors.types())
+      for (const auto& t : registry->behaviors.types()) {
         std::printf("%.*s\n", static_cast<int>(t.name.size()), t.name.data());
+      }
     }
     if (list_predicates) {
       for (const auto& t : registry->predicates.types()) {
@@ -218,4 +221,10 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "ubf_controller: phases %s\n",
                dbhg::json::Dump(dbhg::controller::PhasesJson(c.phases())).c_str());
   return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return dbhg::cli::Guarded("ubf_controller", Main, argc, argv);
 }

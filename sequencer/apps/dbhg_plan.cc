@@ -120,7 +120,9 @@ int PrintTable(const seq::Library& library, const std::vector<seq::Op>& ops, boo
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int Main(int argc, char** argv) {
   std::vector<std::string> library_paths;
   std::string op_path;
   std::vector<std::string> without_lists;
@@ -185,4 +187,10 @@ int main(int argc, char** argv) {
     if (r.status != seq::PlanStatus::kOk) return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return dbhg::cli::Guarded("dbhg_plan", Main, argc, argv);
 }

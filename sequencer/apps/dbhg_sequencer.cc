@@ -253,7 +253,7 @@ std::int64_t FirstRecordedId(const std::vector<dbhg::bus::LogEvent>& events) {
       dbhg::bus::ChunkView c;
       if (dbhg::bus::DecodeChunk(e.data.data(), e.data.size(), &c)) take(c.hierarchy_id);
     } else if (e.channel == dbhg::bus::kChannelDeviceCmd) {
-      dbhg::device_cmd_t m;
+      dbhg::device_cmd_t m{};
       if (m.decode(e.data.data(), 0, static_cast<int>(e.data.size())) > 0) take(m.request_id);
     }
   }
@@ -319,7 +319,7 @@ int RunReplay(const dbhg::sequencer::Library& library, const std::string& path,
         if (it == f.inputs.end()) continue;
         for (const auto* e : it->second) feed(*e);
       }
-      dbhg::frame_t frame;
+      dbhg::frame_t frame{};
       frame.decode(f.frame->data.data(), 0, static_cast<int>(f.frame->data.size()));
       node.ActOnFrame(frame);
       ++frames;
@@ -359,6 +359,7 @@ int RunReplay(const dbhg::sequencer::Library& library, const std::string& path,
 }  // namespace
 
 int Main(int argc, char** argv) {
+  dbhg::bus::TakeRobotOption(&argc, argv, "dbhg_sequencer");  // --robot NAME (channels.h)
   std::vector<std::string> libraries;
   std::string script_path;
   std::string replay_path;
@@ -484,13 +485,5 @@ int Main(int argc, char** argv) {
 }
 
 int main(int argc, char** argv) {
-  dbhg::bus::TakeRobotOption(&argc, argv, "dbhg_sequencer");  // --robot NAME (channels.h)
-  try {
-    return Main(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "dbhg_sequencer: " << e.what() << "\n";
-  } catch (...) {
-    std::cerr << "dbhg_sequencer: unknown error\n";
-  }
-  return 1;
+  return dbhg::cli::Guarded("dbhg_sequencer", Main, argc, argv);
 }
