@@ -41,8 +41,9 @@ class Arena {
   T* CreateArray(std::size_t count) noexcept {
     static_assert(std::is_trivially_destructible_v<T>, "the arena never runs array destructors");
     if (count == 0) count = 1;
-    void* memory = Allocate(sizeof(T) * count,
-                            alignof(T));  // NOLINT(bugprone-sizeof-expression): T may be a pointer
+    // T may itself be a pointer (arrays of child pointers).
+    // NOLINTNEXTLINE(bugprone-sizeof-expression)
+    void* memory = Allocate(sizeof(T) * count, alignof(T));
     if (memory == nullptr) return nullptr;
     T* items = static_cast<T*>(memory);
     for (std::size_t i = 0; i < count; ++i) new (items + i) T();

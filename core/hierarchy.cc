@@ -226,7 +226,7 @@ bool HierarchyBuilder::Check(const HierarchyDescription& desc, BuildError* error
       return error->Set(RejectReason::kUnknownPredicate, "condition %d: no predicate for '%s'", i,
                         c.name.c_str());
     }
-    PredicateArgs scratch;
+    PredicateArgs scratch{};
     const char* why = predicate->configure(c.params, &scratch);
     if (why != nullptr) {
       return error->Set(RejectReason::kParameter, "condition %d (%s): %s", i, c.name.c_str(), why);

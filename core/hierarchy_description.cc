@@ -8,6 +8,8 @@ namespace dbhg::core {
 bool SameParam(const Param& a, const Param& b) noexcept {
   if (a.name.view() != b.name.view() || a.is_text != b.is_text) return false;
   if (a.is_text) return a.text.view() == b.text.view();
+  // The same bits: a NaN equals itself and 0.0 differs from -0.0, as the wire's copy would.
+  // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison)
   return std::memcmp(&a.value, &b.value, sizeof(double)) == 0;
 }
 
@@ -19,8 +21,9 @@ WireTotals CountWireTotals(const HierarchyDescription& desc) noexcept {
     for (int i = 0; i < params.size(); ++i) {
       bool known = false;
       const int n = t.distinct_params < kMaxDistinctParams ? t.distinct_params : kMaxDistinctParams;
-      for (int k = 0; k < n && !known; ++k)
+      for (int k = 0; k < n && !known; ++k) {
         known = SameParam(*seen[static_cast<std::size_t>(k)], params[i]);
+      }
       if (known) continue;
       if (t.distinct_params < kMaxDistinctParams) {
         seen[static_cast<std::size_t>(t.distinct_params)] = &params[i];

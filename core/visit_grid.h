@@ -162,7 +162,10 @@ class VisitGrid {
     return n;
   }
 
-  static std::size_t Index(int ix, int iy) noexcept { return static_cast<std::size_t>(iy * kCells + ix); }
+  static std::size_t Index(int ix, int iy) noexcept {
+    return static_cast<std::size_t>(iy) * static_cast<std::size_t>(kCells) +
+           static_cast<std::size_t>(ix);
+  }
 
  private:
   void Bump(std::uint8_t* c) noexcept {

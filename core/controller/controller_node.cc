@@ -283,8 +283,9 @@ void ControllerNode::OnFrame(const dbhg::frame_t& frame) noexcept {
   // next frame's tick; docs/RUNTIME.md).
   controller_->Perceive();
   // The correction as the frame's scan left it (a restarted controller takes it up).
-  if (pose_state_ != nullptr) pose_state_->Save(controller_->laser_odometry().correction(),
-                                                &controller_->state().visits);
+  if (pose_state_ != nullptr) {
+    pose_state_->Save(controller_->laser_odometry().correction(), &controller_->state().visits);
+  }
   controller_->phases().EndFrame();
 }
 
@@ -293,8 +294,9 @@ void ControllerNode::TickNow() noexcept {
   controller_->Tick(monotonic_(), realtime_(), last_frame_seen_, cmd_.get(), status_.get());
   bus::WriteChunkAck(subs_->chunks.assembler().Ack(), status_.get());
   Publish();
-  if (pose_state_ != nullptr) pose_state_->Save(controller_->laser_odometry().correction(),
-                                                &controller_->state().visits);
+  if (pose_state_ != nullptr) {
+    pose_state_->Save(controller_->laser_odometry().correction(), &controller_->state().visits);
+  }
   controller_->phases().EndFrame();
 }
 

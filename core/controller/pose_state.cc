@@ -45,9 +45,9 @@ static_assert(sizeof(Record) <= kVisitsOffset, "the records do not overlap");
 }  // namespace
 
 struct PoseStateFile::VisitsRecord {
-  std::uint64_t magic;
+  std::uint64_t magic{};
   core::VisitGrid grid;
-  std::uint64_t check;
+  std::uint64_t check{};
 
   std::uint64_t Sum() const noexcept {
     return Hash(&magic, sizeof magic) ^ Hash(&grid, sizeof grid);

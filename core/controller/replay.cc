@@ -44,7 +44,7 @@ int ReplayLog(const std::string& path, const core::Registry* registry,
     out << "ubf_controller: --replay: " << error << "\n";
     return 2;
   }
-  std::vector<std::string> channels = InputOrder();
+  const std::vector<std::string>& channels = InputOrder();
   const bus::FramedLog framed = bus::FrameInputs(events, channels);
   ControllerConfig config = base_config;
   config.mode = framed.lockstep ? Mode::kLockstep : Mode::kRealtime;

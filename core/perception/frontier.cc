@@ -10,8 +10,8 @@ core::Frontier FindFrontier(const core::VisitGrid& grid, const core::Pose2& pose
   int sx = 0;
   int sy = 0;
   if (!grid.CellOf(pose.x_m, pose.y_m, &sx, &sy)) return result;
-  constexpr int n = core::VisitGrid::kCells;
-  constexpr double cell = core::VisitGrid::kCellM;
+  const int n = core::VisitGrid::kCells;
+  const double cell = core::VisitGrid::kCellM;
   auto& parent = scratch->parent;
   auto& queue = scratch->queue;
   parent.fill(-1);
