@@ -301,7 +301,7 @@ void CoverageExplore::MeasureFree(const core::State& state) noexcept {
     // About 1 deg between the beams used (the 361-beam scan every other beam): free space at
     // 5 deg headings needs no finer sampling, and a thin post comes into view as it nears.
     const double inc = static_cast<double>(l.angle_increment_rad);
-    const int stride = inc > 0.0 ? std::max(1, static_cast<int>(0.9 * kDeg / inc + 0.5)) : 1;
+    const int stride = inc > 0.0 ? std::max(1, static_cast<int>(std::lround(0.9 * kDeg / inc))) : 1;
     for (int i = 0; i < l.count && i < core::LaserData::kCapacity; i += stride) {
       const double r = static_cast<double>(l.range_m[i]);
       if (!(r > 0.0) || r >= max_m || r > far) continue;
@@ -494,10 +494,7 @@ double CoverageExplore::DoTick(const core::State& state, core::Action* action) n
       long_watch_us_ = state.now_us;
       long_watch_pose_ = pose;
     }
-    if (watch_us_ < 0) {
-      watch_us_ = state.now_us;
-      watch_pose_ = pose;
-    } else if (std::hypot(pose.x_m - watch_pose_.x_m, pose.y_m - watch_pose_.y_m) > 0.25) {
+    if (watch_us_ < 0 || std::hypot(pose.x_m - watch_pose_.x_m, pose.y_m - watch_pose_.y_m) > 0.25) {
       watch_us_ = state.now_us;
       watch_pose_ = pose;
     } else if (state.now_us - watch_us_ >= config_.stuck_us ||

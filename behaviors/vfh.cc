@@ -123,7 +123,8 @@ void Vfh::UpdateGrid(const core::State& state) noexcept {
   const double s = std::sin(pose.theta_rad);
   const double mx = pose.x_m + c * static_cast<double>(l.mount_x_m) - s * static_cast<double>(l.mount_y_m);
   const double my = pose.y_m + s * static_cast<double>(l.mount_x_m) + c * static_cast<double>(l.mount_y_m);
-  const double ray_limit_m = (config_.window_cells / 2 + 2) * config_.cell_m;
+  const int ray_limit_cells = config_.window_cells / 2 + 2;  // whole cells: the window's half
+  const double ray_limit_m = ray_limit_cells * config_.cell_m;
   const double max_m = static_cast<double>(l.range_max_m) - 1e-3;
   const int beams = std::min(l.count, core::LaserData::kCapacity);
   auto cell_of = [&](double x, double y) {
