@@ -69,6 +69,8 @@ bool DecodeChunk(const void* data, std::size_t size, ChunkView* out) noexcept {
   c.hierarchy_id = static_cast<std::int64_t>(Get(&p, 8));
   c.transfer = static_cast<std::int64_t>(Get(&p, 8));
   c.total_size = static_cast<std::int32_t>(static_cast<std::uint32_t>(Get(&p, 4)));
+  // The wire's int8 fields, sign-extended on purpose: the reassembler refuses a negative count
+  // or index.
   c.count = static_cast<std::int8_t>(Get(&p, 1));
   c.index = static_cast<std::int8_t>(Get(&p, 1));
   const auto data_size = static_cast<std::int16_t>(Get(&p, 2));
@@ -253,7 +255,7 @@ void ChunkSubscriber::Receive(const void* data, std::size_t size) noexcept {
       rejects_.Count(kReasonUndecodable, clocks_.monotonic_us());
       return;
     }
-    dbhg::header_t h;
+    dbhg::header_t h{};
     h.utime = c.utime;
     h.seq = c.seq;
     h.frame = c.frame;

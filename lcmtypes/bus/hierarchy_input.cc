@@ -31,7 +31,7 @@ HierarchyVerdict CheckHierarchyInput(const void* data, std::size_t size,
     return v;
   }
   // The header and the id are read before anything the decoder can reject.
-  dbhg::header_t h;
+  dbhg::header_t h{};
   h.utime = envelope->utime;
   h.seq = envelope->seq;
   h.frame = envelope->frame;

@@ -7,7 +7,7 @@
 #include <ctime>
 #include <string>
 
-#include <errno.h>
+#include <cerrno>
 #include <unistd.h>
 
 #include "lcmtypes/bus/limits.h"

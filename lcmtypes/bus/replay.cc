@@ -17,7 +17,7 @@ FramedLog FrameInputs(const std::vector<LogEvent>& events, const std::vector<std
   std::map<std::int64_t, std::size_t> index;  // frame number -> position in log.frames
   for (const LogEvent& e : events) {
     if (e.channel != kChannelFrame) continue;
-    dbhg::frame_t f;
+    dbhg::frame_t f{};
     if (f.decode(e.data.data(), 0, static_cast<int>(e.data.size())) < 0) continue;
     if (index.count(f.header.frame) != 0) continue;  // a republication
     log.lockstep = log.lockstep || f.lockstep;

@@ -70,8 +70,8 @@ class OutputCheck {
       ++reproduced_;
       return;
     }
-    T recorded;
-    T replayed;
+    T recorded{};
+    T replayed{};
     replayed.decode(bytes.data(), 0, static_cast<int>(bytes.size()));
     Divergence d;
     d.channel = channel;
