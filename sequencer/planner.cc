@@ -410,7 +410,7 @@ PlanResult Planner::Run() {
 
   if (failed) return result;
   if (state.steps.empty()) {
-    if (result.explanation.empty()) result.explanation.push_back("the OP has no tasks");
+    if (result.explanation.empty()) result.explanation.emplace_back("the OP has no tasks");
     return result;
   }
   if (!BuildAndOrder(state, planned, op_params, &result)) return result;
@@ -466,7 +466,7 @@ bool Planner::PlanTask(const Task& task, PlanState* state, PlanResult* result) {
     std::string message = task_label + " has no viable achiever";
     std::vector<std::string> parts = lacking;
     parts.insert(parts.end(), dropped.begin(), dropped.end());
-    if (parts.empty()) parts.push_back("no behavior in the library has this goal");
+    if (parts.empty()) parts.emplace_back("no behavior in the library has this goal");
     explanation.push_back(message + ": " + JoinNames(parts, "; "));
     return false;
   }

@@ -36,7 +36,7 @@ class Reader : public objectives::Reader {
 
   bool Bool(const YAML::Node& node, const std::string& field) const {
     if (node.IsScalar()) {
-      const std::string s = node.Scalar();
+      const std::string& s = node.Scalar();
       if (s == "true") return true;
       if (s == "false") return false;
     }
@@ -189,11 +189,11 @@ class Reader : public objectives::Reader {
       std::set<core::DataSource> allowed;
       const YAML::Node& list = node["allowed"];
       if (!list.IsSequence()) Fail(list, field + ".allowed", "expected a list of data sources");
-      for (std::size_t i = 0; i < list.size(); ++i) {
-        const std::string name = String(list[i], field + ".allowed");
+      for (const auto& item : list) {
+        const std::string name = String(item, field + ".allowed");
         const auto data = core::ParseDataSource(name);
         if (!data) {
-          Fail(list[i], field + ".allowed",
+          Fail(item, field + ".allowed",
                "'" + name + "' unknown; valid: " + core::DataSourceNameList());
         }
         allowed.insert(*data);

@@ -99,7 +99,7 @@ std::int64_t ReplayJournal(const std::vector<bus::LogEvent>& events, SequencerNo
         subscriptions->Inject(e->channel, e->data.data(), e->data.size());
       }
     }
-    dbhg::frame_t frame;
+    dbhg::frame_t frame{};
     if (frame.decode(f.frame->data.data(), 0, static_cast<int>(f.frame->data.size())) < 0) break;
     node->ActOnFrame(frame);
     last = f.number;

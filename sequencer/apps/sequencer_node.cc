@@ -208,7 +208,7 @@ void SequencerNode::SendChunkSet(std::uint64_t chunks) {
 }
 
 void SequencerNode::SendDevices(const DeviceCommand& command) {
-  dbhg::device_cmd_t msg;
+  dbhg::device_cmd_t msg{};
   ToMessage(command, stamp_, devices_seq_++, &msg);
   msg.header.frame = frame_;
   outputs_->Devices(msg);

@@ -121,7 +121,7 @@ class SequencerNode : public ExecutiveOutput {
   // Lockstep: what arrived since the last frame.
   struct PendingOp {
     dbhg::op_t msg;
-    const char* reject_reason;  // nullptr: it passed the bus checks
+    const char* reject_reason = nullptr;  // nullptr: it passed the bus checks
   };
   std::vector<dbhg::power_t> powers_;
   std::vector<dbhg::ubf_status_t> statuses_;
