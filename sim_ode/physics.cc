@@ -20,7 +20,7 @@ constexpr double kBodyZ = p2at::kChassisBottomM + p2at::kChassisHeightM / 2;
 constexpr double kWheelSlip = 0.01;
 
 struct RayContext {
-  dGeomID ray;
+  dGeomID ray = nullptr;
   double best = std::numeric_limits<double>::infinity();
   double cos_incidence = 1.0;
   double dir_x = 1.0;
@@ -162,7 +162,7 @@ void Physics::Step(double dt_s) {
 
 void Physics::NearCallback(void* data, dGeomID o1, dGeomID o2) {
   auto* self = static_cast<Physics*>(data);
-  const dGeomID other = o1 == self->chassis_geom_ ? o2 : o1;
+  dGeomID other = o1 == self->chassis_geom_ ? o2 : o1;
   std::array<dContact, 8> contacts{};
   const int n = dCollide(self->chassis_geom_, other, static_cast<int>(contacts.size()),
                          &contacts[0].geom, sizeof(dContact));
@@ -188,7 +188,7 @@ void Physics::NearCallback(void* data, dGeomID o1, dGeomID o2) {
 
 void Physics::RayCallback(void* data, dGeomID o1, dGeomID o2) {
   auto* ctx = static_cast<RayContext*>(data);
-  const dGeomID other = o1 == ctx->ray ? o2 : o1;
+  dGeomID other = o1 == ctx->ray ? o2 : o1;
   dContactGeom c{};
   if (dCollide(ctx->ray, other, 1, &c, sizeof(dContactGeom)) <= 0) return;
   if (c.depth < ctx->best) {

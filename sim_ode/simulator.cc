@@ -14,8 +14,6 @@
 namespace dbhg::sim {
 namespace {
 
-using p2at::kPi;
-
 using geometry::WrapAngle;
 
 double Approach(double value, double target, double max_step) {
@@ -399,7 +397,7 @@ void Simulator::BuildFrame(bool lockstep, FrameMessages* out) {
   out->channels = 0;
   if (DataAvailable(Device::kEncoders)) {
     FillOdometry(&out->odometry);
-    SetHeader(&out->odometry.header, now_us_, frame_, &seq_[0]);
+    SetHeader(&out->odometry.header, now_us_, frame_, seq_.data());
     out->channels |= dbhg::frame_t::HAS_ODOMETRY;
     devices_[static_cast<int>(Device::kEncoders)].published = true;
   }

@@ -6,7 +6,7 @@
 #include <chrono>
 #include <cstdint>
 
-#include <time.h>
+#include <ctime>
 
 namespace dbhg::sim {
 
