@@ -246,7 +246,7 @@ TEST_CASE("Every condition the library names has a predicate that accepts the OP
     INFO("condition " << c);
     const core::PredicateType* p = registry.predicates.Find(c);
     REQUIRE(p != nullptr);
-    core::PredicateArgs args;
+    core::PredicateArgs args{};
     CHECK(p->configure(op, &args) == nullptr);
     // It is decided (true or false) in some situation of the battery.
     bool decided = false;

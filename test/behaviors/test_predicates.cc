@@ -26,13 +26,13 @@ const core::PredicateType& Pred(std::string_view name) {
 // What a hierarchy build does (parse the parameters once), then what a tick does. Parameters the
 // predicate refuses leave the condition unknown here (the controller rejects the hierarchy).
 ConditionValue Eval(std::string_view name, const core::State& s, const core::Params& p = core::Params{}) {
-  core::PredicateArgs args;
+  core::PredicateArgs args{};
   if (Pred(name).configure(p, &args) != nullptr) return ConditionValue::kUnknown;
   return Pred(name).evaluate(s, args);
 }
 
 const char* Check(std::string_view name, const core::Params& p) {
-  core::PredicateArgs args;
+  core::PredicateArgs args{};
   return Pred(name).configure(p, &args);
 }
 
