@@ -205,8 +205,10 @@ int Main(int argc, char** argv) {
     } else if (script == "wander" && have_sonar && sonar.header.frame == f.header.frame) {
       float front = sonar.max_range_m;
       for (int i = 2; i <= 5; ++i) front = std::min(front, sonar.range_m[i]);
-      const double left = std::min({sonar.range_m[0], sonar.range_m[1], sonar.range_m[2]});
-      const double right = std::min({sonar.range_m[5], sonar.range_m[6], sonar.range_m[7]});
+      const double left =
+          static_cast<double>(std::min({sonar.range_m[0], sonar.range_m[1], sonar.range_m[2]}));
+      const double right =
+          static_cast<double>(std::min({sonar.range_m[5], sonar.range_m[6], sonar.range_m[7]}));
       if (front < 0.8F) {
         cmd.velocity_m_s = 0.0;
         cmd.rotation_velocity_rad_s = left >= right ? 0.8 : -0.8;

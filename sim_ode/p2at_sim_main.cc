@@ -199,9 +199,10 @@ Args ParseArgs(int argc, char** argv) {
   if (a.serial_pty && (a.lockstep_given || !a.hold_until.empty() || !a.log.empty()))
     BadInput("--serial-pty runs in real time: no --lockstep, --hold-until or --log");
   if (a.serial_pty) a.lockstep = false;
-  if (a.serial_pty && !a.key.empty())
+  if (a.serial_pty && !a.key.empty()) {
     BadInput("--key with --serial-pty: the bus commands reach the robot through p2at_bridge, "
              "give it the --key");
+  }
   return a;
 }
 

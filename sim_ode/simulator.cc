@@ -104,7 +104,9 @@ void Simulator::SetCommand(const dbhg::cmd_t& cmd) {
   if (cmd.gripper_set && DataAvailable(Device::kGripper)) {
     gripper_.Apply(static_cast<Gripper::Command>(std::clamp<int>(cmd.gripper, 0, 5)));
   }
-  if (cmd.camera_set) SetCamera(cmd.camera_pan_rad, cmd.camera_tilt_rad);
+  if (cmd.camera_set) {
+    SetCamera(static_cast<double>(cmd.camera_pan_rad), static_cast<double>(cmd.camera_tilt_rad));
+  }
 }
 
 void Simulator::SetCamera(double pan_rad, double tilt_rad) {

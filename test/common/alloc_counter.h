@@ -6,6 +6,10 @@
 // translation unit of an executable; never under ASan or TSan, which own the allocator.
 // Run with G_SLICE=always-malloc so that GLib's slice magazines cannot hide an allocation.
 
+// It replaces the C library's allocator, so it declares glibc's reserved __libc_* entry points
+// and defines malloc and operator new in this header, one translation unit at a time.
+// NOLINTBEGIN(bugprone-reserved-identifier, misc-definitions-in-headers)
+
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -122,3 +126,4 @@ void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
 void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+// NOLINTEND(bugprone-reserved-identifier, misc-definitions-in-headers)

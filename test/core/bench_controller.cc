@@ -100,7 +100,7 @@ Run Measure(const dbhg::core::Registry* registry, Make make, int ticks) {
   for (int i = 0; i < ticks; ++i) {
     const std::int64_t k = 2000 + i;
     if (i % kSwapEvery == 0) {
-      controller->OnHierarchy({}, *messages[static_cast<std::size_t>(1 + i / kSwapEvery)]);
+      controller->OnHierarchy({}, *messages[1 + static_cast<std::size_t>(i / kSwapEvery)]);
     }
     const Clock::time_point sensed = Clock::now();
     feed(k);

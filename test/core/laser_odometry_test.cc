@@ -311,6 +311,8 @@ TEST_CASE("PoseStateFile keeps the correction and the visit grid across processe
     int iy = 0;
     REQUIRE(loaded->CellOf(5.0, 0.0, &ix, &iy));
     CHECK(loaded->Seen(ix, iy));
+    // The file restores the grid's bytes, so the bytes are what must be equal.
+    // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison)
     CHECK(std::memcmp(static_cast<const void*>(loaded.get()), grid.get(),
                       sizeof(core::VisitGrid)) == 0);
     std::FILE* f = std::fopen(path.c_str(), "r+b");

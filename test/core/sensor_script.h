@@ -98,7 +98,7 @@ struct SensorFrame {
 
     header(&bumpers.header);
     bumpers.count = 10;
-    for (int i = 0; i < 10; ++i) bumpers.pressed[i] = false;
+    for (auto& pressed : bumpers.pressed) pressed = false;
 
     header(&power.header);
     power.charge_pct = 90.0;
