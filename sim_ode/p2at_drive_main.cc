@@ -64,7 +64,9 @@ std::int64_t NowMs() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int Main(int argc, char** argv) {
   dbhg::bus::TakeRobotOption(&argc, argv, "p2at_drive");  // --robot NAME (channels.h)
   std::string script = "wander";
   double velocity = 0.5;
@@ -203,8 +205,10 @@ int main(int argc, char** argv) {
     } else if (script == "wander" && have_sonar && sonar.header.frame == f.header.frame) {
       float front = sonar.max_range_m;
       for (int i = 2; i <= 5; ++i) front = std::min(front, sonar.range_m[i]);
-      const double left = std::min({sonar.range_m[0], sonar.range_m[1], sonar.range_m[2]});
-      const double right = std::min({sonar.range_m[5], sonar.range_m[6], sonar.range_m[7]});
+      const double left =
+          static_cast<double>(std::min({sonar.range_m[0], sonar.range_m[1], sonar.range_m[2]}));
+      const double right =
+          static_cast<double>(std::min({sonar.range_m[5], sonar.range_m[6], sonar.range_m[7]}));
       if (front < 0.8F) {
         cmd.velocity_m_s = 0.0;
         cmd.rotation_velocity_rad_s = left >= right ? 0.8 : -0.8;
@@ -243,4 +247,10 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "p2at_drive: answered %lld frames, saw %lld republications\n", answered,
                republished_seen);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return dbhg::cli::Guarded("p2at_drive", Main, argc, argv);
 }

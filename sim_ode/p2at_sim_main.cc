@@ -18,8 +18,9 @@
 #include <vector>
 
 #include <poll.h>
-#include <time.h>
+#include <ctime>
 
+#include "common/cli.h"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/lockstep.h"
 #include "sim_ode/cli.h"
@@ -198,9 +199,10 @@ Args ParseArgs(int argc, char** argv) {
   if (a.serial_pty && (a.lockstep_given || !a.hold_until.empty() || !a.log.empty()))
     BadInput("--serial-pty runs in real time: no --lockstep, --hold-until or --log");
   if (a.serial_pty) a.lockstep = false;
-  if (a.serial_pty && !a.key.empty())
+  if (a.serial_pty && !a.key.empty()) {
     BadInput("--key with --serial-pty: the bus commands reach the robot through p2at_bridge, "
              "give it the --key");
+  }
   return a;
 }
 
@@ -289,7 +291,9 @@ void StampRealtime(std::int64_t utime, FrameMessages* m) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int Main(int argc, char** argv) {
   dbhg::bus::TakeRobotOption(&argc, argv, "p2at_sim");  // --robot NAME (channels.h)
   const Args args = ParseArgs(argc, argv);
   const dbhg::sim::WorldSpec world = BuildWorld(args);
@@ -512,4 +516,10 @@ int main(int argc, char** argv) {
   }
   if (auth) std::cerr << auth->Report();
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return dbhg::cli::Guarded("p2at_sim", Main, argc, argv);
 }

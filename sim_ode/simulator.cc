@@ -14,8 +14,6 @@
 namespace dbhg::sim {
 namespace {
 
-using p2at::kPi;
-
 using geometry::WrapAngle;
 
 double Approach(double value, double target, double max_step) {
@@ -106,7 +104,9 @@ void Simulator::SetCommand(const dbhg::cmd_t& cmd) {
   if (cmd.gripper_set && DataAvailable(Device::kGripper)) {
     gripper_.Apply(static_cast<Gripper::Command>(std::clamp<int>(cmd.gripper, 0, 5)));
   }
-  if (cmd.camera_set) SetCamera(cmd.camera_pan_rad, cmd.camera_tilt_rad);
+  if (cmd.camera_set) {
+    SetCamera(static_cast<double>(cmd.camera_pan_rad), static_cast<double>(cmd.camera_tilt_rad));
+  }
 }
 
 void Simulator::SetCamera(double pan_rad, double tilt_rad) {
@@ -399,7 +399,7 @@ void Simulator::BuildFrame(bool lockstep, FrameMessages* out) {
   out->channels = 0;
   if (DataAvailable(Device::kEncoders)) {
     FillOdometry(&out->odometry);
-    SetHeader(&out->odometry.header, now_us_, frame_, &seq_[0]);
+    SetHeader(&out->odometry.header, now_us_, frame_, seq_.data());
     out->channels |= dbhg::frame_t::HAS_ODOMETRY;
     devices_[static_cast<int>(Device::kEncoders)].published = true;
   }
