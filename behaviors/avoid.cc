@@ -50,8 +50,10 @@ core::ConfigureResult AroundObstacle::DoConfigure(const core::Params& params) no
   }
   double episode_s = 10.0;
   double yield_s = 3.0;
-  if (!ReadNumber(params, "episode_s", 1.0, 600.0, &episode_s)) return ConfigureResult::Bad("episode_s: a number in [1, 600] s");
-  if (!ReadNumber(params, "yield_s", 0.0, 60.0, &yield_s)) return ConfigureResult::Bad("yield_s: a number in [0, 60] s");
+  if (!ReadNumber(params, "episode_s", 1.0, 600.0, &episode_s))
+    return ConfigureResult::Bad("episode_s: a number in [1, 600] s");
+  if (!ReadNumber(params, "yield_s", 0.0, 60.0, &yield_s))
+    return ConfigureResult::Bad("yield_s: a number in [0, 60] s");
   c.episode_us = static_cast<std::int64_t>(episode_s * 1e6);
   c.yield_us = static_cast<std::int64_t>(yield_s * 1e6);
   if (const char* why = ReadSpeedLimits(params, &c.limits)) return ConfigureResult::Bad(why);
@@ -110,7 +112,8 @@ double AroundObstacle::DoTick(const core::State& state, core::Action* action) no
     // wall"). Without odometry the speed is unknown: threshold_m.
     const bool odometry = state.Has(core::DataSource::kOdometry);
     const double forward = odometry ? std::max(0.0, state.odometry.velocity_m_s) : kInf;
-    const double reach_m = std::min(config_.threshold_m, config_.contact_m + forward * config_.reach_s);
+    const double reach_m =
+        std::min(config_.threshold_m, config_.contact_m + forward * config_.reach_s);
     if (!(gap < reach_m)) return 0.0;
     // A robot that is not driving forward hits nothing along its projected path: turning in
     // place (a goal behavior aligning its heading, or turning before it drives) only its swing
@@ -149,7 +152,8 @@ double AroundObstacle::DoTick(const core::State& state, core::Action* action) no
   const bool odometry = state.Has(core::DataSource::kOdometry);
   // It always moves on at least escape_min_m: a sonar ring misses oblique faces, so "nothing
   // close" right after turning away is not to be trusted.
-  if (!odometry || (driven >= config_.escape_min_m && (side_m >= config_.clear_m || driven >= config_.escape_m))) {
+  if (!odometry || (driven >= config_.escape_min_m &&
+                    (side_m >= config_.clear_m || driven >= config_.escape_m))) {
     active_ = false;
     return 0.0;
   }
@@ -177,7 +181,8 @@ core::ConfigureResult BackAway::DoConfigure(const core::Params& params) noexcept
   if (!ReadNumber(params, "speed_m_s", 0.02, 0.5, &speed_m_s_)) {
     return ConfigureResult::Bad("speed_m_s: a number in [0.02, 0.5] m/s");
   }
-  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_)) return ConfigureResult::Bad("vote: a number in [0, 100]");
+  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_))
+    return ConfigureResult::Bad("vote: a number in [0, 100]");
   active_ = false;
   return ConfigureResult::Ok();
 }
@@ -209,10 +214,12 @@ void EscapeManeuver::Start(const core::State& state, double direction, double tu
   Begin(state, Phase::kStraight);
 }
 
-bool EscapeManeuver::Step(const core::State& state, double distance_m, double turn_rad, double speed_m_s,
-                          double rot_rad_s, std::int64_t timeout_us, core::Action* action) noexcept {
+bool EscapeManeuver::Step(const core::State& state, double distance_m, double turn_rad,
+                          double speed_m_s, double rot_rad_s, std::int64_t timeout_us,
+                          core::Action* action) noexcept {
   if (phase_ == Phase::kStraight) {
-    const double moved = std::hypot(state.odometry.pose.x_m - start_.x_m, state.odometry.pose.y_m - start_.y_m);
+    const double moved =
+        std::hypot(state.odometry.pose.x_m - start_.x_m, state.odometry.pose.y_m - start_.y_m);
     if (moved >= distance_m || state.now_us - start_us_ >= timeout_us) Begin(state, Phase::kTurn);
   }
   if (phase_ == Phase::kTurn) {
@@ -238,11 +245,16 @@ namespace {
 constexpr std::int64_t kEscapeTimeoutUs = 3000000;  // per phase: a wheel slipping must not trap it
 
 const char* ReadEscape(const core::Params& params, const char* distance_name, double* distance_m,
-                       double* turn_rad, double* speed_m_s, double* rot_rad_s, double* vote) noexcept {
-  if (!ReadNumber(params, distance_name, 0.02, 2.0, distance_m)) return "distance: a number in [0.02, 2] m";
-  if (!ReadNumber(params, "turn_rad", 0.0, 3.14, turn_rad)) return "turn_rad: a number in [0, 3.14] rad";
-  if (!ReadNumber(params, "speed_m_s", 0.02, 0.5, speed_m_s)) return "speed_m_s: a number in [0.02, 0.5] m/s";
-  if (!ReadNumber(params, "max_rot_rad_s", 0.05, 2.0, rot_rad_s)) return "max_rot_rad_s: a number in [0.05, 2] rad/s";
+                       double* turn_rad, double* speed_m_s, double* rot_rad_s,
+                       double* vote) noexcept {
+  if (!ReadNumber(params, distance_name, 0.02, 2.0, distance_m))
+    return "distance: a number in [0.02, 2] m";
+  if (!ReadNumber(params, "turn_rad", 0.0, 3.14, turn_rad))
+    return "turn_rad: a number in [0, 3.14] rad";
+  if (!ReadNumber(params, "speed_m_s", 0.02, 0.5, speed_m_s))
+    return "speed_m_s: a number in [0.02, 0.5] m/s";
+  if (!ReadNumber(params, "max_rot_rad_s", 0.05, 2.0, rot_rad_s))
+    return "max_rot_rad_s: a number in [0.05, 2] rad/s";
   if (!ReadNumber(params, "vote", 0.0, 100.0, vote)) return "vote: a number in [0, 100]";
   return nullptr;
 }
@@ -254,7 +266,8 @@ core::ConfigureResult BumperBackOff::DoConfigure(const core::Params& params) noe
   speed_m_s_ = 0.15;
   rot_rad_s_ = 0.8;
   vote_ = 9.0;
-  if (const char* why = ReadEscape(params, "back_m", &back_m_, &turn_rad_, &speed_m_s_, &rot_rad_s_, &vote_)) {
+  if (const char* why =
+          ReadEscape(params, "back_m", &back_m_, &turn_rad_, &speed_m_s_, &rot_rad_s_, &vote_)) {
     return ConfigureResult::Bad(why);
   }
   maneuver_.Reset();
@@ -279,7 +292,9 @@ double BumperBackOff::DoTick(const core::State& state, core::Action* action) noe
     }
     maneuver_.Start(state, front >= 0.0 ? -1.0 : 1.0, side > 0.0 ? -1.0 : 1.0);
   }
-  return maneuver_.Step(state, back_m_, turn_rad_, speed_m_s_, rot_rad_s_, kEscapeTimeoutUs, action) ? vote_ : 0.0;
+  return maneuver_.Step(state, back_m_, turn_rad_, speed_m_s_, rot_rad_s_, kEscapeTimeoutUs, action)
+             ? vote_
+             : 0.0;
 }
 
 core::ConfigureResult StallRecovery::DoConfigure(const core::Params& params) noexcept {
@@ -288,7 +303,8 @@ core::ConfigureResult StallRecovery::DoConfigure(const core::Params& params) noe
   speed_m_s_ = 0.2;
   rot_rad_s_ = 0.8;
   vote_ = 8.0;
-  if (const char* why = ReadEscape(params, "escape_m", &escape_m_, &turn_rad_, &speed_m_s_, &rot_rad_s_, &vote_)) {
+  if (const char* why = ReadEscape(params, "escape_m", &escape_m_, &turn_rad_, &speed_m_s_,
+                                   &rot_rad_s_, &vote_)) {
     return ConfigureResult::Bad(why);
   }
   maneuver_.Reset();
@@ -313,7 +329,10 @@ double StallRecovery::DoTick(const core::State& state, core::Action* action) noe
     }
     maneuver_.Start(state, direction, turn_sign);
   }
-  return maneuver_.Step(state, escape_m_, turn_rad_, speed_m_s_, rot_rad_s_, kEscapeTimeoutUs, action) ? vote_ : 0.0;
+  return maneuver_.Step(state, escape_m_, turn_rad_, speed_m_s_, rot_rad_s_, kEscapeTimeoutUs,
+                        action)
+             ? vote_
+             : 0.0;
 }
 
 }  // namespace dbhg::behaviors

@@ -48,7 +48,9 @@ inline double WrapAngle(double a) noexcept {
   return a - kPi;
 }
 
-inline double Clamp(double v, double lo, double hi) noexcept { return v < lo ? lo : (v > hi ? hi : v); }
+inline double Clamp(double v, double lo, double hi) noexcept {
+  return v < lo ? lo : (v > hi ? hi : v);
+}
 
 /// Calls f(x_m, y_m) for every valid return of the sensor, in the robot frame. A reading at or
 /// beyond the sensor's maximum means "nothing seen" and yields no point.
@@ -61,7 +63,8 @@ void ForEachReturn(const core::State& state, RangeSensor sensor, F&& f) noexcept
       const double r = static_cast<double>(s.range_m[i]);
       if (!(r >= 0.0) || r >= max_m) continue;
       const double yaw = static_cast<double>(s.yaw_rad[i]);
-      f(static_cast<double>(s.x_m[i]) + r * std::cos(yaw), static_cast<double>(s.y_m[i]) + r * std::sin(yaw));
+      f(static_cast<double>(s.x_m[i]) + r * std::cos(yaw),
+        static_cast<double>(s.y_m[i]) + r * std::sin(yaw));
     }
   } else {
     const core::LaserData& l = state.laser;
@@ -74,7 +77,8 @@ void ForEachReturn(const core::State& state, RangeSensor sensor, F&& f) noexcept
       for (int i = 0; i < n; ++i) {
         const double r = static_cast<double>(l.range_m[i]);
         if (!(r > 0.0) || r >= max_m) continue;
-        f(mx + r * static_cast<double>(l.cos_bearing[i]), my + r * static_cast<double>(l.sin_bearing[i]));
+        f(mx + r * static_cast<double>(l.cos_bearing[i]),
+          my + r * static_cast<double>(l.sin_bearing[i]));
       }
       return;
     }

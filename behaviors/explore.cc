@@ -21,7 +21,8 @@ Point LaserPoint(const core::LaserData& l, double bearing_rad) noexcept {
   Point p;
   if (l.count <= 0 || !(l.angle_increment_rad > 0.0F)) return p;
   const double first = static_cast<double>(l.BearingRad(0));
-  const int i = static_cast<int>(std::lround((bearing_rad - first) / static_cast<double>(l.angle_increment_rad)));
+  const int i = static_cast<int>(
+      std::lround((bearing_rad - first) / static_cast<double>(l.angle_increment_rad)));
   if (i < 0 || i >= l.count || i >= core::LaserData::kCapacity) return p;
   const double r = static_cast<double>(l.range_m[i]);
   if (!(r > 0.0) || r >= static_cast<double>(l.range_max_m) - 1e-3) return p;
@@ -71,12 +72,17 @@ core::ConfigureResult WallFollow::DoConfigure(const core::Params& params) noexce
   } else if (params.Find("side") != nullptr) {
     return ConfigureResult::Bad("side: left or right");
   }
-  if (!ReadNumber(params, "follow_m", 0.1, 2.0, &c.follow_m)) return ConfigureResult::Bad("follow_m: a number in [0.1, 2] m");
-  if (!ReadNumber(params, "front_m", 0.2, 3.0, &c.front_m)) return ConfigureResult::Bad("front_m: a number in [0.2, 3] m");
-  if (!ReadNumber(params, "lost_m", c.follow_m, 4.0, &c.lost_m)) return ConfigureResult::Bad("lost_m: a number in [follow_m, 4] m");
-  if (!ReadNumber(params, "vote", 0.0, 100.0, &c.vote)) return ConfigureResult::Bad("vote: a number in [0, 100]");
+  if (!ReadNumber(params, "follow_m", 0.1, 2.0, &c.follow_m))
+    return ConfigureResult::Bad("follow_m: a number in [0.1, 2] m");
+  if (!ReadNumber(params, "front_m", 0.2, 3.0, &c.front_m))
+    return ConfigureResult::Bad("front_m: a number in [0.2, 3] m");
+  if (!ReadNumber(params, "lost_m", c.follow_m, 4.0, &c.lost_m))
+    return ConfigureResult::Bad("lost_m: a number in [follow_m, 4] m");
+  if (!ReadNumber(params, "vote", 0.0, 100.0, &c.vote))
+    return ConfigureResult::Bad("vote: a number in [0, 100]");
   double round_s = 3.0;
-  if (!ReadNumber(params, "round_s", 0.0, 30.0, &round_s)) return ConfigureResult::Bad("round_s: a number in [0, 30] s");
+  if (!ReadNumber(params, "round_s", 0.0, 30.0, &round_s))
+    return ConfigureResult::Bad("round_s: a number in [0, 30] s");
   c.round_us = static_cast<std::int64_t>(round_s * 1e6);
   if (const char* why = ReadSpeedLimits(params, &c.limits)) return ConfigureResult::Bad(why);
   config_ = c;
@@ -103,7 +109,8 @@ WallFollow::Wall WallFollow::FindWall(const core::State& state) const noexcept {
     const double len = std::hypot(dx, dy);
     w.angle_rad = std::atan2(dy, dx);
     w.gap_m = std::abs(rear.x * dy - rear.y * dx) / len - kHalfWidthM;
-    w.found = w.gap_m + kHalfWidthM <= config_.lost_m + kHalfWidthM && std::abs(w.angle_rad) < 70.0 * kDeg;
+    w.found = w.gap_m + kHalfWidthM <= config_.lost_m + kHalfWidthM &&
+              std::abs(w.angle_rad) < 70.0 * kDeg;
   } else if (rear.valid || front.valid) {
     const Point& p = rear.valid ? rear : front;
     w.gap_m = std::abs(p.y) - kHalfWidthM;
@@ -118,8 +125,9 @@ bool WallFollow::SwingBlocked(const core::State& state, double turn_sign) const 
   // Turning counterclockwise swings the rear corners right and the front corners left.
   const double rear_side = -turn_sign;
   constexpr double kSwingClearM = kSwingRadiusM + 0.08;
-  const double rear = rear_side > 0.0 ? SectorMinRangeM(state, RangeSensor::kSonar, 90.0 * kDeg, 180.0 * kDeg)
-                                      : SectorMinRangeM(state, RangeSensor::kSonar, -180.0 * kDeg, -90.0 * kDeg);
+  const double rear =
+      rear_side > 0.0 ? SectorMinRangeM(state, RangeSensor::kSonar, 90.0 * kDeg, 180.0 * kDeg)
+                      : SectorMinRangeM(state, RangeSensor::kSonar, -180.0 * kDeg, -90.0 * kDeg);
   return rear < kSwingClearM;
 }
 
@@ -158,7 +166,8 @@ double WallFollow::DoTick(const core::State& state, core::Action* action) noexce
   }
   wall_seen_us_ = state.now_us;
   const double err = Clamp(wall.gap_m - config_.follow_m, -0.5, 0.5);
-  const double w = Clamp(s * config_.k_dist * err + config_.k_angle * wall.angle_rad, -lim.max_rot_rad_s, lim.max_rot_rad_s);
+  const double w = Clamp(s * config_.k_dist * err + config_.k_angle * wall.angle_rad,
+                         -lim.max_rot_rad_s, lim.max_rot_rad_s);
   action->SetVelocity(lim.max_speed_m_s * (1.0 - 0.5 * std::abs(w) / lim.max_rot_rad_s));
   action->SetRotationVelocity(w);
   return config_.vote;
@@ -186,14 +195,22 @@ int DirectionIndex(double bearing_rad) noexcept {
 core::ConfigureResult CoverageExplore::DoConfigure(const core::Params& params) noexcept {
   Config c;
   if (!ReadSensor(params, &c.sensor)) return ConfigureResult::Missing("sensor: sonar or laser");
-  if (!ReadNumber(params, "look_m", 1.0, 8.0, &c.look_m)) return ConfigureResult::Bad("look_m: a number in [1, 8] m");
-  if (!ReadNumber(params, "open_m", 0.3, c.look_m, &c.open_m)) return ConfigureResult::Bad("open_m: a number in [0.3, look_m] m");
-  if (!ReadNumber(params, "margin_m", 0.0, 0.5, &c.margin_m)) return ConfigureResult::Bad("margin_m: a number in [0, 0.5] m");
-  if (!ReadNumber(params, "turn_cost", 0.0, 10.0, &c.turn_cost)) return ConfigureResult::Bad("turn_cost: a number in [0, 10] per rad");
-  if (!ReadNumber(params, "discount", 0.1, 1.0, &c.discount)) return ConfigureResult::Bad("discount: a number in [0.1, 1]");
-  if (!ReadNumber(params, "opening_gain", 0.0, 100.0, &c.opening_gain)) return ConfigureResult::Bad("opening_gain: a number in [0, 100]");
-  if (!ReadNumber(params, "frontier_gain", 0.0, 100.0, &c.frontier_gain)) return ConfigureResult::Bad("frontier_gain: a number in [0, 100]");
-  if (!ReadNumber(params, "vote", 0.0, 100.0, &c.vote)) return ConfigureResult::Bad("vote: a number in [0, 100]");
+  if (!ReadNumber(params, "look_m", 1.0, 8.0, &c.look_m))
+    return ConfigureResult::Bad("look_m: a number in [1, 8] m");
+  if (!ReadNumber(params, "open_m", 0.3, c.look_m, &c.open_m))
+    return ConfigureResult::Bad("open_m: a number in [0.3, look_m] m");
+  if (!ReadNumber(params, "margin_m", 0.0, 0.5, &c.margin_m))
+    return ConfigureResult::Bad("margin_m: a number in [0, 0.5] m");
+  if (!ReadNumber(params, "turn_cost", 0.0, 10.0, &c.turn_cost))
+    return ConfigureResult::Bad("turn_cost: a number in [0, 10] per rad");
+  if (!ReadNumber(params, "discount", 0.1, 1.0, &c.discount))
+    return ConfigureResult::Bad("discount: a number in [0.1, 1]");
+  if (!ReadNumber(params, "opening_gain", 0.0, 100.0, &c.opening_gain))
+    return ConfigureResult::Bad("opening_gain: a number in [0, 100]");
+  if (!ReadNumber(params, "frontier_gain", 0.0, 100.0, &c.frontier_gain))
+    return ConfigureResult::Bad("frontier_gain: a number in [0, 100]");
+  if (!ReadNumber(params, "vote", 0.0, 100.0, &c.vote))
+    return ConfigureResult::Bad("vote: a number in [0, 100]");
   double map_clip = 1.0;
   if (!ReadNumber(params, "map_clip", 0.0, 1.0, &map_clip)) {
     return ConfigureResult::Bad("map_clip: 0 or 1");
@@ -201,8 +218,10 @@ core::ConfigureResult CoverageExplore::DoConfigure(const core::Params& params) n
   c.map_clip = map_clip >= 0.5;
   double decide_s = 1.0;
   double stuck_s = 5.0;
-  if (!ReadNumber(params, "decide_s", 0.1, 30.0, &decide_s)) return ConfigureResult::Bad("decide_s: a number in [0.1, 30] s");
-  if (!ReadNumber(params, "stuck_s", 1.0, 60.0, &stuck_s)) return ConfigureResult::Bad("stuck_s: a number in [1, 60] s");
+  if (!ReadNumber(params, "decide_s", 0.1, 30.0, &decide_s))
+    return ConfigureResult::Bad("decide_s: a number in [0.1, 30] s");
+  if (!ReadNumber(params, "stuck_s", 1.0, 60.0, &stuck_s))
+    return ConfigureResult::Bad("stuck_s: a number in [1, 60] s");
   c.decide_us = static_cast<std::int64_t>(decide_s * 1e6);
   c.stuck_us = static_cast<std::int64_t>(stuck_s * 1e6);
   c.limits = SpeedLimits{0.5, 0.8};
@@ -349,7 +368,8 @@ void CoverageExplore::FindDoorways(const core::State& state) noexcept {
     // A rising edge at i: find where the scan comes back near.
     for (int j = i + 1; j < n && j < i + 90; ++j) {
       const double back = static_cast<double>(l.range_m[static_cast<std::size_t>(j)]);
-      if (back >= static_cast<double>(l.range_m[static_cast<std::size_t>(j - 1)]) - kDepthM) continue;
+      if (back >= static_cast<double>(l.range_m[static_cast<std::size_t>(j - 1)]) - kDepthM)
+        continue;
       if (!(back > 0.0) || back >= max_m - 1e-3 || std::abs(back - near) > 1.5) break;
       double x0 = 0.0;
       double y0 = 0.0;
@@ -402,7 +422,8 @@ void CoverageExplore::Decide(const core::State& state, const core::Pose2& pose) 
     double f = free_m_[static_cast<std::size_t>(k)];
     // Behind the laser's half-plane only the sonar ring judges (sparse, blind to oblique faces):
     // the laser explorer trusts it for a short way, enough to turn round, not to plan on.
-    if (config_.sensor == RangeSensor::kLaser && std::abs(DirectionRad(k)) > 0.5 * kPi + 1e-9) f = std::min(f, 1.0);
+    if (config_.sensor == RangeSensor::kLaser && std::abs(DirectionRad(k)) > 0.5 * kPi + 1e-9)
+      f = std::min(f, 1.0);
     // The sonar explorer also plans by what the grid remembers (map_clip).
     if (config_.map_clip && config_.sensor == RangeSensor::kSonar) {
       f = std::min(f, MapFreeM(grid, pose, k));
@@ -433,19 +454,22 @@ void CoverageExplore::Decide(const core::State& state, const core::Pose2& pose) 
     double right_m = kInf;
     for (int j = 3; j <= 6; ++j) {
       left_m = std::min(left_m, free_m_[static_cast<std::size_t>((k + j) % kDirections)]);
-      right_m = std::min(right_m, free_m_[static_cast<std::size_t>((k - j + kDirections) % kDirections)]);
+      right_m =
+          std::min(right_m, free_m_[static_cast<std::size_t>((k - j + kDirections) % kDirections)]);
     }
     const double flank_m = std::max(left_m, right_m);
     if (f >= config_.open_m + 0.5 && flank_m < 2.0 && flank_m + 1.0 < f) {
       const double beyond = reach + kFrontReachM;
-      gain += config_.opening_gain * Novelty(Visits(grid, pose.x_m + beyond * ux, pose.y_m + beyond * uy));
+      gain += config_.opening_gain *
+              Novelty(Visits(grid, pose.x_m + beyond * ux, pose.y_m + beyond * uy));
     }
     // A doorway the laser sees in this direction, leading into unvisited cells.
     for (int i = 0; i < door_count_; ++i) {
       const Doorway& d = doors_[static_cast<std::size_t>(i)];
       if (DirectionIndex(std::atan2(d.y_m, d.x_m)) != k) continue;
       const double range = std::hypot(d.x_m, d.y_m) + 1.0;  // just beyond it
-      gain += config_.opening_gain * Novelty(Visits(grid, pose.x_m + range * ux, pose.y_m + range * uy));
+      gain += config_.opening_gain *
+              Novelty(Visits(grid, pose.x_m + range * ux, pose.y_m + range * uy));
     }
     if (pull) gain += config_.frontier_gain * std::max(0.0, std::cos(heading - frontier_rad));
     double score = gain - config_.turn_cost * std::abs(phi);
@@ -491,11 +515,13 @@ double CoverageExplore::DoTick(const core::State& state, core::Action* action) n
   // Progress watch: commanded motion without getting anywhere: less than 0.25 m in stuck_s, or
   // less than 1 m in three times that (creeping to and fro).
   if (odometry) {
-    if (long_watch_us_ < 0 || std::hypot(pose.x_m - long_watch_pose_.x_m, pose.y_m - long_watch_pose_.y_m) > 1.0) {
+    if (long_watch_us_ < 0 ||
+        std::hypot(pose.x_m - long_watch_pose_.x_m, pose.y_m - long_watch_pose_.y_m) > 1.0) {
       long_watch_us_ = state.now_us;
       long_watch_pose_ = pose;
     }
-    if (watch_us_ < 0 || std::hypot(pose.x_m - watch_pose_.x_m, pose.y_m - watch_pose_.y_m) > 0.25) {
+    if (watch_us_ < 0 ||
+        std::hypot(pose.x_m - watch_pose_.x_m, pose.y_m - watch_pose_.y_m) > 0.25) {
       watch_us_ = state.now_us;
       watch_pose_ = pose;
     } else if (state.now_us - watch_us_ >= config_.stuck_us ||
@@ -504,7 +530,8 @@ double CoverageExplore::DoTick(const core::State& state, core::Action* action) n
       for (double d = core::VisitGrid::kCellM; d <= 1.0 + 1e-9; d += core::VisitGrid::kCellM) {
         int ix = 0;
         int iy = 0;
-        if (state.visits.CellOf(pose.x_m + d * std::cos(goal_rad_), pose.y_m + d * std::sin(goal_rad_), &ix, &iy)) {
+        if (state.visits.CellOf(pose.x_m + d * std::cos(goal_rad_),
+                                pose.y_m + d * std::sin(goal_rad_), &ix, &iy)) {
           std::uint8_t& v = dead_ends_[core::VisitGrid::Index(ix, iy)];
           v = static_cast<std::uint8_t>(v > 250 ? 255 : v + 4);
         }
@@ -527,8 +554,9 @@ double CoverageExplore::DoTick(const core::State& state, core::Action* action) n
   // Only a heading in front is judged closed (the laser sees the front half-plane only), and
   // a turn in place towards the chosen heading is finished before choosing again: otherwise
   // the choice flips as the turn brings returns into view.
-  const bool closed = goal_set_ && std::abs(goal_rel) < kTurnInPlaceRad &&
-                      free_m_[static_cast<std::size_t>(DirectionIndex(goal_rel))] < 0.5 * config_.open_m;
+  const bool closed =
+      goal_set_ && std::abs(goal_rel) < kTurnInPlaceRad &&
+      free_m_[static_cast<std::size_t>(DirectionIndex(goal_rel))] < 0.5 * config_.open_m;
   const bool turning = turn_sign_ != 0.0 && state.now_us < turn_until_us_;
   if (!goal_set_ || closed || (!turning && state.now_us - decided_us_ >= config_.decide_us)) {
     if (odometry) {
@@ -587,7 +615,8 @@ double CoverageExplore::DoTick(const core::State& state, core::Action* action) n
   }
   const double steer = DirectionRad(steer_k);
   if (std::abs(steer) > 1e-6) steer_sign_ = steer > 0.0 ? 1.0 : -1.0;
-  if (turn_sign_ != 0.0 && (std::abs(steer) < 0.5 * kTurnInPlaceRad || state.now_us >= turn_until_us_)) {
+  if (turn_sign_ != 0.0 &&
+      (std::abs(steer) < 0.5 * kTurnInPlaceRad || state.now_us >= turn_until_us_)) {
     turn_sign_ = 0.0;  // facing the free heading (or turned for too long): drive on
   }
   if (turn_sign_ != 0.0 || std::abs(steer) > kTurnInPlaceRad || ahead < 0.1) {
@@ -595,7 +624,8 @@ double CoverageExplore::DoTick(const core::State& state, core::Action* action) n
       // A turn in place keeps its direction until it faces the heading (a full turn at most).
       turn_sign_ = steer >= 0.0 ? 1.0 : -1.0;
       turn_reversed_ = false;
-      turn_until_us_ = state.now_us + static_cast<std::int64_t>((2.0 * kPi / lim.max_rot_rad_s + 1.0) * 1e6);
+      turn_until_us_ =
+          state.now_us + static_cast<std::int64_t>((2.0 * kPi / lim.max_rot_rad_s + 1.0) * 1e6);
     }
     // The long way round, once a turn: turning brings other returns into the swing's sectors,
     // and a turn reversed each time its side closed would rock in place between two obstacles
@@ -630,10 +660,14 @@ double CoverageExplore::DoTick(const core::State& state, core::Action* action) n
   const double left = std::sqrt(around_.left2);
   const double right = std::sqrt(around_.right2);
   double centre = 0.0;
-  if (left < 1.0 && right < 1.0) centre = 1.5 * (left - right);
-  else if (left < 0.45) centre = -1.5 * (0.45 - left);
-  else if (right < 0.45) centre = 1.5 * (0.45 - right);
-  const double w = Clamp(1.5 * steer + Clamp(centre, -0.4, 0.4), -lim.max_rot_rad_s, lim.max_rot_rad_s);
+  if (left < 1.0 && right < 1.0)
+    centre = 1.5 * (left - right);
+  else if (left < 0.45)
+    centre = -1.5 * (0.45 - left);
+  else if (right < 0.45)
+    centre = 1.5 * (0.45 - right);
+  const double w =
+      Clamp(1.5 * steer + Clamp(centre, -0.4, 0.4), -lim.max_rot_rad_s, lim.max_rot_rad_s);
   const double slow = Clamp(ahead / 1.2, 0.15, 1.0);
   action->SetVelocity(lim.max_speed_m_s * slow * (1.0 - 0.6 * std::abs(w) / lim.max_rot_rad_s));
   action->SetRotationVelocity(w);
@@ -646,10 +680,14 @@ core::ConfigureResult Wander::DoConfigure(const core::Params& params) noexcept {
   stop_m_ = 0.3;
   vote_ = 1.0;
   limits_ = SpeedLimits{0.3, 0.6};
-  if (!ReadNumber(params, "seed", 0.0, 4294967295.0, &seed)) return ConfigureResult::Bad("seed: a number in [0, 2^32)");
-  if (!ReadNumber(params, "avoid_m", 0.2, 4.0, &avoid_m_)) return ConfigureResult::Bad("avoid_m: a number in [0.2, 4] m");
-  if (!ReadNumber(params, "stop_m", 0.05, avoid_m_, &stop_m_)) return ConfigureResult::Bad("stop_m: a number in [0.05, avoid_m] m");
-  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_)) return ConfigureResult::Bad("vote: a number in [0, 100]");
+  if (!ReadNumber(params, "seed", 0.0, 4294967295.0, &seed))
+    return ConfigureResult::Bad("seed: a number in [0, 2^32)");
+  if (!ReadNumber(params, "avoid_m", 0.2, 4.0, &avoid_m_))
+    return ConfigureResult::Bad("avoid_m: a number in [0.2, 4] m");
+  if (!ReadNumber(params, "stop_m", 0.05, avoid_m_, &stop_m_))
+    return ConfigureResult::Bad("stop_m: a number in [0.05, avoid_m] m");
+  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_))
+    return ConfigureResult::Bad("vote: a number in [0, 100]");
   if (const char* why = ReadSpeedLimits(params, &limits_)) return ConfigureResult::Bad(why);
   seed_ = 0x9E3779B97F4A7C15ULL ^ static_cast<std::uint64_t>(seed);
   DoReset();

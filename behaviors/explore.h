@@ -149,7 +149,7 @@ class CoverageExplore final : public core::Behavior {
   double goal_rad_ = 0.0;  ///< chosen heading, odometry frame
   std::int64_t decided_us_ = 0;
   double steer_sign_ = 0.0;
-  double turn_sign_ = 0.0;  ///< turning in place (+1 left, -1 right), 0 when not
+  double turn_sign_ = 0.0;      ///< turning in place (+1 left, -1 right), 0 when not
   bool turn_reversed_ = false;  ///< this turn in place was reversed once (a blocked swing)
   std::int64_t turn_until_us_ = -1;
   // Progress watch.

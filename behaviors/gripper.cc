@@ -11,7 +11,8 @@ using core::Paddles;
 
 namespace {
 ConfigureResult ReadVote(const core::Params& params, double* vote) noexcept {
-  if (!ReadNumber(params, "vote", 0.0, 100.0, vote)) return ConfigureResult::Bad("vote: a number in [0, 100]");
+  if (!ReadNumber(params, "vote", 0.0, 100.0, vote))
+    return ConfigureResult::Bad("vote: a number in [0, 100]");
   return ConfigureResult::Ok();
 }
 }  // namespace

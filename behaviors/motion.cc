@@ -10,14 +10,17 @@ namespace dbhg::behaviors {
 double TurnRate(double error_rad, double gain, double max_rot_rad_s) noexcept {
   constexpr double kMinRotRad_S = 0.15;
   double w = Clamp(gain * error_rad, -max_rot_rad_s, max_rot_rad_s);
-  if (std::abs(w) < kMinRotRad_S) w = std::copysign(std::min(kMinRotRad_S, max_rot_rad_s), error_rad);
+  if (std::abs(w) < kMinRotRad_S)
+    w = std::copysign(std::min(kMinRotRad_S, max_rot_rad_s), error_rad);
   return w;
 }
 
 core::ConfigureResult GoToXY::DoConfigure(const core::Params& params) noexcept {
   Config c;
-  if (!ReadRequired(params, "x", -1e6, 1e6, &c.x_m)) return core::ConfigureResult::Missing("x: goal x [m], a number");
-  if (!ReadRequired(params, "y", -1e6, 1e6, &c.y_m)) return core::ConfigureResult::Missing("y: goal y [m], a number");
+  if (!ReadRequired(params, "x", -1e6, 1e6, &c.x_m))
+    return core::ConfigureResult::Missing("x: goal x [m], a number");
+  if (!ReadRequired(params, "y", -1e6, 1e6, &c.y_m))
+    return core::ConfigureResult::Missing("y: goal y [m], a number");
   c.tolerance_m = kDefaultXyToleranceM;
   if (!ReadNumber(params, "tolerance_m", 0.01, 5.0, &c.tolerance_m)) {
     return core::ConfigureResult::Bad("tolerance_m: a number in [0.01, 5] m");
@@ -28,7 +31,8 @@ core::ConfigureResult GoToXY::DoConfigure(const core::Params& params) noexcept {
   if (!ReadNumber(params, "slow_m", 0.05, 10.0, &c.slow_m)) {
     return core::ConfigureResult::Bad("slow_m: a number in [0.05, 10] m");
   }
-  if (!ReadNumber(params, "vote", 0.0, 100.0, &c.vote)) return core::ConfigureResult::Bad("vote: a number in [0, 100]");
+  if (!ReadNumber(params, "vote", 0.0, 100.0, &c.vote))
+    return core::ConfigureResult::Bad("vote: a number in [0, 100]");
   c.final_m = std::max(kFinalApproachM, 2.0 * c.tolerance_m);
   if (!ReadNumber(params, "final_m", c.tolerance_m, 5.0, &c.final_m)) {
     return core::ConfigureResult::Bad("final_m: a number in [tolerance_m, 5] m");
@@ -59,7 +63,8 @@ bool GoToXY::DriveTo(const core::State& state, double tolerance_m,
   }
   // Slow down linearly inside slow_m, never below a creep that still reaches the tolerance.
   const double creep = std::min(0.08, config_.limits.max_speed_m_s);
-  const double v = std::max(creep, config_.limits.max_speed_m_s * std::min(1.0, dist / config_.slow_m));
+  const double v =
+      std::max(creep, config_.limits.max_speed_m_s * std::min(1.0, dist / config_.slow_m));
   action->SetVelocity(v * std::cos(err));
   action->SetRotationVelocity(std::abs(err) < 0.02 ? 0.0 : w);
   return false;
@@ -137,8 +142,9 @@ double GoToXYT::DoTick(const core::State& state, core::Action* action) noexcept 
     if (!arrived_) return config_.vote;
   }
   action->SetVelocity(0.0);
-  action->SetRotationVelocity(std::abs(err) <= tolerance_rad_ ? 0.0
-                                                              : TurnRate(err, config_.k_rot, config_.limits.max_rot_rad_s));
+  action->SetRotationVelocity(std::abs(err) <= tolerance_rad_
+                                  ? 0.0
+                                  : TurnRate(err, config_.k_rot, config_.limits.max_rot_rad_s));
   return config_.vote;
 }
 
@@ -151,7 +157,8 @@ core::ConfigureResult TurnToHeading::DoConfigure(const core::Params& params) noe
     return core::ConfigureResult::Bad("tolerance_rad: a number in [0.005, 3.14] rad");
   }
   vote_ = 3.0;
-  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_)) return core::ConfigureResult::Bad("vote: a number in [0, 100]");
+  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_))
+    return core::ConfigureResult::Bad("vote: a number in [0, 100]");
   limits_ = SpeedLimits{};
   if (const char* why = ReadSpeedLimits(params, &limits_)) return core::ConfigureResult::Bad(why);
   return core::ConfigureResult::Ok();

@@ -20,8 +20,10 @@ const char* TargetSpec::Read(const core::Params& params) noexcept {
   color_rgb = *color;
   double tol = kDefaultColorTolerance;
   double area = kDefaultMinBlobAreaPx;
-  if (!ReadNumber(params, "color_tolerance", 0.0, 255.0, &tol)) return "color_tolerance: a number in [0, 255]";
-  if (!ReadNumber(params, "min_area_px", 1.0, 1e7, &area)) return "min_area_px: a number in [1, 1e7]";
+  if (!ReadNumber(params, "color_tolerance", 0.0, 255.0, &tol))
+    return "color_tolerance: a number in [0, 255]";
+  if (!ReadNumber(params, "min_area_px", 1.0, 1e7, &area))
+    return "min_area_px: a number in [1, 1e7]";
   tolerance = static_cast<int>(tol);
   min_area_px = static_cast<int>(area);
   return nullptr;
@@ -37,12 +39,15 @@ core::ConfigureResult LocateTarget::DoConfigure(const core::Params& params) noex
   sweep_rate_rad_s_ = 0.6;
   tilt_rad_ = -0.1;
   vote_ = 1.0;
-  if (!ReadNumber(params, "sweep_rad", 0.0, 1.75, &sweep_rad_)) return ConfigureResult::Bad("sweep_rad: a number in [0, 1.75] rad");
+  if (!ReadNumber(params, "sweep_rad", 0.0, 1.75, &sweep_rad_))
+    return ConfigureResult::Bad("sweep_rad: a number in [0, 1.75] rad");
   if (!ReadNumber(params, "sweep_rate_rad_s", 0.05, 2.0, &sweep_rate_rad_s_)) {
     return ConfigureResult::Bad("sweep_rate_rad_s: a number in [0.05, 2] rad/s");
   }
-  if (!ReadNumber(params, "tilt_rad", -0.5, 0.5, &tilt_rad_)) return ConfigureResult::Bad("tilt_rad: a number in [-0.5, 0.5] rad");
-  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_)) return ConfigureResult::Bad("vote: a number in [0, 100]");
+  if (!ReadNumber(params, "tilt_rad", -0.5, 0.5, &tilt_rad_))
+    return ConfigureResult::Bad("tilt_rad: a number in [-0.5, 0.5] rad");
+  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_))
+    return ConfigureResult::Bad("vote: a number in [0, 100]");
   DoReset();
   return ConfigureResult::Ok();
 }
@@ -55,7 +60,8 @@ void LocateTarget::DoReset() noexcept {
 
 double LocateTarget::DoTick(const core::State& state, core::Action* action) noexcept {
   if (!state.Has(core::DataSource::kBlobfinder)) return 0.0;
-  const double dt_s = last_us_ < 0 ? 0.1 : Clamp(static_cast<double>(state.now_us - last_us_) * 1e-6, 0.0, 0.5);
+  const double dt_s =
+      last_us_ < 0 ? 0.1 : Clamp(static_cast<double>(state.now_us - last_us_) * 1e-6, 0.0, 0.5);
   last_us_ = state.now_us;
   if (const core::Blob* blob = target_.Find(state)) {
     // Lock on: move the camera half way to the blob's bearing each tick.
@@ -66,7 +72,8 @@ double LocateTarget::DoTick(const core::State& state, core::Action* action) noex
     if (pan_rad_ <= -sweep_rad_) sweep_sign_ = 1.0;
   }
   pan_rad_ = Clamp(pan_rad_, -sweep_rad_, sweep_rad_);
-  action->SetCamera(core::CameraCommand{static_cast<float>(pan_rad_), static_cast<float>(tilt_rad_)});
+  action->SetCamera(
+      core::CameraCommand{static_cast<float>(pan_rad_), static_cast<float>(tilt_rad_)});
   return vote_;
 }
 
@@ -78,7 +85,8 @@ core::ConfigureResult VisualTrackObject::DoConfigure(const core::Params& params)
   if (!ReadNumber(params, "tolerance_rad", 0.005, 1.0, &tolerance_rad_)) {
     return ConfigureResult::Bad("tolerance_rad: a number in [0.005, 1] rad");
   }
-  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_)) return ConfigureResult::Bad("vote: a number in [0, 100]");
+  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_))
+    return ConfigureResult::Bad("vote: a number in [0, 100]");
   if (const char* why = ReadSpeedLimits(params, &limits_)) return ConfigureResult::Bad(why);
   return ConfigureResult::Ok();
 }
@@ -88,7 +96,10 @@ double VisualTrackObject::DoTick(const core::State& state, core::Action* action)
   if (blob == nullptr) return 0.0;
   const double bearing = static_cast<double>(blob->bearing_rad);
   action->SetVelocity(0.0);
-  action->SetRotationVelocity(std::abs(bearing) <= tolerance_rad_ ? 0.0 : Clamp(1.5 * bearing, -limits_.max_rot_rad_s, limits_.max_rot_rad_s));
+  action->SetRotationVelocity(
+      std::abs(bearing) <= tolerance_rad_
+          ? 0.0
+          : Clamp(1.5 * bearing, -limits_.max_rot_rad_s, limits_.max_rot_rad_s));
   return vote_;
 }
 
@@ -100,16 +111,21 @@ core::ConfigureResult ApproachTarget::DoConfigure(const core::Params& params) no
   turn_first_rad_ = 0.5;
   vote_ = sensor_ == RangeSensor::kLaser ? 6.0 : 5.0;
   limits_ = SpeedLimits{0.35, 0.6};
-  if (!ReadNumber(params, "slow_m", 0.1, 5.0, &slow_m_)) return ConfigureResult::Bad("slow_m: a number in [0.1, 5] m");
-  if (!ReadNumber(params, "creep_m_s", 0.01, 0.2, &creep_m_s_)) return ConfigureResult::Bad("creep_m_s: a number in [0.01, 0.2] m/s");
+  if (!ReadNumber(params, "slow_m", 0.1, 5.0, &slow_m_))
+    return ConfigureResult::Bad("slow_m: a number in [0.1, 5] m");
+  if (!ReadNumber(params, "creep_m_s", 0.01, 0.2, &creep_m_s_))
+    return ConfigureResult::Bad("creep_m_s: a number in [0.01, 0.2] m/s");
   block_m_ = 0.3;
-  if (!ReadNumber(params, "block_m", 0.05, 2.0, &block_m_)) return ConfigureResult::Bad("block_m: a number in [0.05, 2] m");
+  if (!ReadNumber(params, "block_m", 0.05, 2.0, &block_m_))
+    return ConfigureResult::Bad("block_m: a number in [0.05, 2] m");
   camera_x_m_ = 0.15;
-  if (!ReadNumber(params, "camera_x_m", -0.5, 0.5, &camera_x_m_)) return ConfigureResult::Bad("camera_x_m: a number in [-0.5, 0.5] m");
+  if (!ReadNumber(params, "camera_x_m", -0.5, 0.5, &camera_x_m_))
+    return ConfigureResult::Bad("camera_x_m: a number in [-0.5, 0.5] m");
   if (!ReadNumber(params, "turn_first_rad", 0.05, 3.14, &turn_first_rad_)) {
     return ConfigureResult::Bad("turn_first_rad: a number in [0.05, 3.14] rad");
   }
-  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_)) return ConfigureResult::Bad("vote: a number in [0, 100]");
+  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_))
+    return ConfigureResult::Bad("vote: a number in [0, 100]");
   if (const char* why = ReadSpeedLimits(params, &limits_)) return ConfigureResult::Bad(why);
   engaged_until_us_ = -1;
   return ConfigureResult::Ok();
@@ -118,12 +134,14 @@ core::ConfigureResult ApproachTarget::DoConfigure(const core::Params& params) no
 double ApproachTarget::TargetGapM(const core::State& state, const core::Blob& blob) const noexcept {
   // The blobfinder's own estimate first (it ranges from the camera): targets may stand below the
   // range sensors' planes (in the simulator they do), and then the sensor sees what is behind.
-  if (blob.range_m >= 0.0F) return std::max(0.0, static_cast<double>(blob.range_m) - (kFrontReachM - camera_x_m_));
+  if (blob.range_m >= 0.0F)
+    return std::max(0.0, static_cast<double>(blob.range_m) - (kFrontReachM - camera_x_m_));
   const double b = static_cast<double>(blob.bearing_rad);
   // The sonar's returns lie on the transducer axes (10 deg either side of the centre line), so it
   // needs a wider window than the laser's beams.
   const double window = sensor_ == RangeSensor::kLaser ? 8.0 * kDeg : 20.0 * kDeg;
-  const double r = HasRange(state, sensor_) ? SectorMinRangeM(state, sensor_, b - window, b + window) : kInf;
+  const double r =
+      HasRange(state, sensor_) ? SectorMinRangeM(state, sensor_, b - window, b + window) : kInf;
   return r == kInf ? slow_m_ : std::max(0.0, r - kFrontReachM);
 }
 
@@ -174,7 +192,8 @@ core::ConfigureResult ScanForTarget::DoConfigure(const core::Params& params) noe
   if (const char* why = target_.Read(params)) return ConfigureResult::Missing(why);
   vote_ = 2.0;
   limits_ = SpeedLimits{0.3, 0.5};
-  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_)) return ConfigureResult::Bad("vote: a number in [0, 100]");
+  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_))
+    return ConfigureResult::Bad("vote: a number in [0, 100]");
   if (const char* why = ReadSpeedLimits(params, &limits_)) return ConfigureResult::Bad(why);
   return ConfigureResult::Ok();
 }
@@ -201,7 +220,8 @@ double ScanForTarget::DoTick(const core::State& state, core::Action* action) noe
 
 core::ConfigureResult CameraHome::DoConfigure(const core::Params& params) noexcept {
   vote_ = 1.0;
-  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_)) return ConfigureResult::Bad("vote: a number in [0, 100]");
+  if (!ReadNumber(params, "vote", 0.0, 100.0, &vote_))
+    return ConfigureResult::Bad("vote: a number in [0, 100]");
   return ConfigureResult::Ok();
 }
 

@@ -16,7 +16,8 @@ constexpr double kSectorRad = 2.0 * kPi / Vfh::kSectors;
 constexpr int kHimmHit = 3;
 constexpr int kHimmMax = 15;
 constexpr int kRecentreSlack = 8;  // cells the robot may wander from the grid centre
-constexpr double kDirectGoalM = 1.0;  // within this of the goal, a free goal sector is steered exactly
+constexpr double kDirectGoalM =
+    1.0;  // within this of the goal, a free goal sector is steered exactly
 
 int Wrap(int k) noexcept {
   k %= Vfh::kSectors;
@@ -37,8 +38,10 @@ int SectorDelta(int a, int b) noexcept {
 
 core::ConfigureResult Vfh::DoConfigure(const core::Params& params) noexcept {
   Config c;
-  if (!ReadRequired(params, "x", -1e6, 1e6, &c.x_m)) return ConfigureResult::Missing("x: goal x [m], a number");
-  if (!ReadRequired(params, "y", -1e6, 1e6, &c.y_m)) return ConfigureResult::Missing("y: goal y [m], a number");
+  if (!ReadRequired(params, "x", -1e6, 1e6, &c.x_m))
+    return ConfigureResult::Missing("x: goal x [m], a number");
+  if (!ReadRequired(params, "y", -1e6, 1e6, &c.y_m))
+    return ConfigureResult::Missing("y: goal y [m], a number");
   c.tolerance_m = kDefaultXyToleranceM;
   if (params.Find("theta") != nullptr) {
     if (!ReadRequired(params, "theta", -100.0, 100.0, &c.theta_rad)) {
@@ -53,20 +56,28 @@ core::ConfigureResult Vfh::DoConfigure(const core::Params& params) noexcept {
   double window = c.window_cells;
   double l = c.smoothing_l;
   double s_max = c.s_max;
-  if (!ReadNumber(params, "tolerance_m", 0.01, 5.0, &c.tolerance_m)) return ConfigureResult::Bad("tolerance_m: a number in [0.01, 5] m");
-  if (!ReadNumber(params, "cell_m", 0.02, 0.5, &c.cell_m)) return ConfigureResult::Bad("cell_m: a number in [0.02, 0.5] m");
+  if (!ReadNumber(params, "tolerance_m", 0.01, 5.0, &c.tolerance_m))
+    return ConfigureResult::Bad("tolerance_m: a number in [0.01, 5] m");
+  if (!ReadNumber(params, "cell_m", 0.02, 0.5, &c.cell_m))
+    return ConfigureResult::Bad("cell_m: a number in [0.02, 0.5] m");
   if (!ReadNumber(params, "window_cells", 5.0, kGridCells - 2.0 * kRecentreSlack - 1.0, &window)) {
     return ConfigureResult::Bad("window_cells: an odd number in [5, 47]");
   }
-  if (!ReadNumber(params, "smoothing_l", 0.0, 10.0, &l)) return ConfigureResult::Bad("smoothing_l: a number in [0, 10]");
-  if (!ReadNumber(params, "s_max", 2.0, 36.0, &s_max)) return ConfigureResult::Bad("s_max: a number in [2, 36] sectors");
-  if (!ReadNumber(params, "threshold", 1.0, 1e6, &c.threshold)) return ConfigureResult::Bad("threshold: a number in [1, 1e6]");
-  if (!ReadNumber(params, "h_m", c.threshold, 1e7, &c.h_m)) return ConfigureResult::Bad("h_m: a number in [threshold, 1e7]");
-  if (!ReadNumber(params, "safety_m", 0.0, 1.0, &c.safety_m)) return ConfigureResult::Bad("safety_m: a number in [0, 1] m");
+  if (!ReadNumber(params, "smoothing_l", 0.0, 10.0, &l))
+    return ConfigureResult::Bad("smoothing_l: a number in [0, 10]");
+  if (!ReadNumber(params, "s_max", 2.0, 36.0, &s_max))
+    return ConfigureResult::Bad("s_max: a number in [2, 36] sectors");
+  if (!ReadNumber(params, "threshold", 1.0, 1e6, &c.threshold))
+    return ConfigureResult::Bad("threshold: a number in [1, 1e6]");
+  if (!ReadNumber(params, "h_m", c.threshold, 1e7, &c.h_m))
+    return ConfigureResult::Bad("h_m: a number in [threshold, 1e7]");
+  if (!ReadNumber(params, "safety_m", 0.0, 1.0, &c.safety_m))
+    return ConfigureResult::Bad("safety_m: a number in [0, 1] m");
   if (!ReadNumber(params, "turn_first_rad", 0.1, 3.14, &c.turn_first_rad)) {
     return ConfigureResult::Bad("turn_first_rad: a number in [0.1, 3.14] rad");
   }
-  if (!ReadNumber(params, "vote", 0.0, 100.0, &c.vote)) return ConfigureResult::Bad("vote: a number in [0, 100]");
+  if (!ReadNumber(params, "vote", 0.0, 100.0, &c.vote))
+    return ConfigureResult::Bad("vote: a number in [0, 100]");
   if (const char* why = ReadSpeedLimits(params, &c.limits)) return ConfigureResult::Bad(why);
   if (const char* why = ApplyLead(params, &c.x_m, &c.y_m)) return ConfigureResult::Bad(why);
   c.window_cells = static_cast<int>(window) | 1;
@@ -121,8 +132,10 @@ void Vfh::UpdateGrid(const core::State& state) noexcept {
   const core::Pose2& pose = state.odometry.pose;
   const double c = std::cos(pose.theta_rad);
   const double s = std::sin(pose.theta_rad);
-  const double mx = pose.x_m + c * static_cast<double>(l.mount_x_m) - s * static_cast<double>(l.mount_y_m);
-  const double my = pose.y_m + s * static_cast<double>(l.mount_x_m) + c * static_cast<double>(l.mount_y_m);
+  const double mx =
+      pose.x_m + c * static_cast<double>(l.mount_x_m) - s * static_cast<double>(l.mount_y_m);
+  const double my =
+      pose.y_m + s * static_cast<double>(l.mount_x_m) + c * static_cast<double>(l.mount_y_m);
   const int ray_limit_cells = config_.window_cells / 2 + 2;  // whole cells: the window's half
   const double ray_limit_m = ray_limit_cells * config_.cell_m;
   const double max_m = static_cast<double>(l.range_max_m) - 1e-3;
@@ -172,7 +185,8 @@ void Vfh::UpdateGrid(const core::State& state) noexcept {
     }
   }
   for (std::size_t cell = 0; cell < grid_.size(); ++cell) {
-    if (hit_.test(cell)) grid_[cell] = static_cast<std::uint8_t>(std::min(kHimmMax, grid_[cell] + kHimmHit));
+    if (hit_.test(cell))
+      grid_[cell] = static_cast<std::uint8_t>(std::min(kHimmMax, grid_[cell] + kHimmHit));
   }
 }
 
@@ -235,7 +249,8 @@ bool Vfh::SelectDirection(double target_rad, double* steer_rad) const noexcept {
       continue;
     }
     int len = 0;
-    while (k + len <= kSectors && smoothed_[Wrap(first_blocked + k + len)] < config_.threshold) ++len;
+    while (k + len <= kSectors && smoothed_[Wrap(first_blocked + k + len)] < config_.threshold)
+      ++len;
     const int start = s;
     const int end = start + len - 1;  // unwrapped
     const int s_max = config_.s_max;
@@ -245,16 +260,19 @@ bool Vfh::SelectDirection(double target_rad, double* steer_rad) const noexcept {
       dir = 0.5 * (start + end);  // narrow valley: its middle
     } else if (into < len) {
       const int margin = std::min(into, len - 1 - into);
-      dir = margin >= s_max / 2 ? start + into : (into < len - 1 - into ? start + s_max / 2 : end - s_max / 2);
+      dir = margin >= s_max / 2 ? start + into
+                                : (into < len - 1 - into ? start + s_max / 2 : end - s_max / 2);
     } else {
-      dir = std::abs(SectorDelta(k_t, start)) <= std::abs(SectorDelta(k_t, Wrap(end))) ? start + s_max / 2
-                                                                                          : end - s_max / 2;
+      dir = std::abs(SectorDelta(k_t, start)) <= std::abs(SectorDelta(k_t, Wrap(end)))
+                ? start + s_max / 2
+                : end - s_max / 2;
     }
     const int cost = std::abs(SectorDelta(k_t, Wrap(static_cast<int>(std::floor(dir)))));
     if (cost < best_cost) {
       best_cost = cost;
       // An unobstructed target direction inside a wide valley is steered exactly.
-      best_dir = (len > s_max && into < len && dir == start + into) ? target_rad : SectorCentre(dir);
+      best_dir =
+          (len > s_max && into < len && dir == start + into) ? target_rad : SectorCentre(dir);
       found = true;
     }
     k += len;
@@ -266,7 +284,8 @@ bool Vfh::SelectDirection(double target_rad, double* steer_rad) const noexcept {
 double Vfh::DoTick(const core::State& state, core::Action* action) noexcept {
   action->SetVelocity(0.0);
   action->SetRotationVelocity(0.0);
-  if (!state.Has(core::DataSource::kOdometry) || !state.Has(core::DataSource::kLaser)) return config_.vote;
+  if (!state.Has(core::DataSource::kOdometry) || !state.Has(core::DataSource::kLaser))
+    return config_.vote;
   const core::Pose2& pose = state.odometry.pose;
   const double dx = config_.x_m - pose.x_m;
   const double dy = config_.y_m - pose.y_m;
@@ -278,19 +297,22 @@ double Vfh::DoTick(const core::State& state, core::Action* action) noexcept {
     // At the goal: turn in place to the task's heading when it gives one (as GoToXYT), else stop.
     if (config_.has_theta) {
       const double err = WrapAngle(config_.theta_rad - pose.theta_rad);
-      if (std::abs(err) > config_.tolerance_rad) action->SetRotationVelocity(TurnRate(err, 1.5, lim.max_rot_rad_s));
+      if (std::abs(err) > config_.tolerance_rad)
+        action->SetRotationVelocity(TurnRate(err, 1.5, lim.max_rot_rad_s));
     }
     return config_.vote;
   }
   const double target = std::atan2(dy, dx);
   // Close to the goal with its own sector free, steer straight at it: the valley's middle can lie
   // beside a goal this near, and steering there makes the robot circle it (seen in the hallway).
-  const bool goal_in_reach = std::hypot(dx, dy) < kDirectGoalM && smoothed_[SectorOf(target)] < config_.threshold;
+  const bool goal_in_reach =
+      std::hypot(dx, dy) < kDirectGoalM && smoothed_[SectorOf(target)] < config_.threshold;
   if (goal_in_reach) {
     steer_rad_ = target;
   } else if (!SelectDirection(target, &steer_rad_)) {
     // Trapped: every sector blocked. Turn in place towards the target to look for a valley.
-    action->SetRotationVelocity(std::copysign(0.5 * lim.max_rot_rad_s, WrapAngle(target - pose.theta_rad)));
+    action->SetRotationVelocity(
+        std::copysign(0.5 * lim.max_rot_rad_s, WrapAngle(target - pose.theta_rad)));
     return config_.vote;
   }
   const double err = WrapAngle(steer_rad_ - pose.theta_rad);
@@ -301,7 +323,8 @@ double Vfh::DoTick(const core::State& state, core::Action* action) noexcept {
   }
   const double h_c = std::min(smoothed_[SectorOf(pose.theta_rad)], config_.h_m);
   const double dist = std::hypot(dx, dy);
-  double v = lim.max_speed_m_s * (1.0 - h_c / config_.h_m) * (1.0 - 0.6 * std::abs(w) / lim.max_rot_rad_s);
+  double v =
+      lim.max_speed_m_s * (1.0 - h_c / config_.h_m) * (1.0 - 0.6 * std::abs(w) / lim.max_rot_rad_s);
   v = std::min(v, lim.max_speed_m_s * std::min(1.0, dist / 0.8));
   action->SetVelocity(std::max(v, 0.05));
   action->SetRotationVelocity(std::abs(err) < 0.02 ? 0.0 : w);

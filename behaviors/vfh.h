@@ -74,7 +74,7 @@ class Vfh final : public core::Behavior {
   std::array<std::uint8_t, kGridCells * kGridCells> grid_{};
   std::bitset<kGridCells * kGridCells> hit_;      // cells with a return in this scan
   std::bitset<kGridCells * kGridCells> touched_;  // cells decremented in this scan
-  double origin_x_m_ = 0.0;  ///< world position of cell (0, 0)'s corner
+  double origin_x_m_ = 0.0;                       ///< world position of cell (0, 0)'s corner
   double origin_y_m_ = 0.0;
   bool origin_set_ = false;
   std::int64_t last_scan_us_ = core::kNever;

@@ -134,8 +134,7 @@ CLI::Validator Number(double lo, double hi, bool lo_open, bool hi_open) {
 }
 
 CLI::Validator Integer(long long lo, long long hi) {
-  const std::string expected =
-      "an integer in " + std::to_string(lo) + ".." + std::to_string(hi);
+  const std::string expected = "an integer in " + std::to_string(lo) + ".." + std::to_string(hi);
   return CLI::Validator(
       [=](const std::string& text) -> std::string {
         char* end = nullptr;

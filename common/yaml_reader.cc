@@ -137,8 +137,7 @@ double Reader::OptionalNumber(const YAML::Node& parent, const std::string& key,
   return Number(node, Field(field, key), min, max);
 }
 
-long Reader::Integer(const YAML::Node& node, const std::string& field, long min,
-                     long max) const {
+long Reader::Integer(const YAML::Node& node, const std::string& field, long min, long max) const {
   if (!node.IsDefined()) Fail(node, field, "missing (an integer is required)");
   if (!node.IsScalar()) Fail(node, field, "expected an integer");
   long value = 0;
@@ -146,8 +145,9 @@ long Reader::Integer(const YAML::Node& node, const std::string& field, long min,
     Fail(node, field, "'" + node.Scalar() + "' is not an integer");
   }
   if (value < min || value > max) {
-    Fail(node, field, "'" + node.Scalar() + "' is out of range; valid: integers in [" +
-                          std::to_string(min) + ", " + std::to_string(max) + "]");
+    Fail(node, field,
+         "'" + node.Scalar() + "' is out of range; valid: integers in [" + std::to_string(min) +
+             ", " + std::to_string(max) + "]");
   }
   return value;
 }

@@ -76,8 +76,8 @@ class Reader {
   /// A finite number in [min, max].
   double Number(const YAML::Node& node, const std::string& field, double min, double max) const;
   /// `parent[key]` as Number(min, max), or `fallback` when the key is absent.
-  double OptionalNumber(const YAML::Node& parent, const std::string& key,
-                        const std::string& field, double fallback, double min, double max) const;
+  double OptionalNumber(const YAML::Node& parent, const std::string& key, const std::string& field,
+                        double fallback, double min, double max) const;
   /// A whole number in [min, max].
   long Integer(const YAML::Node& node, const std::string& field, long min, long max) const;
   /// `true` or `false`.

@@ -27,7 +27,9 @@ struct ConfigureResult {
   static ConfigureResult Missing(const char* what) noexcept {
     return {ConfigureStatus::kMissingParameter, what};
   }
-  static ConfigureResult Bad(const char* what) noexcept { return {ConfigureStatus::kBadParameter, what}; }
+  static ConfigureResult Bad(const char* what) noexcept {
+    return {ConfigureStatus::kBadParameter, what};
+  }
   bool ok() const noexcept { return status == ConfigureStatus::kOk; }
 };
 
@@ -50,7 +52,9 @@ class Behavior {
   }
 
  protected:
-  virtual ConfigureResult DoConfigure(const Params& /*params*/) noexcept { return ConfigureResult::Ok(); }
+  virtual ConfigureResult DoConfigure(const Params& /*params*/) noexcept {
+    return ConfigureResult::Ok();
+  }
   virtual void DoReset() noexcept {}
   virtual double DoTick(const State& state, Action* action) noexcept = 0;
 };

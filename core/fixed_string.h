@@ -30,8 +30,12 @@ class FixedString {
   const char* c_str() const noexcept { return data_; }
   std::size_t size() const noexcept { return size_; }
   bool empty() const noexcept { return size_ == 0; }
-  friend bool operator==(const FixedString& a, std::string_view b) noexcept { return a.view() == b; }
-  friend bool operator!=(const FixedString& a, std::string_view b) noexcept { return a.view() != b; }
+  friend bool operator==(const FixedString& a, std::string_view b) noexcept {
+    return a.view() == b;
+  }
+  friend bool operator!=(const FixedString& a, std::string_view b) noexcept {
+    return a.view() != b;
+  }
 
  private:
   char data_[N];

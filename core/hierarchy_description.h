@@ -39,8 +39,8 @@ struct ConditionDescription {
 struct HierarchyDescription {
   std::int64_t id = 0;  ///< > 0
   ShortName name;
-  DataMask data_mask = 0;      ///< DataSource bits the stale-data watchdog watches
-  std::uint64_t seed = 0;      ///< for monte_carlo arbiters
+  DataMask data_mask = 0;  ///< DataSource bits the stale-data watchdog watches
+  std::uint64_t seed = 0;  ///< for monte_carlo arbiters
   FixedVector<NodeDescription, kMaxNodes> nodes;
   FixedVector<ConditionDescription, kMaxConditions> conditions;
 

@@ -26,8 +26,8 @@ enum class Phase : std::uint8_t {
 inline constexpr int kPhaseCount = 6;
 /// The phase's name in figures and JSON keys (`receive`, `checks`, ...).
 constexpr const char* PhaseName(Phase p) noexcept {
-  constexpr const char* kNames[kPhaseCount] = {"receive", "checks",  "sense",
-                                               "perception", "tick", "publish"};
+  constexpr const char* kNames[kPhaseCount] = {"receive",    "checks", "sense",
+                                               "perception", "tick",   "publish"};
   return kNames[static_cast<int>(p)];
 }
 

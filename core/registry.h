@@ -20,7 +20,9 @@ namespace dbhg::core {
 /// Value of a monitored condition; values match dbhg::ubf_status_t COND_*.
 enum class ConditionValue : std::int8_t { kUnknown = -1, kFalse = 0, kTrue = 1 };
 
-inline ConditionValue FromBool(bool b) noexcept { return b ? ConditionValue::kTrue : ConditionValue::kFalse; }
+inline ConditionValue FromBool(bool b) noexcept {
+  return b ? ConditionValue::kTrue : ConditionValue::kFalse;
+}
 
 /// Constructs a behavior in `memory` (size and alignment from its BehaviorType).
 using BehaviorFactory = Behavior* (*)(void* memory) noexcept;

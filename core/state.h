@@ -114,7 +114,7 @@ struct Blob {
   int right_px = 0;
   int top_px = 0;
   int bottom_px = 0;
-  float range_m = -1.0F;  ///< < 0 when unknown
+  float range_m = -1.0F;     ///< < 0 when unknown
   float bearing_rad = 0.0F;  ///< robot frame, left positive
 };
 

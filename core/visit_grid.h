@@ -92,7 +92,8 @@ class VisitGrid {
       last = i;
       Bump(&passes_[static_cast<std::size_t>(i)]);
     }
-    if (end >= 0) Bump(hit ? &hits_[static_cast<std::size_t>(end)] : &passes_[static_cast<std::size_t>(end)]);
+    if (end >= 0)
+      Bump(hit ? &hits_[static_cast<std::size_t>(end)] : &passes_[static_cast<std::size_t>(end)]);
     if (end >= 0 && hit && exact) Bump(&exact_hits_[static_cast<std::size_t>(end)]);
   }
 
@@ -173,10 +174,10 @@ class VisitGrid {
     if (*c < kOutside) ++*c;
   }
 
-  std::array<std::uint8_t, kCells * kCells> cells_{};   // visits
-  std::array<std::uint8_t, kCells * kCells> driven_{};  // 1: the robot's centre has been in it
-  std::array<std::uint8_t, kCells * kCells> passes_{};  // beams through the cell (saturating)
-  std::array<std::uint8_t, kCells * kCells> hits_{};    // beams ending in a return in it
+  std::array<std::uint8_t, kCells * kCells> cells_{};       // visits
+  std::array<std::uint8_t, kCells * kCells> driven_{};      // 1: the robot's centre has been in it
+  std::array<std::uint8_t, kCells * kCells> passes_{};      // beams through the cell (saturating)
+  std::array<std::uint8_t, kCells * kCells> hits_{};        // beams ending in a return in it
   std::array<std::uint8_t, kCells * kCells> exact_hits_{};  // of which exact (laser) returns
   bool sightings_ = false;
   Frontier frontier_;

@@ -42,8 +42,8 @@ inline constexpr int kControlCount = 4;
 using ControlMask = std::uint8_t;
 
 inline constexpr std::array<std::string_view, kDataSourceCount> kDataSourceNames = {
-    "position", "odometry", "sonar", "laser", "blobfinder", "gripper", "bumpers",
-    "pose-estimate", "map"};
+    "position", "odometry", "sonar",         "laser", "blobfinder",
+    "gripper",  "bumpers",  "pose-estimate", "map"};
 inline constexpr std::array<std::string_view, kControlCount> kControlNames = {
     "velocity", "rotation_velocity", "gripper", "camera"};
 

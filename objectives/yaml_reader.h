@@ -44,13 +44,17 @@ class Reader : public yaml::Reader {
     const std::string& text = node.Scalar();
     if (static_cast<int>(text.size()) > core::kMaxNameLength) {
       Fail(node, field,
-           "'" + text + "' is " + std::to_string(text.size()) + " bytes; names travel in 32-byte "
-           "fields, so at most " + std::to_string(core::kMaxNameLength) + " bytes are valid");
+           "'" + text + "' is " + std::to_string(text.size()) +
+               " bytes; names travel in 32-byte "
+               "fields, so at most " +
+               std::to_string(core::kMaxNameLength) + " bytes are valid");
     }
     for (char c : text) {
       if (static_cast<unsigned char>(c) < 0x21 || static_cast<unsigned char>(c) > 0x7e) {
-        Fail(node, field, "'" + text + "' contains a space or a non-ASCII character; valid: "
-                                      "printable ASCII without spaces");
+        Fail(node, field,
+             "'" + text +
+                 "' contains a space or a non-ASCII character; valid: "
+                 "printable ASCII without spaces");
       }
     }
     return text;
@@ -100,9 +104,9 @@ class Reader : public yaml::Reader {
     for (std::size_t i = 0; i < names.size(); ++i) {
       const auto data = core::ParseDataSource(names[i]);
       if (!data) {
-        Fail(node[i], field + "[" + std::to_string(i) + "]",
-             "'" + names[i] + "' is not a data source; valid: " +
-                 JoinNames(core::kDataSourceNames));
+        Fail(
+            node[i], field + "[" + std::to_string(i) + "]",
+            "'" + names[i] + "' is not a data source; valid: " + JoinNames(core::kDataSourceNames));
       }
       out.push_back(*data);
     }
@@ -125,11 +129,12 @@ class Reader : public yaml::Reader {
 
   /// An integer >= min_value.
   int Integer(const YAML::Node& node, const std::string& field, int min_value) const {
-    const long value = Integer(node, field, std::numeric_limits<int>::min(),
-                               std::numeric_limits<int>::max());
+    const long value =
+        Integer(node, field, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
     if (value < min_value) {
-      Fail(node, field, std::to_string(value) + " is out of range; valid: integers >= " +
-                            std::to_string(min_value));
+      Fail(node, field,
+           std::to_string(value) +
+               " is out of range; valid: integers >= " + std::to_string(min_value));
     }
     return static_cast<int>(value);
   }

@@ -197,7 +197,7 @@ class Executive {
   HierarchyDispatch pending_;  // what is being dispatched (resent until echoed)
   bool pending_echo_ = false;
   int resends_ = 0;
-  bool reject_seen_ = false;                ///< the pending hierarchy was rejected once
+  bool reject_seen_ = false;               ///< the pending hierarchy was rejected once
   std::int64_t rejections_at_reject_ = 0;  ///< the controller's rejection count then
   std::int64_t total_resends_ = 0;
   std::int64_t last_send_us_ = 0;

@@ -29,8 +29,7 @@ bool CheckFits(const core::HierarchyDescription& hierarchy, const std::string& n
 /// The UBF_HIERARCHY datagram of `dispatch` (stamped `utime`, seed = its id).
 /// @return false with `*error` when it does not fit.
 bool EncodeDispatch(const HierarchyDispatch& dispatch, std::int64_t utime, std::int64_t seq,
-                    std::vector<std::uint8_t>* bytes, std::string* error,
-                    std::int64_t frame = 0);
+                    std::vector<std::uint8_t>* bytes, std::string* error, std::int64_t frame = 0);
 
 /// DBHG_OP -> Op: objectives/plan_msg.h (the deliberator's conversion too).
 using objectives::FromMessage;

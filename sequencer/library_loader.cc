@@ -19,15 +19,14 @@ using objectives::FormatMark;
 using objectives::Join;
 using objectives::MarkOf;
 using objectives::ParseYaml;
-using objectives::ReadFile;
 using objectives::Reader;
+using objectives::ReadFile;
 
 BehaviorDesc ReadBehavior(const Reader& reader, const YAML::Node& node, const std::string& field) {
-  reader.CheckMap(node, field,
-                  {"name", "implementation", "params", "initial", "post", "data", "goals",
-                   "controls", "vote"},
-                  {"name", "implementation", "initial", "post", "data", "goals", "controls",
-                   "vote"});
+  reader.CheckMap(
+      node, field,
+      {"name", "implementation", "params", "initial", "post", "data", "goals", "controls", "vote"},
+      {"name", "implementation", "initial", "post", "data", "goals", "controls", "vote"});
   BehaviorDesc b;
   b.mark = MarkOf(reader.file(), node);
   b.name = reader.Name(node["name"], field + ".name");

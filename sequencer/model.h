@@ -2,8 +2,8 @@
 
 // The representation model of the sequencer (paper section 3.1): behavior descriptions
 // {I, P, D, G, C, v}, objectives plans (Table 5, objectives/plan.h), and what planning
-// produced. Plain data, shared by the library loader, the planner, the executive and dbhg_plan. The hierarchy a plan
-// becomes is core::HierarchyDescription, the model the controller builds from.
+// produced. Plain data, shared by the library loader, the planner, the executive and dbhg_plan. The
+// hierarchy a plan becomes is core::HierarchyDescription, the model the controller builds from.
 
 #include <cstdint>
 #include <map>
@@ -91,7 +91,7 @@ struct ValidationReport {
   bool passed = false;
   std::vector<std::string> free_conditions;  ///< enumerated (the environment)
   long assignments_tried = 0;
-  bool truncated = false;                    ///< more than 2^max_free_bits assignments
+  bool truncated = false;                             ///< more than 2^max_free_bits assignments
   std::vector<std::pair<std::string, bool>> witness;  ///< a free assignment that reaches the goals
 };
 
@@ -99,10 +99,10 @@ struct ValidationReport {
 struct PlanResult {
   std::string op_name;
   PlanStatus status = PlanStatus::kFailed;
-  std::string arbiter;                                     ///< the root's
-  std::vector<std::string> behaviors;                      ///< library names, deterministic order
+  std::string arbiter;                 ///< the root's
+  std::vector<std::string> behaviors;  ///< library names, deterministic order
   std::vector<std::pair<std::string, std::string>> ordering;  ///< (a, b): a's adds before b acts
-  std::vector<std::string> explanation;                    ///< why it failed, what was left out
+  std::vector<std::string> explanation;                       ///< why it failed, what was left out
   CompositeDesc composite;
   /// What is dispatched: the core's one hierarchy model (DESIGN.md section 3).
   core::HierarchyDescription hierarchy;

@@ -136,8 +136,8 @@ std::string PlanResultsToDot(const std::vector<PlanResult>& results) {
   for (std::size_t k = 0; k < results.size(); ++k) {
     const auto& r = results[k];
     const std::string prefix = "op" + std::to_string(k) + "_";
-    out << "  subgraph cluster_" << k << " {\n    label=" << DotQuote(
-        r.op_name + (r.status == PlanStatus::kOk ? "" : " (failed)")) << ";\n";
+    out << "  subgraph cluster_" << k << " {\n    label="
+        << DotQuote(r.op_name + (r.status == PlanStatus::kOk ? "" : " (failed)")) << ";\n";
     if (r.hierarchy.nodes.empty() || r.status != PlanStatus::kOk) {
       std::string text = r.status == PlanStatus::kOk ? "empty" : "Failed";
       for (const auto& e : r.explanation) {
@@ -161,8 +161,8 @@ std::string PlanResultsToDot(const std::vector<PlanResult>& results) {
         std::string label;
         if (n.kind == core::NodeKind::kArbiter) {
           label = n.type.c_str();
-          out << "    " << prefix << i << " [shape=box, style=rounded, label="
-              << DotQuote(label) << "];\n";
+          out << "    " << prefix << i << " [shape=box, style=rounded, label=" << DotQuote(label)
+              << "];\n";
         } else {
           label = std::string(n.name.view()) + "\n(" + n.type.c_str() + ", rank " +
                   std::to_string(n.rank) + ", seq " + std::to_string(n.seq) + ")";
@@ -170,8 +170,7 @@ std::string PlanResultsToDot(const std::vector<PlanResult>& results) {
             label += "\nwhen " + std::string(v ? "" : "not ") +
                      h.conditions[static_cast<std::size_t>(c)].name.c_str();
           }
-          out << "    " << prefix << i << " [shape=ellipse, label=" << DotQuote(label)
-              << "];\n";
+          out << "    " << prefix << i << " [shape=ellipse, label=" << DotQuote(label) << "];\n";
         }
         if (n.parent >= 0) out << "    " << prefix << n.parent << " -> " << prefix << i << ";\n";
       }

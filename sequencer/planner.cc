@@ -115,8 +115,9 @@ class Planner {
       : op_(op), context_(context), options_(options) {
     std::vector<const BehaviorDesc*> all;
     for (const auto& b : library.behaviors) all.push_back(&b);
-    std::sort(all.begin(), all.end(),
-              [](const BehaviorDesc* a, const BehaviorDesc* b) { return DescriptionBefore(*a, *b); });
+    std::sort(all.begin(), all.end(), [](const BehaviorDesc* a, const BehaviorDesc* b) {
+      return DescriptionBefore(*a, *b);
+    });
     for (const auto* b : all) {
       std::vector<core::DataSource> missing;
       for (auto d : b->data) {
@@ -353,8 +354,7 @@ bool Planner::Solve(PlanState* state, std::deque<OpenCondition> agenda) {
     }
     return count;
   };
-  std::stable_sort(fresh.begin(), fresh.end(),
-                   [&](int a, int b) { return brings(a) < brings(b); });
+  std::stable_sort(fresh.begin(), fresh.end(), [&](int a, int b) { return brings(a) < brings(b); });
 
   std::vector<int> candidates;
   if (context_.state.count(open.condition) != 0) candidates.push_back(kInit);
@@ -481,8 +481,8 @@ bool Planner::EnterAchiever(int a, PlanState* state, std::string* reason) {
   if (!Establishable(*viable_[a])) {
     for (const auto& c : viable_[a]->initial_active) {
       if (establishable_.count(c) == 0) {
-        *reason = "its active condition '" + c + "' cannot be established: " +
-                  WhyNotEstablishable(c);
+        *reason =
+            "its active condition '" + c + "' cannot be established: " + WhyNotEstablishable(c);
         break;
       }
     }

@@ -22,7 +22,7 @@ namespace dbhg::sequencer {
 /// Limits of one planning call. The hierarchy's capacities are core::HierarchyDescription's
 /// (core/capacities.h), which UBF_HIERARCHY carries.
 struct PlanOptions {
-  int max_free_bits = 16;      ///< validation enumerates at most 2^max_free_bits assignments
+  int max_free_bits = 16;          ///< validation enumerates at most 2^max_free_bits assignments
   long max_search_nodes = 200000;  ///< planner search budget; exhausting it fails the OP
 };
 

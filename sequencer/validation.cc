@@ -234,8 +234,8 @@ class Player {
       previous = std::max(previous, out.first_round[k]);
       ++out.steps_in_order;
     }
-    out.success = out.steps_in_order == static_cast<int>(step_terms_.size()) &&
-                  out.completion_reached;
+    out.success =
+        out.steps_in_order == static_cast<int>(step_terms_.size()) && out.completion_reached;
     return out;
   }
 
@@ -258,7 +258,8 @@ class Player {
       std::string terms;
       for (const auto& [id, value] : n.gates) {
         if ((s[id] != 0) != value) {
-          terms += (terms.empty() ? "" : ", ") + model_.names[id] + "=" + (value ? "true" : "false");
+          terms +=
+              (terms.empty() ? "" : ", ") + model_.names[id] + "=" + (value ? "true" : "false");
         }
       }
       return name + " cannot act: its gate needs " + terms;
@@ -389,7 +390,8 @@ ValidationReport Validate(const ValidationProblem& problem, std::vector<std::str
       for (int a : step.achievers) reasons.push_back(player.Why(a, best.final_state));
       if (!reasons.empty()) {
         message += ": ";
-        for (std::size_t i = 0; i < reasons.size(); ++i) message += (i > 0 ? "; " : "") + reasons[i];
+        for (std::size_t i = 0; i < reasons.size(); ++i)
+          message += (i > 0 ? "; " : "") + reasons[i];
       }
     }
   } else {

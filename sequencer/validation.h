@@ -40,9 +40,9 @@ struct ValidationStep {
 struct ValidationProblem {
   const core::HierarchyDescription* hierarchy = nullptr;
   std::vector<ValidationBehavior> behaviors;
-  std::vector<ValidationStep> steps;                       ///< ascending seq
-  std::vector<std::pair<std::string, bool>> completion;    ///< the composite's (net adds, deletes)
-  std::vector<std::string> initial_state;                  ///< true at the start
+  std::vector<ValidationStep> steps;                     ///< ascending seq
+  std::vector<std::pair<std::string, bool>> completion;  ///< the composite's (net adds, deletes)
+  std::vector<std::string> initial_state;                ///< true at the start
   int max_free_bits = 16;
 };
 

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "lcmtypes/bus/bus.h"
 #include "common/cli.h"
+#include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/lcm_log.h"
 #include "sim_ode/world.h"
 
@@ -49,8 +49,7 @@ Timed ParseTimed(const std::string& v) {
 
 std::string CheckTimed(const std::string& v) {
   const auto colon = v.find(':');
-  if (colon == std::string::npos ||
-      !dbhg::cli::Number(-1e12, 1e12)(v.substr(0, colon)).empty()) {
+  if (colon == std::string::npos || !dbhg::cli::Number(-1e12, 1e12)(v.substr(0, colon)).empty()) {
     return "expects T:ACTION, got '" + v + "'";
   }
   return "";
@@ -86,8 +85,7 @@ int Main(int argc, char** argv) {
   const auto any = dbhg::cli::Number(-1e12, 1e12);
   app.add_option("--script", script, "wander, straight, spin or stop (default wander)")
       ->check(CLI::IsMember({"wander", "straight", "spin", "stop"}));
-  app.add_option("--velocity", velocity, "straight: forward speed [m/s] (default 0.5)")
-      ->check(any);
+  app.add_option("--velocity", velocity, "straight: forward speed [m/s] (default 0.5)")->check(any);
   app.add_option("--rotation", rotation, "spin: turn rate [rad/s] (default 1.0)")->check(any);
   app.add_option("--frames", max_frames, "stop after answering N frames");
   app.add_option("--drop-frame", drop_frames, "ignore frame K once (repeatable)")
@@ -251,6 +249,4 @@ int Main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  return dbhg::cli::Guarded("p2at_drive", Main, argc, argv);
-}
+int main(int argc, char** argv) { return dbhg::cli::Guarded("p2at_drive", Main, argc, argv); }

@@ -2,29 +2,29 @@
 // channels and the lockstep protocol of docs/CONTRACTS.md; all physics and sensing live in the
 // library.
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <algorithm>
+#include <ctime>
 #include <deque>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <poll.h>
-#include <ctime>
 
 #include "common/cli.h"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/lcm_log.h"
 #include "lcmtypes/bus/lockstep.h"
 #include "sim_ode/cli.h"
-#include "lcmtypes/bus/lcm_log.h"
 #include "sim_ode/sensor_faults.h"
 #include "sim_ode/serial_pty_mode.h"
 #include "sim_ode/simulator.h"
@@ -118,7 +118,8 @@ Args ParseArgs(int argc, char** argv) {
                  "noise seed (default 1); the same seed gives the same lockstep run")
       ->check(CLI::Validator(
           [](const std::string& v) -> std::string {
-            const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
+            const bool digits =
+                !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
             return digits ? "" : "expects a non-negative integer, got '" + v + "'";
           },
           "N"));
@@ -145,16 +146,13 @@ Args ParseArgs(int argc, char** argv) {
                  "K=V,...: noise levels: sonar_m laser_m odometry_scale odometry_slip blob_px "
                  "blob_range_frac power_scale battery_pct (0 switches one off)")
       ->allow_extra_args(false);
-  app.add_option("--laser-readings", a.laser_readings,
-                 "181 (1 deg, 10 Hz) or 361 (0.5 deg, 5 Hz)")
+  app.add_option("--laser-readings", a.laser_readings, "181 (1 deg, 10 Hz) or 361 (0.5 deg, 5 Hz)")
       ->check(CLI::IsMember({181, 361}));
   app.add_option("--battery-capacity-wh", a.capacity_wh, "override the world's battery capacity")
       ->check(dbhg::cli::Number(0.0, 1e9, /*lo_open=*/true));
-  app.add_option("--battery-initial-pct", a.initial_pct,
-                 "override the world's initial charge")
+  app.add_option("--battery-initial-pct", a.initial_pct, "override the world's initial charge")
       ->check(dbhg::cli::Number(0.0, 100.0));
-  app.add_option("--devices-off", a.devices_off,
-                 "devices switched off at start (comma separated)");
+  app.add_option("--devices-off", a.devices_off, "devices switched off at start (comma separated)");
   app.add_option("--log", a.log,
                  "write every message published (republications excluded) to an LCM log");
   app.add_option("--hold-until", a.hold_until,
@@ -163,8 +161,7 @@ Args ParseArgs(int argc, char** argv) {
                  "run's time starts with its first objective")
       ->check(CLI::Validator(
           [](const std::string& v) {
-            return v.empty() || v.size() > 15 ? "expects a channel name of 1 to 15 characters"
-                                              : "";
+            return v.empty() || v.size() > 15 ? "expects a channel name of 1 to 15 characters" : "";
           },
           "CHAN"));
   app.add_flag("--serial-pty", a.serial_pty,
@@ -200,8 +197,9 @@ Args ParseArgs(int argc, char** argv) {
     BadInput("--serial-pty runs in real time: no --lockstep, --hold-until or --log");
   if (a.serial_pty) a.lockstep = false;
   if (a.serial_pty && !a.key.empty()) {
-    BadInput("--key with --serial-pty: the bus commands reach the robot through p2at_bridge, "
-             "give it the --key");
+    BadInput(
+        "--key with --serial-pty: the bus commands reach the robot through p2at_bridge, "
+        "give it the --key");
   }
   return a;
 }
@@ -350,7 +348,8 @@ int Main(int argc, char** argv) {
   std::int64_t frame_utime = 0;
   dbhg::bus::Subscriber<dbhg::ack_t> ack_sub(
       bus.get(), dbhg::bus::kChannelAck, [&](const dbhg::ack_t& a) {
-        if (!args.lockstep || a.header.frame != sim.frame() || a.header.utime != frame_utime) return;
+        if (!args.lockstep || a.header.frame != sim.frame() || a.header.utime != frame_utime)
+          return;
         const std::string name(dbhg::bus::GetName(a.participant));
         waiting.erase(name);
         if (a.leaving) {
@@ -450,7 +449,7 @@ int Main(int argc, char** argv) {
         answered = false;
         waiting.insert(participants.begin(), participants.end());
         sim.BuildFrame(true, msgs.get());
-    sensor_faults.Apply(sim.now_s(), msgs.get());
+        sensor_faults.Apply(sim.now_s(), msgs.get());
         frame_utime = msgs->frame.header.utime;
         publisher.Publish(*msgs, true);
         published_at = MonotonicUs();
@@ -491,7 +490,7 @@ int Main(int argc, char** argv) {
       if (g_stop.load()) break;
       sim.Step();
       sim.BuildFrame(false, msgs.get());
-    sensor_faults.Apply(sim.now_s(), msgs.get());
+      sensor_faults.Apply(sim.now_s(), msgs.get());
       StampRealtime(RealtimeUs(), msgs.get());
       publisher.Publish(*msgs, true);
       // More than a period late (a stalled machine): start the schedule again rather than
@@ -520,6 +519,4 @@ int Main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  return dbhg::cli::Guarded("p2at_sim", Main, argc, argv);
-}
+int main(int argc, char** argv) { return dbhg::cli::Guarded("p2at_sim", Main, argc, argv); }

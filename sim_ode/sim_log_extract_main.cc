@@ -26,9 +26,7 @@ constexpr char kAbout[] =
     "\"charge\": [[t, pct], ...], \"final\": {...}} (to stdout without --out).\n"
     "Republished frames are counted once.";
 
-[[noreturn]] void BadInput(const std::string& what) {
-  dbhg::cli::Fail("sim_log_extract", what);
-}
+[[noreturn]] void BadInput(const std::string& what) { dbhg::cli::Fail("sim_log_extract", what); }
 
 using dbhg::json::Json;
 
@@ -182,6 +180,4 @@ int Main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  return dbhg::cli::Guarded("sim_log_extract", Main, argc, argv);
-}
+int main(int argc, char** argv) { return dbhg::cli::Guarded("sim_log_extract", Main, argc, argv); }

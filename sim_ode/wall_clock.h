@@ -5,7 +5,6 @@
 
 #include <chrono>
 #include <cstdint>
-
 #include <ctime>
 
 namespace dbhg::sim {

@@ -65,7 +65,6 @@ class Reader : public yaml::Reader {
     if (s == "off" || s == "false") return false;
     Fail(node, field, "must be on or off");
   }
-
 };
 
 std::string Index(const std::string& list, std::size_t i) {
@@ -183,8 +182,8 @@ void ReadBattery(const Reader& r, const YAML::Node& n, WorldSpec* w) {
 
 void ReadNoise(const Reader& r, const YAML::Node& n, WorldSpec* w) {
   r.CheckMap(n, "noise",
-              {"sonar_m", "laser_m", "odometry_scale", "odometry_slip", "blob_px",
-               "blob_range_frac", "power_scale", "battery_pct"});
+             {"sonar_m", "laser_m", "odometry_scale", "odometry_slip", "blob_px", "blob_range_frac",
+              "power_scale", "battery_pct"});
   NoiseSpec& s = w->noise;
   s.sonar_m = r.NonNegative(n, "sonar_m", "noise", s.sonar_m);
   s.laser_m = r.NonNegative(n, "laser_m", "noise", s.laser_m);
@@ -240,8 +239,8 @@ WorldSpec Parse(const YAML::Node& root, const Reader& r) {
   w.path = r.file();
   if (!root.IsMap()) r.Fail(root, "(top level)", "a world file is a mapping");
   r.CheckMap(root, "",
-              {"name", "description", "start", "goal", "walls", "boxes", "cylinders", "targets",
-               "delivery", "battery", "noise", "faults", "devices", "laser", "stuck"});
+             {"name", "description", "start", "goal", "walls", "boxes", "cylinders", "targets",
+              "delivery", "battery", "noise", "faults", "devices", "laser", "stuck"});
   w.name = root["name"] ? r.String(root["name"], "name") : std::string("world");
   if (root["start"]) ReadStart(r, root["start"], &w);
   if (root["goal"]) w.goal = r.Point(root, "goal", "goal");
@@ -315,9 +314,9 @@ WorldSpec ParseWorld(const std::string& yaml_text, const std::string& origin) {
   } catch (const yaml::Error& e) {
     throw WorldError(e.what());
   } catch (const YAML::Exception& e) {
-    throw WorldError(yaml::Error(yaml::Mark{origin, e.mark.line + 1, e.mark.column + 1},
-                                 "(document)", e.msg)
-                         .what());
+    throw WorldError(
+        yaml::Error(yaml::Mark{origin, e.mark.line + 1, e.mark.column + 1}, "(document)", e.msg)
+            .what());
   }
 }
 

@@ -18,13 +18,13 @@ namespace {
 using S = dbhg::ubf_status_t;
 
 static_assert(S::PHASE_COUNT == core::kPhaseCount &&
-              S::PHASE_RECEIVE == static_cast<int>(core::Phase::kReceive) &&
-              S::PHASE_CHECKS == static_cast<int>(core::Phase::kChecks) &&
-              S::PHASE_SENSE == static_cast<int>(core::Phase::kSense) &&
-              S::PHASE_PERCEPTION == static_cast<int>(core::Phase::kPerception) &&
-              S::PHASE_TICK == static_cast<int>(core::Phase::kTick) &&
-              S::PHASE_PUBLISH == static_cast<int>(core::Phase::kPublish) &&
-              sizeof(S::phase_us_p50) / sizeof(float) == core::kPhaseCount,
+                  S::PHASE_RECEIVE == static_cast<int>(core::Phase::kReceive) &&
+                  S::PHASE_CHECKS == static_cast<int>(core::Phase::kChecks) &&
+                  S::PHASE_SENSE == static_cast<int>(core::Phase::kSense) &&
+                  S::PHASE_PERCEPTION == static_cast<int>(core::Phase::kPerception) &&
+                  S::PHASE_TICK == static_cast<int>(core::Phase::kTick) &&
+                  S::PHASE_PUBLISH == static_cast<int>(core::Phase::kPublish) &&
+                  sizeof(S::phase_us_p50) / sizeof(float) == core::kPhaseCount,
               "UBF_STATUS's PHASE_* are core::Phase");
 
 template <std::size_t N>
@@ -158,9 +158,12 @@ void Controller::UpdateFrontier(std::int64_t now_us) noexcept {
   // The nearest frontier of what has been seen, twice a second: a breadth-first search of the
   // grid (docs/RUNTIME.md), here in a sensor handler rather than in a behavior's tick.
   constexpr std::int64_t kFrontierPeriodUs = 500'000;
-  if (frontier_us_ != core::kNever && now_us - frontier_us_ < kFrontierPeriodUs && now_us >= frontier_us_) return;
+  if (frontier_us_ != core::kNever && now_us - frontier_us_ < kFrontierPeriodUs &&
+      now_us >= frontier_us_)
+    return;
   frontier_us_ = now_us;
-  state_.visits.SetFrontier(perception::FindFrontier(state_.visits, laser_odometry_.estimate(), now_us, &frontier_scratch_));
+  state_.visits.SetFrontier(perception::FindFrontier(state_.visits, laser_odometry_.estimate(),
+                                                     now_us, &frontier_scratch_));
 }
 void Controller::OnBlobs(const dbhg::blobs_t& m, std::int64_t receive_us) noexcept {
   PerceiveEarlier();
@@ -288,10 +291,9 @@ void Controller::Tick(std::int64_t now_us, std::int64_t header_utime, std::int64
   cmd->hierarchy_id = h == nullptr ? 0 : h->id();
   cmd->stale_stop = stale != 0;
   if (stale == 0) {
-    cmd->velocity_m_s =
-        action.Has(core::Control::kVelocity)
-            ? Bounded(action.velocity_m_s(), bus::limits::kMaxVelocityMS)
-            : 0.0;
+    cmd->velocity_m_s = action.Has(core::Control::kVelocity)
+                            ? Bounded(action.velocity_m_s(), bus::limits::kMaxVelocityMS)
+                            : 0.0;
     cmd->rotation_velocity_rad_s =
         action.Has(core::Control::kRotationVelocity)
             ? Bounded(action.rotation_velocity_rad_s(), bus::limits::kMaxRotVelocityRadS)

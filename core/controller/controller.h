@@ -9,8 +9,8 @@
 #include <array>
 #include <cstdint>
 
-#include "core/perception/frontier.h"
 #include "core/hierarchy.h"
+#include "core/perception/frontier.h"
 #include "core/perception/frozen_scan.h"
 #include "core/perception/laser_odometry.h"
 #include "core/phase_profile.h"
@@ -142,8 +142,8 @@ class Controller {
   perception::FrozenScan frozen_scan_;  // a laser repeating its scan while the robot moves
   perception::FrontierScratch frontier_scratch_;
   std::int64_t frontier_us_ = core::kNever;  // when the frontier was last searched
-  bool scan_pending_ = false;   // lockstep: a scan waiting for its odometry, or the command
-  bool sonar_pending_ = false;  // lockstep, deferred: sonar sightings waiting for the command
+  bool scan_pending_ = false;      // lockstep: a scan waiting for its odometry, or the command
+  bool sonar_pending_ = false;     // lockstep, deferred: sonar sightings waiting for the command
   std::int64_t pending_tick_ = 0;  // tick_ when the waiting perception's messages arrived
   core::PhaseProfile phases_;
   std::array<float, core::kPhaseCount> phase_us_p50_{};

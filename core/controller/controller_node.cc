@@ -37,48 +37,55 @@ struct ControllerNode::Subscriptions {
   bus::ChunkSubscriber chunks;
 
   Subscriptions(bus::Bus* b, ControllerNode* n)
-      : odometry(b, bus::kChannelOdometry,
-                 [n](const dbhg::odometry_t& m) {
-                   n->Seen(dbhg::frame_t::HAS_ODOMETRY, m.header);
-                   n->controller_->OnOdometry(m, n->monotonic_());
-                 },
-                 [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_ODOMETRY, m.header); }),
-        sonar(b, bus::kChannelSonar,
-              [n](const dbhg::sonar_t& m) {
-                n->Seen(dbhg::frame_t::HAS_SONAR, m.header);
-                n->controller_->OnSonar(m, n->monotonic_());
-              },
-                 [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_SONAR, m.header); }),
-        laser(b, bus::kChannelLaser,
-              [n](const dbhg::laser_t& m) {
-                n->Seen(dbhg::frame_t::HAS_LASER, m.header);
-                n->controller_->OnLaser(m, n->monotonic_());
-              },
-                 [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_LASER, m.header); }),
-        blobs(b, bus::kChannelBlobs,
-              [n](const dbhg::blobs_t& m) {
-                n->Seen(dbhg::frame_t::HAS_BLOBS, m.header);
-                n->controller_->OnBlobs(m, n->monotonic_());
-              },
-                 [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_BLOBS, m.header); }),
-        gripper(b, bus::kChannelGripper,
-                [n](const dbhg::gripper_t& m) {
-                  n->Seen(dbhg::frame_t::HAS_GRIPPER, m.header);
-                  n->controller_->OnGripper(m, n->monotonic_());
-                },
-                 [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_GRIPPER, m.header); }),
-        bumpers(b, bus::kChannelBumpers,
-                [n](const dbhg::bumpers_t& m) {
-                  n->Seen(dbhg::frame_t::HAS_BUMPERS, m.header);
-                  n->controller_->OnBumpers(m, n->monotonic_());
-                },
-                 [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_BUMPERS, m.header); }),
-        power(b, bus::kChannelPower,
-              [n](const dbhg::power_t& m) {
-                n->Seen(dbhg::frame_t::HAS_POWER, m.header);
-                n->controller_->OnPower(m);
-              },
-              [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_POWER, m.header); }),
+      : odometry(
+            b, bus::kChannelOdometry,
+            [n](const dbhg::odometry_t& m) {
+              n->Seen(dbhg::frame_t::HAS_ODOMETRY, m.header);
+              n->controller_->OnOdometry(m, n->monotonic_());
+            },
+            [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_ODOMETRY, m.header); }),
+        sonar(
+            b, bus::kChannelSonar,
+            [n](const dbhg::sonar_t& m) {
+              n->Seen(dbhg::frame_t::HAS_SONAR, m.header);
+              n->controller_->OnSonar(m, n->monotonic_());
+            },
+            [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_SONAR, m.header); }),
+        laser(
+            b, bus::kChannelLaser,
+            [n](const dbhg::laser_t& m) {
+              n->Seen(dbhg::frame_t::HAS_LASER, m.header);
+              n->controller_->OnLaser(m, n->monotonic_());
+            },
+            [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_LASER, m.header); }),
+        blobs(
+            b, bus::kChannelBlobs,
+            [n](const dbhg::blobs_t& m) {
+              n->Seen(dbhg::frame_t::HAS_BLOBS, m.header);
+              n->controller_->OnBlobs(m, n->monotonic_());
+            },
+            [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_BLOBS, m.header); }),
+        gripper(
+            b, bus::kChannelGripper,
+            [n](const dbhg::gripper_t& m) {
+              n->Seen(dbhg::frame_t::HAS_GRIPPER, m.header);
+              n->controller_->OnGripper(m, n->monotonic_());
+            },
+            [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_GRIPPER, m.header); }),
+        bumpers(
+            b, bus::kChannelBumpers,
+            [n](const dbhg::bumpers_t& m) {
+              n->Seen(dbhg::frame_t::HAS_BUMPERS, m.header);
+              n->controller_->OnBumpers(m, n->monotonic_());
+            },
+            [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_BUMPERS, m.header); }),
+        power(
+            b, bus::kChannelPower,
+            [n](const dbhg::power_t& m) {
+              n->Seen(dbhg::frame_t::HAS_POWER, m.header);
+              n->controller_->OnPower(m);
+            },
+            [n](const auto& m, const char*) { n->Seen(dbhg::frame_t::HAS_POWER, m.header); }),
         frame(b, bus::kChannelFrame, [n](const dbhg::frame_t& m) { n->OnFrame(m); }),
         hierarchy(
             b, bus::kChannelHierarchy,
@@ -141,11 +148,11 @@ struct ControllerNode::Subscriptions {
     f(chunks.counters());
   }
   void FillInputRejects(dbhg::ubf_status_t* s) const noexcept {
-    bus::FillInputRejects({&odometry.rejects(), &sonar.rejects(), &laser.rejects(),
-                           &blobs.rejects(), &gripper.rejects(), &bumpers.rejects(),
-                           &power.rejects(), &frame.rejects(), &hierarchy.rejects(),
-                           &chunks.rejects()},
-                          s);
+    bus::FillInputRejects(
+        {&odometry.rejects(), &sonar.rejects(), &laser.rejects(), &blobs.rejects(),
+         &gripper.rejects(), &bumpers.rejects(), &power.rejects(), &frame.rejects(),
+         &hierarchy.rejects(), &chunks.rejects()},
+        s);
   }
 };
 

@@ -10,10 +10,10 @@
 #include "core/registry.h"
 #include "core/reject.h"
 #include "core/vocabulary.h"
-#include "lcmtypes/bus/ubf_status.h"
 #include "dbhg/cmd_t.hpp"
 #include "dbhg/ubf_status_t.hpp"
 #include "lcmtypes/bus/bus.h"
+#include "lcmtypes/bus/ubf_status.h"
 
 namespace dbhg::controller {
 namespace {

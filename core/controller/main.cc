@@ -158,7 +158,8 @@ int Main(int argc, char** argv) {
     if (!pose_state.Open(state_file, &saved, &error)) program.Fail("--state-file: " + error);
     if (saved) {
       node->controller().laser_odometry().Restore(*saved);
-      std::fprintf(stderr, "ubf_controller: pose correction from %s: x %.3f m, y %.3f m, theta %.4f rad\n",
+      std::fprintf(stderr,
+                   "ubf_controller: pose correction from %s: x %.3f m, y %.3f m, theta %.4f rad\n",
                    state_file.c_str(), saved->x_m, saved->y_m, saved->theta_rad);
     }
     auto visits = std::make_unique<dbhg::core::VisitGrid>();
@@ -179,16 +180,17 @@ int Main(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   // Configure is over: from here on nothing allocates.
-  std::fprintf(stderr,
-               "ubf_controller: ready (%s, %s, stale limit %.3f s, laser odometry %s, %d behaviors, %d "
-               "predicates)\n",
-               url.c_str(),
-               config.mode == Mode::kLockstep
-                   ? "lockstep"
-                   : ("real time " + std::to_string(config.period_us / 1000) + " ms").c_str(),
-               static_cast<double>(config.stale_limit_us) / 1e6,
-               config.laser_odometry.enabled ? "on" : "off", registry->behaviors.types().size(),
-               registry->predicates.types().size());
+  std::fprintf(
+      stderr,
+      "ubf_controller: ready (%s, %s, stale limit %.3f s, laser odometry %s, %d behaviors, %d "
+      "predicates)\n",
+      url.c_str(),
+      config.mode == Mode::kLockstep
+          ? "lockstep"
+          : ("real time " + std::to_string(config.period_us / 1000) + " ms").c_str(),
+      static_cast<double>(config.stale_limit_us) / 1e6,
+      config.laser_odometry.enabled ? "on" : "off", registry->behaviors.types().size(),
+      registry->predicates.types().size());
   const int rc = node->Run(g_stop, max_ticks);
   const auto& lo = node->controller().laser_odometry();
   const auto& c = node->controller();
@@ -225,6 +227,4 @@ int Main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  return dbhg::cli::Guarded("ubf_controller", Main, argc, argv);
-}
+int main(int argc, char** argv) { return dbhg::cli::Guarded("ubf_controller", Main, argc, argv); }

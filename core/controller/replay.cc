@@ -63,8 +63,8 @@ int ReplayLog(const std::string& path, const core::Registry* registry,
   bus::OutputCheck check(events, {bus::kChannelCmd.name(), bus::kChannelUbfStatus.name()},
                          first_compared, last_frame);
   if (!framed.lockstep) {
-    for (const char* f : {"tick_us_last", "tick_us_p50", "tick_us_p99", "tick_us_max",
-                          "deadline_misses"}) {
+    for (const char* f :
+         {"tick_us_last", "tick_us_p50", "tick_us_p99", "tick_us_max", "deadline_misses"}) {
       check.Ignore(std::string("ubf_status_t.") + f);
     }
     for (int i = 0; i < dbhg::ubf_status_t::PHASE_COUNT; ++i) {
@@ -117,8 +117,8 @@ int ReplayLog(const std::string& path, const core::Registry* registry,
     return 0;
   }
   out << check.diverged() << " outputs diverge, " << check.reproduced()
-      << " reproduced; first divergence: " << bus::OutputCheck::Describe(check.divergences().front())
-      << "\n";
+      << " reproduced; first divergence: "
+      << bus::OutputCheck::Describe(check.divergences().front()) << "\n";
   if (!framed.lockstep) {
     out << "(a real-time log does not record when the live ticks fell between the inputs, so a "
            "replay of one reproduces only part of its outputs)\n";

@@ -2,8 +2,9 @@
 
 namespace dbhg::perception {
 
-core::Frontier FindFrontier(const core::VisitGrid& grid, const core::Pose2& pose, std::int64_t now_us,
-                            FrontierScratch* scratch, double min_m, double waypoint_m) noexcept {
+core::Frontier FindFrontier(const core::VisitGrid& grid, const core::Pose2& pose,
+                            std::int64_t now_us, FrontierScratch* scratch, double min_m,
+                            double waypoint_m) noexcept {
   core::Frontier result;
   result.stamp_us = now_us;
   if (!grid.HasSightings()) return result;

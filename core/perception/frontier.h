@@ -23,7 +23,8 @@ struct FrontierScratch {
 /// The nearest frontier at least `min_m` from `pose` (closer ones are the edge of what the robot
 /// sees right now), with the waypoint `waypoint_m` along the path to it. Invalid when the grid
 /// has no laser sightings, the pose is outside it, or no frontier is reachable.
-core::Frontier FindFrontier(const core::VisitGrid& grid, const core::Pose2& pose, std::int64_t now_us,
-                            FrontierScratch* scratch, double min_m = 1.5, double waypoint_m = 2.0) noexcept;
+core::Frontier FindFrontier(const core::VisitGrid& grid, const core::Pose2& pose,
+                            std::int64_t now_us, FrontierScratch* scratch, double min_m = 1.5,
+                            double waypoint_m = 2.0) noexcept;
 
 }  // namespace dbhg::perception

@@ -23,12 +23,12 @@ double FastAtan2(double y, double x) noexcept {
   if (hi == 0.0) return 0.0;
   const double t = (ax > ay ? ay : ax) / hi;
   const double t2 = t * t;
-  double a = t * (0.9998660 + t2 * (-0.3302995 + t2 * (0.1801410 + t2 * (-0.0851330 + t2 * 0.0208351))));
+  double a =
+      t * (0.9998660 + t2 * (-0.3302995 + t2 * (0.1801410 + t2 * (-0.0851330 + t2 * 0.0208351))));
   if (ay > ax) a = 0.5 * kPi - a;
   if (x < 0.0) a = kPi - a;
   return y < 0.0 ? -a : a;
 }
-
 
 }  // namespace
 
@@ -117,7 +117,8 @@ void LaserOdometry::SetKeyframe(const core::LaserData& l, std::int64_t stamp_us)
     if (!key_valid_[k]) continue;
     const int a = i - 1;
     const int b = i + 1;
-    bool ok = a >= 0 && b < n && key_valid_[static_cast<std::size_t>(a)] && key_valid_[static_cast<std::size_t>(b)];
+    bool ok = a >= 0 && b < n && key_valid_[static_cast<std::size_t>(a)] &&
+              key_valid_[static_cast<std::size_t>(b)];
     if (ok) {
       const double dx = key_x_[static_cast<std::size_t>(b)] - key_x_[static_cast<std::size_t>(a)];
       const double dy = key_y_[static_cast<std::size_t>(b)] - key_y_[static_cast<std::size_t>(a)];
@@ -166,11 +167,14 @@ bool LaserOdometry::Match(const core::Pose2& guess, core::Pose2* result) noexcep
       const double qy = scan_.y[static_cast<std::size_t>(i)];
       const double px = x + c * qx - s * qy;  // in the keyframe's frame
       const double py = y + s * qx + c * qy;
-      const double bearing = FastAtan2(py - key_mount_y_m_, px - key_mount_x_m_) - key_mount_yaw_rad_;
-      const int centre = static_cast<int>(std::lround(Wrap(bearing - static_cast<double>(key_angle_min_rad_)) / inc));
+      const double bearing =
+          FastAtan2(py - key_mount_y_m_, px - key_mount_x_m_) - key_mount_yaw_rad_;
+      const int centre = static_cast<int>(
+          std::lround(Wrap(bearing - static_cast<double>(key_angle_min_rad_)) / inc));
       int best = -1;
       double best2 = max_pair2;
-      for (int j = std::max(0, centre - kWindow); j <= std::min(key_count_ - 1, centre + kWindow); ++j) {
+      for (int j = std::max(0, centre - kWindow); j <= std::min(key_count_ - 1, centre + kWindow);
+           ++j) {
         const auto k = static_cast<std::size_t>(j);
         if (!key_valid_[k] || (key_nx_[k] == 0.0 && key_ny_[k] == 0.0)) continue;
         const double dx = px - key_x_[k];

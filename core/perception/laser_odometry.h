@@ -33,12 +33,12 @@ namespace dbhg::perception {
 
 struct LaserOdometryConfig {
   bool enabled = true;
-  int stride = 2;                       ///< every stride-th beam of a scan is matched
-  double keyframe_distance_m = 0.4;     ///< a new keyframe after this much motion
-  double keyframe_angle_rad = 0.26;     ///< or this much turn (15 deg)
-  double max_pair_m = 0.25;             ///< pairs further apart are outliers
-  double max_residual_m = 0.04;         ///< RMS point-to-line residual to accept a match
-  double min_pair_fraction = 0.45;      ///< of the points with a return
+  int stride = 2;                    ///< every stride-th beam of a scan is matched
+  double keyframe_distance_m = 0.4;  ///< a new keyframe after this much motion
+  double keyframe_angle_rad = 0.26;  ///< or this much turn (15 deg)
+  double max_pair_m = 0.25;          ///< pairs further apart are outliers
+  double max_residual_m = 0.04;      ///< RMS point-to-line residual to accept a match
+  double min_pair_fraction = 0.45;   ///< of the points with a return
   int min_pairs = 40;
   double max_step_m = 0.15;             ///< largest correction of the odometry's guess per match
   double max_step_rad = 0.06;           ///< (3.4 deg)
@@ -123,10 +123,10 @@ class LaserOdometry {
                     double gain) noexcept;
 
   LaserOdometryConfig config_;
-  core::Pose2 correction_{};   // estimate = correction_ * odometry
-  core::Pose2 odometry_{};     // last raw odometry
+  core::Pose2 correction_{};  // estimate = correction_ * odometry
+  core::Pose2 odometry_{};    // last raw odometry
   bool have_odometry_ = false;
-  core::Pose2 last_step_{};    // the last odometry increment followed (robot frame)
+  core::Pose2 last_step_{};  // the last odometry increment followed (robot frame)
   std::int64_t odometry_jumps_ = 0;
 
   // The keyframe: its points with their normals (keyframe robot frame), indexed by beam so that
@@ -159,7 +159,6 @@ class LaserOdometry {
   std::int64_t scan_heading_corrections_ = 0;
 
   WallHeading walls_;
-
 };
 
 // Rigid transforms written as poses (common/geometry.h).

@@ -38,7 +38,9 @@ void See(const core::SonarData& so, const core::Pose2& pose, core::VisitGrid* gr
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const double r = static_cast<double>(so.range_m[k]);
-    if (!(r > static_cast<double>(so.min_range_m)) || r > kReachM || r >= static_cast<double>(so.max_range_m) - 1e-3) continue;
+    if (!(r > static_cast<double>(so.min_range_m)) || r > kReachM ||
+        r >= static_cast<double>(so.max_range_m) - 1e-3)
+      continue;
     const double sx = static_cast<double>(so.x_m[k]);
     const double sy = static_cast<double>(so.y_m[k]);
     const double yaw = static_cast<double>(so.yaw_rad[k]);

@@ -26,7 +26,9 @@ int BinOf(double folded) noexcept {
   const int b = static_cast<int>(folded / kBinRad);
   return std::clamp(b, 0, WallHeading::kBins - 1);
 }
-int Ring(int b) noexcept { return (b % WallHeading::kBins + WallHeading::kBins) % WallHeading::kBins; }
+int Ring(int b) noexcept {
+  return (b % WallHeading::kBins + WallHeading::kBins) % WallHeading::kBins;
+}
 
 }  // namespace
 
@@ -61,7 +63,8 @@ double WallHeading::HeadingBound() const noexcept {
 }
 
 double WallHeading::OnOdometry(double forward_m, double turn_rad) noexcept {
-  if (!config_.enabled || !quiet_ || !std::isfinite(forward_m) || !std::isfinite(turn_rad)) return 0.0;
+  if (!config_.enabled || !quiet_ || !std::isfinite(forward_m) || !std::isfinite(turn_rad))
+    return 0.0;
   segment_m_ += forward_m;
   driven_m_ += std::abs(forward_m);
   turned_rad_ += std::abs(turn_rad);

@@ -55,12 +55,12 @@ namespace dbhg::perception {
 
 struct WallHeadingConfig {
   bool enabled = true;
-  double min_support_m = 1.5;   ///< straight length one scan saw for a direction to be known
-  double min_span_m = 1.0;      ///< length of a sonar wall
-  double max_rms_m = 0.025;     ///< its echoes' RMS distance from their line
-  double min_range_m = 0.2;     ///< side-sonar echoes used
+  double min_support_m = 1.5;  ///< straight length one scan saw for a direction to be known
+  double min_span_m = 1.0;     ///< length of a sonar wall
+  double max_rms_m = 0.025;    ///< its echoes' RMS distance from their line
+  double min_range_m = 0.2;    ///< side-sonar echoes used
   double max_range_m = 4.2;
-  double max_turn_rad = 0.15;   ///< heading change of the robot while one wall is collected
+  double max_turn_rad = 0.15;        ///< heading change of the robot while one wall is collected
   double max_wall_angle_rad = 0.17;  ///< wall direction off the robot's heading (sonar cone)
   /// Largest heading error a wall may correct (14 deg: before the first wall has measured kappa,
   /// 15 m of driving at 0.015 rad/m is 13 deg); a second known direction within twice this
@@ -69,7 +69,7 @@ struct WallHeadingConfig {
   /// Prior of the kappa estimate, in m^2 of signed distance: (sigma_wall / sigma_kappa)^2
   /// with a wall's heading good to about 0.015 rad and kappa's spread about 0.008 rad/m.
   double kappa_prior_m2 = 3.5;
-  double gain = 0.7;               ///< fraction of a wall's error taken out
+  double gain = 0.7;  ///< fraction of a wall's error taken out
   /// A wall's error must be one the odometry could have made since the last wall: at most
   /// plausible_rad plus plausible_rad_m per metre driven and plausible_rad_rad per radian
   /// turned (a cone's edge on a box corner can look like a wall a few degrees off).
@@ -89,7 +89,7 @@ struct WallHeadingConfig {
   double learn_max_rad = 0.1;
   double learn_rad_m = 0.012;
   double learn_rad_rad = 0.005;
-  double learn_gain_rad = 0.015;  ///< a learnt direction corrects when this much better
+  double learn_gain_rad = 0.015;      ///< a learnt direction corrects when this much better
   std::int64_t max_gap_us = 500'000;  ///< a transducer silent this long starts a new wall
   /// Scans keep the heading of what they map (ScanHeadingError): before a scan extends the map
   /// onto ground it has not seen, the scan's straight stretches within scan_max_error_rad of a
@@ -203,21 +203,21 @@ class WallHeading {
     double bound_rad = 0.0;  ///< the heading's bound when it was learnt
     double segment_m = 0.0;  ///< the segment's distance and turns then (for kappa)
     double segment_rad = 0.0;
-    int segment = 0;         ///< which segment
+    int segment = 0;  ///< which segment
   };
   std::array<Learnt, kMaxLearnt> learnt_{};
   int learnt_count_ = 0;
   double base_bound_rad_ = 0.0;  ///< the heading's bound at the last reference
   int segment_id_ = 0;
-  bool quiet_ = false;          ///< the laser quiet at the last sonar message
+  bool quiet_ = false;  ///< the laser quiet at the last sonar message
   // The segment: from the laser going quiet (or from a wall kappa could not explain) on, the
   // signed distance driven and the turns applied (walls' and kappa's).
   double segment_m_ = 0.0;
   double segment_rad_ = 0.0;
-  double driven_m_ = 0.0;     ///< distance driven since the last wall (or since quiet)
-  double turned_rad_ = 0.0;   ///< turned since then
-  double sum_ss_ = 0.0;         ///< kappa's least squares: sum of distance^2
-  double sum_es_ = 0.0;         ///< and of error x distance
+  double driven_m_ = 0.0;    ///< distance driven since the last wall (or since quiet)
+  double turned_rad_ = 0.0;  ///< turned since then
+  double sum_ss_ = 0.0;      ///< kappa's least squares: sum of distance^2
+  double sum_es_ = 0.0;      ///< and of error x distance
   double kappa_ = 0.0;
   std::int64_t corrections_ = 0;
   std::int64_t refused_ = 0;

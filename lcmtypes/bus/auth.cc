@@ -1,7 +1,5 @@
 #include "lcmtypes/bus/auth.h"
 
-#include <sodium.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -11,6 +9,7 @@
 #include <sstream>
 
 #include <fcntl.h>
+#include <sodium.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -78,8 +77,7 @@ bool PrivateFile(int fd, const std::string& path, std::string* error) {
     char mode[8];
     std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
     *error = path + ": mode " + mode +
-             " gives group or others access; it must be 0600 (chmod 600 " +
-             path + ")";
+             " gives group or others access; it must be 0600 (chmod 600 " + path + ")";
     return false;
   }
   if (st.st_uid != geteuid()) {
@@ -100,13 +98,20 @@ int HexDigit(char c) {
 
 const char* VerdictName(Verdict v) noexcept {
   switch (v) {
-    case Verdict::kAccepted: return "accepted";
-    case Verdict::kUnauthenticated: return "unauthenticated";
-    case Verdict::kWrongKeyId: return "wrong key id";
-    case Verdict::kBadMac: return "bad mac";
-    case Verdict::kReplay: return "replay";
-    case Verdict::kStale: return "stale";
-    case Verdict::kDuplicate: return "duplicate";
+    case Verdict::kAccepted:
+      return "accepted";
+    case Verdict::kUnauthenticated:
+      return "unauthenticated";
+    case Verdict::kWrongKeyId:
+      return "wrong key id";
+    case Verdict::kBadMac:
+      return "bad mac";
+    case Verdict::kReplay:
+      return "replay";
+    case Verdict::kStale:
+      return "stale";
+    case Verdict::kDuplicate:
+      return "duplicate";
   }
   return "?";
 }

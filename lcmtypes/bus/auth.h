@@ -69,7 +69,7 @@ struct VerifierCounters {
   std::uint64_t bad_mac = 0;
   std::uint64_t replay = 0;
   std::uint64_t stale = 0;
-  std::uint64_t duplicates = 0;  ///< kDuplicate: dropped, not counted as rejected
+  std::uint64_t duplicates = 0;            ///< kDuplicate: dropped, not counted as rejected
   std::uint64_t state_write_failures = 0;  ///< accepted, but the state file was not updated
   std::uint64_t rejected() const noexcept {
     return unauthenticated + wrong_key_id + bad_mac + replay + stale;
@@ -173,10 +173,8 @@ std::unique_ptr<Session> OpenOrExit(const std::string& key_path, const std::stri
 }  // namespace dbhg::bus::auth
 
 /// The usage lines of --key, for every program's --help (a macro: it joins string literals).
-#define DBHG_KEY_USAGE                                                                          \
-  "  --key FILE            authenticate: accept commands only with a valid MAC of a key of\n"  \
+#define DBHG_KEY_USAGE                                                                        \
+  "  --key FILE            authenticate: accept commands only with a valid MAC of a key of\n" \
   "                        FILE (mode 0600) and sign what is sent (docs/SECURITY.md)\n"
 
-namespace dbhg::bus::auth {
-
-}  // namespace dbhg::bus::auth
+namespace dbhg::bus::auth {}  // namespace dbhg::bus::auth

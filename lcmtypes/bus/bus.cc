@@ -1,13 +1,13 @@
 #include "lcmtypes/bus/bus.h"
 
-#include <poll.h>
-#include <regex.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+
+#include <poll.h>
+#include <regex.h>
 
 #include "lcmtypes/bus/receive_filter.h"
 

@@ -8,8 +8,6 @@
 // Construction is configure time (may allocate, may throw); Publish() and message handling are
 // noexcept and, for the fixed-array types, allocation free.
 
-#include <lcm/lcm.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -21,6 +19,8 @@
 #include <string_view>
 #include <type_traits>
 #include <vector>
+
+#include <lcm/lcm.h>
 
 #include "lcmtypes/bus/auth.h"
 #include "lcmtypes/bus/channels.h"
@@ -82,10 +82,10 @@ class Bus {
   int Dispatch() noexcept;  // direct: one waiting message to its handlers; 1, 0 none, -1 error
   lcm_t* lcm_;
   std::string url_;
-  std::uint16_t udpm_port_;          // 0: not udpm
-  int recv_fd_ = -1;                 // LCM's receive socket, found at the first subscription
+  std::uint16_t udpm_port_;  // 0: not udpm
+  int recv_fd_ = -1;         // LCM's receive socket, found at the first subscription
   std::vector<std::unique_ptr<Route>> routes_;  // every subscription, in order
-  bool any_pattern_ = false;         // a subscription is a pattern: keep every datagram
+  bool any_pattern_ = false;                    // a subscription is a pattern: keep every datagram
   bool filtering_ = false;
   std::unique_ptr<DirectReceiver> direct_;
 };
@@ -124,8 +124,8 @@ class Publisher {
   Publisher(Bus* bus, const char* channel, std::size_t reserve_bytes = 0)
       : lcm_(bus->lcm()), channel_(channel) {
     const T probe{};
-    buffer_.resize(std::max<std::size_t>(static_cast<std::size_t>(probe.getEncodedSize()),
-                                         reserve_bytes));
+    buffer_.resize(
+        std::max<std::size_t>(static_cast<std::size_t>(probe.getEncodedSize()), reserve_bytes));
   }
 
   /// From now on every message carries the trailer of `signer` (auth.h; owned by the caller,
@@ -232,7 +232,8 @@ class Subscriber {
         rejects_(channel) {
     ReserveDecoded(msg_.get());
     subscription_ = bus->Subscribe(channel_, &Subscriber::Dispatch, this);
-    if (subscription_ == nullptr) throw std::runtime_error(std::string("cannot subscribe to ") + channel);
+    if (subscription_ == nullptr)
+      throw std::runtime_error(std::string("cannot subscribe to ") + channel);
     // LCM drops a subscription's messages beyond 30 waiting to be handled; a process that falls
     // behind for a few frames (a loaded machine) must not lose any (docs/CONTRACTS.md).
     lcm_subscription_set_queue_capacity(subscription_, kQueueCapacity);
@@ -390,7 +391,8 @@ class RawPublisher {
 template <std::size_t N>
 void SetName(std::int8_t (&dst)[N], const char* src) noexcept {
   std::size_t i = 0;
-  for (; src != nullptr && src[i] != '\0' && i + 1 < N; ++i) dst[i] = static_cast<std::int8_t>(src[i]);
+  for (; src != nullptr && src[i] != '\0' && i + 1 < N; ++i)
+    dst[i] = static_cast<std::int8_t>(src[i]);
   for (; i < N; ++i) dst[i] = 0;
 }
 

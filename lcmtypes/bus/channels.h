@@ -95,11 +95,12 @@ inline constexpr Channel kChannelHierarchyChunk{16, "UBF_CHUNK", "CHUNK"};
 
 /// Every channel, in index order.
 inline constexpr const Channel* kAllChannels[kChannelCount] = {
-    &kChannelOp,      &kChannelDbhgStatus, &kChannelHierarchy, &kChannelUbfStatus,
-    &kChannelCmd,     &kChannelDeviceCmd,  &kChannelPower,     &kChannelOdometry,
-    &kChannelSonar,   &kChannelLaser,      &kChannelBlobs,     &kChannelGripper,
-    &kChannelBumpers, &kChannelFrame,      &kChannelTruth,     &kChannelAck,
-    &kChannelHierarchyChunk};
+    &kChannelOp,        &kChannelDbhgStatus,    &kChannelHierarchy,
+    &kChannelUbfStatus, &kChannelCmd,           &kChannelDeviceCmd,
+    &kChannelPower,     &kChannelOdometry,      &kChannelSonar,
+    &kChannelLaser,     &kChannelBlobs,         &kChannelGripper,
+    &kChannelBumpers,   &kChannelFrame,         &kChannelTruth,
+    &kChannelAck,       &kChannelHierarchyChunk};
 
 namespace internal {
 constexpr bool NamesFit() {

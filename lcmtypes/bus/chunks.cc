@@ -227,10 +227,7 @@ void ChunkAssembler::MarkDelivered(std::int64_t hierarchy_id, std::int64_t trans
 
 ChunkSubscriber::ChunkSubscriber(Bus* bus, const char* channel, OnComplete on_complete,
                                  std::size_t capacity)
-    : bus_(bus),
-      on_complete_(std::move(on_complete)),
-      assembler_(capacity),
-      rejects_(channel) {
+    : bus_(bus), on_complete_(std::move(on_complete)), assembler_(capacity), rejects_(channel) {
   subscription_ = bus->Subscribe(channel, &ChunkSubscriber::Dispatch, this);
   if (subscription_ == nullptr) {
     throw std::runtime_error(std::string("cannot subscribe to ") + channel);
@@ -238,9 +235,7 @@ ChunkSubscriber::ChunkSubscriber(Bus* bus, const char* channel, OnComplete on_co
   lcm_subscription_set_queue_capacity(subscription_, kQueueCapacity);
 }
 
-ChunkSubscriber::~ChunkSubscriber() {
-  bus_->Unsubscribe(subscription_);
-}
+ChunkSubscriber::~ChunkSubscriber() { bus_->Unsubscribe(subscription_); }
 
 void ChunkSubscriber::Dispatch(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* self) {
   static_cast<ChunkSubscriber*>(self)->Receive(rbuf->data, rbuf->data_size);

@@ -15,12 +15,12 @@
 // bytes are allocated when it opens; reading never allocates. A fragmented message larger than
 // kMaxFragmented (none of this project's: every one fits a datagram) is dropped and counted.
 
-#include <netinet/in.h>
-
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <netinet/in.h>
 
 namespace dbhg::bus {
 

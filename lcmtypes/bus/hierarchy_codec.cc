@@ -447,9 +447,7 @@ HierarchySubscriber::HierarchySubscriber(Bus* bus, const char* channel, OnMessag
   lcm_subscription_set_queue_capacity(subscription_, kQueueCapacity);  // as bus::Subscriber
 }
 
-HierarchySubscriber::~HierarchySubscriber() {
-  bus_->Unsubscribe(subscription_);
-}
+HierarchySubscriber::~HierarchySubscriber() { bus_->Unsubscribe(subscription_); }
 
 void HierarchySubscriber::Dispatch(const lcm_recv_buf_t* rbuf, const char* /*channel*/,
                                    void* self) {

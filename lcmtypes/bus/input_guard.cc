@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <string>
 
-#include <cerrno>
 #include <unistd.h>
 
 #include "lcmtypes/bus/limits.h"
@@ -165,8 +165,7 @@ void FillInputRejects(std::initializer_list<const RejectTable*> tables,
   const std::uint64_t other = ForEachKey(tables, [&](const char* key, std::uint64_t count) {
     if (!reserved || n >= dbhg::ubf_status_t::MAX_INPUT_REJECTS) return false;
     const auto k = static_cast<std::size_t>(n);
-    status->input_reject_key[k].assign(
-        key, std::min(std::strlen(key), status_wire::kMaxKey));
+    status->input_reject_key[k].assign(key, std::min(std::strlen(key), status_wire::kMaxKey));
     status->input_reject_total[k] = static_cast<std::int64_t>(count);
     ++n;
     return true;

@@ -1,8 +1,8 @@
 #include "lcmtypes/bus/lcm_log.h"
 
 #include <algorithm>
-#include <map>
 #include <cstring>
+#include <map>
 #include <set>
 
 #include "lcmtypes/bus/channels.h"

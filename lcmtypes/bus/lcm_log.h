@@ -3,13 +3,13 @@
 // LCM event logs (the lcm-logger format): a writer for what a process sends or receives, and a
 // reader for replay and comparison (docs/CONTRACTS.md, "Replay").
 
-#include <lcm/lcm.h>
-
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include <lcm/lcm.h>
 
 namespace dbhg::bus {
 
@@ -94,8 +94,8 @@ bool ReadHeader(const std::vector<std::uint8_t>& data, RawHeader* header);
 /// roll call, which a late participant may not have heard whole). LOCKSTEP_ACK is split into
 /// one stream per participant ("LOCKSTEP_ACK/sequencer").
 struct Traffic {
-  std::vector<std::string> channels;                          ///< sorted
-  std::vector<std::vector<const LogEvent*>> messages;         ///< per channel
+  std::vector<std::string> channels;                   ///< sorted
+  std::vector<std::vector<const LogEvent*>> messages;  ///< per channel
 };
 Traffic CanonicalTraffic(const std::vector<LogEvent>& events);
 

@@ -1,17 +1,16 @@
 #include "lcmtypes/bus/receive_filter.h"
 
-#include <arpa/inet.h>
-#include <dirent.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <sys/stat.h>
-
-#include <linux/sock_diag.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+
+#include <arpa/inet.h>
+#include <dirent.h>
+#include <linux/sock_diag.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
 
 namespace dbhg::bus {
 namespace {
@@ -50,7 +49,7 @@ std::vector<sock_filter> BuildChannelFilter(const std::vector<std::string>& chan
   p.push_back(Jump(BPF_JMP | BPF_JEQ | BPF_K, 0, 3, 0));  // 4: fragment 0 -> 8
   p.push_back(Statement(BPF_RET | BPF_K, kAccept));       // 5
   p.push_back(Statement(BPF_LDX | BPF_W | BPF_IMM, kUdpHeader + kShortHeader));  // 6
-  p.push_back(Statement(BPF_JMP | BPF_JA, 1));            // 7: -> 9
+  p.push_back(Statement(BPF_JMP | BPF_JA, 1));                                   // 7: -> 9
   p.push_back(Statement(BPF_LDX | BPF_W | BPF_IMM, kUdpHeader + kLongHeader));   // 8
   // 9...: X is the channel's offset. One block per name: each byte and the NUL, then accept; a
   // byte that differs jumps to the next block. A load past the datagram's end drops it (it

@@ -12,7 +12,8 @@ namespace {
 constexpr std::size_t kKeptDivergences = 20;
 }  // namespace
 
-FramedLog FrameInputs(const std::vector<LogEvent>& events, const std::vector<std::string>& channels) {
+FramedLog FrameInputs(const std::vector<LogEvent>& events,
+                      const std::vector<std::string>& channels) {
   FramedLog log;
   std::map<std::int64_t, std::size_t> index;  // frame number -> position in log.frames
   for (const LogEvent& e : events) {

@@ -40,7 +40,8 @@ struct FramedLog {
 };
 /// Groups `events` by the frame at which `channels` were acted on. Messages identical to the one
 /// before them on their channel are kept: the replayed subscribers drop them as the live ones do.
-FramedLog FrameInputs(const std::vector<LogEvent>& events, const std::vector<std::string>& channels);
+FramedLog FrameInputs(const std::vector<LogEvent>& events,
+                      const std::vector<std::string>& channels);
 
 class OutputCheck {
  public:

@@ -28,8 +28,7 @@ void ReserveDecoded(dbhg::ubf_status_t* msg) { ReserveUbfStatus(msg); }
 
 bool UbfStatusReserved(const dbhg::ubf_status_t& status) noexcept {
   if (status.node_vote.size() < kNodes || status.node_gate.size() < kNodes ||
-      status.condition_value.size() < kConditions ||
-      status.input_reject_key.size() < kRejects ||
+      status.condition_value.size() < kConditions || status.input_reject_key.size() < kRejects ||
       status.input_reject_total.size() < kRejects) {
     return false;
   }

@@ -43,7 +43,7 @@ constexpr std::size_t UbfStatusBytes(int nodes, int conditions, int rejects,
 /// The largest status: every capacity full, every key 95 bytes (3,636 bytes, 3 fragments).
 inline constexpr std::size_t kMaxUbfStatusBytes =
     UbfStatusBytes(status_wire::kMaxNodes, status_wire::kMaxConditions, status_wire::kMaxRejects,
-                   status_wire::kMaxRejects * status_wire::kMaxKey);
+                   status_wire::kMaxRejects* status_wire::kMaxKey);
 
 /// Sizes `status`'s arrays to the capacities (keys with room for 95 bytes). Configure time: it
 /// allocates; afterwards the controller writes into this storage and sets the counts.

@@ -536,7 +536,8 @@ const char* Check(const dbhg::dbhg_status_t& m) noexcept {
 const char* Check(const dbhg::ack_t& m) noexcept {
   if (const char* e = CheckHeader(m.header)) return e;
   if (m.header.frame < 0) return "ack_t.header.frame < 0";
-  if (!Terminated(m.participant) || m.participant[0] == 0) return "ack_t.participant empty or unterminated";
+  if (!Terminated(m.participant) || m.participant[0] == 0)
+    return "ack_t.participant empty or unterminated";
   if (m.published < 0) return "ack_t.published < 0";
   return nullptr;
 }

@@ -44,8 +44,7 @@ std::vector<seq::PlanResult> PlanAll(const seq::Library& library, const std::vec
     const auto start = std::chrono::steady_clock::now();
     results.push_back(seq::PlanOp(library, op, seq::OfflineContext(op, without)));
     const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-            .count();
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     std::fprintf(stderr, "dbhg_plan: planned %s in %.3f ms\n", op.name.c_str(), ms);
   }
   return results;
@@ -64,8 +63,8 @@ void PrintText(const std::vector<seq::PlanResult>& results) {
     if (!r.behaviors.empty()) std::cout << "  behaviors: " << Join(r.behaviors, ", ") << "\n";
     for (const auto& [a, b] : r.ordering) std::cout << "  ordering:  " << a << " < " << b << "\n";
     for (const auto& k : r.links) {
-      std::cout << "  link:      " << (k.producer.empty() ? "(initial state)" : k.producer)
-                << " --" << k.condition << "--> " << k.consumer << "\n";
+      std::cout << "  link:      " << (k.producer.empty() ? "(initial state)" : k.producer) << " --"
+                << k.condition << "--> " << k.consumer << "\n";
     }
     for (const auto& e : r.explanation) std::cout << "  note:      " << e << "\n";
   }
@@ -139,9 +138,10 @@ int Main(int argc, char** argv) {
       ->allow_extra_args(false)
       ->delimiter(',')
       ->check(CLI::Validator(CheckDataSource, "DATA[,DATA...]"));
-  app.add_flag("--json", json,
-               "{\"ops\":[{\"name\",\"status\",\"arbiter\",\"behaviors\",\"hierarchy\",\"ordering\","
-               "\"links\",\"composite\",\"explanation\",...}]}");
+  app.add_flag(
+      "--json", json,
+      "{\"ops\":[{\"name\",\"status\",\"arbiter\",\"behaviors\",\"hierarchy\",\"ordering\","
+      "\"links\",\"composite\",\"explanation\",...}]}");
   app.add_flag("--dot", dot, "Graphviz of the hierarchies (render with: dot -Tpng)");
   app.add_flag("--table", table,
                "the paper's Table 6: every OP under Both, Laser, Neither, Sonar (with --json: "
@@ -191,6 +191,4 @@ int Main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  return dbhg::cli::Guarded("dbhg_plan", Main, argc, argv);
-}
+int main(int argc, char** argv) { return dbhg::cli::Guarded("dbhg_plan", Main, argc, argv); }

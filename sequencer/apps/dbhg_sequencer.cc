@@ -6,15 +6,15 @@
 // docs/EXECUTIVE.md). With --script it runs the same executive over a timeline with no bus and
 // prints the dispatch log as JSON, one object per line.
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <algorithm>
 #include <exception>
-#include <limits>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -145,9 +145,9 @@ int RunLive(const dbhg::sequencer::Library& library, const std::string& url,
   namespace auth = dbhg::bus::auth;
   std::unique_ptr<auth::Session> session;
   if (!key.empty()) {
-    session = auth::OpenOrExit(key, "dbhg_sequencer",
-                               options.lockstep ? auth::CounterMode::kSequence
-                                                : auth::CounterMode::kClock);
+    session = auth::OpenOrExit(
+        key, "dbhg_sequencer",
+        options.lockstep ? auth::CounterMode::kSequence : auth::CounterMode::kClock);
   }
   std::string error;
   auto bus = dbhg::bus::Bus::Open(url, &error);
@@ -291,15 +291,14 @@ int RunReplay(const dbhg::sequencer::Library& library, const std::string& path,
     options.id_base = lockstep ? first_id - 1000 * first_frame : first_id;
   }
   // The log ends while the last frame's outputs are under way: those are not compared.
-  const std::int64_t last_frame =
-      lockstep && !framed.frames.empty() ? framed.frames.back().number - 1
-                                         : std::numeric_limits<std::int64_t>::max();
+  const std::int64_t last_frame = lockstep && !framed.frames.empty()
+                                      ? framed.frames.back().number - 1
+                                      : std::numeric_limits<std::int64_t>::max();
   const std::int64_t first_compared = lockstep ? 1 : std::numeric_limits<std::int64_t>::min();
-  dbhg::bus::OutputCheck check(
-      events,
-      {kChannelHierarchy.name(), kChannelHierarchyChunk.name(), kChannelDeviceCmd.name(),
-       kChannelDbhgStatus.name()},
-      first_compared, last_frame);
+  dbhg::bus::OutputCheck check(events,
+                               {kChannelHierarchy.name(), kChannelHierarchyChunk.name(),
+                                kChannelDeviceCmd.name(), kChannelDbhgStatus.name()},
+                               first_compared, last_frame);
   ReplayOutputs outputs(&check);
   std::int64_t replay_clock_us = 0;
   options.lockstep = lockstep;
@@ -485,6 +484,4 @@ int Main(int argc, char** argv) {
   return RunLive(library, url, node_options, quiet, key, journal_path);
 }
 
-int main(int argc, char** argv) {
-  return dbhg::cli::Guarded("dbhg_sequencer", Main, argc, argv);
-}
+int main(int argc, char** argv) { return dbhg::cli::Guarded("dbhg_sequencer", Main, argc, argv); }

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <set>
+
 #include <sys/stat.h>
 
 #include "dbhg/frame_t.hpp"
@@ -56,8 +57,8 @@ bool SequencerJournal::Open(const std::string& path, std::string* error) {
 
 void SequencerJournal::Subscribe(bus::Bus* bus) {
   bus_ = bus;
-  for (const bus::Channel* c : {&bus::kChannelOp, &bus::kChannelPower, &bus::kChannelUbfStatus,
-                                &bus::kChannelFrame}) {
+  for (const bus::Channel* c :
+       {&bus::kChannelOp, &bus::kChannelPower, &bus::kChannelUbfStatus, &bus::kChannelFrame}) {
     subscriptions_.push_back(bus->Subscribe(c->name(), &SequencerJournal::OnDatagram, this));
     lcm_subscription_set_queue_capacity(subscriptions_.back(), bus::kQueueCapacity);
   }

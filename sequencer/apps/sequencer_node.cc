@@ -127,16 +127,18 @@ void SequencerNode::ActOnFrame(const dbhg::frame_t& frame) {
   stamp_ = now;
   frame_ = frame.header.frame;
   const std::int64_t k = frame.header.frame;
-  bus::TakeDue(bus::kChannelPower, k, &powers_, [](const dbhg::power_t& m) { return m.header; },
-               [&](const dbhg::power_t& m) { executive_->OnPower(now, FromMessage(m)); });
+  bus::TakeDue(
+      bus::kChannelPower, k, &powers_, [](const dbhg::power_t& m) { return m.header; },
+      [&](const dbhg::power_t& m) { executive_->OnPower(now, FromMessage(m)); });
   bus::TakeDue(
       bus::kChannelUbfStatus, k, &statuses_, [](const dbhg::ubf_status_t& m) { return m.header; },
       [&](const dbhg::ubf_status_t& m) {
         chunk_ack_ = bus::ReadChunkAck(m);
         executive_->OnStatus(now, FromMessage(m));
       });
-  bus::TakeDue(bus::kChannelOp, k, &ops_, [](const PendingOp& o) { return o.msg.header; },
-               [&](const PendingOp& o) { HandleOp(now, o.msg, o.reject_reason); });
+  bus::TakeDue(
+      bus::kChannelOp, k, &ops_, [](const PendingOp& o) { return o.msg.header; },
+      [&](const PendingOp& o) { HandleOp(now, o.msg, o.reject_reason); });
   executive_->Tick(now);
   if (executive_->TakeChanged() || !status_sent_ ||
       now - last_status_us_ >= options_.status_period_us) {
@@ -227,15 +229,16 @@ NodeSubscriptions::NodeSubscriptions(bus::Bus* bus, SequencerNode* node, bool lo
     : ops_(
           bus, bus::kChannelOp, [node](const dbhg::op_t& msg) { node->OnOp(msg); },
           [node](const dbhg::op_t& msg, const char* reason) { node->OnBadOp(msg, reason); }),
-      power_(bus, bus::kChannelPower,
-             [node, participant](const dbhg::power_t& msg) {
-               if (participant != nullptr) participant->Seen(dbhg::frame_t::HAS_POWER, msg.header);
-               node->OnPower(msg);
-             },
-             // A rejected report still completes its frame (dropped, counted, not acted on).
-             [participant](const dbhg::power_t& msg, const char*) {
-               if (participant != nullptr) participant->Seen(dbhg::frame_t::HAS_POWER, msg.header);
-             }),
+      power_(
+          bus, bus::kChannelPower,
+          [node, participant](const dbhg::power_t& msg) {
+            if (participant != nullptr) participant->Seen(dbhg::frame_t::HAS_POWER, msg.header);
+            node->OnPower(msg);
+          },
+          // A rejected report still completes its frame (dropped, counted, not acted on).
+          [participant](const dbhg::power_t& msg, const char*) {
+            if (participant != nullptr) participant->Seen(dbhg::frame_t::HAS_POWER, msg.header);
+          }),
       status_(bus, bus::kChannelUbfStatus,
               [node](const dbhg::ubf_status_t& msg) { node->OnStatus(msg); }) {
   if (lockstep) power_.DropRepeats();  // a republished frame repeats its P2AT_POWER

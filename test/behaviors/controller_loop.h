@@ -21,8 +21,8 @@ class ControllerLoop {
   /// `registry` must outlive the loop.
   explicit ControllerLoop(const core::Registry* registry)
       : controller_(std::make_unique<controller::Controller>(
-            registry, controller::ControllerConfig{controller::Mode::kLockstep, 100'000,
-                                                   500'000, {}})),
+            registry,
+            controller::ControllerConfig{controller::Mode::kLockstep, 100'000, 500'000, {}})),
         cmd_(std::make_unique<dbhg::cmd_t>()),
         status_(bus::MakeUbfStatus()) {}
 

@@ -57,5 +57,9 @@ void* operator new(std::size_t n, std::align_val_t align) { return AllocateAlign
 void* operator new[](std::size_t n, std::align_val_t align) { return AllocateAligned(n, align); }
 void operator delete(void* p, std::align_val_t /*align*/) noexcept { std::free(p); }
 void operator delete[](void* p, std::align_val_t /*align*/) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t /*n*/, std::align_val_t /*align*/) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t /*n*/, std::align_val_t /*align*/) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t /*n*/, std::align_val_t /*align*/) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t /*n*/, std::align_val_t /*align*/) noexcept {
+  std::free(p);
+}

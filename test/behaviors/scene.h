@@ -73,7 +73,8 @@ class Scene {
   /// A state with odometry, sonar and laser rendered at `pose`, stamped now_us. The scene keeps
   /// a visit grid across renders and marks the pose in it, as the controller does from each
   /// odometry message; the state carries a copy.
-  core::State Render(const core::Pose2& pose, std::int64_t now_us = 1000000, int laser_beams = 361) const {
+  core::State Render(const core::Pose2& pose, std::int64_t now_us = 1000000,
+                     int laser_beams = 361) const {
     core::State s;
     s.now_us = now_us;
     s.odometry.stamp_us = now_us;
@@ -88,10 +89,10 @@ class Scene {
   void RenderSonar(const core::Pose2& pose, std::int64_t now_us, core::SonarData* sonar) const {
     // [x_mm, y_mm, heading_deg] from ../shared/p2at_reference.yaml.
     static constexpr double kPoses[16][3] = {
-        {147, 136, 90},     {193, 119, 50},     {227, 79, 30},     {245, 27, 10},
-        {245, -27, -10},    {227, -79, -30},    {193, -119, -50},  {147, -136, -90},
-        {-144, -136, -90},  {-189, -119, -130}, {-223, -79, -150}, {-241, -27, -170},
-        {-241, 27, 170},    {-223, 79, 150},    {-189, 119, 130},  {-144, 136, 90}};
+        {147, 136, 90},    {193, 119, 50},     {227, 79, 30},     {245, 27, 10},
+        {245, -27, -10},   {227, -79, -30},    {193, -119, -50},  {147, -136, -90},
+        {-144, -136, -90}, {-189, -119, -130}, {-223, -79, -150}, {-241, -27, -170},
+        {-241, 27, 170},   {-223, 79, 150},    {-189, 119, 130},  {-144, 136, 90}};
     sonar->stamp_us = now_us;
     sonar->count = 16;
     const double c = std::cos(pose.theta_rad);
@@ -115,7 +116,8 @@ class Scene {
     }
   }
 
-  void RenderLaser(const core::Pose2& pose, std::int64_t now_us, int beams, core::LaserData* laser) const {
+  void RenderLaser(const core::Pose2& pose, std::int64_t now_us, int beams,
+                   core::LaserData* laser) const {
     laser->stamp_us = now_us;
     laser->count = beams;
     laser->angle_min_rad = static_cast<float>(-M_PI / 2.0);
@@ -129,7 +131,8 @@ class Scene {
     const double my = pose.y_m + sn * 0.160 + c * 0.007;
     for (int i = 0; i < beams; ++i) {
       const double b = static_cast<double>(laser->BearingRad(i));
-      laser->range_m[i] = static_cast<float>(Cast(mx, my, pose.theta_rad + b, static_cast<double>(laser->range_max_m)));
+      laser->range_m[i] = static_cast<float>(
+          Cast(mx, my, pose.theta_rad + b, static_cast<double>(laser->range_max_m)));
     }
   }
 
@@ -140,7 +143,8 @@ class Scene {
 };
 
 /// A blob of colour rgb at bearing (robot frame) and range, 320 x 240 image, 60 deg FOV.
-inline void AddBlob(core::State* s, std::uint32_t rgb, double bearing_rad, double range_m, int area_px = 400) {
+inline void AddBlob(core::State* s, std::uint32_t rgb, double bearing_rad, double range_m,
+                    int area_px = 400) {
   core::BlobData& b = s->blobs;
   b.stamp_us = s->now_us;
   b.image_width_px = 320;
@@ -151,7 +155,8 @@ inline void AddBlob(core::State* s, std::uint32_t rgb, double bearing_rad, doubl
   blob.area_px = area_px;
   blob.bearing_rad = static_cast<float>(bearing_rad);
   blob.range_m = static_cast<float>(range_m);
-  blob.x_px = static_cast<float>(160.0 - (bearing_rad - static_cast<double>(b.camera_pan_rad)) / (M_PI / 3.0) * 320.0);
+  blob.x_px = static_cast<float>(160.0 - (bearing_rad - static_cast<double>(b.camera_pan_rad)) /
+                                             (M_PI / 3.0) * 320.0);
   blob.y_px = 120.0F;
 }
 
@@ -164,7 +169,8 @@ inline void NoBlobs(core::State* s, double camera_pan_rad = 0.0) {
   s->blobs.camera_pan_rad = static_cast<float>(camera_pan_rad);
 }
 
-inline void SetGripper(core::State* s, core::Paddles paddles, core::Lift lift, bool inner, bool outer, bool holding) {
+inline void SetGripper(core::State* s, core::Paddles paddles, core::Lift lift, bool inner,
+                       bool outer, bool holding) {
   core::GripperData& g = s->gripper;
   g.stamp_us = s->now_us;
   g.paddles = paddles;

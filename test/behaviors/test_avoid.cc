@@ -1,6 +1,7 @@
 // AroundObstacle (sonar and laser), BackAway, BumperBackOff, StallRecovery.
 
 #include <catch2/catch.hpp>
+
 #include <cmath>
 #include <utility>
 
@@ -20,7 +21,8 @@ core::State Driving(core::State s) {
   return s;
 }
 
-TEST_CASE("LaserAroundObstacle votes 0 in free space and 7 with an obstacle in the projected path", "[avoid]") {
+TEST_CASE("LaserAroundObstacle votes 0 in free space and 7 with an obstacle in the projected path",
+          "[avoid]") {
   AroundObstacle b;
   REQUIRE(b.Configure(P({{"threshold_m", 0.6}, {"vote_close", 7}}, {{"sensor", "laser"}})).ok());
   b.Reset();
@@ -47,7 +49,8 @@ TEST_CASE("LaserAroundObstacle votes 0 in free space and 7 with an obstacle in t
   CHECK(TickOnce(&fresh, Driving(side.Render(kOrigin))).vote == 0.0);
 }
 
-TEST_CASE("AroundObstacle keeps its vote until the path is clear for clear_m (hysteresis)", "[avoid]") {
+TEST_CASE("AroundObstacle keeps its vote until the path is clear for clear_m (hysteresis)",
+          "[avoid]") {
   AroundObstacle b;
   REQUIRE(b.Configure(P({{"threshold_m", 0.6}, {"clear_m", 0.9}}, {{"sensor", "laser"}})).ok());
   Scene close;
@@ -70,7 +73,9 @@ TEST_CASE("AroundObstacle keeps its vote until the path is clear for clear_m (hy
   CHECK(TickOnce(&fresh, Driving(mid.Render(kOrigin))).vote == 0.0);
 }
 
-TEST_CASE("AroundObstacle in a place with no open side yields to the goal's behaviors after episode_s", "[avoid]") {
+TEST_CASE(
+    "AroundObstacle in a place with no open side yields to the goal's behaviors after episode_s",
+    "[avoid]") {
   AroundObstacle b;
   REQUIRE(b.Configure(P({{"episode_s", 4.0}, {"yield_s", 2.0}}, {{"sensor", "laser"}})).ok());
   // A post 0.4 m ahead of the paddles, which the robot (held in place: the odometry never moves)
@@ -82,7 +87,7 @@ TEST_CASE("AroundObstacle in a place with no open side yields to the goal's beha
   for (; now < 1000000 + 4000000; now += 100000) {
     voting += TickOnce(&b, Driving(confined.Render(kOrigin, now))).vote > 0.0 ? 1 : 0;
   }
-  CHECK(voting == 40);  // the whole episode
+  CHECK(voting == 40);                                                      // the whole episode
   CHECK(TickOnce(&b, Driving(confined.Render(kOrigin, now))).vote == 0.0);  // episode_s over
   for (now += 100000; now < 1000000 + 5900000; now += 100000) {
     CHECK(TickOnce(&b, Driving(confined.Render(kOrigin, now))).vote == 0.0);  // yielding
@@ -100,7 +105,8 @@ TEST_CASE("AroundObstacle in a place with no open side yields to the goal's beha
   CHECK(TickOnce(&b, Driving(touching.Render(kOrigin, now + 100000))).vote == 7.0);
 }
 
-TEST_CASE("SonarAroundObstacle votes 0 or 4 from the sonar ring and turns to the open side", "[avoid]") {
+TEST_CASE("SonarAroundObstacle votes 0 or 4 from the sonar ring and turns to the open side",
+          "[avoid]") {
   AroundObstacle b;
   REQUIRE(b.Configure(P({{"vote_close", 4}}, {{"sensor", "sonar"}})).ok());
   // Wall ahead at 0.45 m, and a wall on the right: the open side is left.
@@ -163,7 +169,8 @@ TEST_CASE("AroundObstacle takes over at the distance the robot's speed reaches",
   far.Wall(kReach + 0.7, -3.0, kReach + 0.7, 3.0);
   for (const char* sensor : {"laser", "sonar"}) {
     INFO(sensor);
-    for (const auto& [speed, expect] : {std::pair<double, bool>{0.08, false}, {0.3, true}, {1.0, true}}) {
+    for (const auto& [speed, expect] :
+         {std::pair<double, bool>{0.08, false}, {0.3, true}, {1.0, true}}) {
       INFO("speed " << speed);
       AroundObstacle b;
       REQUIRE(b.Configure(P({}, {{"sensor", sensor}})).ok());
@@ -182,16 +189,18 @@ TEST_CASE("AroundObstacle takes over at the distance the robot's speed reaches",
 TEST_CASE("AroundObstacle needs a valid sensor", "[avoid]") {
   AroundObstacle b;
   CHECK(b.Configure(P({})).status == core::ConfigureStatus::kMissingParameter);
-  CHECK(b.Configure(P({}, {{"sensor", "radar"}})).status == core::ConfigureStatus::kMissingParameter);
-  CHECK(b.Configure(P({{"threshold_m", -1.0}}, {{"sensor", "laser"}})).status == core::ConfigureStatus::kBadParameter);
+  CHECK(b.Configure(P({}, {{"sensor", "radar"}})).status ==
+        core::ConfigureStatus::kMissingParameter);
+  CHECK(b.Configure(P({{"threshold_m", -1.0}}, {{"sensor", "laser"}})).status ==
+        core::ConfigureStatus::kBadParameter);
 }
 
 TEST_CASE("BearingInterval agrees with atan2 comparisons, limits included", "[avoid][common]") {
   // Directions round the circle (signed zeros and the +-pi seam included) against intervals
   // inside (-pi, pi], reaching past it, and empty ones.
-  const double intervals[][2] = {{0.0, 1.75},  {-1.75, 0.0},       {-kPi, -kPi / 2.0}, {kPi / 2.0, kPi},
-                                 {-kPi, kPi},  {-0.3, 0.3},        {2.9, 3.5},         {-3.6, -2.8},
-                                 {0.5, 0.4},   {-kPi, 0.0},        {0.0, kPi},         {3.3, 3.4}};
+  const double intervals[][2] = {{0.0, 1.75}, {-1.75, 0.0}, {-kPi, -kPi / 2.0}, {kPi / 2.0, kPi},
+                                 {-kPi, kPi}, {-0.3, 0.3},  {2.9, 3.5},         {-3.6, -2.8},
+                                 {0.5, 0.4},  {-kPi, 0.0},  {0.0, kPi},         {3.3, 3.4}};
   int checked = 0;
   for (const auto& iv : intervals) {
     const BearingInterval sector(iv[0], iv[1]);
@@ -217,21 +226,30 @@ TEST_CASE("BearingInterval agrees with atan2 comparisons, limits included", "[av
 
 // The controller keeps cos/sin tables with the scan (core/state.h); a scan filled by hand has
 // none, and the helpers compute per beam. Both paths must give the same answers.
-TEST_CASE("Range helpers and behaviors agree with and without the scan's bearing tables", "[avoid][common]") {
+TEST_CASE("Range helpers and behaviors agree with and without the scan's bearing tables",
+          "[avoid][common]") {
   Scene s;
-  s.Hallway(-2.0, 6.0, -0.9, 1.1).AddPost(1.1, 0.1, 0.1).AddPost(0.4, -0.7, 0.08).Wall(2.5, -0.9, 2.5, 0.2);
-  for (const core::Pose2 pose : {core::Pose2{0.0, 0.0, 0.0}, core::Pose2{0.3, 0.2, 0.4}, core::Pose2{1.0, -0.3, -2.5}}) {
+  s.Hallway(-2.0, 6.0, -0.9, 1.1)
+      .AddPost(1.1, 0.1, 0.1)
+      .AddPost(0.4, -0.7, 0.08)
+      .Wall(2.5, -0.9, 2.5, 0.2);
+  for (const core::Pose2 pose :
+       {core::Pose2{0.0, 0.0, 0.0}, core::Pose2{0.3, 0.2, 0.4}, core::Pose2{1.0, -0.3, -2.5}}) {
     const core::State plain = s.Render(pose);
     REQUIRE_FALSE(plain.laser.BearingsCurrent());
     core::State tabled = plain;
     tabled.laser.UpdateBearings();
     REQUIRE(tabled.laser.BearingsCurrent());
     for (const RangeSensor sensor : {RangeSensor::kLaser, RangeSensor::kSonar}) {
-      CHECK(PathGapM(tabled, sensor, 0.1, 1.5) == Approx(PathGapM(plain, sensor, 0.1, 1.5)).margin(1e-5));
-      CHECK(RearGapM(tabled, sensor, 0.05, 1.0) == Approx(RearGapM(plain, sensor, 0.05, 1.0)).margin(1e-5));
+      CHECK(PathGapM(tabled, sensor, 0.1, 1.5) ==
+            Approx(PathGapM(plain, sensor, 0.1, 1.5)).margin(1e-5));
+      CHECK(RearGapM(tabled, sensor, 0.05, 1.0) ==
+            Approx(RearGapM(plain, sensor, 0.05, 1.0)).margin(1e-5));
       CHECK(ClosestRangeM(tabled, sensor) == Approx(ClosestRangeM(plain, sensor)).margin(1e-5));
-      for (const auto& [lo, hi] : {std::pair{0.0, 1.75}, std::pair{-1.75, 0.0}, std::pair{-0.2, 0.2}}) {
-        CHECK(SectorMinRangeM(tabled, sensor, lo, hi) == Approx(SectorMinRangeM(plain, sensor, lo, hi)).margin(1e-5));
+      for (const auto& [lo, hi] :
+           {std::pair{0.0, 1.75}, std::pair{-1.75, 0.0}, std::pair{-0.2, 0.2}}) {
+        CHECK(SectorMinRangeM(tabled, sensor, lo, hi) ==
+              Approx(SectorMinRangeM(plain, sensor, lo, hi)).margin(1e-5));
       }
     }
     AroundObstacle a;
@@ -242,15 +260,18 @@ TEST_CASE("Range helpers and behaviors agree with and without the scan's bearing
     const TickResult rb = TickN(&b, tabled, 3);
     CHECK(ra.vote == rb.vote);
     CHECK(ra.action.velocity_m_s() == Approx(rb.action.velocity_m_s()).margin(1e-6));
-    CHECK(ra.action.rotation_velocity_rad_s() == Approx(rb.action.rotation_velocity_rad_s()).margin(1e-6));
+    CHECK(ra.action.rotation_velocity_rad_s() ==
+          Approx(rb.action.rotation_velocity_rad_s()).margin(1e-6));
   }
   // The scene puts the post 1.1 m ahead in the path at the origin: the gap is finite there.
   core::State at_origin = s.Render(kOrigin);
   at_origin.laser.UpdateBearings();
-  CHECK(PathGapM(at_origin, RangeSensor::kLaser, 0.1, 1.5) == Approx(1.1 - 0.1 - kReach).margin(0.03));
+  CHECK(PathGapM(at_origin, RangeSensor::kLaser, 0.1, 1.5) ==
+        Approx(1.1 - 0.1 - kReach).margin(0.03));
 }
 
-TEST_CASE("BackAway reverses when too close and stops reversing when the rear is blocked", "[avoid]") {
+TEST_CASE("BackAway reverses when too close and stops reversing when the rear is blocked",
+          "[avoid]") {
   BackAway b;
   REQUIRE(b.Configure(P({})).ok());
   Scene s;
@@ -299,7 +320,8 @@ TEST_CASE("BumperBackOff drives forward off a rear hit", "[avoid]") {
   CHECK(r.action.velocity_m_s() > 0.0);
 }
 
-TEST_CASE("StallRecovery reverses out of a stall, or goes forward when the rear is blocked", "[avoid]") {
+TEST_CASE("StallRecovery reverses out of a stall, or goes forward when the rear is blocked",
+          "[avoid]") {
   StallRecovery b;
   REQUIRE(b.Configure(P({})).ok());
   core::State s = Scene().Render(kOrigin);

@@ -1,6 +1,7 @@
 // WallFollow (sonar and laser), the coverage explorer and Wander.
 
 #include <catch2/catch.hpp>
+
 #include <cmath>
 
 #include "behaviors/explore.h"
@@ -44,10 +45,15 @@ void CheckFollowsLeftWall(const char* sensor) {
   CHECK(r.action.rotation_velocity_rad_s() < -0.3);
 }
 
-TEST_CASE("WallFollow on sonar follows the left wall", "[explore]") { CheckFollowsLeftWall("sonar"); }
-TEST_CASE("WallFollow on laser follows the left wall", "[explore]") { CheckFollowsLeftWall("laser"); }
+TEST_CASE("WallFollow on sonar follows the left wall", "[explore]") {
+  CheckFollowsLeftWall("sonar");
+}
+TEST_CASE("WallFollow on laser follows the left wall", "[explore]") {
+  CheckFollowsLeftWall("laser");
+}
 
-TEST_CASE("WallFollow without a wall rounds the wall's end, then explores straight on", "[explore]") {
+TEST_CASE("WallFollow without a wall rounds the wall's end, then explores straight on",
+          "[explore]") {
   WallFollow b;
   REQUIRE(b.Configure(P({{"round_s", 3.0}}, {{"sensor", "sonar"}, {"side", "right"}})).ok());
   b.Reset();
@@ -288,7 +294,8 @@ TEST_CASE("Wander drives on and turns away from what the sonar sees", "[explore]
   for (int i = 0; i < 100; ++i) {
     core::State t = free;
     t.now_us += i * 100000;
-    CHECK(TickOnce(&c, t).action.rotation_velocity_rad_s() == TickOnce(&d, t).action.rotation_velocity_rad_s());
+    CHECK(TickOnce(&c, t).action.rotation_velocity_rad_s() ==
+          TickOnce(&d, t).action.rotation_velocity_rad_s());
   }
 }
 

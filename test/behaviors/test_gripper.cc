@@ -65,16 +65,20 @@ TEST_CASE("Release sets the object down, then opens", "[gripper]") {
   CHECK(TickOnce(&b, Gripper(Paddles::kOpen, Lift::kDown, true, false, false)).vote == 0.0);
 }
 
-TEST_CASE("GripperLift and GripperPaddles move to their position and stop voting there", "[gripper]") {
+TEST_CASE("GripperLift and GripperPaddles move to their position and stop voting there",
+          "[gripper]") {
   GripperLift up;
   REQUIRE(up.Configure(P({}, {{"direction", "up"}})).ok());
-  CHECK(TickOnce(&up, Gripper(Paddles::kOpen, Lift::kDown, false, false, false)).action.gripper() == GripperCommand::kLiftUp);
+  CHECK(TickOnce(&up, Gripper(Paddles::kOpen, Lift::kDown, false, false, false)).action.gripper() ==
+        GripperCommand::kLiftUp);
   CHECK(TickOnce(&up, Gripper(Paddles::kOpen, Lift::kUp, false, false, false)).vote == 0.0);
   GripperLift bad;
-  CHECK(bad.Configure(P({}, {{"direction", "sideways"}})).status == core::ConfigureStatus::kMissingParameter);
+  CHECK(bad.Configure(P({}, {{"direction", "sideways"}})).status ==
+        core::ConfigureStatus::kMissingParameter);
   GripperPaddles close;
   REQUIRE(close.Configure(P({}, {{"command", "close"}})).ok());
-  CHECK(TickOnce(&close, Gripper(Paddles::kOpen, Lift::kDown, false, false, false)).action.gripper() == GripperCommand::kClose);
+  CHECK(TickOnce(&close, Gripper(Paddles::kOpen, Lift::kDown, false, false, false))
+            .action.gripper() == GripperCommand::kClose);
   CHECK(TickOnce(&close, Gripper(Paddles::kClosed, Lift::kDown, false, false, false)).vote == 0.0);
 }
 

@@ -3,14 +3,15 @@
 // votes inside its declared range and reaches the maximum in its context, needs no data it
 // does not declare, and never allocates in its tick; every condition named has a predicate.
 
-#include <yaml-cpp/yaml.h>
-
 #include <catch2/catch.hpp>
+
 #include <cstddef>
 #include <map>
 #include <set>
 #include <string>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "behaviors/registry.h"
 #include "core/hierarchy.h"
@@ -92,14 +93,17 @@ core::Params MergedParams(const Entry& e) {
   return p;
 }
 
-core::Params OpParams() { return P({{"x", 2.0}, {"y", 1.0}, {"theta", 0.5}}, {{"color", "yellow"}}); }
+core::Params OpParams() {
+  return P({{"x", 2.0}, {"y", 1.0}, {"theta", 0.5}}, {{"color", "yellow"}});
+}
 
 // Situations that put every behavior of the library in its context at least once.
 std::vector<core::State> Battery() {
   std::vector<core::State> out;
   const core::Pose2 origin{0.0, 0.0, 0.0};
   auto finish = [](core::State s) {
-    if (s.gripper.stamp_us == core::kNever) SetGripper(&s, core::Paddles::kOpen, core::Lift::kDown, false, false, false);
+    if (s.gripper.stamp_us == core::kNever)
+      SetGripper(&s, core::Paddles::kOpen, core::Lift::kDown, false, false, false);
     if (s.bumpers.stamp_us == core::kNever) SetBumpers(&s, {});
     if (s.blobs.stamp_us == core::kNever) NoBlobs(&s);
     return s;
@@ -144,7 +148,8 @@ std::vector<core::State> Battery() {
 // Removes every data source the description does not declare.
 core::State Strip(core::State s, core::DataMask declared) {
   auto has = [&](core::DataSource d) { return (declared & core::Bit(d)) != 0; };
-  if (!has(core::DataSource::kPosition) && !has(core::DataSource::kOdometry)) s.odometry = core::OdometryData{};
+  if (!has(core::DataSource::kPosition) && !has(core::DataSource::kOdometry))
+    s.odometry = core::OdometryData{};
   if (!has(core::DataSource::kSonar)) s.sonar = core::SonarData{};
   if (!has(core::DataSource::kLaser)) s.laser = core::LaserData{};
   if (!has(core::DataSource::kBlobfinder)) s.blobs = core::BlobData{};
@@ -165,7 +170,8 @@ TEST_CASE("lib.yaml has about 24 behaviors, VFH only in the add-on, names that f
     CHECK(names.insert(e.name).second);
     CHECK(e.name.size() <= static_cast<std::size_t>(core::kMaxNameLength));
     CHECK(e.vote_min <= e.vote_max);
-    for (const auto& c : e.conditions) CHECK(c.size() <= static_cast<std::size_t>(core::kMaxNameLength));
+    for (const auto& c : e.conditions)
+      CHECK(c.size() <= static_cast<std::size_t>(core::kMaxNameLength));
   }
 }
 
@@ -211,17 +217,17 @@ TEST_CASE("Every library entry runs as its description says", "[library]") {
         if (vote > 0.0) seen = static_cast<core::ControlMask>(seen | a.set());
         max_vote = std::max(max_vote, vote);
         s.now_us += 100000;
-        for (std::int64_t* stamp : {&s.odometry.stamp_us, &s.sonar.stamp_us, &s.laser.stamp_us, &s.blobs.stamp_us,
-                                    &s.gripper.stamp_us, &s.bumpers.stamp_us}) {
+        for (std::int64_t* stamp : {&s.odometry.stamp_us, &s.sonar.stamp_us, &s.laser.stamp_us,
+                                    &s.blobs.stamp_us, &s.gripper.stamp_us, &s.bumpers.stamp_us}) {
           if (*stamp != core::kNever) *stamp += 100000;
         }
       }
     }
     CHECK_FALSE(outside_controls);
     CHECK_FALSE(outside_votes);
-    CHECK(seen == e.controls);        // it sets every control it declares (when it votes)
-    CHECK(max_vote == e.vote_max);    // and reaches its maximum vote in its context
-    CHECK(news == 0);                 // allocation free
+    CHECK(seen == e.controls);      // it sets every control it declares (when it votes)
+    CHECK(max_vote == e.vote_max);  // and reaches its maximum vote in its context
+    CHECK(news == 0);               // allocation free
     b->~Behavior();
   }
   // No implementation is compiled in that no description uses.
@@ -231,7 +237,8 @@ TEST_CASE("Every library entry runs as its description says", "[library]") {
   }
 }
 
-TEST_CASE("Every condition the library names has a predicate that accepts the OP parameters", "[library]") {
+TEST_CASE("Every condition the library names has a predicate that accepts the OP parameters",
+          "[library]") {
   core::Registry registry;
   REQUIRE(RegisterAll(&registry));
   auto entries = Load(kLib);

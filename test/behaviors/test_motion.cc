@@ -1,6 +1,7 @@
 // GoToXY, GoToXYT, TurnToHeading on constructed odometry.
 
 #include <catch2/catch.hpp>
+
 #include <cmath>
 
 #include "behaviors/motion.h"
@@ -52,8 +53,10 @@ TEST_CASE("GoToXY turns first, then drives, and stops at the goal", "[motion]") 
 TEST_CASE("GoToXY refuses a missing or non-numeric goal", "[motion]") {
   GoToXY b;
   CHECK(b.Configure(P({{"y", 1.0}})).status == core::ConfigureStatus::kMissingParameter);
-  CHECK(b.Configure(P({{"y", 1.0}}, {{"x", "far"}})).status == core::ConfigureStatus::kMissingParameter);
-  CHECK(b.Configure(P({{"x", 1.0}, {"y", 1.0}, {"max_speed_m_s", 5.0}})).status == core::ConfigureStatus::kBadParameter);
+  CHECK(b.Configure(P({{"y", 1.0}}, {{"x", "far"}})).status ==
+        core::ConfigureStatus::kMissingParameter);
+  CHECK(b.Configure(P({{"x", 1.0}, {"y", 1.0}, {"max_speed_m_s", 5.0}})).status ==
+        core::ConfigureStatus::kBadParameter);
 }
 
 TEST_CASE("GoToXY without odometry commands a stop", "[motion]") {
@@ -130,7 +133,8 @@ TEST_CASE("GoToXYT ends at its pose when turning in place moves the estimate", "
   CHECK(FinishedStarts(0.35, 0.06) == 36);
 }
 
-TEST_CASE("GoToXYT with lead_m brings the point ahead to the goal; lead_m needs theta", "[motion]") {
+TEST_CASE("GoToXYT with lead_m brings the point ahead to the goal; lead_m needs theta",
+          "[motion]") {
   GoToXYT b;
   REQUIRE(b.Configure(P({{"x", 5.5}, {"y", -5.5}, {"theta", M_PI / 2}, {"lead_m", 0.4}})).ok());
   // The centre's goal is 0.4 m before (5.5, -5.5) along theta: (5.5, -5.9). There it stops.

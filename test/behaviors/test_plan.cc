@@ -4,13 +4,14 @@
 // each sensor availability; and adding vfh.yaml must add VFH to the hallway and Deliver OPs (the
 // laser ones), where it plans, gets its goal from the tasks it serves and validates.
 
-#include <yaml-cpp/yaml.h>
-
 #include <catch2/catch.hpp>
+
 #include <cstdio>
 #include <map>
 #include <set>
 #include <string>
+
+#include <yaml-cpp/yaml.h>
 
 namespace dbhg::behaviors::test {
 namespace {
@@ -30,9 +31,10 @@ struct Planned {
 
 // Runs dbhg_plan --json and parses its output (JSON is YAML).
 std::map<std::string, Planned> Plan(const std::string& extra,
-                                    const std::string& op_file = std::string(DBHG_TEST_DIR) + "/table5.yaml") {
-  const std::string cmd = std::string(DBHG_PLAN) + " --behaviors " + DBHG_BEHAVIORS_DIR + "/lib.yaml " + extra +
-                          " --op " + op_file + " --json 2>/dev/null";
+                                    const std::string& op_file = std::string(DBHG_TEST_DIR) +
+                                                                 "/table5.yaml") {
+  const std::string cmd = std::string(DBHG_PLAN) + " --behaviors " + DBHG_BEHAVIORS_DIR +
+                          "/lib.yaml " + extra + " --op " + op_file + " --json 2>/dev/null";
   std::FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p != nullptr);
   std::string out;
@@ -53,11 +55,13 @@ std::map<std::string, Planned> Plan(const std::string& extra,
         if (yn["kind"].as<std::string>() != "behavior") continue;
         Node node;
         node.rank = yn["rank"].as<int>();
-        for (const auto& kv : yn["params"]) node.params[kv.first.as<std::string>()] = kv.second.as<std::string>();
+        for (const auto& kv : yn["params"])
+          node.params[kv.first.as<std::string>()] = kv.second.as<std::string>();
         pl.nodes[yn["name"].as<std::string>()] = node;
       }
     }
-    pl.validated = op["validation"] && op["validation"]["passed"] && op["validation"]["passed"].as<bool>();
+    pl.validated =
+        op["validation"] && op["validation"]["passed"] && op["validation"]["passed"].as<bool>();
     result[op["name"].as<std::string>()] = pl;
   }
   return result;
@@ -69,7 +73,8 @@ TEST_CASE("Table 6 with both sensors", "[plan]") {
   auto r = Plan("");
   CHECK(r["Find/Get"].status == "ok");
   CHECK(r["Find/Get"].arbiter == "utility_fusion");
-  CHECK(r["Find/Get"].behaviors == Names{"SonarCoverageExplore", "LaserCoverageExplore", "LocateTarget", "SonarApproachTarget",
+  CHECK(r["Find/Get"].behaviors == Names{"SonarCoverageExplore", "LaserCoverageExplore",
+                                         "LocateTarget", "SonarApproachTarget",
                                          "LaserApproachTarget", "Grab"});
   CHECK(r["Deliver"].status == "ok");
   CHECK(r["Deliver"].arbiter == "highest_activation");
@@ -100,7 +105,8 @@ TEST_CASE("Table 6 with the sonar only", "[plan]") {
   auto r = Plan("--without laser");
   CHECK(r["Find/Get"].status == "ok");
   CHECK(r["Find/Get"].arbiter == "utility_fusion");
-  CHECK(r["Find/Get"].behaviors == Names{"SonarCoverageExplore", "LocateTarget", "SonarApproachTarget", "Grab"});
+  CHECK(r["Find/Get"].behaviors ==
+        Names{"SonarCoverageExplore", "LocateTarget", "SonarApproachTarget", "Grab"});
   CHECK(r["Deliver"].behaviors == Names{"GoToXYT", "SonarAroundObstacle"});
   CHECK(r["Drop"].behaviors == Names{"Release"});
 }
@@ -113,7 +119,8 @@ TEST_CASE("Adding vfh.yaml adds VFH to the hallway and to Deliver, where it vali
   // Hallway: VFH serves XY_LOCATION (rank 1) and AVOID_OBSTACLE_TARGET (rank 2): rank 2.
   CHECK(r["Hallway"].status == "ok");
   CHECK(r["Hallway"].validated);
-  CHECK(r["Hallway"].behaviors == Names{"GoToXY", "SonarAroundObstacle", "LaserAroundObstacle", "VFH"});
+  CHECK(r["Hallway"].behaviors ==
+        Names{"GoToXY", "SonarAroundObstacle", "LaserAroundObstacle", "VFH"});
   CHECK(r["Hallway"].nodes["VFH"].rank == 2);
   CHECK(r["Hallway"].nodes["VFH"].params["x"] == "5");
   CHECK(r["Hallway"].nodes["VFH"].params["y"] == "4");
@@ -123,7 +130,8 @@ TEST_CASE("Adding vfh.yaml adds VFH to the hallway and to Deliver, where it vali
   CHECK(r["Deliver"].status == "ok");
   CHECK(r["Deliver"].validated);
   CHECK(r["Deliver"].arbiter == "highest_activation");
-  CHECK(r["Deliver"].behaviors == Names{"GoToXYT", "SonarAroundObstacle", "LaserAroundObstacle", "VFH"});
+  CHECK(r["Deliver"].behaviors ==
+        Names{"GoToXYT", "SonarAroundObstacle", "LaserAroundObstacle", "VFH"});
   const Node& vfh = r["Deliver"].nodes["VFH"];
   CHECK(vfh.rank == 2);
   CHECK(vfh.params.at("x") == "5.5");

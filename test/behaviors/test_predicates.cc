@@ -25,7 +25,8 @@ const core::PredicateType& Pred(std::string_view name) {
 
 // What a hierarchy build does (parse the parameters once), then what a tick does. Parameters the
 // predicate refuses leave the condition unknown here (the controller rejects the hierarchy).
-ConditionValue Eval(std::string_view name, const core::State& s, const core::Params& p = core::Params{}) {
+ConditionValue Eval(std::string_view name, const core::State& s,
+                    const core::Params& p = core::Params{}) {
   core::PredicateArgs args{};
   if (Pred(name).configure(p, &args) != nullptr) return ConditionValue::kUnknown;
   return Pred(name).evaluate(s, args);
@@ -65,7 +66,8 @@ TEST_CASE("threshold-min flips at the threshold in the projected path", "[predic
   CHECK(Eval("threshold-min", far.Render(origin)) == ConditionValue::kFalse);
   CHECK(Eval("avoid-obstacle-target", far.Render(origin)) == ConditionValue::kTrue);
   // The OP may move the threshold.
-  CHECK(Eval("threshold-min", far.Render(origin), P({{"threshold_m", 0.7}})) == ConditionValue::kTrue);
+  CHECK(Eval("threshold-min", far.Render(origin), P({{"threshold_m", 0.7}})) ==
+        ConditionValue::kTrue);
   // Beside the path does not count.
   Scene side;
   side.Wall(-2.0, 0.5, 2.0, 0.5);
@@ -92,7 +94,8 @@ TEST_CASE("front-blocked and front-clear flip at their distances", "[predicates]
   CHECK(Eval("front-clear", t.Render(origin)) == ConditionValue::kTrue);
 }
 
-TEST_CASE("desired-x-location and desired-y-location compare odometry with the OP's goal", "[predicates]") {
+TEST_CASE("desired-x-location and desired-y-location compare odometry with the OP's goal",
+          "[predicates]") {
   core::State s;
   s.now_us = 1000000;
   s.odometry.stamp_us = s.now_us;
@@ -104,7 +107,8 @@ TEST_CASE("desired-x-location and desired-y-location compare odometry with the O
   CHECK(Eval("desired-y-location", s, goal) == ConditionValue::kTrue);
   s.odometry.pose.x_m = 5.35;
   CHECK(Eval("desired-x-location", s, goal) == ConditionValue::kFalse);
-  CHECK(Eval("desired-x-location", s, P({{"x", 5.5}, {"tolerance_m", 0.2}})) == ConditionValue::kTrue);
+  CHECK(Eval("desired-x-location", s, P({{"x", 5.5}, {"tolerance_m", 0.2}})) ==
+        ConditionValue::kTrue);
   CHECK(Eval("desired-theta", s, goal) == ConditionValue::kTrue);
   s.odometry.pose.theta_rad = 0.2;
   CHECK(Eval("desired-theta", s, goal) == ConditionValue::kFalse);
@@ -112,7 +116,8 @@ TEST_CASE("desired-x-location and desired-y-location compare odometry with the O
   CHECK(Check("desired-x-location", P({{"y", 1.0}})) != nullptr);
   CHECK(Check("desired-x-location", goal) == nullptr);
   CHECK(Eval("desired-x-location", s, P({{"y", 1.0}})) == ConditionValue::kUnknown);
-  // lead_m: the goal is for the point lead_m ahead at heading theta; the centre's goal is behind it.
+  // lead_m: the goal is for the point lead_m ahead at heading theta; the centre's goal is behind
+  // it.
   const core::Params lead = P({{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}, {"lead_m", 0.42}});
   s.odometry.pose = {5.08, -5.5, 0.0};
   CHECK(Eval("desired-x-location", s, lead) == ConditionValue::kTrue);

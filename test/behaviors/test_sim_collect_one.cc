@@ -59,7 +59,8 @@ TEST_CASE("Collection as one OP: the steps complete in order and the target is d
   REQUIRE(steps.size() == 3);
   const int go_to = NodeIndex(d, "GoToXYT");
   const int release = NodeIndex(d, "Release");
-  const int explorers[] = {NodeIndex(d, "SonarCoverageExplore"), NodeIndex(d, "LaserCoverageExplore")};
+  const int explorers[] = {NodeIndex(d, "SonarCoverageExplore"),
+                           NodeIndex(d, "LaserCoverageExplore")};
 
   // The real pack: no Resource Manager here, every device stays on (as test_sim_loop.cc).
   sim::WorldSpec world = sim::LoadWorld(std::string(DBHG_WORLDS_DIR) + "/power.yaml");
@@ -72,9 +73,9 @@ TEST_CASE("Collection as one OP: the steps complete in order and the target is d
 
   std::size_t done = 0;
   double step_s[3] = {-1.0, -1.0, -1.0};
-  int go_to_early = 0;     // GoToXYT winning the velocity before Find/Get is complete
-  int release_early = 0;   // Release winning the gripper before Deliver is complete
-  int explore_held = 0;    // an explorer winning the velocity while the target is held
+  int go_to_early = 0;    // GoToXYT winning the velocity before Find/Get is complete
+  int release_early = 0;  // Release winning the gripper before Deliver is complete
+  int explore_held = 0;   // an explorer winning the velocity while the target is held
   while (done < steps.size() && sim->now_s() < 400.0) {
     loop.Step(sim.get());
     REQUIRE(loop.status().hierarchy_id == d.id);
@@ -82,8 +83,8 @@ TEST_CASE("Collection as one OP: the steps complete in order and the target is d
     while (done < steps.size()) {
       bool holds = true;
       for (const auto& [i, value] : steps[done]) {
-        holds &= loop.condition(i) == (value ? core::ConditionValue::kTrue
-                                             : core::ConditionValue::kFalse);
+        holds &= loop.condition(i) ==
+                 (value ? core::ConditionValue::kTrue : core::ConditionValue::kFalse);
       }
       if (!holds) break;
       step_s[done++] = sim->now_s();
@@ -93,9 +94,10 @@ TEST_CASE("Collection as one OP: the steps complete in order and the target is d
     if (done < 2 && loop.winner(core::Control::kGripper) == release) ++release_early;
     if (done >= 1 && done < 2 && (v == explorers[0] || v == explorers[1])) ++explore_held;
   }
-  std::printf("one-OP collection: Find/Get done at %.1f s, Deliver at %.1f s, Drop at %.1f s; "
-              "target state %d, collisions %d\n",
-              step_s[0], step_s[1], step_s[2], sim->target_state(0), sim->collisions());
+  std::printf(
+      "one-OP collection: Find/Get done at %.1f s, Deliver at %.1f s, Drop at %.1f s; "
+      "target state %d, collisions %d\n",
+      step_s[0], step_s[1], step_s[2], sim->target_state(0), sim->collisions());
   CHECK(done == 3);
   CHECK(step_s[0] > 0.0);
   CHECK(step_s[1] > step_s[0]);

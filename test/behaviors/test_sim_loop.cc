@@ -6,6 +6,7 @@
 // to (5, 4) with and without VFH, and Find/Get then Drop of the first target of the power world.
 
 #include <catch2/catch.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -16,12 +17,12 @@
 #include <vector>
 
 #include "behaviors/registry.h"
-#include "test/behaviors/controller_loop.h"
 #include "dbhg/device_cmd_t.hpp"
 #include "dbhg/device_t.hpp"
 #include "dbhg/truth_t.hpp"
 #include "sim_ode/simulator.h"
 #include "sim_ode/world.h"
+#include "test/behaviors/controller_loop.h"
 
 namespace dbhg::behaviors::test {
 namespace {
@@ -41,7 +42,8 @@ struct NodeSpec {
   std::vector<std::pair<int, bool>> gates;
 };
 
-constexpr core::ControlMask kDrive = core::Bit(core::Control::kVelocity) | core::Bit(core::Control::kRotationVelocity);
+constexpr core::ControlMask kDrive =
+    core::Bit(core::Control::kVelocity) | core::Bit(core::Control::kRotationVelocity);
 constexpr core::ControlMask kGrip = core::Bit(core::Control::kGripper);
 constexpr core::ControlMask kCam = core::Bit(core::Control::kCamera);
 
@@ -60,17 +62,20 @@ class Loop {
     loop_ = std::make_unique<ControllerLoop>(registry_.get());
   }
 
-  void Dispatch(std::int64_t id, const std::vector<NodeSpec>& nodes,
-                const std::vector<std::pair<const char*, std::vector<std::pair<const char*, double>>>>& conditions,
-                const std::vector<std::pair<const char*, const char*>>& condition_texts = {}) {
+  void Dispatch(
+      std::int64_t id, const std::vector<NodeSpec>& nodes,
+      const std::vector<std::pair<const char*, std::vector<std::pair<const char*, double>>>>&
+          conditions,
+      const std::vector<std::pair<const char*, const char*>>& condition_texts = {}) {
     core::HierarchyDescription d;
     d.id = id;
     d.data_mask = static_cast<std::int64_t>(core::kAllData);
     for (const NodeSpec& n : nodes) {
       core::NodeDescription nd;
-      nd.kind = n.type == std::string("highest_activation") || n.type == std::string("utility_fusion")
-                    ? core::NodeKind::kArbiter
-                    : core::NodeKind::kBehavior;
+      nd.kind =
+          n.type == std::string("highest_activation") || n.type == std::string("utility_fusion")
+              ? core::NodeKind::kArbiter
+              : core::NodeKind::kBehavior;
       nd.parent = n.parent;
       nd.type.Assign(n.type);
       nd.name.Assign(n.name);
@@ -103,8 +108,9 @@ class Loop {
       last_collisions_ = sim_.collisions();
       if (std::getenv("DBHG_TRACE") != nullptr) {
         const sim::Pose2 p = sim_.truth_pose();
-        std::printf("  t=%.1f collision %d at (%.2f, %.2f, %.0f deg), winner %d, v %.2f w %.2f\n", sim_.now_s(),
-                    last_collisions_, p.x_m, p.y_m, p.theta_rad * 180.0 / 3.14159265, last_winner_, last_v_, last_w_);
+        std::printf("  t=%.1f collision %d at (%.2f, %.2f, %.0f deg), winner %d, v %.2f w %.2f\n",
+                    sim_.now_s(), last_collisions_, p.x_m, p.y_m, p.theta_rad * 180.0 / 3.14159265,
+                    last_winner_, last_v_, last_w_);
       }
     }
     // The winner of the velocity, for switch counting.
@@ -118,17 +124,22 @@ class Loop {
   void Trace(double every_s) {
     const sim::Pose2 p = sim_.truth_pose();
     const core::State& state_ = loop_->controller().state();
-    // DBHG_TRACE=1 prints every every_s; DBHG_TRACE=0.1 (any number below 1) every that many seconds.
+    // DBHG_TRACE=1 prints every every_s; DBHG_TRACE=0.1 (any number below 1) every that many
+    // seconds.
     const char* trace = std::getenv("DBHG_TRACE");
-    if (trace != nullptr && std::atof(trace) > 0.0 && std::atof(trace) < 1.0) every_s = std::atof(trace);
+    if (trace != nullptr && std::atof(trace) > 0.0 && std::atof(trace) < 1.0)
+      every_s = std::atof(trace);
     if (trace != nullptr && std::fmod(sim_.now_s() + 1e-6, every_s) < 0.1) {
-      std::printf("  t=%.1f truth (%.2f, %.2f, %.0f deg) winner %d v %.2f w %.2f beams %d%d hold %d blobs %d",
-                  sim_.now_s(), p.x_m, p.y_m, p.theta_rad * 180.0 / 3.14159265, last_winner_, last_v_, last_w_,
-                  state_.gripper.inner_beam_broken, state_.gripper.outer_beam_broken, state_.gripper.holding,
-                  state_.blobs.count);
+      std::printf(
+          "  t=%.1f truth (%.2f, %.2f, %.0f deg) winner %d v %.2f w %.2f beams %d%d hold %d blobs "
+          "%d",
+          sim_.now_s(), p.x_m, p.y_m, p.theta_rad * 180.0 / 3.14159265, last_winner_, last_v_,
+          last_w_, state_.gripper.inner_beam_broken, state_.gripper.outer_beam_broken,
+          state_.gripper.holding, state_.blobs.count);
       if (state_.blobs.count > 0) {
         std::printf(" b0 rgb %06x area %d range %.2f bearing %.2f", state_.blobs.blobs[0].color_rgb,
-                    state_.blobs.blobs[0].area_px, static_cast<double>(state_.blobs.blobs[0].range_m),
+                    state_.blobs.blobs[0].area_px,
+                    static_cast<double>(state_.blobs.blobs[0].range_m),
                     static_cast<double>(state_.blobs.blobs[0].bearing_rad));
       }
       std::printf(" stalled %d\n", state_.odometry.stalled);
@@ -178,31 +189,62 @@ double TruthError(const sim::Simulator& s, double x, double y) {
 }
 
 // Deliver (Table 5): GOTO_XYT (5.5, -5.5, 0) under AVOID_OBSTACLE_TARGET, as Table 6b "Both".
-std::vector<NodeSpec> Deliver(bool vfh = false, double x = 5.5, double y = -5.5, bool theta = true) {
+std::vector<NodeSpec> Deliver(bool vfh = false, double x = 5.5, double y = -5.5,
+                              bool theta = true) {
   std::vector<NodeSpec> n = {
       {"root", "highest_activation", -1, 2, 0, 7, kDrive, {}, {}, {}},
-      {"LaserAroundObstacle", "around_obstacle", 0, 2, 0, 7, kDrive, {{"threshold_m", 0.6}, {"vote_close", 7}}, {{"sensor", "laser"}}, {}},
-      {"SonarAroundObstacle", "around_obstacle", 0, 2, 0, 4, kDrive, {{"threshold_m", 0.6}, {"vote_close", 4}}, {{"sensor", "sonar"}}, {}},
+      {"LaserAroundObstacle",
+       "around_obstacle",
+       0,
+       2,
+       0,
+       7,
+       kDrive,
+       {{"threshold_m", 0.6}, {"vote_close", 7}},
+       {{"sensor", "laser"}},
+       {}},
+      {"SonarAroundObstacle",
+       "around_obstacle",
+       0,
+       2,
+       0,
+       4,
+       kDrive,
+       {{"threshold_m", 0.6}, {"vote_close", 4}},
+       {{"sensor", "sonar"}},
+       {}},
   };
   if (theta) {
-    n.push_back({"GoToXYT", "go_to_xyt", 0, 1, 3, 3, kDrive, {{"x", x}, {"y", y}, {"theta", 0.0}}, {}, {}});
+    n.push_back(
+        {"GoToXYT", "go_to_xyt", 0, 1, 3, 3, kDrive, {{"x", x}, {"y", y}, {"theta", 0.0}}, {}, {}});
   } else {
     n.push_back({"GoToXY", "go_to_xy", 0, 1, 3, 3, kDrive, {{"x", x}, {"y", y}}, {}, {}});
   }
   if (vfh) {
-    n.push_back({"VFH", "vfh", 0, 1, 6, 6, kDrive, {{"x", x}, {"y", y}, {"threshold", 400}, {"s_max", 18}}, {}, {}});
+    n.push_back({"VFH",
+                 "vfh",
+                 0,
+                 1,
+                 6,
+                 6,
+                 kDrive,
+                 {{"x", x}, {"y", y}, {"threshold", 400}, {"s_max", 18}},
+                 {},
+                 {}});
   }
   return n;
 }
 
 TEST_CASE("Deliver: GoToXYT with both avoiders reaches (5.5, -5.5) in the power world", "[sim]") {
   Loop loop(kWorlds + "/power.yaml");
-  loop.Dispatch(1, Deliver(), {{"desired-x-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
-                               {"desired-y-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
-                               {"desired-theta", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}}});
+  loop.Dispatch(1, Deliver(),
+                {{"desired-x-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                 {"desired-y-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                 {"desired-theta", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}}});
   const double t = loop.RunUntilAll(120.0);
-  std::printf("deliver: done at %.1f s sim, truth error %.3f m, collisions %d, velocity switches %d\n", t,
-              TruthError(loop.sim(), 5.5, -5.5), loop.sim().collisions(), loop.switches());
+  std::printf(
+      "deliver: done at %.1f s sim, truth error %.3f m, collisions %d, velocity switches %d\n", t,
+      TruthError(loop.sim(), 5.5, -5.5), loop.sim().collisions(), loop.switches());
   CHECK(t > 0.0);
   CHECK(TruthError(loop.sim(), 5.5, -5.5) < 0.3);
   CHECK(loop.sim().collisions() == 0);
@@ -218,13 +260,15 @@ TEST_CASE("Deliver with lead_m puts the point ahead of the robot at the goal", "
       {"x", 5.5}, {"y", -5.5}, {"theta", 0.0}, {"lead_m", 0.42}};
   std::vector<NodeSpec> n = Deliver();
   n[3].numbers = goal;
-  loop.Dispatch(1, n, {{"desired-x-location", goal}, {"desired-y-location", goal}, {"desired-theta", goal}});
+  loop.Dispatch(
+      1, n, {{"desired-x-location", goal}, {"desired-y-location", goal}, {"desired-theta", goal}});
   const double t = loop.RunUntilAll(120.0);
   const sim::Pose2 p = loop.sim().truth_pose();
   const double ahead_x = p.x_m + 0.42 * std::cos(p.theta_rad);
   const double ahead_y = p.y_m + 0.42 * std::sin(p.theta_rad);
-  std::printf("deliver with lead: done at %.1f s, the point ahead %.3f m from the goal, centre %.3f m\n", t,
-              std::hypot(ahead_x - 5.5, ahead_y + 5.5), TruthError(loop.sim(), 5.5, -5.5));
+  std::printf(
+      "deliver with lead: done at %.1f s, the point ahead %.3f m from the goal, centre %.3f m\n", t,
+      std::hypot(ahead_x - 5.5, ahead_y + 5.5), TruthError(loop.sim(), 5.5, -5.5));
   CHECK(t > 0.0);
   CHECK(std::hypot(ahead_x - 5.5, ahead_y + 5.5) < 0.3);
   CHECK(loop.sim().collisions() == 0);
@@ -233,24 +277,29 @@ TEST_CASE("Deliver with lead_m puts the point ahead of the robot at the goal", "
 // The P2AT's footprint in the robot frame, counterclockwise: the body (626 x 505 mm,
 // p2at_reference.yaml) and the gripper's paddles to their tips 0.50 m ahead, 0.13 m either side
 // of the axis (sim_ode/p2at.h: a 0.22 m gap between paddles 2 cm thick).
-constexpr double kFootprint[8][2] = {{-0.313, -0.2525}, {0.313, -0.2525}, {0.313, -0.13}, {0.50, -0.13},
-                                     {0.50, 0.13},      {0.313, 0.13},    {0.313, 0.2525}, {-0.313, 0.2525}};
+constexpr double kFootprint[8][2] = {{-0.313, -0.2525}, {0.313, -0.2525}, {0.313, -0.13},
+                                     {0.50, -0.13},     {0.50, 0.13},     {0.313, 0.13},
+                                     {0.313, 0.2525},   {-0.313, 0.2525}};
 
 double PointSegment(double px, double py, double ax, double ay, double bx, double by) {
   const double dx = bx - ax;
   const double dy = by - ay;
   const double len2 = dx * dx + dy * dy;
-  const double t = len2 > 0.0 ? std::clamp(((px - ax) * dx + (py - ay) * dy) / len2, 0.0, 1.0) : 0.0;
+  const double t =
+      len2 > 0.0 ? std::clamp(((px - ax) * dx + (py - ay) * dy) / len2, 0.0, 1.0) : 0.0;
   return std::hypot(px - ax - t * dx, py - ay - t * dy);
 }
 
-double SegmentSegment(const double (&a)[2], const double (&b)[2], const double (&c)[2], const double (&d)[2]) {
-  auto cross = [](const double (&o)[2], const double (&p)[2], const double (&q)[2]) {
+double SegmentSegment(const double (&a)[2], const double (&b)[2], const double (&c)[2],
+                      const double (&d)[2]) {
+  auto cross = [](const double(&o)[2], const double(&p)[2], const double(&q)[2]) {
     return (p[0] - o[0]) * (q[1] - o[1]) - (p[1] - o[1]) * (q[0] - o[0]);
   };
   if (cross(c, d, a) * cross(c, d, b) < 0.0 && cross(a, b, c) * cross(a, b, d) < 0.0) return 0.0;
-  return std::min({PointSegment(a[0], a[1], c[0], c[1], d[0], d[1]), PointSegment(b[0], b[1], c[0], c[1], d[0], d[1]),
-                   PointSegment(c[0], c[1], a[0], a[1], b[0], b[1]), PointSegment(d[0], d[1], a[0], a[1], b[0], b[1])});
+  return std::min({PointSegment(a[0], a[1], c[0], c[1], d[0], d[1]),
+                   PointSegment(b[0], b[1], c[0], c[1], d[0], d[1]),
+                   PointSegment(c[0], c[1], a[0], a[1], b[0], b[1]),
+                   PointSegment(d[0], d[1], a[0], a[1], b[0], b[1])});
 }
 
 /// The world's static geometry as segments with a half thickness: walls, box faces, cylinders
@@ -262,7 +311,8 @@ struct Obstacle {
 };
 std::vector<Obstacle> Obstacles(const sim::WorldSpec& w) {
   std::vector<Obstacle> out;
-  for (const auto& wall : w.walls) out.push_back({{wall.from.x, wall.from.y}, {wall.to.x, wall.to.y}, wall.thickness_m / 2});
+  for (const auto& wall : w.walls)
+    out.push_back({{wall.from.x, wall.from.y}, {wall.to.x, wall.to.y}, wall.thickness_m / 2});
   for (const auto& box : w.boxes) {
     const double c = std::cos(box.yaw_rad);
     const double s = std::sin(box.yaw_rad);
@@ -275,22 +325,26 @@ std::vector<Obstacle> Obstacles(const sim::WorldSpec& w) {
       p[i][0] = box.center.x + c * x - s * y;
       p[i][1] = box.center.y + s * x + c * y;
     }
-    for (int i = 0; i < 4; ++i) out.push_back({{p[i][0], p[i][1]}, {p[(i + 1) % 4][0], p[(i + 1) % 4][1]}, 0.0});
+    for (int i = 0; i < 4; ++i)
+      out.push_back({{p[i][0], p[i][1]}, {p[(i + 1) % 4][0], p[(i + 1) % 4][1]}, 0.0});
   }
-  for (const auto& cyl : w.cylinders) out.push_back({{cyl.center.x, cyl.center.y}, {cyl.center.x, cyl.center.y}, cyl.radius_m});
+  for (const auto& cyl : w.cylinders)
+    out.push_back({{cyl.center.x, cyl.center.y}, {cyl.center.x, cyl.center.y}, cyl.radius_m});
   return out;
 }
 
 /// Distance from the robot's centre at (x, y) to the nearest obstacle surface.
 double CentreClearance(const std::vector<Obstacle>& obstacles, double x, double y) {
   double best = 1e9;
-  for (const Obstacle& o : obstacles) best = std::min(best, PointSegment(x, y, o.a[0], o.a[1], o.b[0], o.b[1]) - o.half_m);
+  for (const Obstacle& o : obstacles)
+    best = std::min(best, PointSegment(x, y, o.a[0], o.a[1], o.b[0], o.b[1]) - o.half_m);
   return best;
 }
 
 /// Distance from the footprint at pose (x, y, theta) to the nearest obstacle surface; <= 0 when
 /// the robot would stand inside something.
-double FootprintClearance(const std::vector<Obstacle>& obstacles, double x, double y, double theta) {
+double FootprintClearance(const std::vector<Obstacle>& obstacles, double x, double y,
+                          double theta) {
   double p[8][2];
   for (int i = 0; i < 8; ++i) {
     p[i][0] = x + std::cos(theta) * kFootprint[i][0] - std::sin(theta) * kFootprint[i][1];
@@ -298,7 +352,8 @@ double FootprintClearance(const std::vector<Obstacle>& obstacles, double x, doub
   }
   double best = 1e9;
   for (int i = 0; i < 8; ++i) {
-    for (const Obstacle& o : obstacles) best = std::min(best, SegmentSegment(p[i], p[(i + 1) % 8], o.a, o.b) - o.half_m);
+    for (const Obstacle& o : obstacles)
+      best = std::min(best, SegmentSegment(p[i], p[(i + 1) % 8], o.a, o.b) - o.half_m);
   }
   return best;
 }
@@ -311,11 +366,13 @@ double FootprintClearance(const std::vector<Obstacle>& obstacles, double x, doub
 // from the world file first. Each is reached (every condition holds) within 60 s of sim time,
 // with at most 2 changes of the velocity's winner once the robot is within 1 m of the goal
 // (truth), and without contact.
-TEST_CASE("GoToXYT with Deliver's avoiders reaches poses near walls and corners without see-saw", "[sim]") {
-  const double goals[20][2] = {{6.0, -3.0}, {6.3, -6.3}, {3.0, -6.2}, {-1.0, -6.35}, {-5.5, -6.0},
-                               {-6.3, -5.8}, {-6.0, -1.5}, {-6.3, -0.3}, {-2.0, -6.0}, {0.5, -5.8},
-                               {5.0, -6.4}, {6.35, -4.5}, {5.8, -1.0}, {6.2, 1.5}, {6.4, 3.5},
-                               {6.0, 6.0}, {3.5, 6.3}, {1.0, 5.6}, {5.5, 5.8}, {6.3, 0.0}};
+TEST_CASE("GoToXYT with Deliver's avoiders reaches poses near walls and corners without see-saw",
+          "[sim]") {
+  const double goals[20][2] = {{6.0, -3.0},  {6.3, -6.3},  {3.0, -6.2},  {-1.0, -6.35},
+                               {-5.5, -6.0}, {-6.3, -5.8}, {-6.0, -1.5}, {-6.3, -0.3},
+                               {-2.0, -6.0}, {0.5, -5.8},  {5.0, -6.4},  {6.35, -4.5},
+                               {5.8, -1.0},  {6.2, 1.5},   {6.4, 3.5},   {6.0, 6.0},
+                               {3.5, 6.3},   {1.0, 5.6},   {5.5, 5.8},   {6.3, 0.0}};
   const std::vector<Obstacle> obstacles = Obstacles(sim::LoadWorld(kWorlds + "/power.yaml"));
   for (int k = 0; k < 20; ++k) {
     const double theta = std::remainder(k * 18.0 * 3.14159265358979 / 180.0, 2 * 3.14159265358979);
@@ -335,7 +392,9 @@ TEST_CASE("GoToXYT with Deliver's avoiders reaches poses near walls and corners 
     std::vector<NodeSpec> n = Deliver(false, x, y, true);
     n[3].numbers = {{"x", x}, {"y", y}, {"theta", theta}};
     const std::vector<std::pair<const char*, double>> goal = {{"x", x}, {"y", y}, {"theta", theta}};
-    loop.Dispatch(10 + k, n, {{"desired-x-location", goal}, {"desired-y-location", goal}, {"desired-theta", goal}});
+    loop.Dispatch(
+        10 + k, n,
+        {{"desired-x-location", goal}, {"desired-y-location", goal}, {"desired-theta", goal}});
     const double t0 = loop.sim().now_s();
     int changes = 0;
     int last = -2;
@@ -353,10 +412,12 @@ TEST_CASE("GoToXYT with Deliver's avoiders reaches poses near walls and corners 
       }
     }
     const double took = loop.sim().now_s() - t0;
-    std::printf("near wall %2d: (%.1f, %.1f, %4.0f deg) %s in %.1f s, truth error %.3f m, winner changes in the "
-                "last metre %d, collisions %d\n",
-                k, x, y, theta * 180.0 / 3.14159265358979, reached ? "reached" : "NOT reached", took,
-                TruthError(loop.sim(), x, y), changes, loop.sim().collisions());
+    std::printf(
+        "near wall %2d: (%.1f, %.1f, %4.0f deg) %s in %.1f s, truth error %.3f m, winner changes "
+        "in the "
+        "last metre %d, collisions %d\n",
+        k, x, y, theta * 180.0 / 3.14159265358979, reached ? "reached" : "NOT reached", took,
+        TruthError(loop.sim(), x, y), changes, loop.sim().collisions());
     INFO("goal " << k << " (" << x << ", " << y << ", " << theta << ")");
     CHECK(reached);
     CHECK(changes <= 2);
@@ -364,14 +425,16 @@ TEST_CASE("GoToXYT with Deliver's avoiders reaches poses near walls and corners 
     worst_changes = std::max(worst_changes, changes);
     worst_s = std::max(worst_s, took);
   }
-  std::printf("near walls: slowest %.1f s, most winner changes in the last metre %d, collisions %d\n", worst_s,
-              worst_changes, loop.sim().collisions());
+  std::printf(
+      "near walls: slowest %.1f s, most winner changes in the last metre %d, collisions %d\n",
+      worst_s, worst_changes, loop.sim().collisions());
   CHECK(loop.sim().collisions() == 0);
 }
 
 TEST_CASE("Hallway to (5, 4): GoToXY with the avoiders, then with VFH added", "[sim]") {
   const std::vector<std::pair<const char*, std::vector<std::pair<const char*, double>>>> goal = {
-      {"desired-x-location", {{"x", 5.0}, {"y", 4.0}}}, {"desired-y-location", {{"x", 5.0}, {"y", 4.0}}}};
+      {"desired-x-location", {{"x", 5.0}, {"y", 4.0}}},
+      {"desired-y-location", {{"x", 5.0}, {"y", 4.0}}}};
   Loop base(kWorlds + "/hallway.yaml");
   base.Dispatch(1, Deliver(false, 5.0, 4.0, false), goal);
   const double t_base = base.RunUntilAll(120.0);
@@ -405,21 +468,56 @@ void DispatchFindGet(Loop* loop, std::int64_t id, bool laser) {
   std::vector<NodeSpec> n = {
       {"root", "utility_fusion", -1, 1, 0, 6, core::kAllControls, {}, {}, {}},
       {"drive", "highest_activation", 0, 1, 0, 6, kDrive, {}, {}, {}},
-      {"SonarApproachTarget", "approach_target", 1, 1, 0, 5, kDrive, {}, {{"sensor", "sonar"}, {"color", "yellow"}}, {}},
-      {"SonarCoverageExplore", "coverage_explore", 1, 1, 0, 2, kDrive, kExploreParams, {{"sensor", "sonar"}}, {}},
+      {"SonarApproachTarget",
+       "approach_target",
+       1,
+       1,
+       0,
+       5,
+       kDrive,
+       {},
+       {{"sensor", "sonar"}, {"color", "yellow"}},
+       {}},
+      {"SonarCoverageExplore",
+       "coverage_explore",
+       1,
+       1,
+       0,
+       2,
+       kDrive,
+       kExploreParams,
+       {{"sensor", "sonar"}},
+       {}},
       {"Grab", "grab", 0, 1, 0, 5, kGrip, {}, {}, {{0, true}}},
       {"LocateTarget", "locate_target", 0, 1, 0, 1, kCam, {}, {{"color", "yellow"}}, {}},
   };
   if (laser) {
-    n.insert(n.begin() + 2, NodeSpec{"LaserApproachTarget", "approach_target", 1, 1, 0, 6, kDrive, {},
-                                     {{"sensor", "laser"}, {"color", "yellow"}}, {}});
+    n.insert(n.begin() + 2, NodeSpec{"LaserApproachTarget",
+                                     "approach_target",
+                                     1,
+                                     1,
+                                     0,
+                                     6,
+                                     kDrive,
+                                     {},
+                                     {{"sensor", "laser"}, {"color", "yellow"}},
+                                     {}});
     std::vector<std::pair<const char*, double>> laser_params = kExploreParams;
     laser_params.back().second = 3.0;  // vote 3, as lib.yaml
-    n.insert(n.begin() + 5, NodeSpec{"LaserCoverageExplore", "coverage_explore", 1, 1, 0, 3, kDrive, laser_params,
-                                     {{"sensor", "laser"}}, {}});
+    n.insert(n.begin() + 5, NodeSpec{"LaserCoverageExplore",
+                                     "coverage_explore",
+                                     1,
+                                     1,
+                                     0,
+                                     3,
+                                     kDrive,
+                                     laser_params,
+                                     {{"sensor", "laser"}},
+                                     {}});
   }
-  loop->Dispatch(id, n, {{"target-visible", {}}, {"target-in-gripper", {}}, {"carrying", {}}, {"lift-up", {}}},
-                 {{"color", "yellow"}});
+  loop->Dispatch(
+      id, n, {{"target-visible", {}}, {"target-in-gripper", {}}, {"carrying", {}}, {"lift-up", {}}},
+      {{"color", "yellow"}});
 }
 
 void CollectFirstTarget(bool laser) {
@@ -429,8 +527,9 @@ void CollectFirstTarget(bool laser) {
   Loop loop(kWorlds + "/power.yaml", 259.2);
   DispatchFindGet(&loop, 2, laser);
   const double t_get = loop.RunUntilAll(300.0);
-  std::printf("%s find/get: done at %.1f s sim, holding %d, collisions %d\n", laser ? "both " : "sonar",
-              t_get, loop.sim().gripper().holding() ? 1 : 0, loop.sim().collisions());
+  std::printf("%s find/get: done at %.1f s sim, holding %d, collisions %d\n",
+              laser ? "both " : "sonar", t_get, loop.sim().gripper().holding() ? 1 : 0,
+              loop.sim().collisions());
   REQUIRE(t_get > 0.0);
   CHECK(loop.sim().gripper().holding());
   // Table 6a's Find/Get has no obstacle avoider: through the real controller (its laser-corrected
@@ -442,19 +541,22 @@ void CollectFirstTarget(bool laser) {
   // Deliver (Table 6b): carrying the target to (5.5, -5.5), facing 0.
   std::vector<NodeSpec> deliver = Deliver();
   if (!laser) deliver.erase(deliver.begin() + 1);  // no LaserAroundObstacle
-  loop.Dispatch(3, deliver, {{"desired-x-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
-                             {"desired-y-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
-                             {"desired-theta", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}}});
+  loop.Dispatch(3, deliver,
+                {{"desired-x-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                 {"desired-y-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                 {"desired-theta", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}}});
   const double t_deliver = loop.RunUntilAll(t_get + 120.0);
-  std::printf("%s deliver: done at %.1f s sim, still holding %d, truth error %.3f m, collisions %d\n",
-              laser ? "both " : "sonar", t_deliver, loop.sim().gripper().holding() ? 1 : 0,
-              TruthError(loop.sim(), 5.5, -5.5), loop.sim().collisions());
+  std::printf(
+      "%s deliver: done at %.1f s sim, still holding %d, truth error %.3f m, collisions %d\n",
+      laser ? "both " : "sonar", t_deliver, loop.sim().gripper().holding() ? 1 : 0,
+      TruthError(loop.sim(), 5.5, -5.5), loop.sim().collisions());
   REQUIRE(t_deliver > 0.0);
   CHECK(loop.sim().gripper().holding());
 
   // Drop (Table 6c).
-  loop.Dispatch(4, {{"root", "highest_activation", -1, 1, 0, 5, kGrip, {}, {}, {}},
-                    {"Release", "release", 0, 1, 0, 5, kGrip, {}, {}, {}}},
+  loop.Dispatch(4,
+                {{"root", "highest_activation", -1, 1, 0, 5, kGrip, {}, {}, {}},
+                 {"Release", "release", 0, 1, 0, 5, kGrip, {}, {}, {}}},
                 {{"not-carrying", {}}, {"gripper-open", {}}, {"lift-down", {}}});
   const double t_drop = loop.RunUntilAll(t_deliver + 30.0);
   std::printf("%s drop: done at %.1f s sim, target state %d\n", laser ? "both " : "sonar", t_drop,
@@ -465,7 +567,8 @@ void CollectFirstTarget(bool laser) {
   CHECK(loop.sim().collisions() == collisions_find_get);
 }
 
-TEST_CASE("Collection cycle, laser and sonar: Find/Get, Deliver and Drop the first target", "[sim]") {
+TEST_CASE("Collection cycle, laser and sonar: Find/Get, Deliver and Drop the first target",
+          "[sim]") {
   CollectFirstTarget(true);
 }
 
@@ -475,12 +578,14 @@ void FirstCycle(Loop* loop, bool laser) {
   REQUIRE(loop->RunUntilAll(300.0) > 0.0);
   std::vector<NodeSpec> deliver = Deliver();
   if (!laser) deliver.erase(deliver.begin() + 1);
-  loop->Dispatch(3, deliver, {{"desired-x-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
-                              {"desired-y-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
-                              {"desired-theta", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}}});
+  loop->Dispatch(3, deliver,
+                 {{"desired-x-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                  {"desired-y-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                  {"desired-theta", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}}});
   REQUIRE(loop->RunUntilAll(loop->sim().now_s() + 120.0) > 0.0);
-  loop->Dispatch(4, {{"root", "highest_activation", -1, 1, 0, 5, kGrip, {}, {}, {}},
-                     {"Release", "release", 0, 1, 0, 5, kGrip, {}, {}, {}}},
+  loop->Dispatch(4,
+                 {{"root", "highest_activation", -1, 1, 0, 5, kGrip, {}, {}, {}},
+                  {"Release", "release", 0, 1, 0, 5, kGrip, {}, {}, {}}},
                  {{"not-carrying", {}}, {"gripper-open", {}}, {"lift-down", {}}});
   REQUIRE(loop->RunUntilAll(loop->sim().now_s() + 30.0) > 0.0);
 }
@@ -503,10 +608,12 @@ TEST_CASE("Second target, in the cluttered room (informational)", "[.][sim]") {
     DispatchFindGet(&loop, 5, laser);
     const double t = loop.RunUntilAll(t0 + 600.0);
     const sim::Pose2 p = loop.sim().truth_pose();
-    std::printf("%s second find/get: %.1f s after the first drop (at %.1f s), at (%.2f, %.2f), stuck %d, collisions %d, "
-                "battery %.0f %%\n",
-                laser ? "both " : "sonar", t < 0 ? -1.0 : t - t0, t0, p.x_m, p.y_m, loop.sim().stuck() ? 1 : 0,
-                loop.sim().collisions(), loop.sim().battery().charge_pct());
+    std::printf(
+        "%s second find/get: %.1f s after the first drop (at %.1f s), at (%.2f, %.2f), stuck %d, "
+        "collisions %d, "
+        "battery %.0f %%\n",
+        laser ? "both " : "sonar", t < 0 ? -1.0 : t - t0, t0, p.x_m, p.y_m,
+        loop.sim().stuck() ? 1 : 0, loop.sim().collisions(), loop.sim().battery().charge_pct());
   }
 }
 // The laser fails for good once the first target is delivered (tools/fault-trials laser_fails,
@@ -526,8 +633,10 @@ TEST_CASE("Second Find/Get on the sonar after the laser failed at the delivery c
                 p.theta_rad);
   }
   const sim::Pose2 p = loop.sim().truth_pose();
-  std::printf("laser failed, sonar second find/get: %.1f s (from %.1f s), at (%.2f, %.2f), "
-              "collisions %d\n", t < 0 ? -1.0 : t - t0, t0, p.x_m, p.y_m, loop.sim().collisions());
+  std::printf(
+      "laser failed, sonar second find/get: %.1f s (from %.1f s), at (%.2f, %.2f), "
+      "collisions %d\n",
+      t < 0 ? -1.0 : t - t0, t0, p.x_m, p.y_m, loop.sim().collisions());
   CHECK(t > 0.0);
   CHECK(loop.sim().gripper().holding());
 }
@@ -543,9 +652,9 @@ constexpr double kOdometryScale = 0.006;
 // the default (odometry_scale 0.006), so the raw odometry's heading drifts by degrees in metres.
 // (Measured, seed 1: raw 15.7 deg and 2.39 m off at the end of Deliver, the estimate 6.1 deg and
 // 0.81 m, 9 walls; at 0.01 the turning scale error dominates and kappa, a per-metre rate, makes
-// it worse: 13.2 deg raw, 23.9 estimated.) The side sonars' walls (core/perception/wall_heading.h) keep the controller's estimate:
-// at the end of Deliver its heading and position are compared with the truth and with the raw
-// odometry's.
+// it worse: 13.2 deg raw, 23.9 estimated.) The side sonars' walls (core/perception/wall_heading.h)
+// keep the controller's estimate: at the end of Deliver its heading and position are compared with
+// the truth and with the raw odometry's.
 struct SonarLegs {
   double raw_rad = 0.0;  ///< heading error of the raw odometry at the end of Deliver
   double est_rad = 0.0;  ///< and of the controller's estimate
@@ -567,9 +676,10 @@ SonarLegs RunSonarLegs(double glimpse_s) {
   REQUIRE(t_get > 0.0);
   std::vector<NodeSpec> deliver = Deliver();
   deliver.erase(deliver.begin() + 1);  // no LaserAroundObstacle
-  loop.Dispatch(3, deliver, {{"desired-x-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
-                             {"desired-y-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
-                             {"desired-theta", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}}});
+  loop.Dispatch(3, deliver,
+                {{"desired-x-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                 {"desired-y-location", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}},
+                 {"desired-theta", {{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}}});
   const double t_deliver = loop.RunUntilAll(t_get + 120.0);
   REQUIRE(t_deliver > 0.0);
   const sim::Pose2 truth = loop.sim().truth_pose();
@@ -583,11 +693,12 @@ SonarLegs RunSonarLegs(double glimpse_s) {
   r.est_m = std::hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m);
   r.walls = walls.corrections();
   r.learnt = walls.learnt();
-  std::printf("sonar legs (laser %.1f s): find/get %.1f s, deliver %.1f s; heading error raw "
-              "%.1f deg, estimate %.1f deg; position error raw %.2f m, estimate %.2f m; %lld "
-              "walls, %d directions learnt from the sonar, kappa %.4f rad/m\n",
-              glimpse_s, t_get, t_deliver, r.raw_rad * 57.2958, r.est_rad * 57.2958, r.raw_m,
-              r.est_m, static_cast<long long>(r.walls), r.learnt, walls.kappa());
+  std::printf(
+      "sonar legs (laser %.1f s): find/get %.1f s, deliver %.1f s; heading error raw "
+      "%.1f deg, estimate %.1f deg; position error raw %.2f m, estimate %.2f m; %lld "
+      "walls, %d directions learnt from the sonar, kappa %.4f rad/m\n",
+      glimpse_s, t_get, t_deliver, r.raw_rad * 57.2958, r.est_rad * 57.2958, r.raw_m, r.est_m,
+      static_cast<long long>(r.walls), r.learnt, walls.kappa());
   return r;
 }
 
@@ -620,9 +731,10 @@ TEST_CASE("Sonar walls with no laser at all: a direction learnt from the sonar h
   for (const auto& [x, y] : {std::pair{0.0, -6.0}, std::pair{-5.5, -6.0}}) {
     std::vector<NodeSpec> go = Deliver(false, x, y);
     go.erase(go.begin() + 1);  // no LaserAroundObstacle
-    loop.Dispatch(id++, go, {{"desired-x-location", {{"x", x}, {"y", y}, {"theta", 0.0}}},
-                             {"desired-y-location", {{"x", x}, {"y", y}, {"theta", 0.0}}},
-                             {"desired-theta", {{"x", x}, {"y", y}, {"theta", 0.0}}}});
+    loop.Dispatch(id++, go,
+                  {{"desired-x-location", {{"x", x}, {"y", y}, {"theta", 0.0}}},
+                   {"desired-y-location", {{"x", x}, {"y", y}, {"theta", 0.0}}},
+                   {"desired-theta", {{"x", x}, {"y", y}, {"theta", 0.0}}}});
     REQUIRE(loop.RunUntilAll(loop.sim().now_s() + 120.0) > 0.0);
     if (heading_at_wall < 0.0) {
       heading_at_wall = heading_error(loop.controller().state().odometry.pose.theta_rad);
@@ -631,10 +743,11 @@ TEST_CASE("Sonar walls with no laser at all: a direction learnt from the sonar h
   const auto& walls = loop.controller().laser_odometry().walls();
   const double raw_rad = heading_error(loop.sim().odometry_pose().theta_rad);
   const double est_rad = heading_error(loop.controller().state().odometry.pose.theta_rad);
-  std::printf("sonar walls, no laser: heading error at the wall %.1f deg; at its end raw %.1f deg, "
-              "estimate %.1f deg; %d directions learnt, %lld walls, kappa %.4f rad/m\n",
-              heading_at_wall * 57.2958, raw_rad * 57.2958, est_rad * 57.2958, walls.learnt(),
-              static_cast<long long>(walls.corrections()), walls.kappa());
+  std::printf(
+      "sonar walls, no laser: heading error at the wall %.1f deg; at its end raw %.1f deg, "
+      "estimate %.1f deg; %d directions learnt, %lld walls, kappa %.4f rad/m\n",
+      heading_at_wall * 57.2958, raw_rad * 57.2958, est_rad * 57.2958, walls.learnt(),
+      static_cast<long long>(walls.corrections()), walls.kappa());
   CHECK(walls.learnt() >= 1);
   CHECK(walls.corrections() >= 3);
   CHECK(est_rad < 0.5 * raw_rad);

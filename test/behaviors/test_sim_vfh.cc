@@ -21,10 +21,10 @@
 #include <vector>
 
 #include "behaviors/registry.h"
-#include "test/behaviors/controller_loop.h"
-#include "test/common/planned_hierarchy.h"
 #include "sim_ode/simulator.h"
 #include "sim_ode/world.h"
+#include "test/behaviors/controller_loop.h"
+#include "test/common/planned_hierarchy.h"
 
 namespace dbhg::behaviors::test {
 namespace {
@@ -54,13 +54,13 @@ struct RunResult {
   double error_m = 0.0;  ///< ground truth distance to (x, y) at the end
   double heading_error_rad = 0.0;
   int collisions = 0;
-  int switches = 0;      ///< changes of the velocity winner
+  int switches = 0;       ///< changes of the velocity winner
   double share_of = 0.0;  ///< fraction of ticks `watch` won the velocity
 };
 
 // Runs the planned hierarchy in `world` until its completion holds or timeout_s passes.
-RunResult Run(const PlannedHierarchy& plan, const std::string& world, double x, double y, double theta,
-              const char* watch, double timeout_s) {
+RunResult Run(const PlannedHierarchy& plan, const std::string& world, double x, double y,
+              double theta, const char* watch, double timeout_s) {
   auto registry = std::make_unique<core::Registry>();
   REQUIRE(RegisterAll(registry.get()));
   ControllerLoop loop(registry.get());
@@ -101,7 +101,8 @@ RunResult Run(const PlannedHierarchy& plan, const std::string& world, double x, 
     if (w == watch_node) ++watch_ticks;
     bool complete = true;
     for (const auto& [i, v] : completion) {
-      complete &= loop.condition(i) == (v ? core::ConditionValue::kTrue : core::ConditionValue::kFalse);
+      complete &=
+          loop.condition(i) == (v ? core::ConditionValue::kTrue : core::ConditionValue::kFalse);
     }
     if (complete) {
       out.done_s = sim->now_s();
@@ -128,20 +129,27 @@ const core::NodeDescription& NodeNamed(const sequencer::PlanResult& r, const std
 // carries") at (5.5, -5.5) facing 0: the robot's centre ends 0.42 m west of it.
 constexpr double kDeliverCentreX = 5.5 - 0.42;
 
-TEST_CASE("Deliver with the VFH add-on: planned, accepted by the controller, reaches (5.5, -5.5, 0)", "[sim][vfh]") {
-  const PlannedHierarchy base = PlanAndConvert({kBehaviors + "/lib.yaml"}, kPlans + "/collect.yaml", "Deliver");
+TEST_CASE(
+    "Deliver with the VFH add-on: planned, accepted by the controller, reaches (5.5, -5.5, 0)",
+    "[sim][vfh]") {
+  const PlannedHierarchy base =
+      PlanAndConvert({kBehaviors + "/lib.yaml"}, kPlans + "/collect.yaml", "Deliver");
   const PlannedHierarchy with = PlanAndConvert({kBehaviors + "/lib.yaml", kBehaviors + "/vfh.yaml"},
-                                      kPlans + "/collect.yaml", "Deliver");
+                                               kPlans + "/collect.yaml", "Deliver");
   // The add-on changes the Deliver hierarchy: VFH joins it, at the avoidance task's rank, with
   // GOTO_XYT's goal as its params; without it there is no VFH.
-  CHECK(std::find(base.plan.behaviors.begin(), base.plan.behaviors.end(), "VFH") == base.plan.behaviors.end());
-  REQUIRE(std::find(with.plan.behaviors.begin(), with.plan.behaviors.end(), "VFH") != with.plan.behaviors.end());
+  CHECK(std::find(base.plan.behaviors.begin(), base.plan.behaviors.end(), "VFH") ==
+        base.plan.behaviors.end());
+  REQUIRE(std::find(with.plan.behaviors.begin(), with.plan.behaviors.end(), "VFH") !=
+          with.plan.behaviors.end());
   CHECK(with.plan.behaviors.size() == base.plan.behaviors.size() + 1);
   CHECK(NodeNamed(with.plan, "VFH").rank == 2);
   const RunResult r = Run(with, kWorlds + "/power.yaml", kDeliverCentreX, -5.5, 0.0, "VFH", 120.0);
-  std::printf("deliver with vfh: done at %.1f s sim, truth error %.3f m, heading error %.3f rad, collisions %d, "
-              "velocity switches %d, VFH won %.0f %% of ticks\n",
-              r.done_s, r.error_m, r.heading_error_rad, r.collisions, r.switches, 100.0 * r.share_of);
+  std::printf(
+      "deliver with vfh: done at %.1f s sim, truth error %.3f m, heading error %.3f rad, "
+      "collisions %d, "
+      "velocity switches %d, VFH won %.0f %% of ticks\n",
+      r.done_s, r.error_m, r.heading_error_rad, r.collisions, r.switches, 100.0 * r.share_of);
   CHECK(r.done_s > 0.0);
   CHECK(r.error_m < 0.3);             // odometry drift: VFH stops within 0.1 m by odometry
   CHECK(r.heading_error_rad < 0.25);  // the final turn to theta (desired-theta: 0.1 by odometry)
@@ -150,26 +158,33 @@ TEST_CASE("Deliver with the VFH add-on: planned, accepted by the controller, rea
 }
 
 TEST_CASE("Deliver with the VFH add-on and the laser only", "[sim][vfh]") {
-  const PlannedHierarchy with = PlanAndConvert({kBehaviors + "/lib.yaml", kBehaviors + "/vfh.yaml"},
-                                      kPlans + "/collect.yaml", "Deliver", {core::DataSource::kSonar});
+  const PlannedHierarchy with =
+      PlanAndConvert({kBehaviors + "/lib.yaml", kBehaviors + "/vfh.yaml"}, kPlans + "/collect.yaml",
+                     "Deliver", {core::DataSource::kSonar});
   const RunResult r = Run(with, kWorlds + "/power.yaml", kDeliverCentreX, -5.5, 0.0, "VFH", 120.0);
-  std::printf("deliver with vfh, laser only: done at %.1f s sim, truth error %.3f m, collisions %d, switches %d\n",
-              r.done_s, r.error_m, r.collisions, r.switches);
+  std::printf(
+      "deliver with vfh, laser only: done at %.1f s sim, truth error %.3f m, collisions %d, "
+      "switches %d\n",
+      r.done_s, r.error_m, r.collisions, r.switches);
   CHECK(r.done_s > 0.0);
   CHECK(r.error_m < 0.3);
   CHECK(r.collisions == 0);
 }
 
-TEST_CASE("Hallway to (5, 4) as planned: baseline see-saw, then VFH down the middle", "[sim][vfh]") {
+TEST_CASE("Hallway to (5, 4) as planned: baseline see-saw, then VFH down the middle",
+          "[sim][vfh]") {
   const std::string op = kBehaviors + "/../test/fixtures/sequencer/hallway_op.yaml";
   const PlannedHierarchy base = PlanAndConvert({kBehaviors + "/lib.yaml"}, op, "Hallway");
-  const PlannedHierarchy with = PlanAndConvert({kBehaviors + "/lib.yaml", kBehaviors + "/vfh.yaml"}, op, "Hallway");
+  const PlannedHierarchy with =
+      PlanAndConvert({kBehaviors + "/lib.yaml", kBehaviors + "/vfh.yaml"}, op, "Hallway");
   const RunResult rb = Run(base, kWorlds + "/hallway.yaml", 5.0, 4.0, 0.0, "GoToXY", 120.0);
   const RunResult rv = Run(with, kWorlds + "/hallway.yaml", 5.0, 4.0, 0.0, "VFH", 120.0);
-  std::printf("hallway planned baseline: %.1f s, truth error %.3f m, collisions %d, switches %d\n", rb.done_s,
-              rb.error_m, rb.collisions, rb.switches);
-  std::printf("hallway planned vfh:      %.1f s, truth error %.3f m, collisions %d, switches %d, VFH won %.0f %%\n",
-              rv.done_s, rv.error_m, rv.collisions, rv.switches, 100.0 * rv.share_of);
+  std::printf("hallway planned baseline: %.1f s, truth error %.3f m, collisions %d, switches %d\n",
+              rb.done_s, rb.error_m, rb.collisions, rb.switches);
+  std::printf(
+      "hallway planned vfh:      %.1f s, truth error %.3f m, collisions %d, switches %d, VFH won "
+      "%.0f %%\n",
+      rv.done_s, rv.error_m, rv.collisions, rv.switches, 100.0 * rv.share_of);
   CHECK(rb.done_s > 0.0);
   CHECK(rb.collisions == 0);
   CHECK(rv.done_s > 0.0);

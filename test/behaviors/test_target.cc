@@ -1,6 +1,7 @@
 // LocateTarget, VisualTrackObject, ApproachTarget (sonar and laser), ScanForTarget, CameraHome.
 
 #include <catch2/catch.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -15,7 +16,8 @@ constexpr std::uint32_t kYellow = 0xFFFF00;
 constexpr std::uint32_t kBlue = 0x0000FF;
 const core::Pose2 kOrigin{0.0, 0.0, 0.0};
 
-TEST_CASE("LocateTarget sweeps the camera until it sees the colour, then points at it", "[target]") {
+TEST_CASE("LocateTarget sweeps the camera until it sees the colour, then points at it",
+          "[target]") {
   LocateTarget b;
   REQUIRE(b.Configure(P({}, {{"color", "yellow"}})).ok());
   b.Reset();
@@ -112,10 +114,15 @@ void CheckApproach(const char* sensor, double vote) {
   CHECK(TickOnce(&b, outer).vote == 0.0);
 }
 
-TEST_CASE("SonarApproachTarget approaches, slows, creeps in and holds", "[target]") { CheckApproach("sonar", 5.0); }
-TEST_CASE("LaserApproachTarget approaches, slows, creeps in and holds", "[target]") { CheckApproach("laser", 6.0); }
+TEST_CASE("SonarApproachTarget approaches, slows, creeps in and holds", "[target]") {
+  CheckApproach("sonar", 5.0);
+}
+TEST_CASE("LaserApproachTarget approaches, slows, creeps in and holds", "[target]") {
+  CheckApproach("laser", 6.0);
+}
 
-TEST_CASE("ApproachTarget slows for an obstacle before the target and yields when it blocks", "[target]") {
+TEST_CASE("ApproachTarget slows for an obstacle before the target and yields when it blocks",
+          "[target]") {
   ApproachTarget b;
   REQUIRE(b.Configure(P({}, {{"sensor", "laser"}, {"color", "yellow"}})).ok());
   // The target (below the scan plane, so only the camera sees it) 2.5 m ahead.
@@ -153,7 +160,8 @@ TEST_CASE("ApproachTarget slows for an obstacle before the target and yields whe
   CHECK(r.action.velocity_m_s() > 0.0);
 }
 
-TEST_CASE("ApproachTarget ignores an obstacle between the paddles it never saw as the target", "[target]") {
+TEST_CASE("ApproachTarget ignores an obstacle between the paddles it never saw as the target",
+          "[target]") {
   ApproachTarget b;
   REQUIRE(b.Configure(P({}, {{"sensor", "sonar"}, {"color", "yellow"}})).ok());
   core::State s = Scene().Render(kOrigin);
@@ -189,7 +197,8 @@ TEST_CASE("CameraHome centres the camera", "[target]") {
 
 TEST_CASE("Target behaviors refuse a colour they cannot match", "[target]") {
   LocateTarget b;
-  CHECK(b.Configure(P({}, {{"color", "chartreuse-ish"}})).status == core::ConfigureStatus::kMissingParameter);
+  CHECK(b.Configure(P({}, {{"color", "chartreuse-ish"}})).status ==
+        core::ConfigureStatus::kMissingParameter);
   CHECK(b.Configure(P({{"color_rgb", 0x00FF00}})).ok());
   CHECK(b.Configure(P({}, {{"color", "#ffcc00"}})).ok());
 }

@@ -12,8 +12,9 @@
 namespace dbhg::behaviors::test {
 
 /// Params from numbers and texts: P({{"x", 2.0}}, {{"sensor", "laser"}}).
-inline core::Params P(std::initializer_list<std::pair<std::string_view, double>> numbers,
-                      std::initializer_list<std::pair<std::string_view, std::string_view>> texts = {}) {
+inline core::Params P(
+    std::initializer_list<std::pair<std::string_view, double>> numbers,
+    std::initializer_list<std::pair<std::string_view, std::string_view>> texts = {}) {
   core::Params p;
   for (const auto& [name, value] : numbers) p.AddNumber(name, value);
   for (const auto& [name, text] : texts) p.AddText(name, text);
@@ -37,8 +38,8 @@ inline TickResult TickN(core::Behavior* b, core::State s, int n) {
   for (int i = 0; i < n; ++i) {
     r = TickOnce(b, s);
     s.now_us += 100000;
-    for (std::int64_t* stamp : {&s.odometry.stamp_us, &s.sonar.stamp_us, &s.laser.stamp_us, &s.blobs.stamp_us,
-                                &s.gripper.stamp_us, &s.bumpers.stamp_us}) {
+    for (std::int64_t* stamp : {&s.odometry.stamp_us, &s.sonar.stamp_us, &s.laser.stamp_us,
+                                &s.blobs.stamp_us, &s.gripper.stamp_us, &s.bumpers.stamp_us}) {
       if (*stamp != core::kNever) *stamp += 100000;
     }
   }

@@ -1,6 +1,7 @@
 // VFH on constructed laser scans: free space, hallway centring, valley choice, goal.
 
 #include <catch2/catch.hpp>
+
 #include <cmath>
 #include <string>
 
@@ -38,7 +39,8 @@ TEST_CASE("VFH picks the hallway's valley and drives down its middle", "[vfh]") 
     CHECK(std::abs(b.steer_rad()) < 0.06);
     CHECK(r.action.velocity_m_s() > 0.1);
   }
-  SECTION("near the left wall: steers right, towards the middle, though the goal is straight ahead") {
+  SECTION(
+      "near the left wall: steers right, towards the middle, though the goal is straight ahead") {
     Vfh b;
     REQUIRE(b.Configure(P({{"x", 6.0}, {"y", 0.3}})).ok());
     const TickResult r = Settle(&b, hall, {0.0, 0.3, 0.0});
@@ -109,7 +111,8 @@ TEST_CASE("VFH stops inside the goal tolerance and without laser", "[vfh]") {
   CHECK(r.action.rotation_velocity_rad_s() == 0.0);
 }
 
-TEST_CASE("VFH with a task heading turns to theta at the goal, as GoToXYT; without one it stops", "[vfh]") {
+TEST_CASE("VFH with a task heading turns to theta at the goal, as GoToXYT; without one it stops",
+          "[vfh]") {
   Vfh b;
   REQUIRE(b.Configure(P({{"x", 1.0}, {"y", 0.0}, {"theta", 1.5}})).ok());
   // At (x, y), heading 0: turns counterclockwise in place towards 1.5 rad, still voting 6.
@@ -135,7 +138,8 @@ TEST_CASE("VFH with a task heading turns to theta at the goal, as GoToXYT; witho
   CHECK(r.action.velocity_m_s() == 0.0);
   // A theta that is not a number is refused, naming the parameter.
   Vfh bad;
-  const core::ConfigureResult refused = bad.Configure(P({{"x", 1.0}, {"y", 0.0}}, {{"theta", "north"}}));
+  const core::ConfigureResult refused =
+      bad.Configure(P({{"x", 1.0}, {"y", 0.0}}, {{"theta", "north"}}));
   CHECK_FALSE(refused.ok());
   CHECK(std::string(refused.detail).find("theta") != std::string::npos);
 }
@@ -175,7 +179,8 @@ TEST_CASE("VFH drives a hallway to its goal in closed loop", "[vfh]") {
 namespace dbhg::behaviors::test {
 namespace {
 
-TEST_CASE("VFH threshold: a wall 1 m ahead blocks its sector within a few scans, one scan does not", "[vfh]") {
+TEST_CASE("VFH threshold: a wall 1 m ahead blocks its sector within a few scans, one scan does not",
+          "[vfh]") {
   Scene s;
   s.Wall(1.0, -3.0, 1.0, 3.0);
   Vfh b;

@@ -34,8 +34,8 @@ PlannedHierarchy PlanHierarchy(const std::vector<std::string>& libraries,
   core::BuildError build_error;
   if (bus::DecodeHierarchy(p.bytes.data(), p.bytes.size(), &p.envelope, &p.description,
                            &build_error) != bus::DecodeStatus::kOk) {
-    throw std::runtime_error(op_name + ": the controller's decoder refuses it: " +
-                             build_error.detail.c_str());
+    throw std::runtime_error(
+        op_name + ": the controller's decoder refuses it: " + build_error.detail.c_str());
   }
   return p;
 }

@@ -18,9 +18,9 @@
 namespace dbhg::test {
 
 struct PlannedHierarchy {
-  sequencer::PlanResult plan;                ///< what the planner said (composite, behaviors)
-  core::HierarchyDescription description;    ///< decoded from the UBF_HIERARCHY bytes
-  std::vector<std::uint8_t> bytes;           ///< the UBF_HIERARCHY datagram
+  sequencer::PlanResult plan;              ///< what the planner said (composite, behaviors)
+  core::HierarchyDescription description;  ///< decoded from the UBF_HIERARCHY bytes
+  std::vector<std::uint8_t> bytes;         ///< the UBF_HIERARCHY datagram
   bus::HierarchyEnvelope envelope;
 };
 
@@ -29,12 +29,11 @@ struct PlannedHierarchy {
 /// std::runtime_error with the planner's explanation when the OP does not plan or validate.
 PlannedHierarchy PlanHierarchy(const std::vector<std::string>& libraries,
                                const std::string& op_file, const std::string& op_name,
-                               std::int64_t id,
-                               const std::vector<core::DataSource>& without = {});
+                               std::int64_t id, const std::vector<core::DataSource>& without = {});
 
 /// The shipped libraries and plans (compile definitions of the helper's target).
-std::string ShippedLibrary();     ///< behaviors/lib.yaml
-std::string ShippedVfhLibrary();  ///< behaviors/vfh.yaml
+std::string ShippedLibrary();                      ///< behaviors/lib.yaml
+std::string ShippedVfhLibrary();                   ///< behaviors/vfh.yaml
 std::string ShippedPlan(const std::string& name);  ///< tools/plans/<name>
 
 }  // namespace dbhg::test

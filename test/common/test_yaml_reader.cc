@@ -1,10 +1,10 @@
 // The one YAML error format (common/yaml_reader.h) as each of the project's loaders reports it:
 // "FILE:LINE:COLUMN: FIELD: message", with the place of the offending node.
 
+#include <catch2/catch.hpp>
+
 #include <functional>
 #include <string>
-
-#include <catch2/catch.hpp>
 
 #include "common/yaml_reader.h"
 #include "objectives/plan_file.h"
@@ -44,8 +44,7 @@ bool HasTheFormat(const std::string& what) {
   return what.compare(field_end, 26, ": unknown key 'bogus'; val") == 0;
 }
 
-TEST_CASE("every loader reports an unknown key as FILE:LINE:COLUMN: FIELD: message",
-          "[yaml]") {
+TEST_CASE("every loader reports an unknown key as FILE:LINE:COLUMN: FIELD: message", "[yaml]") {
   struct Case {
     const char* loader;
     std::function<void()> load;
@@ -94,8 +93,9 @@ TEST_CASE("yaml::Reader: values are checked, and every failure names its place",
   CHECK(ErrorOf([&] { r.Bool(root["c"], "c"); }) == "f.yaml:3:4: c: expected true or false");
   CHECK(ErrorOf([&] { r.String(root["zz"], "zz"); }) ==
         "f.yaml: zz: missing (a string is required)");
-  CHECK(ErrorOf([&] { r.CheckMap(root, "", {"a", "b"}); }) ==
-        "f.yaml:3:1: c: unknown key 'c'; valid: a, b");
+  CHECK(ErrorOf([&] {
+          r.CheckMap(root, "", {"a", "b"});
+        }) == "f.yaml:3:1: c: unknown key 'c'; valid: a, b");
   CHECK(ErrorOf([&] { r.CheckMap(root["e"], "e", {"x"}); }) ==
         "f.yaml:5:4: e: expected a map with keys x");
   CHECK(ErrorOf([&] { yaml::Parse("a: [", "g.yaml"); }).rfind("g.yaml:1:", 0) == 0);

@@ -168,7 +168,7 @@ struct Sim {
   std::int64_t last_hierarchy_id = -1, last_rejected_id = 0, rejected = 0;
   std::int8_t last_reject_reason = 0;
   std::array<std::uint64_t, kKinds> ran{};  ///< statuses with a shipped hierarchy running
-  std::uint64_t chunked_rejects = 0;  ///< enlarged ones rejected (none), and why the last one
+  std::uint64_t chunked_rejects = 0;        ///< enlarged ones rejected (none), and why the last one
   std::array<std::int8_t, 96> chunked_reject_detail{};
 };
 
@@ -217,8 +217,8 @@ core::HierarchyDescription Enlarged(core::HierarchyDescription d) {
     for (int i = 0; i < planned && small(); ++i) {
       if (d.nodes[static_cast<std::size_t>(i)].kind != core::NodeKind::kBehavior) continue;
       core::NodeDescription n = d.nodes[static_cast<std::size_t>(i)];
-      const std::string name = std::string(n.name.view()).substr(0, 24) + "#" +
-                               std::to_string(copy);
+      const std::string name =
+          std::string(n.name.view()).substr(0, 24) + "#" + std::to_string(copy);
       n.name.Assign(name);
       d.nodes.push(n);
     }
@@ -237,15 +237,15 @@ struct Script {
       switch (j % 5) {
         case 0:
           if ((j / 5) % 2 == 1) {  // enlarged beyond one fragment: in chunks
-            messages.push_back(
-                Encode(Enlarged(WithId(shipped[static_cast<std::size_t>(kind)],
-                                       IdOf(0, kChunkedJ + j)))));
+            messages.push_back(Encode(
+                Enlarged(WithId(shipped[static_cast<std::size_t>(kind)], IdOf(0, kChunkedJ + j)))));
             ids.push_back(IdOf(0, kChunkedJ + j));  // growing, as the sequencer's
             continue;
           }
           [[fallthrough]];
         case 2:  // a new planned hierarchy: configured, then swapped in
-          messages.push_back(Encode(WithId(shipped[static_cast<std::size_t>(kind)], IdOf(kind, j))));
+          messages.push_back(
+              Encode(WithId(shipped[static_cast<std::size_t>(kind)], IdOf(kind, j))));
           break;
         case 1: {  // unknown behavior: rejected, the running one stays
           core::HierarchyDescription d = WithId(find_get, IdOf(0, 50'000 + j));
@@ -324,10 +324,9 @@ struct Authenticated {
     const std::string other = write("other", "key 9 " + std::string(64, 'b') + "\n");
     std::string error;
     // The clock counters and a state file: the heavier of the two counter modes.
-    node_session = bus::auth::Session::Open(key, "ubf_controller",
-                                            bus::auth::CounterMode::kClock, &error);
-    sim_session = bus::auth::Session::Open(key, "p2at_sim", bus::auth::CounterMode::kClock,
-                                           &error);
+    node_session =
+        bus::auth::Session::Open(key, "ubf_controller", bus::auth::CounterMode::kClock, &error);
+    sim_session = bus::auth::Session::Open(key, "p2at_sim", bus::auth::CounterMode::kClock, &error);
     stranger = bus::auth::Session::Open(other, "x", bus::auth::CounterMode::kClock, &error);
     REQUIRE((node_session && sim_session && stranger));
     node->Authenticate(node_session.get());
@@ -467,7 +466,8 @@ void RunAllocationProof(bool authenticated) {
   CHECK(sim->hierarchy_changes >= 110);
   CHECK(sim->running_ticks > 0);
   for (int kind = 0; kind < kKinds; ++kind) {
-    INFO(kShipped[kind].plan << " " << kShipped[kind].op << (kShipped[kind].vfh ? " with VFH" : ""));
+    INFO(kShipped[kind].plan << " " << kShipped[kind].op
+                             << (kShipped[kind].vfh ? " with VFH" : ""));
     CHECK(sim->ran[static_cast<std::size_t>(kind)] > ran_before[static_cast<std::size_t>(kind)]);
   }
   // A fifth of the new planned hierarchies were enlarged beyond one fragment and went in chunks:

@@ -151,7 +151,8 @@ MatchTimes MeasureScanMatch(int repeats) {
     dbhg::core::Pose2 odometry = path.front();
     for (std::size_t k = 0; k < path.size(); ++k) {
       if (k > 0) {
-        dbhg::core::Pose2 step = dbhg::perception::Compose(dbhg::perception::Invert(path[k - 1]), path[k]);
+        dbhg::core::Pose2 step =
+            dbhg::perception::Compose(dbhg::perception::Invert(path[k - 1]), path[k]);
         step.theta_rad += 0.5 * ls::kPi / 180.0 * std::hypot(step.x_m, step.y_m);
         odometry = dbhg::perception::Compose(odometry, step);
       }
@@ -193,9 +194,10 @@ int BehaviorCount(const dbhg::core::HierarchyDescription& d) {
 
 int main(int argc, char** argv) {
   int ticks = 50'000;
-  dbhg::cli::Program program("bench_controller",
-                             "usage: bench_controller [--ticks N]\n"
-                             "The controller's tick on the Find/Get hierarchy, and a trivial tree.");
+  dbhg::cli::Program program(
+      "bench_controller",
+      "usage: bench_controller [--ticks N]\n"
+      "The controller's tick on the Find/Get hierarchy, and a trivial tree.");
   program.app()
       .add_option("--ticks", ticks, "ticks to measure (>= 1000, default 50000)")
       ->check(dbhg::cli::Integer(1000, 1'000'000'000));
@@ -217,10 +219,10 @@ int main(int argc, char** argv) {
   }
   const dbhg::core::HierarchyDescription stand_ins = dbhg::test::bench::WithStandIns(planned);
   const int behaviors = BehaviorCount(planned);
-  const Run real =
-      Measure(registry.get(), [&](std::int64_t id) { return WithId(planned, id); }, ticks);
-  const Run stand_in =
-      Measure(registry.get(), [&](std::int64_t id) { return WithId(stand_ins, id); }, ticks);
+  const Run real = Measure(
+      registry.get(), [&](std::int64_t id) { return WithId(planned, id); }, ticks);
+  const Run stand_in = Measure(
+      registry.get(), [&](std::int64_t id) { return WithId(stand_ins, id); }, ticks);
   if (!real.ok || !stand_in.ok) return 1;
 
   // The comparison tree, on the hierarchy alone (what a behavior tree's tick does).
@@ -271,9 +273,11 @@ int main(int argc, char** argv) {
       "tick\n",
       t50, t50 * 1000.0 / 9.0, static_cast<unsigned long long>(trivial_allocations));
   std::printf(
-      "Laser odometry, scans that match (room loop, %lld scans, %lld accepted): OnScan p50 %.2f us, "
+      "Laser odometry, scans that match (room loop, %lld scans, %lld accepted): OnScan p50 %.2f "
+      "us, "
       "p99 %.2f us\n",
-      static_cast<long long>(match.scans), static_cast<long long>(match.matched), match.p50, match.p99);
+      static_cast<long long>(match.scans), static_cast<long long>(match.matched), match.p50,
+      match.p99);
   using dbhg::json::Rounded;
   const dbhg::json::Json figures = {
       {"controller_tick_p50_us", Rounded(real.p50, 3)},

@@ -83,10 +83,10 @@ int RunEcho(const std::string& url, bool rt) {
     std::vector<std::uint8_t> buffer;
   } echo{lcm, {}, std::vector<std::uint8_t>(1024)};
   auto ignore = [](const lcm_recv_buf_t*, const char*, void*) {};
-  for (const char* c : {dbhg::bus::kChannelOdometry, dbhg::bus::kChannelSonar,
-                        dbhg::bus::kChannelLaser, dbhg::bus::kChannelBlobs,
-                        dbhg::bus::kChannelGripper, dbhg::bus::kChannelBumpers,
-                        dbhg::bus::kChannelPower, dbhg::bus::kChannelHierarchy}) {
+  for (const char* c :
+       {dbhg::bus::kChannelOdometry, dbhg::bus::kChannelSonar, dbhg::bus::kChannelLaser,
+        dbhg::bus::kChannelBlobs, dbhg::bus::kChannelGripper, dbhg::bus::kChannelBumpers,
+        dbhg::bus::kChannelPower, dbhg::bus::kChannelHierarchy}) {
     lcm_subscribe(lcm, c, ignore, nullptr);
   }
   lcm_subscribe(
@@ -104,7 +104,8 @@ int RunEcho(const std::string& url, bool rt) {
         e->cmd.header.frame = be64(24);
         ++e->cmd.header.seq;
         const int n = e->cmd.encode(e->buffer.data(), 0, static_cast<int>(e->buffer.size()));
-        if (n > 0) lcm_publish(e->lcm, dbhg::bus::kChannelCmd, e->buffer.data(), static_cast<unsigned>(n));
+        if (n > 0)
+          lcm_publish(e->lcm, dbhg::bus::kChannelCmd, e->buffer.data(), static_cast<unsigned>(n));
       },
       &echo);
   if (rt) {
@@ -145,8 +146,7 @@ int main(int argc, char** argv) {
       ->check(dbhg::cli::Integer(0, 100'000));
   program.AddLcmUrl(&url);
   app.add_flag("--rt", rt, "run SCHED_FIFO (needs CAP_SYS_NICE)");
-  app.add_flag("--echo", echo_mode, "be the bare echo (the benchmark starts itself so)")
-      ->group("");
+  app.add_flag("--echo", echo_mode, "be the bare echo (the benchmark starts itself so)")->group("");
   if (auto rc = program.Parse(argc, argv)) return *rc;
   if (echo_mode) return RunEcho(url, rt);
   if (std::getenv("DBHG_NETNS") == nullptr) {
@@ -233,12 +233,26 @@ int main(int argc, char** argv) {
   char self[4096] = {};
   if (readlink("/proc/self/exe", self, sizeof self - 1) <= 0) Bad("cannot find my own path");
   std::vector<Side> sides = {
-      {"ubf_controller --lockstep --perceive-after-command", "lcm",
-       {controller_path, "--lockstep", "--perceive-after-command", "--lcm-url", url}, true, {}, {},
-       {}, 0, 0, 0},
-      {"  ... --perceive-before-tick", "lcm_before_tick",
-       {controller_path, "--lockstep", "--perceive-before-tick", "--lcm-url", url}, true, {}, {},
-       {}, 0, 0, 0},
+      {"ubf_controller --lockstep --perceive-after-command",
+       "lcm",
+       {controller_path, "--lockstep", "--perceive-after-command", "--lcm-url", url},
+       true,
+       {},
+       {},
+       {},
+       0,
+       0,
+       0},
+      {"  ... --perceive-before-tick",
+       "lcm_before_tick",
+       {controller_path, "--lockstep", "--perceive-before-tick", "--lcm-url", url},
+       true,
+       {},
+       {},
+       {},
+       0,
+       0,
+       0},
       {"bare echo", "lcm_echo", {self, "--echo", "--lcm-url", url}, false, {}, {}, {}, 0, 0, 0}};
   for (Side& side : sides) {
     if (rt) {
@@ -317,11 +331,11 @@ int main(int argc, char** argv) {
       "between a command and the next frame)%s\n",
       blocks, per_block, gap_us, rt ? ", every side SCHED_FIFO, memory locked" : "");
   for (const Side& side : sides) {
-    std::printf("  %-30s first sensor message -> P2AT_CMD p50 %7.1f us, p99 %7.1f us; "
-                "P2AT_FRAME -> P2AT_CMD p50 %7.1f us, p99 %7.1f us (exit status %d)\n",
-                side.name, Percentile(side.hop_us, 0.50), Percentile(side.hop_us, 0.99),
-                Percentile(side.close_us, 0.50), Percentile(side.close_us, 0.99),
-                side.exit_status);
+    std::printf(
+        "  %-30s first sensor message -> P2AT_CMD p50 %7.1f us, p99 %7.1f us; "
+        "P2AT_FRAME -> P2AT_CMD p50 %7.1f us, p99 %7.1f us (exit status %d)\n",
+        side.name, Percentile(side.hop_us, 0.50), Percentile(side.hop_us, 0.99),
+        Percentile(side.close_us, 0.50), Percentile(side.close_us, 0.99), side.exit_status);
     if (!side.controller) continue;
     std::printf("    per frame (median of the blocks), p50 / p99 us:");
     for (const auto& [name, values] : side.phases) {

@@ -59,8 +59,7 @@ struct CpuAccount {
     CpuAccount a;
     std::ifstream stat("/proc/stat");
     std::string cpu;
-    long long user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0,
-              steal = 0;
+    long long user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0, steal = 0;
     if (stat >> cpu >> user >> nice >> system >> idle >> iowait >> irq >> softirq >> steal &&
         cpu == "cpu") {
       a.steal_us = steal * 1'000'000 / sysconf(_SC_CLK_TCK);
@@ -115,7 +114,7 @@ Figures RunOnce(const std::string& url, const dbhg::core::Registry* registry, lo
   std::string error;
   std::atomic<bool> stop{false};
   std::atomic<bool> feeding{true};
-  std::atomic<bool> counting{false};         // the node is running
+  std::atomic<bool> counting{false};        // the node is running
   std::atomic<std::uint64_t> published{0};  // frames the feeder sent while it ran
   // The feeder (the robot's sensor drivers' stand-in) starts first, so that it does not inherit
   // the node's policy; in the SCHED_FIFO run it takes one priority below the node's, as drivers
@@ -151,8 +150,7 @@ Figures RunOnce(const std::string& url, const dbhg::core::Registry* registry, lo
     // receive thread left at ordinary priority holds LCM's lock while starved: an inversion).
     sched_param param{};
     param.sched_priority = rt_priority;
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0 ||
-        sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0 || sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
       feeding = false;
       feeder.join();
       Bad(std::string("--rt-priority: ") + std::strerror(errno) +

@@ -8,23 +8,24 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <random>
-#include <string>
-#include <sys/stat.h>
-#include <cstdlib>
 #include <limits>
 #include <memory>
+#include <random>
+#include <string>
 #include <vector>
+
+#include <sys/stat.h>
 
 #include "core/controller/controller_node.h"
 #include "core/controller/convert.h"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/chunks.h"
+#include "lcmtypes/bus/limits.h"
 #include "lcmtypes/bus/ubf_status.h"
 #include "test/common/hierarchy_wire.h"
-#include "lcmtypes/bus/limits.h"
 #include "test/core/describe.h"
 #include "test/core/fake_behaviors.h"
 #include "test/core/laser_scene.h"
@@ -169,8 +170,10 @@ TEST_CASE("controller: AllStop until a hierarchy arrives, then the swap at the n
   }
 }
 
-TEST_CASE("controller: in lockstep a hierarchy sent at frame k runs from frame k+1, also when "
-          "it arrives before the tick of k", "[controller]") {
+TEST_CASE(
+    "controller: in lockstep a hierarchy sent at frame k runs from frame k+1, also when "
+    "it arrives before the tick of k",
+    "[controller]") {
   // The controller ticks frame 7 only at its republication (it missed one of the frame's
   // datagrams), after the sequencer's hierarchy of frame 7 arrived: it still runs from frame 8,
   // as in every other run of the seed (CI failure of 17 Dec 2026, docs/CONTRACTS.md).
@@ -299,8 +302,10 @@ TEST_CASE("controller: stale needed data stops the robot within 3 ticks, in sim 
   }
 }
 
-TEST_CASE("controller: a laser repeating its scan while the robot moves counts as silent; "
-          "standing still it does not", "[controller]") {
+TEST_CASE(
+    "controller: a laser repeating its scan while the robot moves counts as silent; "
+    "standing still it does not",
+    "[controller]") {
   Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
   Out o;
   c.OnHierarchy({}, *LaserDesc(5));
@@ -319,7 +324,7 @@ TEST_CASE("controller: a laser repeating its scan while the robot moves counts a
   SECTION("moving: the repeats are old data, the watchdog stops the robot; a new scan resumes") {
     int stopped_at = -1;
     for (int k = 0; k <= 12; ++k) {
-      frame(k, 0.1 * k);  // 1 m/s along x, the same scan every frame
+      frame(k, 0.1 * k);                          // 1 m/s along x, the same scan every frame
       if (k <= 5) CHECK_FALSE(o.cmd.stale_stop);  // the last real scan is 0.5 s old at most
       if (o.cmd.stale_stop && stopped_at < 0) stopped_at = k;
     }
@@ -361,8 +366,8 @@ struct MemqRig {
 
   explicit MemqRig(Mode mode, std::int64_t period_us = 100'000) {
     std::string error;
-    node = controller::ControllerNode::Create("memq://", &Reg(),
-                                              ControllerConfig{mode, period_us, 500'000, {}}, &error);
+    node = controller::ControllerNode::Create(
+        "memq://", &Reg(), ControllerConfig{mode, period_us, 500'000, {}}, &error);
     REQUIRE(node != nullptr);
     bus::Bus* b = node->bus();
     frame_pub = std::make_unique<bus::Publisher<dbhg::frame_t>>(b, bus::kChannelFrame);
@@ -467,11 +472,9 @@ TEST_CASE("node: a sensor message that means nothing possible is dropped and cou
   REQUIRE(rig.statuses.size() == 1);
   const dbhg::ubf_status_t& s = rig.statuses[0];
   REQUIRE(s.input_reject_count == 2);
-  CHECK(s.input_reject_key[0] ==
-        "P2AT_ODOMETRY: odometry_t position not finite or beyond 1 km");
+  CHECK(s.input_reject_key[0] == "P2AT_ODOMETRY: odometry_t position not finite or beyond 1 km");
   CHECK(s.input_reject_total[0] == 3);
-  CHECK(s.input_reject_key[1] ==
-        "P2AT_ODOMETRY: odometry_t velocity not finite or beyond 5.4 m/s");
+  CHECK(s.input_reject_key[1] == "P2AT_ODOMETRY: odometry_t velocity not finite or beyond 5.4 m/s");
   CHECK(s.input_reject_total[1] == 1);
   CHECK(s.input_reject_other == 0);
   CHECK(s.rejected_messages == 4);
@@ -513,8 +516,9 @@ TEST_CASE("node: real time ticks on absolute deadlines, ignoring frames", "[cont
   CHECK(rig.cmds.back().header.frame == 0);  // the last frame seen
 }
 
-TEST_CASE("controller: where the robot has been outlives the hierarchy, and the status shows the pose",
-          "[controller]") {
+TEST_CASE(
+    "controller: where the robot has been outlives the hierarchy, and the status shows the pose",
+    "[controller]") {
   Controller c(&Reg(), ControllerConfig{Mode::kLockstep, 100'000, 500'000, {}});
   Out o;
   c.OnHierarchy({}, *Desc(5));
@@ -566,9 +570,10 @@ struct RoomFrames {
   }
 };
 
-TEST_CASE("controller: in lockstep a frame's perception runs after its command and takes effect "
-          "at the next frame's tick",
-          "[controller]") {
+TEST_CASE(
+    "controller: in lockstep a frame's perception runs after its command and takes effect "
+    "at the next frame's tick",
+    "[controller]") {
   const RoomFrames frames;
   ControllerConfig after{Mode::kLockstep, 100'000, 500'000, {}};
   after.perceive_after_command = true;  // --perceive-after-command
@@ -643,7 +648,6 @@ TEST_CASE("node: in real time the status reports each phase per frame", "[contro
   CHECK(rig.statuses.back().phase_us_p50[S::PHASE_PERCEPTION] == 0.0F);  // nothing arrived
 }
 
-
 // --- chunked hierarchies (lcmtypes/bus/chunks.h) ---
 
 // Desc() grown to `nodes` nodes: leaves under the root, every one named apart.
@@ -671,8 +675,8 @@ std::vector<std::uint8_t> Encoded(const core::HierarchyDescription& d, std::int6
 // before its frame k+1; every `resend_frames` frames the missing ones go again (all of them,
 // freshly encoded, when the status shows nothing of the transfer). @return frames until the
 // status echoed the id (-1: not within `max_frames`); the chunk datagrams sent in `*sent`.
-int ChunkedDispatch(MemqRig* rig, const core::HierarchyDescription& d, double loss,
-                    unsigned seed, int resend_frames, int max_frames, int* sent) {
+int ChunkedDispatch(MemqRig* rig, const core::HierarchyDescription& d, double loss, unsigned seed,
+                    int resend_frames, int max_frames, int* sent) {
   std::mt19937 rng(seed);
   std::bernoulli_distribution lost(loss);
   bus::ChunkSender sender;
@@ -734,8 +738,10 @@ TEST_CASE("node: a 256-node hierarchy in chunks runs as the same hierarchy sent 
   CHECK(s.rejected_messages == 0);
 }
 
-TEST_CASE("node: at 10 % loss per chunk a 256-node hierarchy gets through, resending only "
-          "what the status names missing", "[controller][chunks][link]") {
+TEST_CASE(
+    "node: at 10 % loss per chunk a 256-node hierarchy gets through, resending only "
+    "what the status names missing",
+    "[controller][chunks][link]") {
   auto big = BigDesc(42, core::kMaxNodes);
   const int count = bus::ChunkCount(Encoded(*big, 0).size());
   int total_sent = 0;
@@ -814,10 +820,10 @@ TEST_CASE("node: with --key a chunked hierarchy is verified whole; an altered ch
   std::ofstream(key) << "key 7 " << std::string(64, 'c') << "\n";
   chmod(key.c_str(), 0600);
   std::string error;
-  auto node_session = bus::auth::Session::Open(key, "ubf_controller",
-                                               bus::auth::CounterMode::kSequence, &error);
-  auto seq_session = bus::auth::Session::Open(key, "dbhg_sequencer",
-                                              bus::auth::CounterMode::kSequence, &error);
+  auto node_session =
+      bus::auth::Session::Open(key, "ubf_controller", bus::auth::CounterMode::kSequence, &error);
+  auto seq_session =
+      bus::auth::Session::Open(key, "dbhg_sequencer", bus::auth::CounterMode::kSequence, &error);
   REQUIRE((node_session && seq_session));
   bus::auth::Signer* signer = seq_session->MakeSigner();
   MemqRig rig(Mode::kLockstep);

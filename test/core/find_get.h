@@ -32,16 +32,14 @@ inline core::NodeDescription RealNode(int parent, const char* type, const char* 
 //     9 LocateTarget           locate_target   0..1         (camera)
 //    10 Grab                   grab            0..5         (gripper) gate target-visible
 inline core::HierarchyDescription RealFindGet(std::int64_t id) {
-  using core::NodeKind;
   using bench::Node;
+  using core::NodeKind;
   constexpr int kVW = 3, kG = 4, kC = 8;
   core::HierarchyDescription d;
   d.id = id;
   d.name.Assign("Find/Get");
-  d.data_mask = core::Bit(core::DataSource::kOdometry) |
-                core::Bit(core::DataSource::kSonar) |
-                core::Bit(core::DataSource::kLaser) |
-                core::Bit(core::DataSource::kBlobfinder) |
+  d.data_mask = core::Bit(core::DataSource::kOdometry) | core::Bit(core::DataSource::kSonar) |
+                core::Bit(core::DataSource::kLaser) | core::Bit(core::DataSource::kBlobfinder) |
                 core::Bit(core::DataSource::kGripper);
   d.nodes.push(Node(NodeKind::kArbiter, -1, "utility_fusion", 2, 15, 100));
   d.nodes.push(Node(NodeKind::kArbiter, 0, "highest_activation", 2, kVW, 100));
@@ -63,9 +61,8 @@ inline core::HierarchyDescription RealFindGet(std::int64_t id) {
   d.nodes.back().params.AddText("sensor", "sonar");
   d.nodes.back().params.AddText("color", "yellow");
   // The explorers as behaviors/lib.yaml has them (SonarCoverageExplore and LaserCoverageExplore).
-  for (const auto& [name, sensor, vote] :
-       {std::tuple{"SonarCoverageExplore", "sonar", 2},
-        std::tuple{"LaserCoverageExplore", "laser", 3}}) {
+  for (const auto& [name, sensor, vote] : {std::tuple{"SonarCoverageExplore", "sonar", 2},
+                                           std::tuple{"LaserCoverageExplore", "laser", 3}}) {
     d.nodes.push(RealNode(4, "coverage_explore", name, 1, kVW, vote));
     d.nodes.back().params.AddText("sensor", sensor);
     d.nodes.back().params.AddNumber("look_m", 4.0);

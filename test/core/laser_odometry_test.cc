@@ -5,7 +5,6 @@
 #include "core/perception/laser_odometry.h"
 
 #include <catch2/catch.hpp>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -16,22 +15,24 @@
 #include <string>
 #include <vector>
 
-#include "core/perception/frontier.h"
+#include <unistd.h>
+
 #include "core/controller/pose_state.h"
+#include "core/perception/frontier.h"
 #include "core/visit_grid.h"
 #include "test/core/laser_scene.h"
 
 namespace dbhg::test {
 namespace {
 
-using perception::Compose;
-using perception::Invert;
-using perception::LaserOdometry;
 using laser_scene::kPi;
 using laser_scene::Loop;
 using laser_scene::Room;
 using laser_scene::Scan;
 using laser_scene::Segment;
+using perception::Compose;
+using perception::Invert;
+using perception::LaserOdometry;
 
 struct Run {
   double odometry_position_error_m = 0.0;
@@ -43,8 +44,8 @@ struct Run {
 
 // Drives `path` (true poses 0.1 s apart). The odometry turns `bias_rad_per_m` too far per metre
 // driven (a tyre smaller than its partner) and reads 1 % long.
-Run Drive(const std::vector<Segment>& world, const std::vector<core::Pose2>& path, double bias_rad_per_m,
-          bool scans, bool scan_to_map = true) {
+Run Drive(const std::vector<Segment>& world, const std::vector<core::Pose2>& path,
+          double bias_rad_per_m, bool scans, bool scan_to_map = true) {
   perception::LaserOdometryConfig config;
   config.scan_to_map = scan_to_map;
   LaserOdometry lo(config);
@@ -68,9 +69,11 @@ Run Drive(const std::vector<Segment>& world, const std::vector<core::Pose2>& pat
   const core::Pose2& truth = path.back();
   Run r;
   r.odometry_position_error_m = std::hypot(odometry.x_m - truth.x_m, odometry.y_m - truth.y_m);
-  r.odometry_heading_error_rad = std::abs(std::remainder(odometry.theta_rad - truth.theta_rad, 2 * kPi));
+  r.odometry_heading_error_rad =
+      std::abs(std::remainder(odometry.theta_rad - truth.theta_rad, 2 * kPi));
   r.estimate_position_error_m = std::hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m);
-  r.estimate_heading_error_rad = std::abs(std::remainder(estimate.theta_rad - truth.theta_rad, 2 * kPi));
+  r.estimate_heading_error_rad =
+      std::abs(std::remainder(estimate.theta_rad - truth.theta_rad, 2 * kPi));
   r.matches = lo.matches();
   return r;
 }
@@ -78,8 +81,9 @@ Run Drive(const std::vector<Segment>& world, const std::vector<core::Pose2>& pat
 TEST_CASE("LaserOdometry takes the heading drift out of a biased odometry", "[laser_odometry]") {
   // 0.5 deg per metre: a P2AT whose tyres differ by 0.5 %; about 16 deg over the two laps.
   const Run r = Drive(Room(), Loop(2), 0.5 * kPi / 180, true);
-  INFO("odometry " << r.odometry_position_error_m << " m, " << r.odometry_heading_error_rad * 180 / kPi
-                   << " deg; estimate " << r.estimate_position_error_m << " m, "
+  INFO("odometry " << r.odometry_position_error_m << " m, "
+                   << r.odometry_heading_error_rad * 180 / kPi << " deg; estimate "
+                   << r.estimate_position_error_m << " m, "
                    << r.estimate_heading_error_rad * 180 / kPi << " deg; matches " << r.matches);
   CHECK(r.odometry_heading_error_rad > 10.0 * kPi / 180);
   CHECK(r.odometry_position_error_m > 0.5);
@@ -98,8 +102,8 @@ TEST_CASE("LaserOdometry keeps to the odometry along a featureless corridor", "[
   // the same pattern at every pose) hold the estimate where the first one was, a known limit of
   // the scan-to-map matcher (docs/RUNTIME.md, "Scan to map").
   const Run r = Drive(corridor, path, 1.0 * kPi / 180, true, false);
-  INFO("odometry " << r.odometry_position_error_m << " m; estimate " << r.estimate_position_error_m << " m, "
-                   << r.estimate_heading_error_rad * 180 / kPi << " deg");
+  INFO("odometry " << r.odometry_position_error_m << " m; estimate " << r.estimate_position_error_m
+                   << " m, " << r.estimate_heading_error_rad * 180 / kPi << " deg");
   CHECK(r.odometry_heading_error_rad > 8.0 * kPi / 180);
   CHECK(r.estimate_heading_error_rad < 1.0 * kPi / 180);
   // Along the corridor it is as good as the odometry's 1 % (0.1 m), not worse.
@@ -113,7 +117,8 @@ TEST_CASE("LaserOdometry without scans passes the odometry through", "[laser_odo
   CHECK(r.estimate_heading_error_rad == Approx(r.odometry_heading_error_rad).margin(1e-9));
 }
 
-TEST_CASE("LaserOdometry rejects a scan that does not fit and carries on with the odometry", "[laser_odometry]") {
+TEST_CASE("LaserOdometry rejects a scan that does not fit and carries on with the odometry",
+          "[laser_odometry]") {
   LaserOdometry lo;
   const std::vector<Segment> room = Room();
   const core::Pose2 at{0.0, -2.0, 0.0};
@@ -137,7 +142,7 @@ TEST_CASE("LaserOdometry rejects a scan that does not fit and carries on with th
 // estimate then has.
 double HeadingAfterNewGround(bool scan_heading) {
   const std::vector<Segment> world = {
-      {-3, -2, 3, -2}, {3, -2, 3, 2}, {3, 2, -3, 2}, {-3, 2, -3, -2},          // room A
+      {-3, -2, 3, -2},  {3, -2, 3, 2},   {3, 2, -3, 2},  {-3, 2, -3, -2},   // room A
       {12, -2, 18, -2}, {18, -2, 18, 2}, {18, 2, 12, 2}, {12, 2, 12, -2}};  // room B
   perception::LaserOdometryConfig config;
   config.walls.scan_heading = scan_heading;
@@ -155,7 +160,7 @@ double HeadingAfterNewGround(bool scan_heading) {
     if (scan) lo.OnScan(Scan(world, truth), now);
     now += 100000;
   };
-  for (int k = 0; k < 5; ++k) drive(core::Pose2{}, true);            // room A, standing
+  for (int k = 0; k < 5; ++k) drive(core::Pose2{}, true);                   // room A, standing
   for (int k = 0; k < 350; ++k) drive(core::Pose2{0.04, 0.0, 0.0}, false);  // 14 m, laser off
   // Room B: on east, then a turn to the north and across.
   for (int k = 0; k < 25; ++k) drive(core::Pose2{0.04, 0.0, 0.0}, true);
@@ -181,7 +186,8 @@ TEST_CASE("LaserOdometry maps new ground at the heading the walls give, not the 
   CHECK(levelled < 0.02);
 }
 
-TEST_CASE("VisitGrid counts entries and dwell, marks the cells around, and knows its bounds", "[visit_grid]") {
+TEST_CASE("VisitGrid counts entries and dwell, marks the cells around, and knows its bounds",
+          "[visit_grid]") {
   core::VisitGrid g;
   CHECK(g.Visits(0.0, 0.0) == core::VisitGrid::kOutside);  // not anchored yet
   g.Mark(0.1, 0.1, 0);
@@ -234,7 +240,8 @@ core::VisitGrid SeenRoom(bool doorway) {
   return g;
 }
 
-TEST_CASE("FindFrontier leads out through the doorway, and finds none in a closed room", "[visit_grid]") {
+TEST_CASE("FindFrontier leads out through the doorway, and finds none in a closed room",
+          "[visit_grid]") {
   perception::FrontierScratch scratch;
   const core::Pose2 centre{0.1, 0.1, 0.0};
   const core::Frontier open = perception::FindFrontier(SeenRoom(true), centre, 5, &scratch);
@@ -255,8 +262,8 @@ TEST_CASE("FindFrontier leads out through the doorway, and finds none in a close
   CHECK_FALSE(perception::FindFrontier(blind, centre, 5, &scratch).valid);
 }
 
-
-TEST_CASE("LaserOdometry does not follow an odometry jump no wheel could make", "[laser_odometry]") {
+TEST_CASE("LaserOdometry does not follow an odometry jump no wheel could make",
+          "[laser_odometry]") {
   perception::LaserOdometryConfig config;
   config.max_odometry_step_m = 0.5;
   LaserOdometry lo(config);
@@ -305,9 +312,10 @@ TEST_CASE("LaserOdometry does not follow an odometry jump no wheel could make", 
   CHECK(plain.odometry_jumps() == 0);
 }
 
-TEST_CASE("PoseStateFile keeps the correction and the visit grid across processes, a torn "
-          "record is not taken",
-          "[laser_odometry]") {
+TEST_CASE(
+    "PoseStateFile keeps the correction and the visit grid across processes, a torn "
+    "record is not taken",
+    "[laser_odometry]") {
   char dir[] = "/tmp/pose_state_XXXXXX";
   REQUIRE(mkdtemp(dir) != nullptr);
   const std::string path = std::string(dir) + "/controller.state";

@@ -58,7 +58,8 @@ inline core::LaserData Scan(const std::vector<Segment>& world, const core::Pose2
     const double a = truth.theta_rad + static_cast<double>(l.BearingRad(i));
     const double best = Cast(world, ox, oy, a, 8.19);
     // A centimetre of deterministic "noise", as a real scanner has.
-    l.range_m[static_cast<std::size_t>(i)] = static_cast<float>(best + 0.01 * std::sin(17.0 * i + a));
+    l.range_m[static_cast<std::size_t>(i)] =
+        static_cast<float>(best + 0.01 * std::sin(17.0 * i + a));
   }
   return l;
 }
@@ -67,8 +68,10 @@ inline core::LaserData Scan(const std::vector<Segment>& world, const core::Pose2
 // turns, about 33 m.
 inline std::vector<Segment> Room() {
   std::vector<Segment> w = {{-5, -4, 5, -4}, {5, -4, 5, 4}, {5, 4, -5, 4}, {-5, 4, -5, -4}};
-  for (const auto& b : {std::array<double, 4>{1.0, 0.0, 0.8, 0.6}, std::array<double, 4>{-2.5, 2.5, 1.0, 0.5}}) {
-    const double x0 = b[0] - b[2] / 2, x1 = b[0] + b[2] / 2, y0 = b[1] - b[3] / 2, y1 = b[1] + b[3] / 2;
+  for (const auto& b :
+       {std::array<double, 4>{1.0, 0.0, 0.8, 0.6}, std::array<double, 4>{-2.5, 2.5, 1.0, 0.5}}) {
+    const double x0 = b[0] - b[2] / 2, x1 = b[0] + b[2] / 2, y0 = b[1] - b[3] / 2,
+                 y1 = b[1] + b[3] / 2;
     w.push_back({x0, y0, x1, y0});
     w.push_back({x1, y0, x1, y1});
     w.push_back({x1, y1, x0, y1});

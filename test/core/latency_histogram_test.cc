@@ -1,10 +1,10 @@
 // core::LatencyHistogram: exact percentiles and maximum over everything recorded, in fixed memory.
 
+#include "core/latency_histogram.h"
+
 #include <catch2/catch.hpp>
 
 #include <memory>
-
-#include "core/latency_histogram.h"
 
 using dbhg::core::LatencyHistogram;
 

@@ -79,9 +79,7 @@ TEST_CASE("PhaseProfile: a frame's time per phase summed, recorded once per fram
   CHECK(json.at("tick_max_us") == 0.0);   // 30 ns to 0.1 us
   CHECK(json.at("total_max_us") == 0.1);  // 52 ns to 0.1 us
   CHECK((--json.end()).key() == "total_max_us");
-  {
-    dbhg::core::ScopedPhase t(p.get(), Phase::kPublish);
-  }
+  { dbhg::core::ScopedPhase t(p.get(), Phase::kPublish); }
   p->EndFrame();
   CHECK(p->histogram(Phase::kPublish).count() == 3);
 }

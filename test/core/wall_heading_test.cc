@@ -3,13 +3,14 @@
 // into segments (test/core/laser_scene.h) from the true pose; the estimate the class is given
 // carries a heading error, as the wheel odometry's does after metres without the laser.
 
+#include "core/perception/wall_heading.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <vector>
 
 #include "core/perception/laser_odometry.h"
-#include "core/perception/wall_heading.h"
 #include "test/core/laser_scene.h"
 
 namespace dbhg::test {
@@ -24,10 +25,10 @@ constexpr double kDeg = geometry::kPi / 180.0;
 // axes from `truth`, with a deterministic centimetre of noise.
 core::SonarData Sonar(const std::vector<Segment>& world, const core::Pose2& truth, int k) {
   static const double poses[16][3] = {
-      {147, 136, 90},   {193, 119, 50},   {227, 79, 30},     {245, 27, 10},
-      {245, -27, -10},  {227, -79, -30},  {193, -119, -50},  {147, -136, -90},
+      {147, 136, 90},    {193, 119, 50},     {227, 79, 30},     {245, 27, 10},
+      {245, -27, -10},   {227, -79, -30},    {193, -119, -50},  {147, -136, -90},
       {-144, -136, -90}, {-189, -119, -130}, {-223, -79, -150}, {-241, -27, -170},
-      {-241, 27, 170},  {-223, 79, 150},  {-189, 119, 130},  {-144, 136, 90}};
+      {-241, 27, 170},   {-223, 79, 150},    {-189, 119, 130},  {-144, 136, 90}};
   core::SonarData s;
   s.count = 16;
   const double c = std::cos(truth.theta_rad);
@@ -40,8 +41,8 @@ core::SonarData Sonar(const std::vector<Segment>& world, const core::Pose2& trut
     s.x_m[u] = static_cast<float>(x);
     s.y_m[u] = static_cast<float>(y);
     s.yaw_rad[u] = static_cast<float>(yaw);
-    const double r = laser_scene::Cast(world, truth.x_m + c * x - sn * y, truth.y_m + sn * x + c * y,
-                                       truth.theta_rad + yaw, 4.335);
+    const double r = laser_scene::Cast(world, truth.x_m + c * x - sn * y,
+                                       truth.y_m + sn * x + c * y, truth.theta_rad + yaw, 4.335);
     s.range_m[u] = static_cast<float>(std::min(4.335, r + 0.01 * std::sin(7.0 * k + 3.0 * i)));
   }
   return s;
@@ -79,8 +80,8 @@ TEST_CASE("WallHeading learns the directions the laser saw, and only those", "[w
   CHECK(std::abs(std::remainder(known, geometry::kPi)) < 0.3 * kDeg);
   REQUIRE(w.NearestKnown(-88.0 * kDeg, 5.0 * kDeg, &known));
   CHECK(std::abs(std::remainder(known - 90.0 * kDeg, geometry::kPi)) < 0.3 * kDeg);
-  CHECK_FALSE(w.NearestKnown(45.0 * kDeg, 5.0 * kDeg, &known));   // 1.4 m of wall: not enough
-  CHECK_FALSE(w.NearestKnown(10.0 * kDeg, 5.0 * kDeg, &known));   // nothing that way
+  CHECK_FALSE(w.NearestKnown(45.0 * kDeg, 5.0 * kDeg, &known));      // 1.4 m of wall: not enough
+  CHECK_FALSE(w.NearestKnown(10.0 * kDeg, 5.0 * kDeg, &known));      // nothing that way
   CHECK_FALSE(WallHeading{}.NearestKnown(0.0, 5.0 * kDeg, &known));  // before any scan
 }
 
@@ -112,7 +113,8 @@ TEST_CASE("WallHeading measures a scan's heading error against the directions it
   CHECK(WallHeading{}.ScanHeadingError(scan, truth, &support) == 0.0);
 }
 
-TEST_CASE("WallHeading takes a heading error out along a wall once the laser is quiet", "[wall_heading]") {
+TEST_CASE("WallHeading takes a heading error out along a wall once the laser is quiet",
+          "[wall_heading]") {
   WallHeading w;
   const core::Pose2 start{0.0, -2.0, 90.0 * kDeg};
   w.LearnFromScan(laser_scene::Scan(World(), start), start, 0);
@@ -125,8 +127,8 @@ TEST_CASE("WallHeading takes a heading error out along a wall once the laser is 
     CHECK(std::abs(left) < 1.0 * kDeg);
   }
   SECTION("the other way round, error of the other sign") {
-    const double left = DriveAlong(&w, World(), core::Pose2{4.0, -3.0, 180.0 * kDeg}, -3.5 * kDeg, 6.0,
-                                   2'000'000);
+    const double left =
+        DriveAlong(&w, World(), core::Pose2{4.0, -3.0, 180.0 * kDeg}, -3.5 * kDeg, 6.0, 2'000'000);
     CHECK(std::abs(left) < 1.0 * kDeg);
   }
   SECTION("laser still matching: the sonar changes nothing") {
@@ -174,8 +176,8 @@ TEST_CASE("WallHeading learns a direction from the sonar while the heading is go
     REQUIRE(w.NearestKnown(3.0 * kDeg, 5.0 * kDeg, &known));
     CHECK(std::abs(std::remainder(known, geometry::kPi)) < 0.5 * kDeg);
     // Later, the odometry 3 deg off: the learnt direction takes it out, as a laser's would.
-    const double left = DriveAlong(&w, World(), core::Pose2{-4.0, -3.0, 0.0}, 3.0 * kDeg, 6.0,
-                                   6'000'000);
+    const double left =
+        DriveAlong(&w, World(), core::Pose2{-4.0, -3.0, 0.0}, 3.0 * kDeg, 6.0, 6'000'000);
     INFO("left " << left / kDeg << " deg after " << w.corrections() << " walls");
     CHECK(w.corrections() >= 3);
     CHECK(std::abs(left) < 1.0 * kDeg);
@@ -254,7 +256,8 @@ TEST_CASE("LaserOdometry holds the heading between walls with the drift rate the
   std::int64_t k = 0;
   auto frame = [&](const core::Pose2& step, double kappa) {
     truth = perception::Compose(truth, step);
-    odometry = perception::Compose(odometry, core::Pose2{step.x_m, 0.0, step.theta_rad + kappa * step.x_m});
+    odometry = perception::Compose(odometry,
+                                   core::Pose2{step.x_m, 0.0, step.theta_rad + kappa * step.x_m});
     lo.Correct(odometry);
     lo.OnSonar(Sonar(kNear, truth, static_cast<int>(k)), 2'000'000 + k * 100'000);
     ++k;
@@ -275,7 +278,8 @@ TEST_CASE("LaserOdometry holds the heading between walls with the drift rate the
   drive(5.0);
   CHECK(lo.walls().corrections() == walls);  // open ground: no wall after the first leg
   const double raw = std::remainder(odometry.theta_rad - truth.theta_rad, 2.0 * geometry::kPi);
-  const double left = std::remainder(lo.estimate().theta_rad - truth.theta_rad, 2.0 * geometry::kPi);
+  const double left =
+      std::remainder(lo.estimate().theta_rad - truth.theta_rad, 2.0 * geometry::kPi);
   INFO("raw odometry " << raw / kDeg << " deg, estimate " << left / kDeg << " deg, kappa "
                        << lo.walls().kappa());
   CHECK(std::abs(raw) > 7.0 * kDeg);

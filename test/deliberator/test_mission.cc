@@ -559,7 +559,6 @@ TEST_CASE("progress lines are key=value with quoted free text", "[report]") {
   CHECK(JsonString("a\"b\\c\n") == "\"a\\\"b\\\\c\\n\"");
 }
 
-
 TEST_CASE("a restarted sequencer gets the OP in flight again, with its op_id, as a reset",
           "[mission][recovery]") {
   const Plan plan = CollectPlan();

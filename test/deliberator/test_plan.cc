@@ -122,9 +122,9 @@ TEST_CASE("the deliberator reads the OPs as dbhg_plan and the sequencer do", "[p
     tasks:
       - {goal: RELEASE_OBJECT, sequence: 1}
 )" + std::string(kGoodDeliberator);
-  CHECK_THROWS_WITH(ParsePlan(bad, "bad.yaml"),
-                    Catch::StartsWith("bad.yaml:4:") &&
-                        Catch::Contains("ops[0].tasks[0].sequence: unknown key"));
+  CHECK_THROWS_WITH(
+      ParsePlan(bad, "bad.yaml"),
+      Catch::StartsWith("bad.yaml:4:") && Catch::Contains("ops[0].tasks[0].sequence: unknown key"));
 }
 
 TEST_CASE("a minimal plan gets the documented defaults", "[plan]") {
@@ -185,7 +185,8 @@ TEST_CASE("errors name file, line, column, field and what is valid", "[plan]") {
                       Catch::Contains("success.laser") && Catch::Contains("missing"));
   }
   SECTION("no deliberator section") {
-    CHECK_THROWS_WITH(ParsePlan(kHeader, "n.yaml"), Catch::Contains("n.yaml:1:1: deliberator: missing"));
+    CHECK_THROWS_WITH(ParsePlan(kHeader, "n.yaml"),
+                      Catch::Contains("n.yaml:1:1: deliberator: missing"));
   }
   SECTION("broken YAML") {
     CHECK_THROWS_WITH(ParsePlan("ops: [", "y.yaml"), Catch::StartsWith("y.yaml:"));

@@ -305,9 +305,8 @@ TEST_CASE("bus: strict gets stuck at the second target and reports the mission f
   std::remove(summary.c_str());
   CHECK(json.at("result") == "failed");
   const auto& ops = json.at("ops");
-  CHECK(std::count_if(ops.begin(), ops.end(), [](const nlohmann::json& op) {
-          return op.at("outcome") == "timeout";
-        }) == 1);
+  CHECK(std::count_if(ops.begin(), ops.end(),
+                      [](const nlohmann::json& op) { return op.at("outcome") == "timeout"; }) == 1);
   CHECK(json.at("targets_completed") == 1);
   CHECK_THAT(Out(child), Catch::Contains("event=mission_failed"));
 }

@@ -12,11 +12,9 @@
 //                (the robot on the wire protocols, docs/ROBOT.md)
 // Logs of every run stay in DBHG_INTEGRATION_RUNS_DIR/<case>/ (the build tree) for inspection.
 
-#include <sys/stat.h>
-#include <sys/wait.h>
+#include <catch2/catch.hpp>
 
 #include <algorithm>
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -28,6 +26,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
 
 #include "dbhg/dbhg_item_t.hpp"
@@ -149,8 +149,7 @@ void RequireCollectionComplete(const BusLog& log, const Area& area) {
 
 }  // namespace
 
-TEST_CASE("a one-target collection completes over the bus: Find/Get, Deliver, Drop",
-          "[collect]") {
+TEST_CASE("a one-target collection completes over the bus: Find/Get, Deliver, Drop", "[collect]") {
   auto bus = OpenBus();
   BusLog log(bus.get());
   StackOptions o;
@@ -305,8 +304,10 @@ DeliverRun RunToDeliver(const std::string& name, const std::vector<std::string>&
   r.hierarchy_id = id;
   REQUIRE(log.Hierarchy(id) != nullptr);
   r.hierarchy = std::make_unique<ubf_hierarchy_t>(*log.Hierarchy(id));
-  r.item_behaviors = log.LastOp("Deliver")->changes[static_cast<std::size_t>(
-      FindChange(*log.LastOp("Deliver"), dbhg_item_t::RUNNING))].behaviors;
+  r.item_behaviors = log.LastOp("Deliver")
+                         ->changes[static_cast<std::size_t>(
+                             FindChange(*log.LastOp("Deliver"), dbhg_item_t::RUNNING))]
+                         .behaviors;
   r.velocity_winners = log.Run(id)->velocity_winners;
   return r;
 }
@@ -321,8 +322,8 @@ TEST_CASE("adding behaviors/vfh.yaml changes the dispatched Deliver hierarchy by
   const DeliverRun vfh = RunToDeliver("vfh_added", {kLib, kVfh});
   const std::vector<std::string> base_names = BusLog::BehaviorNames(*base.hierarchy);
   const std::vector<std::string> vfh_names = BusLog::BehaviorNames(*vfh.hierarchy);
-  INFO("Deliver without VFH: " << Join(AsSet(base_names)) << "; with VFH: "
-                               << Join(AsSet(vfh_names)));
+  INFO("Deliver without VFH: " << Join(AsSet(base_names))
+                               << "; with VFH: " << Join(AsSet(vfh_names)));
   CHECK(std::count(base_names.begin(), base_names.end(), "VFH") == 0);
   REQUIRE(std::count(vfh_names.begin(), vfh_names.end(), "VFH") == 1);
   // The one difference is VFH: every behavior of the base hierarchy is still there.
@@ -383,8 +384,8 @@ TEST_CASE("tools/lib/run_trial.sh records a one-target collection through dbhg_r
           "[run_trial]") {
   const std::string out = RunDir("run_trial");
   std::string log;
-  const int status =
-      RunTrialScript(out, "--strategy none --seed 1 --until-delivered 1 --until-sim-s 200 --timeout-s 60", &log);
+  const int status = RunTrialScript(
+      out, "--strategy none --seed 1 --until-delivered 1 --until-sim-s 200 --timeout-s 60", &log);
   INFO("run_trial.sh output:\n" << log);
   REQUIRE(WIFEXITED(status));
   REQUIRE(WEXITSTATUS(status) == 0);
@@ -426,19 +427,22 @@ TEST_CASE("tools/lib/run_trial.sh records a one-target collection through dbhg_r
   // The controller's estimate (odometry corrected by the laser) ends near the truth.
   const auto& last = trajectory.back();
   REQUIRE(last.size() == 15);
-  const double est_error = std::hypot(std::stod(last[12]) - std::stod(last[1]), std::stod(last[13]) - std::stod(last[2]));
+  const double est_error = std::hypot(std::stod(last[12]) - std::stod(last[1]),
+                                      std::stod(last[13]) - std::stod(last[2]));
   CHECK(est_error < 0.3);
 }
 
-TEST_CASE("tools/lib/run_trial.sh --realtime runs on the wall clock and the recorder counts from its start",
-          "[run_trial]") {
+TEST_CASE(
+    "tools/lib/run_trial.sh --realtime runs on the wall clock and the recorder counts from its "
+    "start",
+    "[run_trial]") {
   // Real time: the simulator paces itself and stamps everything with CLOCK_REALTIME; the
   // recorder's times must still start near 0 and --until-sim-s must mean seconds of the run
   // (it once ended such a trial at once: 1.8e9 s > 5 s).
   const std::string out = RunDir("run_trial_realtime");
   std::string log;
-  const int status =
-      RunTrialScript(out, "--strategy none --seed 1 --realtime --until-sim-s 5 --timeout-s 30", &log);
+  const int status = RunTrialScript(
+      out, "--strategy none --seed 1 --realtime --until-sim-s 5 --timeout-s 30", &log);
   INFO("run_trial.sh output:\n" << log);
   REQUIRE(WIFEXITED(status));
   REQUIRE(WEXITSTATUS(status) == 0);
@@ -458,14 +462,16 @@ TEST_CASE("tools/lib/run_trial.sh --realtime runs on the wall clock and the reco
   CHECK(std::stod(trajectory[1][0]) < 1.0);
 }
 
-TEST_CASE("a one-target collection completes in real time over p2at_bridge and the simulator's "
-          "serial devices",
-          "[bridge]") {
+TEST_CASE(
+    "a one-target collection completes in real time over p2at_bridge and the simulator's "
+    "serial devices",
+    "[bridge]") {
   const std::string out = RunDir("run_trial_bridge");
   std::string log;
   const int status = RunTrialScript(
-      out, "--strategy none --seed 1 --realtime --bridge --until-delivered 1 --until-sim-s 150 "
-           "--timeout-s 150",
+      out,
+      "--strategy none --seed 1 --realtime --bridge --until-delivered 1 --until-sim-s 150 "
+      "--timeout-s 150",
       &log);
   INFO("run_trial.sh output:\n" << log);
   REQUIRE(WIFEXITED(status));

@@ -75,9 +75,8 @@ Figures Measure(const auth::KeyRing& ring, const char* channel, const std::strin
     std::memcpy(signed_msgs[i].data() + size - 4, &tag, sizeof tag);
   }
   auth::Signer signer(ring.keys[0], auth::CounterMode::kClock);
-  f.sign = Time([&](int i) {
-    signer.Sign(channel, signed_msgs[static_cast<std::size_t>(i)].data(), size);
-  });
+  f.sign = Time(
+      [&](int i) { signer.Sign(channel, signed_msgs[static_cast<std::size_t>(i)].data(), size); });
   std::string error;
   auto run_verify = [&](const std::string& path) {
     auto verifier = auth::Verifier::Create(ring, path, &error);
@@ -105,8 +104,9 @@ Figures Measure(const auth::KeyRing& ring, const char* channel, const std::strin
 
 int main(int argc, char** argv) {
   if (argc > 1) {
-    std::printf("usage: bench_auth\n  times keyed BLAKE2b sign and verify of UBF_HIERARCHY and "
-                "P2AT_CMD (docs/SECURITY.md)\n");
+    std::printf(
+        "usage: bench_auth\n  times keyed BLAKE2b sign and verify of UBF_HIERARCHY and "
+        "P2AT_CMD (docs/SECURITY.md)\n");
     return std::string(argv[1]) == "--help" ? 0 : 2;
   }
   char dir[] = "/tmp/dbhg_bench_auth_XXXXXX";
@@ -123,12 +123,11 @@ int main(int argc, char** argv) {
   auto desc = std::make_unique<dbhg::core::HierarchyDescription>();
   dbhg::bus::HierarchyEnvelope envelope;
   dbhg::core::BuildError build_error;
-  const Figures h = Measure(ring, "UBF_HIERARCHY", key + ".h.last",
-                            dbhg::samples::HierarchyBytes(),
-                            [&](const std::uint8_t* data, std::size_t size) {
-                              dbhg::bus::DecodeHierarchy(data, size, &envelope, desc.get(),
-                                                         &build_error);
-                            });
+  const Figures h =
+      Measure(ring, "UBF_HIERARCHY", key + ".h.last", dbhg::samples::HierarchyBytes(),
+              [&](const std::uint8_t* data, std::size_t size) {
+                dbhg::bus::DecodeHierarchy(data, size, &envelope, desc.get(), &build_error);
+              });
   dbhg::cmd_t cmd;
   dbhg::samples::Fill(&cmd);
   std::vector<std::uint8_t> cmd_bytes(static_cast<std::size_t>(cmd.getEncodedSize()));
@@ -138,13 +137,14 @@ int main(int argc, char** argv) {
                               cmd.decode(data, 0, static_cast<int>(size));
                             });
   (void)std::system((std::string("rm -rf ") + dir).c_str());
-  for (const auto& [name, f] : {std::pair<const char*, const Figures&>{"UBF_HIERARCHY", h},
-                                {"P2AT_CMD", c}}) {
-    std::printf("%s (%zu bytes with the trailer), %d samples: sign p50 %.2f us p99 %.2f us; "
-                "verify p50 %.2f us p99 %.2f us (state file: p50 %.2f us p99 %.2f us); "
-                "decode p50 %.2f us p99 %.2f us\n",
-                name, f.bytes, kSamples, f.sign.p50, f.sign.p99, f.verify.p50, f.verify.p99,
-                f.verify_state.p50, f.verify_state.p99, f.decode.p50, f.decode.p99);
+  for (const auto& [name, f] :
+       {std::pair<const char*, const Figures&>{"UBF_HIERARCHY", h}, {"P2AT_CMD", c}}) {
+    std::printf(
+        "%s (%zu bytes with the trailer), %d samples: sign p50 %.2f us p99 %.2f us; "
+        "verify p50 %.2f us p99 %.2f us (state file: p50 %.2f us p99 %.2f us); "
+        "decode p50 %.2f us p99 %.2f us\n",
+        name, f.bytes, kSamples, f.sign.p50, f.sign.p99, f.verify.p50, f.verify.p99,
+        f.verify_state.p50, f.verify_state.p99, f.decode.p50, f.decode.p99);
   }
   using dbhg::json::Rounded;
   const dbhg::json::Json figures = {

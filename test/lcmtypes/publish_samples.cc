@@ -15,13 +15,14 @@
 namespace {
 
 void Usage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: dbhg_publish_samples [--lcm-url URL] [--rounds N] [--interval-ms MS]\n"
-               "                            [--key F] [--robot NAME]\n"
-               "Publishes one test-pattern message on each of the %d channels, N rounds (default 1)\n"
-               "MS apart (default 200). Default URL: %s. --key F: DBHG_OP, UBF_HIERARCHY,\n"
-               "P2AT_CMD and P2AT_DEVICE_CMD carry the trailer of docs/SECURITY.md\n",
-               dbhg::samples::kChannelCount, dbhg::bus::kDefaultLcmUrl);
+  std::fprintf(
+      out,
+      "usage: dbhg_publish_samples [--lcm-url URL] [--rounds N] [--interval-ms MS]\n"
+      "                            [--key F] [--robot NAME]\n"
+      "Publishes one test-pattern message on each of the %d channels, N rounds (default 1)\n"
+      "MS apart (default 200). Default URL: %s. --key F: DBHG_OP, UBF_HIERARCHY,\n"
+      "P2AT_CMD and P2AT_DEVICE_CMD carry the trailer of docs/SECURITY.md\n",
+      dbhg::samples::kChannelCount, dbhg::bus::kDefaultLcmUrl);
 }
 
 bool ParseInt(const char* s, int* out) {

@@ -5,21 +5,21 @@
 // publisher that lcm-spy and the log check listen to, and the allocation test.
 
 #include <cmath>
-#include <cstdlib>
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "core/assert.h"
 #include "core/hierarchy_description.h"
+#include "dbhg/ack_t.hpp"
 #include "dbhg/blobs_t.hpp"
 #include "dbhg/bumpers_t.hpp"
 #include "dbhg/cmd_t.hpp"
 #include "dbhg/dbhg_status_t.hpp"
 #include "dbhg/device_cmd_t.hpp"
 #include "dbhg/device_t.hpp"
-#include "dbhg/ack_t.hpp"
 #include "dbhg/frame_t.hpp"
 #include "dbhg/gripper_t.hpp"
 #include "dbhg/laser_t.hpp"
@@ -332,7 +332,8 @@ inline void Fill(dbhg::ubf_status_t* m, std::int64_t seq = 7) {
   }
   for (int c = 0; c < 4; ++c) m->winner[c] = static_cast<std::int16_t>(c + 1);
   m->condition_count = dbhg::ubf_hierarchy_t::MAX_CONDITIONS;
-  for (int i = 0; i < m->condition_count; ++i) m->condition_value[i] = static_cast<std::int8_t>(i % 3 - 1);
+  for (int i = 0; i < m->condition_count; ++i)
+    m->condition_value[i] = static_cast<std::int8_t>(i % 3 - 1);
   m->data_mask = 15;
   m->stale_mask = 0;
   m->off_mask = 0;
@@ -377,7 +378,8 @@ inline void Fill(dbhg::op_t* m, std::int64_t seq = 7) {
   go.seq = 1;
   go.rank = 1;
   go.maintain = false;
-  for (const auto& [name, value] : {std::pair<const char*, double>{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}) {
+  for (const auto& [name, value] :
+       {std::pair<const char*, double>{"x", 5.5}, {"y", -5.5}, {"theta", 0.0}}) {
     dbhg::op_param_t p;
     p.name = name;
     p.is_text = false;

@@ -71,8 +71,8 @@ TEST_CASE("key files: format, mode 0600 and errors that name the line", "[auth]"
   TempDir dir;
   auth::KeyRing ring;
   std::string error;
-  const std::string good = "# the lab's key\nkey 7 " + std::string(kSecretA) + "\n\nkey 8 " +
-                           kSecretB + "\n";
+  const std::string good =
+      "# the lab's key\nkey 7 " + std::string(kSecretA) + "\n\nkey 8 " + kSecretB + "\n";
   REQUIRE(ring.Load(dir.Write("good", good, 0600), &error));
   REQUIRE(ring.keys.size() == 2);
   CHECK(ring.keys[0].id == 7);

@@ -77,13 +77,13 @@ TEST_CASE("UBF_HIERARCHY at the controller: header, id, decoder and stamps, coun
       sub.Receive(bytes.data(), bytes.size());
     };
     receive(Bytes(7, t, 1, 3));
-    receive(Bytes(8, -5, 2, 3));                 // a stamp before 1970
-    receive(Bytes(9, t, -1, 3));                 // a negative sequence number
-    receive(Bytes(10, t, 3, -2));                // a frame below "no frame yet"
-    receive(Bytes(-11, t, 4, 3));                // a negative id
-    receive(Bytes(12, t - 2'000'000, 5, 3));     // 2 s older than the last accepted
+    receive(Bytes(8, -5, 2, 3));                       // a stamp before 1970
+    receive(Bytes(9, t, -1, 3));                       // a negative sequence number
+    receive(Bytes(10, t, 3, -2));                      // a frame below "no frame yet"
+    receive(Bytes(-11, t, 4, 3));                      // a negative id
+    receive(Bytes(12, t - 2'000'000, 5, 3));           // 2 s older than the last accepted
     receive(Bytes(13, g_wall_us + 10'000'000, 6, 3));  // 10 s ahead of the clock
-    receive(OverCapacity(14, t));              // beyond the node capacity
+    receive(OverCapacity(14, t));                      // beyond the node capacity
     const auto good = Bytes(15, t + 100'000, 8, 4);
     sub.Receive(good.data(), good.size() - 1);  // truncated
     receive(good);

@@ -320,8 +320,7 @@ TEST_CASE("UBF_STATUS: the controller's report as the controller can make it",
       {"fewer votes than nodes", [](T* m) { m->node_vote.resize(9); }, "shorter"},
       {"fewer condition values than conditions", [](T* m) { m->condition_value.resize(0); },
        "shorter"},
-      {"fewer reject totals than keys", [](T* m) { m->input_reject_total.resize(15); },
-       "shorter"},
+      {"fewer reject totals than keys", [](T* m) { m->input_reject_total.resize(15); }, "shorter"},
   }));
 }
 
@@ -545,11 +544,9 @@ TEST_CASE("drop counts reach UBF_STATUS and DBHG_STATUS per channel and reason",
   Fill(&u);
   dbhg::bus::FillInputRejects({&sonar, &power}, &u);
   REQUIRE(u.input_reject_count == 2);
-  CHECK(u.input_reject_key[0] ==
-        "P2AT_SONAR: sonar_t.range_m outside 0..max_range_m");
+  CHECK(u.input_reject_key[0] == "P2AT_SONAR: sonar_t.range_m outside 0..max_range_m");
   CHECK(u.input_reject_total[0] == 2);
-  CHECK(u.input_reject_key[1] ==
-        "P2AT_POWER: power_t.charge_pct outside 0..100");
+  CHECK(u.input_reject_key[1] == "P2AT_POWER: power_t.charge_pct outside 0..100");
   CHECK(u.input_reject_total[1] == 1);
   CHECK(u.input_reject_other == 0);
   CHECK(dbhg::bus::Check(u) == nullptr);

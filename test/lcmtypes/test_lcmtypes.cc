@@ -19,7 +19,8 @@ using dbhg::samples::Fill;
 template <class T>
 std::vector<std::uint8_t> Encode(const T& msg) {
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(msg.getEncodedSize()));
-  REQUIRE(msg.encode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(bytes.size()));
+  REQUIRE(msg.encode(bytes.data(), 0, static_cast<int>(bytes.size())) ==
+          static_cast<int>(bytes.size()));
   return bytes;
 }
 
@@ -49,11 +50,25 @@ void Corrupt(dbhg::dbhg_status_t* m) { m->items.at(0).status = 99; }
 
 // Counts below zero are rejected too, where a type has fixed-array counts.
 template <class T>
-bool CorruptNegative(T*) { return false; }
-bool CorruptNegative(dbhg::sonar_t* m) { m->count = -1; return true; }
-bool CorruptNegative(dbhg::laser_t* m) { m->count = -1; return true; }
-bool CorruptNegative(dbhg::blobs_t* m) { m->count = -1; return true; }
-bool CorruptNegative(dbhg::bumpers_t* m) { m->count = -1; return true; }
+bool CorruptNegative(T*) {
+  return false;
+}
+bool CorruptNegative(dbhg::sonar_t* m) {
+  m->count = -1;
+  return true;
+}
+bool CorruptNegative(dbhg::laser_t* m) {
+  m->count = -1;
+  return true;
+}
+bool CorruptNegative(dbhg::blobs_t* m) {
+  m->count = -1;
+  return true;
+}
+bool CorruptNegative(dbhg::bumpers_t* m) {
+  m->count = -1;
+  return true;
+}
 bool CorruptNegative(dbhg::ubf_hierarchy_t* m) {
   m->condition_count = -1;
   m->conditions.clear();
@@ -69,10 +84,10 @@ std::unique_ptr<dbhg::bus::Bus> MemqBus() {
 
 }  // namespace
 
-#define DBHG_ALL_TYPES                                                                        \
-  dbhg::odometry_t, dbhg::sonar_t, dbhg::laser_t, dbhg::blobs_t, dbhg::gripper_t,            \
-      dbhg::bumpers_t, dbhg::frame_t, dbhg::cmd_t, dbhg::device_cmd_t, dbhg::power_t,        \
-      dbhg::truth_t, dbhg::ubf_hierarchy_t, dbhg::ubf_status_t, dbhg::op_t, dbhg::dbhg_status_t
+#define DBHG_ALL_TYPES                                                                             \
+  dbhg::odometry_t, dbhg::sonar_t, dbhg::laser_t, dbhg::blobs_t, dbhg::gripper_t, dbhg::bumpers_t, \
+      dbhg::frame_t, dbhg::cmd_t, dbhg::device_cmd_t, dbhg::power_t, dbhg::truth_t,                \
+      dbhg::ubf_hierarchy_t, dbhg::ubf_status_t, dbhg::op_t, dbhg::dbhg_status_t
 
 TEMPLATE_TEST_CASE("a filled message survives encode and decode unchanged", "[lcmtypes]",
                    DBHG_ALL_TYPES) {
@@ -81,7 +96,8 @@ TEMPLATE_TEST_CASE("a filled message survives encode and decode unchanged", "[lc
   REQUIRE(dbhg::bus::Check(sent) == nullptr);
   const auto bytes = Encode(sent);
   TestType got{};
-  REQUIRE(got.decode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(bytes.size()));
+  REQUIRE(got.decode(bytes.data(), 0, static_cast<int>(bytes.size())) ==
+          static_cast<int>(bytes.size()));
   CHECK(Encode(got) == bytes);
   CHECK(got.header.seq == sent.header.seq);
   CHECK(got.header.utime == sent.header.utime);
@@ -175,8 +191,8 @@ TEST_CASE("a publisher and a subscriber meet over memq", "[lcmtypes]") {
 
 TEST_CASE("an exception in a callback is caught and counted", "[lcmtypes]") {
   auto bus = MemqBus();
-  dbhg::bus::Subscriber<dbhg::cmd_t> sub(bus.get(), "X",
-                                         [](const dbhg::cmd_t&) { throw std::runtime_error("boom"); });
+  dbhg::bus::Subscriber<dbhg::cmd_t> sub(
+      bus.get(), "X", [](const dbhg::cmd_t&) { throw std::runtime_error("boom"); });
   dbhg::cmd_t msg{};
   Fill(&msg);
   const auto bytes = Encode(msg);

@@ -32,8 +32,9 @@ Queued Make(std::int64_t frame, int id) {
 
 std::vector<int> Take(const char* channel, std::int64_t k, std::vector<Queued>* queue) {
   std::vector<int> taken;
-  TakeDue(channel, k, queue, [](const Queued& q) { return q.header; },
-          [&](const Queued& q) { taken.push_back(q.id); });
+  TakeDue(
+      channel, k, queue, [](const Queued& q) { return q.header; },
+      [&](const Queued& q) { taken.push_back(q.id); });
   return taken;
 }
 

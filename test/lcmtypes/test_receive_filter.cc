@@ -96,7 +96,7 @@ TEST_CASE("receive filter: a filtered bus gets its channels only, the kernel dro
   auto sender = OpenBus();
   const auto small = Payload(100, 1);
   const auto empty = Payload(0, 0);
-  const auto big = Payload(70000, 3);  // two fragments (LCM's datagram holds 65,499 bytes)
+  const auto big = Payload(70000, 3);         // two fragments (LCM's datagram holds 65,499 bytes)
   Publish(sender.get(), "OTHER", small);      // dropped
   Publish(sender.get(), "WANTED", small);     // 1
   Publish(sender.get(), "WANTEDX", small);    // dropped: a longer name
@@ -144,8 +144,10 @@ TEST_CASE("receive filter: a filtered bus gets its channels only, the kernel dro
   CHECK(late.size() == 1);
 }
 
-TEST_CASE("direct reception: every handler of a channel, in subscription order, with the "
-          "kernel's receive time", "[receive_filter]") {
+TEST_CASE(
+    "direct reception: every handler of a channel, in subscription order, with the "
+    "kernel's receive time",
+    "[receive_filter]") {
   auto receiver = OpenBus();
   std::vector<Received> first, second;
   REQUIRE(receiver->Subscribe("ORDER", &Collect, &first) != nullptr);
@@ -154,10 +156,9 @@ TEST_CASE("direct reception: every handler of a channel, in subscription order, 
   REQUIRE(receiver->ReceiveDirect(&error));
   REQUIRE(receiver->direct());
   auto sender = OpenBus();
-  const std::int64_t before_us =
-      std::chrono::duration_cast<std::chrono::microseconds>(
-          std::chrono::system_clock::now().time_since_epoch())
-          .count();
+  const std::int64_t before_us = std::chrono::duration_cast<std::chrono::microseconds>(
+                                     std::chrono::system_clock::now().time_since_epoch())
+                                     .count();
   for (std::uint8_t i = 0; i < 50; ++i) {
     Publish(sender.get(), i % 2 == 0 ? "ORDER" : "ORDERS", Payload(i % 7 == 0 ? 70000 : 10, i));
   }
@@ -169,10 +170,9 @@ TEST_CASE("direct reception: every handler of a channel, in subscription order, 
     CHECK(second[i].data == Payload(i % 7 == 0 ? 70000 : 10, i));
   }
   for (std::uint8_t i = 0; i < 25; ++i) CHECK(first[i].data == second[2 * i].data);
-  const std::int64_t after_us =
-      std::chrono::duration_cast<std::chrono::microseconds>(
-          std::chrono::system_clock::now().time_since_epoch())
-          .count();
+  const std::int64_t after_us = std::chrono::duration_cast<std::chrono::microseconds>(
+                                    std::chrono::system_clock::now().time_since_epoch())
+                                    .count();
   for (const Received& r : second) {
     CHECK(r.utime >= before_us);
     CHECK(r.utime <= after_us);

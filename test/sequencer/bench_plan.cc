@@ -118,9 +118,9 @@ int main(int argc, char** argv) {
     const double ms = MedianMs([&] { last = seq::PlanOp(gen.library, gen.op, context); }, 5, 1.0);
     std::cerr << "bench_plan: " << n << " behaviors, " << goals << " goals: " << ms << " ms, "
               << (last.status == seq::PlanStatus::kOk ? "ok" : "failed") << ", "
-              << last.behaviors.size() << " behaviors planned, " << last.links.size()
-              << " links, " << last.ordering.size() << " orderings, " << last.left_out.size()
-              << " left out, " << last.validation.assignments_tried << " assignments\n";
+              << last.behaviors.size() << " behaviors planned, " << last.links.size() << " links, "
+              << last.ordering.size() << " orderings, " << last.left_out.size() << " left out, "
+              << last.validation.assignments_tried << " assignments\n";
     if (last.status != seq::PlanStatus::kOk) {
       for (const auto& e : last.explanation) std::cerr << "  " << e.substr(0, 300) << "\n";
     }

@@ -328,9 +328,9 @@ int main(int argc, char** argv) {
     }
     return std::int64_t{0};
   };
-  Expect(w.RunUntil([&] { return dropped("P2AT_POWER: header.utime < 0") == 1; }, 5, &power,
-                    &status),
-         "DBHG_STATUS counts the dropped P2AT_POWER under its channel and reason");
+  Expect(
+      w.RunUntil([&] { return dropped("P2AT_POWER: header.utime < 0") == 1; }, 5, &power, &status),
+      "DBHG_STATUS counts the dropped P2AT_POWER under its channel and reason");
   Expect(w.last_status.charge_pct == 80.0 && w.last_status.header.utime >= 0,
          "the sequencer kept the charge and the clock of the valid reports");
   flood.header.utime = 0;
@@ -349,10 +349,10 @@ int main(int argc, char** argv) {
   dbhg::op_t next = MakeOp(14, "Deliver");
   next.header.frame = -7;
   ops.Publish(next);
-  Expect(w.RunUntil([&] { return dropped("DBHG_OP: header.frame < -1") == 1; }, 5, &power,
-                    &status) &&
-             dropped("DBHG_OP: header.seq < 0") == 1,
-         "DBHG_STATUS counts the damaged OPs under DBHG_OP and their reasons");
+  Expect(
+      w.RunUntil([&] { return dropped("DBHG_OP: header.frame < -1") == 1; }, 5, &power, &status) &&
+          dropped("DBHG_OP: header.seq < 0") == 1,
+      "DBHG_STATUS counts the damaged OPs under DBHG_OP and their reasons");
   Expect(w.items[11].status == dbhg::dbhg_item_t::COMPLETE && w.items.count(14) == 0,
          "a damaged OP names no item: Deliver stays COMPLETE, and OP 14 has none");
 

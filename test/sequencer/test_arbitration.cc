@@ -1,10 +1,10 @@
 // The arbitration rule of DESIGN.md section 12: groups by shared controls, highest_activation
 // per group, utility_fusion over groups, child order, and the hierarchy's pre-order layout.
 
+#include <catch2/catch.hpp>
+
 #include <string>
 #include <vector>
-
-#include <catch2/catch.hpp>
 
 #include "sequencer/arbitration.h"
 #include "sequencer/library_loader.h"
@@ -61,8 +61,8 @@ TEST_CASE("behaviors sharing a control form one highest_activation group", "[arb
   dbhg::core::HierarchyDescription h;
   CHECK(Build(plan, {}, &h) == "highest_activation");
   // Rank first (larger first), then the maximum vote.
-  CHECK(Names(h) == std::vector<std::string>{"root", "LaserAroundObstacle",
-                                             "SonarAroundObstacle", "GoToXY"});
+  CHECK(Names(h) ==
+        std::vector<std::string>{"root", "LaserAroundObstacle", "SonarAroundObstacle", "GoToXY"});
   CHECK(h.nodes[0].kind == dbhg::core::NodeKind::kArbiter);
   CHECK(h.nodes[0].rank == 2);
   CHECK(h.nodes[0].vote_max == 7);
@@ -95,8 +95,8 @@ TEST_CASE("disjoint controls: utility_fusion over groups, lone members sit under
   CHECK(h.nodes[5].parent == 4);
   CHECK(h.nodes[6].parent == 4);
   CHECK(h.nodes[7].parent == 0);
-  CHECK(h.nodes[1].controls == (dbhg::core::Bit(Control::kVelocity) |
-                                dbhg::core::Bit(Control::kRotationVelocity)));
+  CHECK(h.nodes[1].controls ==
+        (dbhg::core::Bit(Control::kVelocity) | dbhg::core::Bit(Control::kRotationVelocity)));
   // Pre-order: every parent comes before its children.
   for (std::size_t i = 1; i < h.nodes.size(); ++i) {
     CHECK(h.nodes[i].parent < static_cast<int>(i));
@@ -154,8 +154,8 @@ TEST_CASE("the planner applies the rule: Table 5 OPs with the paper's library", 
   CHECK(r.arbiter == "highest_activation");
   CHECK(r.behaviors ==
         std::vector<std::string>{"LaserAroundObstacle", "VFH", "SonarAroundObstacle", "GoToXY"});
-  CHECK(r.composite.controls == std::vector<Control>{Control::kVelocity,
-                                                     Control::kRotationVelocity});
+  CHECK(r.composite.controls ==
+        std::vector<Control>{Control::kVelocity, Control::kRotationVelocity});
   CHECK(r.composite.vote_min == 0);
   CHECK(r.composite.vote_max == 7);
 }

@@ -1,7 +1,6 @@
 // dbhg_plan's command line (DESIGN.md section 5): --json, --dot, --list, --table, exit codes.
 
-#include <sys/wait.h>
-#include <unistd.h>
+#include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -11,8 +10,9 @@
 #include <string>
 #include <vector>
 
-#include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace {
 
@@ -111,9 +111,9 @@ TEST_CASE("dbhg_plan --json: every OP planned exits 0, deterministic", "[dbhg_pl
   CHECK(ops[0].at("name") == "Find/Get");
   CHECK(ops[0].at("status") == "ok");
   CHECK(ops[0].at("arbiter") == "utility_fusion");
-  const Json ordering = Json::array({Json::array({"Release", "Grab"}),
-                                     Json::array({"LaserApproachTarget", "Grab"}),
-                                     Json::array({"LocateTarget", "LaserApproachTarget"})});
+  const Json ordering =
+      Json::array({Json::array({"Release", "Grab"}), Json::array({"LaserApproachTarget", "Grab"}),
+                   Json::array({"LocateTarget", "LaserApproachTarget"})});
   CHECK(ops[0].at("ordering") == ordering);
   const Json& drop = Find(ops, "name", "Drop");
   CHECK(drop.at("status") == "ok");

@@ -4,13 +4,13 @@
 
 #include <catch2/catch.hpp>
 
-#include <stdlib.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <stdlib.h>
+#include <unistd.h>
 
 #include "lcmtypes/bus/channels.h"
 #include "lcmtypes/bus/lcm_log.h"
@@ -82,9 +82,10 @@ TEST_CASE("journal: a torn last event is dropped and the journal goes on after t
   CHECK(error.find("--journal") != std::string::npos);
 }
 
-TEST_CASE("journal: a replay acts on the frames marked acted, and keeps the later inputs for "
-          "their frame",
-          "[journal]") {
+TEST_CASE(
+    "journal: a replay acts on the frames marked acted, and keeps the later inputs for "
+    "their frame",
+    "[journal]") {
   const Library library = LoadLibrary({std::string(DBHG_SEQ_FIXTURES) + "/scripts/lib.yaml"});
   std::vector<bus::LogEvent> events;
   auto add = [&](const char* channel, std::vector<std::uint8_t> data) {

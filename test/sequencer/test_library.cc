@@ -25,9 +25,8 @@ std::string Entry(const std::string& name = "A", const std::string& extra = "",
          "    implementation: impl_a\n"
          "    initial: {active: [], passive: []}\n"
          "    post: {add: [done-a], delete: []}\n"
-         "    data: " + data + "\n" +
-         "    goals: " + goals + "\n" +
-         "    controls: " + controls + "\n" +
+         "    data: " +
+         data + "\n" + "    goals: " + goals + "\n" + "    controls: " + controls + "\n" +
          "    vote: {min: 0, max: 3}\n" + extra;
 }
 
@@ -75,12 +74,10 @@ TEST_CASE("the paper's library loads into typed descriptions", "[library]") {
 }
 
 TEST_CASE("an add-on library merges after the base library", "[library]") {
-  const auto lib =
-      seq::LoadLibrary({kFixtures + "/paper_lib.yaml", kFixtures + "/vfh.yaml"});
+  const auto lib = seq::LoadLibrary({kFixtures + "/paper_lib.yaml", kFixtures + "/vfh.yaml"});
   REQUIRE(lib.behaviors.size() == 13);
   REQUIRE(lib.Find("VFH") != nullptr);
-  CHECK(lib.Find("VFH")->goals ==
-        std::vector<std::string>{"XY_LOCATION", "AVOID_OBSTACLE_TARGET"});
+  CHECK(lib.Find("VFH")->goals == std::vector<std::string>{"XY_LOCATION", "AVOID_OBSTACLE_TARGET"});
   const auto behaviors = nlohmann::json::parse(seq::LibraryToJson(lib)).at("behaviors");
   REQUIRE(behaviors.size() == 13);
   const auto& vfh = behaviors.at(12);  // the add-on's, after the base library's 12
@@ -110,10 +107,11 @@ TEST_CASE("library errors name file, line, column, field and what is valid", "[l
     CHECK_THAT(e, Contains("valid: name, implementation, params, initial, post"));
   }
   SECTION("unknown key inside initial") {
-    const std::string text = "behaviors:\n  - name: A\n    implementation: x\n"
-                             "    initial: {active: [], pasive: [b]}\n"
-                             "    post: {add: [a]}\n    data: []\n    goals: [G]\n"
-                             "    controls: [velocity]\n    vote: {min: 0, max: 1}\n";
+    const std::string text =
+        "behaviors:\n  - name: A\n    implementation: x\n"
+        "    initial: {active: [], pasive: [b]}\n"
+        "    post: {add: [a]}\n    data: []\n    goals: [G]\n"
+        "    controls: [velocity]\n    vote: {min: 0, max: 1}\n";
     const auto e = ErrorOf(text);
     CHECK_THAT(e, Contains("lib.yaml:4:27: behaviors[0].initial.pasive: unknown key"));
     CHECK_THAT(e, Contains("valid: active, passive"));
@@ -127,7 +125,7 @@ TEST_CASE("library errors name file, line, column, field and what is valid", "[l
     const auto e = ErrorOf(head + Entry("A", "", "[sonar, lidar]"));
     CHECK_THAT(e, Contains("lib.yaml:6:19: behaviors[0].data[1]: 'lidar' is not a data source"));
     CHECK_THAT(e, Contains("valid: position, odometry, sonar, laser, blobfinder, gripper, bumpers, "
-                                "pose-estimate, map"));
+                           "pose-estimate, map"));
   }
   SECTION("control outside the vocabulary") {
     const auto e = ErrorOf(head + Entry("A", "", "[sonar]", "[velocity, arm]"));
@@ -140,9 +138,10 @@ TEST_CASE("library errors name file, line, column, field and what is valid", "[l
     CHECK_THAT(e, Contains("valid: a non-empty list"));
   }
   SECTION("missing required key") {
-    const std::string text = "behaviors:\n  - name: A\n    implementation: x\n"
-                             "    initial: {}\n    post: {add: [a]}\n    data: []\n"
-                             "    controls: [velocity]\n    vote: {min: 0, max: 1}\n";
+    const std::string text =
+        "behaviors:\n  - name: A\n    implementation: x\n"
+        "    initial: {}\n    post: {add: [a]}\n    data: []\n"
+        "    controls: [velocity]\n    vote: {min: 0, max: 1}\n";
     const auto e = ErrorOf(text);
     CHECK_THAT(e, Contains("lib.yaml:2:5: behaviors[0].goals: missing required key 'goals'"));
   }
@@ -192,8 +191,7 @@ TEST_CASE("library errors name file, line, column, field and what is valid", "[l
     CHECK_THAT(ErrorOf(""), Contains("lib.yaml:1:1: behaviors: the file is empty"));
   }
   SECTION("YAML syntax error") {
-    CHECK_THAT(ErrorOf("behaviors: [\n  - name: A\n"),
-               Contains("lib.yaml:"));
+    CHECK_THAT(ErrorOf("behaviors: [\n  - name: A\n"), Contains("lib.yaml:"));
     CHECK_THAT(ErrorOf("behaviors: [\n  - name: A\n"), Contains("YAML syntax error"));
   }
 }

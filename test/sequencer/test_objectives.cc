@@ -30,7 +30,6 @@ TEST_CASE("objectives: item and executive states are named as their LCM constant
   CHECK(std::string(obj::ExecStateName(obj::ExecState::kAllStop)) == "ALL_STOP");
 }
 
-
 TEST_CASE("objectives: an OP crosses DBHG_OP and comes back as it was", "[objectives]") {
   const auto ops = obj::LoadOpsFromString(R"(ops:
   - name: Deliver

@@ -125,7 +125,7 @@ TEST_CASE("Find/Get: causal links from the active conditions, one achiever each"
   CHECK(HasGate(r, "Grab", "at-target", true));
   CHECK_FALSE(HasGate(r, "Grab", "gripper-open", true));  // its own active condition, deleted
   CHECK_FALSE(HasGate(r, "Grab", "not-carrying", true));  // Release's add, which Grab deletes
-  CHECK(HasGate(r, "Grab", "target-located", true));   // seq 1 completion
+  CHECK(HasGate(r, "Grab", "target-located", true));      // seq 1 completion
   CHECK(HasGate(r, "Release", "target-located", true));
   CHECK(Node(r, "LocateTarget").gates.empty());
   // The composite's completion: seq 1 and 2 tasks' common adds and deletes (maintain excluded).
@@ -145,8 +145,8 @@ TEST_CASE("resources choose the achiever: sonar only links SonarApproachTarget",
   CHECK_THAT(AllExplanation(r), Contains("LaserWallFollow lacks laser (left out)"));
   bool recorded = false;
   for (const auto& l : r.left_out) {
-    recorded |= l.name == "LaserWallFollow" && l.missing_data == std::vector<DataSource>{
-                                                                    DataSource::kLaser};
+    recorded |= l.name == "LaserWallFollow" &&
+                l.missing_data == std::vector<DataSource>{DataSource::kLaser};
   }
   CHECK(recorded);
 }
@@ -183,7 +183,8 @@ TEST_CASE("threats are resolved by ordering constraints", "[planner]") {
     const std::string lib = B("S", "[c]", "[]", "[s-done]", "[]", "[]", "[GOAL_S]") +
                             B("W", "[]", "[]", "[c]", "[]", "[]", "[HELP]") +
                             B("X", "[]", "[]", "[x-done]", "[c]", "[]", "[GOAL_X]");
-    const auto r = PlanText(lib, "ops:\n  - name: T\n    tasks: [{goal: GOAL_S}, {goal: GOAL_X}]\n");
+    const auto r =
+        PlanText(lib, "ops:\n  - name: T\n    tasks: [{goal: GOAL_S}, {goal: GOAL_X}]\n");
     INFO(AllExplanation(r));
     REQUIRE(r.status == seq::PlanStatus::kOk);
     CHECK(HasOrdering(r, "W", "S"));
@@ -196,8 +197,9 @@ TEST_CASE("threats are resolved by ordering constraints", "[planner]") {
     const std::string lib = B("S", "[c]", "[]", "[s-done]", "[]", "[]", "[GOAL_S]") +
                             B("W", "[]", "[]", "[c]", "[]", "[]", "[GOAL_W]") +
                             B("X", "[]", "[]", "[x-done]", "[c]", "[]", "[GOAL_X]");
-    const auto r = PlanText(lib, "ops:\n  - name: T\n    tasks: [{goal: GOAL_X}, {goal: GOAL_W}, "
-                                 "{goal: GOAL_S}]\n");
+    const auto r = PlanText(lib,
+                            "ops:\n  - name: T\n    tasks: [{goal: GOAL_X}, {goal: GOAL_W}, "
+                            "{goal: GOAL_S}]\n");
     INFO(AllExplanation(r));
     REQUIRE(r.status == seq::PlanStatus::kOk);
     CHECK(HasOrdering(r, "X", "W"));
@@ -206,8 +208,9 @@ TEST_CASE("threats are resolved by ordering constraints", "[planner]") {
   SECTION("a condition of the initial state: its deleter comes after its consumer") {
     const std::string lib = B("S", "[c]", "[]", "[s-done]", "[]", "[]", "[GOAL_S]") +
                             B("X", "[]", "[]", "[x-done]", "[c]", "[]", "[GOAL_X]");
-    const auto r = PlanText(lib, "ops:\n  - name: T\n    state: [c]\n    tasks: [{goal: GOAL_X}, "
-                                 "{goal: GOAL_S}]\n");
+    const auto r = PlanText(lib,
+                            "ops:\n  - name: T\n    state: [c]\n    tasks: [{goal: GOAL_X}, "
+                            "{goal: GOAL_S}]\n");
     REQUIRE(r.status == seq::PlanStatus::kOk);
     CHECK(HasLink(r, "", "c", "S"));
     CHECK(HasOrdering(r, "S", "X"));
@@ -286,12 +289,12 @@ TEST_CASE("planning is deterministic and independent of the library's file order
       {}, {DataSource::kSonar}, {DataSource::kLaser, DataSource::kSonar}, {DataSource::kLaser}};
   for (const auto& op : ops) {
     for (const auto& without : columns) {
-      const auto a = seq::PlanResultToJson(
-          seq::PlanOp(forward_lib, op, seq::OfflineContext(op, without)));
-      const auto b = seq::PlanResultToJson(
-          seq::PlanOp(reversed_lib, op, seq::OfflineContext(op, without)));
-      const auto c = seq::PlanResultToJson(
-          seq::PlanOp(forward_lib, op, seq::OfflineContext(op, without)));
+      const auto a =
+          seq::PlanResultToJson(seq::PlanOp(forward_lib, op, seq::OfflineContext(op, without)));
+      const auto b =
+          seq::PlanResultToJson(seq::PlanOp(reversed_lib, op, seq::OfflineContext(op, without)));
+      const auto c =
+          seq::PlanResultToJson(seq::PlanOp(forward_lib, op, seq::OfflineContext(op, without)));
       CHECK(a == b);
       CHECK(a == c);
     }
@@ -328,18 +331,21 @@ TEST_CASE("an add-on behavior enters with no sequencer change (VFH)", "[planner]
   CHECK(Has(s.behaviors, "SonarAroundObstacle"));
 }
 
-TEST_CASE("a behavior serving several tasks gets all their params over its library params", "[planner]") {
+TEST_CASE("a behavior serving several tasks gets all their params over its library params",
+          "[planner]") {
   // VFH-like: serves a goal task (x, y, theta) and a maintain task (its own threshold), at the
   // larger rank; a library param is kept unless a task gives it.
   const std::string lib =
       "  - name: Both\n    implementation: impl\n    params: {speed: 0.5, x: 0}\n"
       "    initial: {active: [], passive: []}\n    post: {add: [at], delete: []}\n"
-      "    data: []\n    goals: [GOTO, AVOID]\n    controls: [velocity]\n    vote: {min: 6, max: 6}\n" +
+      "    data: []\n    goals: [GOTO, AVOID]\n    controls: [velocity]\n    vote: {min: 6, max: "
+      "6}\n" +
       B("Driver", "[]", "[]", "[at]", "[]", "[]", "[GOTO]");
-  const auto r = PlanText(lib,
-                          "ops:\n  - name: T\n    tasks:\n"
-                          "      - {goal: AVOID, seq: 1, rank: 2, maintain: true, params: {threshold_m: 0.6}}\n"
-                          "      - {goal: GOTO, seq: 1, rank: 1, params: {x: 5.5, y: -5.5, theta: 0}}\n");
+  const auto r = PlanText(
+      lib,
+      "ops:\n  - name: T\n    tasks:\n"
+      "      - {goal: AVOID, seq: 1, rank: 2, maintain: true, params: {threshold_m: 0.6}}\n"
+      "      - {goal: GOTO, seq: 1, rank: 1, params: {x: 5.5, y: -5.5, theta: 0}}\n");
   INFO(AllExplanation(r));
   REQUIRE(r.status == seq::PlanStatus::kOk);
   const auto& both = Node(r, "Both");
@@ -479,14 +485,19 @@ TEST_CASE("one OP for a collection: Grab's carrying links to Release, the threat
   REQUIRE(r.step_completion.size() == 3);
   auto first = r.step_completion[0];
   std::sort(first.begin(), first.end());
-  CHECK(first == std::vector<std::pair<std::string, bool>>{
-                     {"carrying", true}, {"gripper-open", false}, {"lift-down", false},
-                     {"lift-up", true}, {"not-carrying", false}, {"target-visible", true}});
+  CHECK(first == std::vector<std::pair<std::string, bool>>{{"carrying", true},
+                                                           {"gripper-open", false},
+                                                           {"lift-down", false},
+                                                           {"lift-up", true},
+                                                           {"not-carrying", false},
+                                                           {"target-visible", true}});
   auto last = r.step_completion[2];
   std::sort(last.begin(), last.end());
-  CHECK(last == std::vector<std::pair<std::string, bool>>{
-                    {"carrying", false}, {"gripper-open", true}, {"lift-down", true},
-                    {"lift-up", false}, {"not-carrying", true}});
+  CHECK(last == std::vector<std::pair<std::string, bool>>{{"carrying", false},
+                                                          {"gripper-open", true},
+                                                          {"lift-down", true},
+                                                          {"lift-up", false},
+                                                          {"not-carrying", true}});
   CHECK(Has(r.composite.adds, "not-carrying"));
   CHECK(Has(r.composite.deletes, "carrying"));
   CHECK_FALSE(Has(r.composite.adds, "carrying"));
@@ -506,11 +517,11 @@ TEST_CASE("later steps: gated on the step before, a later delete overrides an ea
   INFO(AllExplanation(r));
   REQUIRE(r.status == seq::PlanStatus::kOk);
   CHECK(HasLink(r, "A", "p", "B"));
-  CHECK(HasOrdering(r, "B", "C"));                 // the threat, after the consumer
+  CHECK(HasOrdering(r, "B", "C"));  // the threat, after the consumer
   CHECK_FALSE(HasOrdering(r, "C", "A"));
-  CHECK(HasGate(r, "B", "p", true));               // its active condition, step 1's completion
-  CHECK(HasGate(r, "C", "r", true));               // step 2's completion, B's add
-  CHECK_FALSE(HasGate(r, "C", "p", true));         // step 1's (not the step before), its delete
+  CHECK(HasGate(r, "B", "p", true));        // its active condition, step 1's completion
+  CHECK(HasGate(r, "C", "r", true));        // step 2's completion, B's add
+  CHECK_FALSE(HasGate(r, "C", "p", true));  // step 1's (not the step before), its delete
   CHECK(r.composite.deletes == std::vector<std::string>{"p"});  // C's delete over A's add
   CHECK(r.composite.adds == std::vector<std::string>{"q", "r"});
   REQUIRE(r.step_completion.size() == 3);

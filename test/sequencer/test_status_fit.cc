@@ -98,8 +98,8 @@ TEST_CASE("then explanations, reject keys folded with their totals, queued plans
     m.input_reject_total.push_back(i + 1);
   }
   m.input_reject_count = 12;
-  const std::int64_t total = std::accumulate(m.input_reject_total.begin(),
-                                             m.input_reject_total.end(), std::int64_t{0});
+  const std::int64_t total =
+      std::accumulate(m.input_reject_total.begin(), m.input_reject_total.end(), std::int64_t{0});
   REQUIRE(Size(m) > 2 * kBudget);
   CHECK(FitStatus(kBudget, 0, &m) <= kBudget);
   for (const auto& item : m.items) CHECK(item.explanation.empty());

@@ -1,10 +1,10 @@
 // Validation (paper 3.3.2, DESIGN.md section 12): play-forward over free-condition assignments,
 // sequence order, and the counterexample, including the paper's deferred case.
 
+#include <catch2/catch.hpp>
+
 #include <string>
 #include <vector>
-
-#include <catch2/catch.hpp>
 
 #include "sequencer/library_loader.h"
 #include "sequencer/planner.h"
@@ -63,8 +63,10 @@ TEST_CASE("a passive trigger that is free: some assignment lets the right behavi
   CHECK(w[1] == std::make_pair(std::string("threshold-min"), false));
 }
 
-TEST_CASE("the paper's deferred case: a passive trigger set by an earlier behavior's output "
-          "lets the wrong behavior win", "[validation]") {
+TEST_CASE(
+    "the paper's deferred case: a passive trigger set by an earlier behavior's output "
+    "lets the wrong behavior win",
+    "[validation]") {
   // Opener (seq 1) adds door-open. Guard (maintain, rank 2) reacts to door-open, a passive
   // condition: the planner does not look at it. Once the door is open Guard is in context for
   // ever and outranks Mover, which must act for seq 2.
@@ -103,9 +105,10 @@ TEST_CASE("a maintain behavior voting above 0 out of context starves a lower ran
   const std::string lib =
       B("Patrol", "[]", "[alarm]", "[patrolled]", "[PATROL]", "[velocity]", "{min: 2, max: 4}") +
       B("Mover", "[]", "[]", "[moved]", "[MOVE]", "[velocity]", "{min: 0, max: 9}");
-  const auto r = PlanText(lib, "ops:\n  - name: T\n    tasks:\n"
-                               "      - {goal: PATROL, rank: 3, maintain: true}\n"
-                               "      - {goal: MOVE, rank: 1}\n");
+  const auto r = PlanText(lib,
+                          "ops:\n  - name: T\n    tasks:\n"
+                          "      - {goal: PATROL, rank: 3, maintain: true}\n"
+                          "      - {goal: MOVE, rank: 1}\n");
   REQUIRE(r.status == seq::PlanStatus::kFailed);
   const auto text = AllExplanation(r);
   CHECK_THAT(text, Contains("Patrol wins velocity (rank 3, vote 2, out of context) where Mover"));
@@ -162,7 +165,8 @@ TEST_CASE("Validate on a hand-built problem: sequence order is required", "[vali
   seq::ValidationProblem p;
   p.hierarchy = &h;
   p.behaviors = {{1, {}, {"early-done"}, {}, false}, {2, {}, {"late-done", "ready"}, {}, false}};
-  p.steps = {{1, {"EARLY"}, {{"early-done", true}}, {1}}, {2, {"LATE"}, {{"late-done", true}}, {2}}};
+  p.steps = {{1, {"EARLY"}, {{"early-done", true}}, {1}},
+             {2, {"LATE"}, {{"late-done", true}}, {2}}};
   p.completion = {{"early-done", true}, {"late-done", true}};
   std::vector<std::string> explanation;
   const auto report = seq::Validate(p, &explanation);

@@ -89,7 +89,8 @@ TEST_CASE("sensor faults: an odometry jump displaces the odometry, not the truth
     const FrameMessages& a = StepWith(&plain, &none, 0.3, 0.2);
     const FrameMessages& b = StepWith(&jumped, &faults, 0.3, 0.2);
     const double t = plain.sim().now_s();
-    const double shift = std::hypot(b.odometry.x_m - a.odometry.x_m, b.odometry.y_m - a.odometry.y_m);
+    const double shift =
+        std::hypot(b.odometry.x_m - a.odometry.x_m, b.odometry.y_m - a.odometry.y_m);
     CHECK(shift == Approx(t >= 1.5 - 1e-9 ? 1.0 : 0.0).margin(1e-9));
     CHECK(b.truth.x_m == a.truth.x_m);
     CHECK(b.odometry.theta_rad == a.odometry.theta_rad);

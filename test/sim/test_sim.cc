@@ -755,7 +755,8 @@ PassageResult FollowPassage(bool use_laser, int runs) {
     WorldSpec w = LoadWorld(Worlds() + "/power.yaml");
     // Inside the doorway, facing up the passage (it runs at 139.8 deg from (-2.2, 1.0)).
     const double axis = 139.8 * kPi / 180.0;
-    w.start = Pose2{-2.2 + 0.4 * std::cos(axis), 1.0 + 0.4 * std::sin(axis), axis + 0.1 * (seed % 3 - 1)};
+    w.start =
+        Pose2{-2.2 + 0.4 * std::cos(axis), 1.0 + 0.4 * std::sin(axis), axis + 0.1 * (seed % 3 - 1)};
     const double target_x = w.targets[1].position.x;
     const double target_y = w.targets[1].position.y;
     Driver d(w, static_cast<std::uint64_t>(seed));

@@ -255,7 +255,9 @@ TEST_CASE("bus: lockstep waits for every named participant, names a silent one, 
   // `test` acknowledges whatever it gets; `ghost` stays silent: frame 0 is republished and
   // the simulator says whom it waits for, but never steps.
   const double end = NowS() + 20;
-  auto stalled_named = [&] { return Slurp(dir + "/sim.err").find("for ghost") != std::string::npos; };
+  auto stalled_named = [&] {
+    return Slurp(dir + "/sim.err").find("for ghost") != std::string::npos;
+  };
   while (!stalled_named() && NowS() < end) {
     bus->Handle(50);
     if (!frames.empty()) ack("test", frames.back(), false);
@@ -299,28 +301,25 @@ TEST_CASE("bus: in real time the firmware stops the motors 2 s after the last co
   double sent_stamp_s = -1.0;
   bool lockstep_seen = false;
   std::int64_t utime = 0;
-  dbhg::bus::Subscriber<dbhg::truth_t> ts(bus.get(), dbhg::bus::kChannelTruth,
-                                          [&](const dbhg::truth_t& m) {
-                                            if (sent_stamp_s > 0)
-                                              speed.emplace_back(
-                                                  static_cast<double>(m.header.utime) * 1e-6 -
-                                                      sent_stamp_s,
-                                                  m.velocity_m_s);
-                                          });
-  dbhg::bus::Subscriber<dbhg::frame_t> fs(bus.get(), dbhg::bus::kChannelFrame,
-                                          [&](const dbhg::frame_t& f) {
-                                            lockstep_seen = lockstep_seen || f.lockstep;
-                                            utime = f.header.utime;
-                                            if (sent_at < 0) {
-                                              dbhg::cmd_t c{};
-                                              c.header = f.header;
-                                              c.velocity_m_s = 0.5;
-                                              cmd_pub.Publish(c);  // one command, then silence
-                                              sent_at = NowS();
-                                              sent_stamp_s =
-                                                  static_cast<double>(f.header.utime) * 1e-6;
-                                            }
-                                          });
+  dbhg::bus::Subscriber<dbhg::truth_t> ts(
+      bus.get(), dbhg::bus::kChannelTruth, [&](const dbhg::truth_t& m) {
+        if (sent_stamp_s > 0)
+          speed.emplace_back(static_cast<double>(m.header.utime) * 1e-6 - sent_stamp_s,
+                             m.velocity_m_s);
+      });
+  dbhg::bus::Subscriber<dbhg::frame_t> fs(
+      bus.get(), dbhg::bus::kChannelFrame, [&](const dbhg::frame_t& f) {
+        lockstep_seen = lockstep_seen || f.lockstep;
+        utime = f.header.utime;
+        if (sent_at < 0) {
+          dbhg::cmd_t c{};
+          c.header = f.header;
+          c.velocity_m_s = 0.5;
+          cmd_pub.Publish(c);  // one command, then silence
+          sent_at = NowS();
+          sent_stamp_s = static_cast<double>(f.header.utime) * 1e-6;
+        }
+      });
   dbhg::process::Child sim({{P2AT_SIM_PATH, "--world", DBHG_WORLDS_DIR "/hallway.yaml",
                              "--realtime", "--duration", "6", "--lcm-url", kUrl},
                             dir + "/sim.err"});

@@ -205,8 +205,8 @@ int main(int argc, char** argv) {
   std::string error;
   std::unique_ptr<dbhg::bus::auth::Session> auth;
   if (!args.key.empty())
-    auth = dbhg::bus::auth::OpenOrExit(args.key, "p2at_bridge",
-                                       dbhg::bus::auth::CounterMode::kClock);
+    auth =
+        dbhg::bus::auth::OpenOrExit(args.key, "p2at_bridge", dbhg::bus::auth::CounterMode::kClock);
   std::unique_ptr<dbhg::bus::Bus> bus = dbhg::bus::Bus::Open(args.lcm_url, &error);
   if (!bus) BadInput("--lcm-url '" + args.lcm_url + "': " + error);
   dbhg::wire::SerialPort robot_port;

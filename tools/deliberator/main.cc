@@ -19,8 +19,8 @@
 
 #include <unistd.h>
 
-#include "dbhg/device_t.hpp"
 #include "common/cli.h"
+#include "dbhg/device_t.hpp"
 #include "lcmtypes/bus/bus.h"
 #include "lcmtypes/bus/lockstep.h"
 #include "objectives/plan_msg.h"
@@ -231,9 +231,9 @@ int Run(const Options& o) {
 
   std::unique_ptr<bus::auth::Session> auth;
   if (!o.key.empty()) {
-    auth = bus::auth::OpenOrExit(o.key, "dbhg_deliberator",
-                                 o.lockstep ? bus::auth::CounterMode::kSequence
-                                            : bus::auth::CounterMode::kClock);
+    auth = bus::auth::OpenOrExit(
+        o.key, "dbhg_deliberator",
+        o.lockstep ? bus::auth::CounterMode::kSequence : bus::auth::CounterMode::kClock);
   }
   std::string error;
   auto bus = bus::Bus::Open(o.lcm_url, &error);
@@ -251,9 +251,9 @@ int Run(const Options& o) {
   }
   std::string progress_written;  // what the state file holds
   auto start_mission = [&](std::int64_t first_op_id, double start_clock_s) {
-    mission = std::make_unique<Mission>(plan, strategy.get(), first_op_id, start_clock_s,
-                                        o.lockstep ? std::function<double()>(WallNow)
-                                                   : std::function<double()>());
+    mission = std::make_unique<Mission>(
+        plan, strategy.get(), first_op_id, start_clock_s,
+        o.lockstep ? std::function<double()>(WallNow) : std::function<double()>());
     if (resumed) mission->Resume(*resumed);
   };
   auto save_progress = [&]() {
@@ -287,18 +287,20 @@ int Run(const Options& o) {
                                               }
                                             });
   std::unique_ptr<bus::LockstepParticipant> lockstep;
-  bus::Subscriber<power_t> power_sub(bus.get(), bus::kChannelPower, [&](const power_t& m) {
-    if (lockstep) lockstep->Seen(frame_t::HAS_POWER, m.header);
-    if (o.lockstep) {
-      if (m.header.frame >= 1) powers.push_back(m);
-    } else {
-      mission->OnPower(ToView(m), WallNow());
-    }
-  },
-  // A rejected report still completes its frame (dropped, counted, not acted on).
-  [&](const power_t& m, const char*) {
-    if (lockstep) lockstep->Seen(frame_t::HAS_POWER, m.header);
-  });
+  bus::Subscriber<power_t> power_sub(
+      bus.get(), bus::kChannelPower,
+      [&](const power_t& m) {
+        if (lockstep) lockstep->Seen(frame_t::HAS_POWER, m.header);
+        if (o.lockstep) {
+          if (m.header.frame >= 1) powers.push_back(m);
+        } else {
+          mission->OnPower(ToView(m), WallNow());
+        }
+      },
+      // A rejected report still completes its frame (dropped, counted, not acted on).
+      [&](const power_t& m, const char*) {
+        if (lockstep) lockstep->Seen(frame_t::HAS_POWER, m.header);
+      });
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
@@ -334,18 +336,19 @@ int Run(const Options& o) {
 
   if (o.lockstep) {
     power_sub.DropRepeats();  // a republished frame repeats its P2AT_POWER
-    lockstep = std::make_unique<bus::LockstepParticipant>(
-        bus.get(), "deliberator", [&](const frame_t& f) {
+    lockstep =
+        std::make_unique<bus::LockstepParticipant>(bus.get(), "deliberator", [&](const frame_t& f) {
           if (!mission) start_mission(o.op_id_base.value_or(1) + 1000 * f.header.frame, 0.0);
           frame = f.header.frame;
           published = 0;
           const double clock_s = static_cast<double>(f.header.utime) * 1e-6;
-          bus::TakeDue(bus::kChannelPower, frame, &powers,
-                       [](const power_t& m) { return m.header; },
-                       [&](const power_t& m) { mission->OnPower(ToView(m), clock_s); });
-          bus::TakeDue(bus::kChannelDbhgStatus, frame, &statuses,
-                       [](const dbhg_status_t& m) { return m.header; },
-                       [&](const dbhg_status_t& m) { mission->OnStatus(ToView(m), clock_s); });
+          bus::TakeDue(
+              bus::kChannelPower, frame, &powers, [](const power_t& m) { return m.header; },
+              [&](const power_t& m) { mission->OnPower(ToView(m), clock_s); });
+          bus::TakeDue(
+              bus::kChannelDbhgStatus, frame, &statuses,
+              [](const dbhg_status_t& m) { return m.header; },
+              [&](const dbhg_status_t& m) { mission->OnStatus(ToView(m), clock_s); });
           if (!mission->done()) {
             const auto out = mission->Step(clock_s);
             save_progress();  // before the OPs go out: a kill between leaves no OP unrecorded

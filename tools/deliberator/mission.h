@@ -113,7 +113,7 @@ struct OpRecord {
   std::vector<std::string> available_at_end;
   int resends = 0;
   bool acknowledged = false;
-  int lost = 0;                ///< times a (restarted) sequencer no longer held it: resent
+  int lost = 0;                 ///< times a (restarted) sequencer no longer held it: resent
   double timeout_from_s = 0.0;  ///< the OP's timeout counts from here (its last (re)send)
 };
 
@@ -126,7 +126,7 @@ struct Progress {
   int failures_at_target = 0;
   std::int64_t op_id = 0;  ///< the OP in flight (0: none sent yet)
   OpMessage::Command command = OpMessage::Command::kReset;
-  SensorOption option;     ///< name, policy and allowed data of the OP in flight
+  SensorOption option;  ///< name, policy and allowed data of the OP in flight
   /// Sim times (us; -1: unknown, the clock was not known when written) of the mission's start,
   /// of the OP in flight's send and of its last resend after a loss: a restarted deliberator
   /// keeps counting the OP's timeout from where it stood, not from its restart.
@@ -248,7 +248,8 @@ class Mission {
   double last_power_wall_s_ = 0.0;
   double last_send_wall_s_ = 0.0;
   double now_s_ = 0.0;
-  bool clock_known_ = false;  // now_s_ came from a message (before that, OPs sent at 0 are re-timed)
+  bool clock_known_ =
+      false;  // now_s_ came from a message (before that, OPs sent at 0 are re-timed)
   bool times_resumed_ = false;  // Resume took the OP's times from the state file: never re-timed
   std::optional<double> start_time_s_;
   std::optional<double> end_time_s_;

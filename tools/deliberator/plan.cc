@@ -6,8 +6,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "objectives/plan_file.h"
 #include "common/yaml_reader.h"
+#include "objectives/plan_file.h"
 #include "objectives/yaml_reader.h"
 
 namespace dbhg::deliberator {

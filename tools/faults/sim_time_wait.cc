@@ -46,22 +46,22 @@ int main(int argc, char** argv) {
   if (!bus) program.Fail("--lcm-url '" + url + "': " + error);
   const auto at_us = static_cast<std::int64_t>(at_s * 1e6);
   bool reached = false;
-  dbhg::bus::Subscriber<dbhg::frame_t> sub(bus.get(), dbhg::bus::kChannelFrame,
-                                           [&](const dbhg::frame_t& f) {
-                                             if (reached || f.header.utime < at_us) return;
-                                             reached = true;
-                                             std::printf("frame=%lld t_s=%.3f\n",
-                                                         static_cast<long long>(f.header.frame),
-                                                         static_cast<double>(f.header.utime) * 1e-6);
-                                             std::fflush(stdout);
-                                           });
+  dbhg::bus::Subscriber<dbhg::frame_t> sub(
+      bus.get(), dbhg::bus::kChannelFrame, [&](const dbhg::frame_t& f) {
+        if (reached || f.header.utime < at_us) return;
+        reached = true;
+        std::printf("frame=%lld t_s=%.3f\n", static_cast<long long>(f.header.frame),
+                    static_cast<double>(f.header.utime) * 1e-6);
+        std::fflush(stdout);
+      });
   const auto start = std::chrono::steady_clock::now();
   while (!reached) {
     if (bus->Handle(50) < 0) {
       std::cerr << "dbhg_sim_time_wait: LCM handle failed\n";
       return 1;
     }
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > timeout_s) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
+        timeout_s) {
       std::cerr << "dbhg_sim_time_wait: no frame at " << at_s << " s within " << timeout_s
                 << " s of wall time\n";
       return 1;

@@ -24,22 +24,38 @@ std::uint64_t Rng::Next() noexcept {
 
 const char* KindName(Kind kind) noexcept {
   switch (kind) {
-    case Kind::kRandomBytes: return "random_bytes";
-    case Kind::kFingerprintGarbage: return "fingerprint_garbage";
-    case Kind::kTruncated: return "truncated";
-    case Kind::kTrailing: return "trailing_bytes";
-    case Kind::kBitFlip: return "bit_flip";
-    case Kind::kExtremeCount: return "extreme_count";
-    case Kind::kNonFinite: return "non_finite";
-    case Kind::kFieldValue: return "field_value";
-    case Kind::kTextValue: return "text_value";
-    case Kind::kNegativeStamp: return "negative_stamp";
-    case Kind::kStaleStamp: return "stale_stamp";
-    case Kind::kAncientStamp: return "ancient_stamp";
-    case Kind::kFutureStamp: return "future_stamp";
-    case Kind::kReplay: return "replay";
-    case Kind::kReplayedSeq: return "replayed_seq";
-    case Kind::kKindCount: break;
+    case Kind::kRandomBytes:
+      return "random_bytes";
+    case Kind::kFingerprintGarbage:
+      return "fingerprint_garbage";
+    case Kind::kTruncated:
+      return "truncated";
+    case Kind::kTrailing:
+      return "trailing_bytes";
+    case Kind::kBitFlip:
+      return "bit_flip";
+    case Kind::kExtremeCount:
+      return "extreme_count";
+    case Kind::kNonFinite:
+      return "non_finite";
+    case Kind::kFieldValue:
+      return "field_value";
+    case Kind::kTextValue:
+      return "text_value";
+    case Kind::kNegativeStamp:
+      return "negative_stamp";
+    case Kind::kStaleStamp:
+      return "stale_stamp";
+    case Kind::kAncientStamp:
+      return "ancient_stamp";
+    case Kind::kFutureStamp:
+      return "future_stamp";
+    case Kind::kReplay:
+      return "replay";
+    case Kind::kReplayedSeq:
+      return "replayed_seq";
+    case Kind::kKindCount:
+      break;
   }
   return "?";
 }
@@ -83,13 +99,20 @@ template <class X>
 X ExtremeInteger(Rng* rng, X x) {
   using L = std::numeric_limits<X>;
   switch (rng->Below(7)) {
-    case 0: return L::min();
-    case 1: return L::max();
-    case 2: return static_cast<X>(-1);
-    case 3: return static_cast<X>(x + 1);
-    case 4: return static_cast<X>(x - 1);
-    case 5: return static_cast<X>(-x);
-    default: return static_cast<X>(rng->Next());
+    case 0:
+      return L::min();
+    case 1:
+      return L::max();
+    case 2:
+      return static_cast<X>(-1);
+    case 3:
+      return static_cast<X>(x + 1);
+    case 4:
+      return static_cast<X>(x - 1);
+    case 5:
+      return static_cast<X>(-x);
+    default:
+      return static_cast<X>(rng->Next());
   }
 }
 
@@ -97,15 +120,24 @@ template <class X>
 X ExtremeFloat(Rng* rng, X x) {
   using L = std::numeric_limits<X>;
   switch (rng->Below(9)) {
-    case 0: return L::max();
-    case 1: return L::lowest();
-    case 2: return L::denorm_min();
-    case 3: return static_cast<X>(1e9);
-    case 4: return static_cast<X>(-1e9);
-    case 5: return static_cast<X>(-x);
-    case 6: return static_cast<X>(x * 1000);
-    case 7: return static_cast<X>(static_cast<double>(x) + (rng->Unit() - 0.5) * 20.0);
-    default: return static_cast<X>((rng->Unit() - 0.5) * 2e4);
+    case 0:
+      return L::max();
+    case 1:
+      return L::lowest();
+    case 2:
+      return L::denorm_min();
+    case 3:
+      return static_cast<X>(1e9);
+    case 4:
+      return static_cast<X>(-1e9);
+    case 5:
+      return static_cast<X>(-x);
+    case 6:
+      return static_cast<X>(x * 1000);
+    case 7:
+      return static_cast<X>(static_cast<double>(x) + (rng->Unit() - 0.5) * 20.0);
+    default:
+      return static_cast<X>((rng->Unit() - 0.5) * 2e4);
   }
 }
 
@@ -147,9 +179,15 @@ class Mutator {
   void Text(std::string& s) {
     if (kind_ != Kind::kTextValue || !Hit()) return;
     switch (rng_->Below(3)) {
-      case 0: s.assign(static_cast<std::size_t>(bus::limits::kMaxTextLength + 1 + rng_->Below(64)), 'x'); break;
-      case 1: s.insert(s.begin() + static_cast<long>(rng_->Below(s.size() + 1)), '\0'); break;
-      default: s.clear(); break;
+      case 0:
+        s.assign(static_cast<std::size_t>(bus::limits::kMaxTextLength + 1 + rng_->Below(64)), 'x');
+        break;
+      case 1:
+        s.insert(s.begin() + static_cast<long>(rng_->Below(s.size() + 1)), '\0');
+        break;
+      default:
+        s.clear();
+        break;
     }
   }
   /// A count that sizes a variable-length array: only lowered (the encoder reads that many).
@@ -268,8 +306,8 @@ class TypedChannel final : public Channel {
         } else if (kind == Kind::kStaleStamp) {
           const std::int64_t back = bus::limits::kStampBackToleranceUs + 100'000;
           t = from - back -
-              static_cast<std::int64_t>(rng->Below(static_cast<std::uint64_t>(
-                  bus::limits::kStampLeapUs - back)));
+              static_cast<std::int64_t>(
+                  rng->Below(static_cast<std::uint64_t>(bus::limits::kStampLeapUs - back)));
         } else if (kind == Kind::kAncientStamp) {
           t = static_cast<std::int64_t>(rng->Below(1'000'000'000'000ULL));
         } else if (kind == Kind::kFutureStamp) {
@@ -323,8 +361,8 @@ class TypedChannel final : public Channel {
       if (desc_ == nullptr) desc_ = std::make_unique<core::HierarchyDescription>();
       bus::HierarchyEnvelope envelope;
       core::BuildError error;
-      const bus::HierarchyVerdict v = bus::CheckHierarchyInput(
-          out->bytes.data(), out->bytes.size(), &envelope, desc_.get(), &error);
+      const bus::HierarchyVerdict v = bus::CheckHierarchyInput(out->bytes.data(), out->bytes.size(),
+                                                               &envelope, desc_.get(), &error);
       out->controller_reason = v.reason;
       if (v.reason == nullptr && envelope.utime >= now_us + kFutureMarginUs) {
         out->controller_reason = bus::kReasonStampFuture;

@@ -122,8 +122,8 @@ struct ChannelAccount {
   std::array<std::uint64_t, static_cast<int>(Kind::kKindCount)> withheld_by_kind{};
   std::map<std::string, std::uint64_t> by_reason;
   std::map<std::string, std::uint64_t> by_controller_reason;  // differs on UBF_HIERARCHY
-  std::array<std::uint64_t, 3> real_heard{};  // per phase
-  std::uint64_t heard = 0;                    // every datagram heard during the flood
+  std::array<std::uint64_t, 3> real_heard{};                  // per phase
+  std::uint64_t heard = 0;  // every datagram heard during the flood
   std::uint64_t send_failures = 0;
 };
 
@@ -166,7 +166,8 @@ class Flood {
       for (int batch = 0; sent < due && batch < 256; ++batch, ++sent) SendOne(&d);
       bus_->Drain();
       if (sent >= due && rate > 0) {
-        const double next_us = static_cast<double>(sent) / rate * 1e6 - static_cast<double>(now - t0);
+        const double next_us =
+            static_cast<double>(sent) / rate * 1e6 - static_cast<double>(now - t0);
         pollfd p{bus_->fileno(), POLLIN, 0};
         if (next_us > 1000) poll(&p, 1, static_cast<int>(next_us / 1000));
       }
@@ -343,8 +344,9 @@ int main(int argc, char** argv) {
       std::cout << kUsage;
       return 0;
     }
-    static const char* const kFlags[] = {"--count", "--rate",     "--seed",     "--channels", "--base",
-                                         "--warmup-s", "--settle-s", "--out", "--lcm-url"};
+    static const char* const kFlags[] = {"--count",    "--rate", "--seed",
+                                         "--channels", "--base", "--warmup-s",
+                                         "--settle-s", "--out",  "--lcm-url"};
     if (std::find_if(std::begin(kFlags), std::end(kFlags),
                      [&](const char* f) { return arg == f; }) == std::end(kFlags)) {
       Bad("unknown argument '" + arg + "'");
@@ -375,7 +377,8 @@ int main(int argc, char** argv) {
   }
   std::vector<std::unique_ptr<Channel>> channels;
   for (auto& c : dbhg::flood::AllChannels()) {
-    const bool wanted = only.empty() || std::find(only.begin(), only.end(), c->name()) != only.end();
+    const bool wanted =
+        only.empty() || std::find(only.begin(), only.end(), c->name()) != only.end();
     if (wanted) channels.push_back(std::move(c));
   }
   if (channels.size() != (only.empty() ? channels.size() : only.size())) {

@@ -162,9 +162,9 @@ ssize_t Receive(int fd, std::vector<std::uint8_t>* buffer, sockaddr_in* from,
     timespec wall{};
     clock_gettime(CLOCK_REALTIME, &wall);
     // How long the datagram waited in the socket (the kernel stamps with CLOCK_REALTIME).
-    const long long waited_ns = (static_cast<long long>(wall.tv_sec) - stamp.tv_sec) *
-                                    1'000'000'000LL +
-                                (wall.tv_nsec - stamp.tv_nsec);
+    const long long waited_ns =
+        (static_cast<long long>(wall.tv_sec) - stamp.tv_sec) * 1'000'000'000LL +
+        (wall.tv_nsec - stamp.tv_nsec);
     if (waited_ns > 0) *arrival = now - std::chrono::nanoseconds(waited_ns);
   }
   return n;
@@ -229,8 +229,8 @@ int main(int argc, char** argv) {
   while (g_stop == 0) {
     int timeout_ms = 100;
     if (!queue.empty()) {
-      const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(queue.top().due -
-                                                                              Clock::now());
+      const auto wait =
+          std::chrono::duration_cast<std::chrono::milliseconds>(queue.top().due - Clock::now());
       timeout_ms = static_cast<int>(std::clamp<long long>(wait.count(), 0, 100));
     }
     pollfd fds[2] = {{sides[0].recv_fd, POLLIN, 0}, {sides[1].recv_fd, POLLIN, 0}};
@@ -259,8 +259,8 @@ int main(int argc, char** argv) {
         continue;
       }
       Pending p;
-      p.due = arrival + std::chrono::microseconds(
-                            static_cast<long long>((delay_ms + jitter) * 1000.0));
+      p.due =
+          arrival + std::chrono::microseconds(static_cast<long long>((delay_ms + jitter) * 1000.0));
       p.order = order++;
       p.to = 1 - s;
       p.data.assign(buffer.begin(), buffer.begin() + n);
@@ -281,14 +281,13 @@ int main(int argc, char** argv) {
   dbhg::json::Json json = dbhg::json::Json::object();
   for (int d = 0; d < 2; ++d) {
     const Counts& c = counts[d];
-    std::fprintf(stderr,
-                 "dbhg_linkemu: %s: %llu datagrams received (%llu fragments), %llu forwarded "
-                 "(%llu bytes), %llu dropped\n",
-                 names[d], static_cast<unsigned long long>(c.received),
-                 static_cast<unsigned long long>(c.fragments),
-                 static_cast<unsigned long long>(c.forwarded),
-                 static_cast<unsigned long long>(c.bytes),
-                 static_cast<unsigned long long>(c.dropped));
+    std::fprintf(
+        stderr,
+        "dbhg_linkemu: %s: %llu datagrams received (%llu fragments), %llu forwarded "
+        "(%llu bytes), %llu dropped\n",
+        names[d], static_cast<unsigned long long>(c.received),
+        static_cast<unsigned long long>(c.fragments), static_cast<unsigned long long>(c.forwarded),
+        static_cast<unsigned long long>(c.bytes), static_cast<unsigned long long>(c.dropped));
     json[names[d]] = {{"received", c.received},
                       {"fragments", c.fragments},
                       {"forwarded", c.forwarded},

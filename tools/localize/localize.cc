@@ -51,8 +51,9 @@ struct Errors {
   double Quantile(double q) {
     if (e.empty()) return 0.0;
     std::sort(e.begin(), e.end());
-    const auto i = static_cast<std::size_t>(std::min<double>(
-        static_cast<double>(e.size() - 1), std::floor(q * static_cast<double>(e.size() - 1) + 0.5)));
+    const auto i = static_cast<std::size_t>(
+        std::min<double>(static_cast<double>(e.size() - 1),
+                         std::floor(q * static_cast<double>(e.size() - 1) + 0.5)));
     return e[i];
   }
   nlohmann::json Json() {
@@ -157,10 +158,10 @@ int main(int argc, char** argv) {
         (scan_seen ? with_scan : without_scan).Add(err);
         odometry.Add(odo_err);
         if (csv) {
-          csv << static_cast<double>(truth.header.utime) * 1e-6 << "," << truth.x_m << "," << truth.y_m << ","
-              << truth.theta_rad << "," << est.x_m << "," << est.y_m << "," << est.theta_rad
-              << "," << odo.x_m << "," << odo.y_m << "," << odo.theta_rad << "," << err << "," << odo_err << ","
-              << (scan_seen ? 1 : 0) << "\n";
+          csv << static_cast<double>(truth.header.utime) * 1e-6 << "," << truth.x_m << ","
+              << truth.y_m << "," << truth.theta_rad << "," << est.x_m << "," << est.y_m << ","
+              << est.theta_rad << "," << odo.x_m << "," << odo.y_m << "," << odo.theta_rad << ","
+              << err << "," << odo_err << "," << (scan_seen ? 1 : 0) << "\n";
         }
       }
       scan_seen = false;
@@ -186,9 +187,8 @@ int main(int argc, char** argv) {
   } else {
     for (const char* k : {"all_frames", "laser_on_frames", "laser_off_frames", "odometry"}) {
       const auto& j = out[k];
-      std::printf("%-17s frames %6d  p50 %.3f  p99 %.3f  max %.3f m\n", k,
-                  j["frames"].get<int>(), j["p50_m"].get<double>(), j["p99_m"].get<double>(),
-                  j["max_m"].get<double>());
+      std::printf("%-17s frames %6d  p50 %.3f  p99 %.3f  max %.3f m\n", k, j["frames"].get<int>(),
+                  j["p50_m"].get<double>(), j["p99_m"].get<double>(), j["max_m"].get<double>());
     }
     std::printf("scan matches %lld, map matches %lld, map rejects %lld, walls' heading %lld\n",
                 static_cast<long long>(lo.matches()), static_cast<long long>(lo.map_matches()),

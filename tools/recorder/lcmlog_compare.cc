@@ -68,12 +68,13 @@ int main(int argc, char** argv) {
     dbhg::bus::RawHeader hb;
     const bool in_a = i < ma.size() && dbhg::bus::ReadHeader(ma[i]->data, &ha);
     const bool in_b = i < mb.size() && dbhg::bus::ReadHeader(mb[i]->data, &hb);
-    std::printf("%s: message %zu differs (%zu and %zu messages): A %s, B %s\n", c.c_str(), i,
-                ma.size(), mb.size(),
-                in_a ? ("frame " + std::to_string(ha.frame) + " seq " + std::to_string(ha.seq)).c_str()
-                     : "none",
-                in_b ? ("frame " + std::to_string(hb.frame) + " seq " + std::to_string(hb.seq)).c_str()
-                     : "none");
+    std::printf(
+        "%s: message %zu differs (%zu and %zu messages): A %s, B %s\n", c.c_str(), i, ma.size(),
+        mb.size(),
+        in_a ? ("frame " + std::to_string(ha.frame) + " seq " + std::to_string(ha.seq)).c_str()
+             : "none",
+        in_b ? ("frame " + std::to_string(hb.frame) + " seq " + std::to_string(hb.seq)).c_str()
+             : "none");
   }
   if (differing > 0) {
     std::printf("%d of %zu channels differ\n", differing, channels.size() - ignore.size());

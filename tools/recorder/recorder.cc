@@ -4,18 +4,17 @@
 //
 // It reads SIM_TRUTH, which the controller and sequencer never do: ground truth is for tools.
 
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <memory>
 
 #include "common/cli.h"
 #include "common/json.h"
@@ -34,13 +33,13 @@ struct Options {
   std::string out;
   double until_sim_s = -1.0;
   int until_delivered = -1;
-  std::string until_op;  // stop when an OP of this name completes (or, with --until-all, all)
+  std::string until_op;     // stop when an OP of this name completes (or, with --until-all, all)
   int until_ops_done = -1;  // stop when this many OPs ended (complete or failed)
   double wall_timeout_s = 600.0;
-  double stuck_s = 30.0;  // no progress for this long counts as stuck
-  bool realtime = false;  // stamps are CLOCK_REALTIME: times count from the first message
-  bool lockstep = false;  // take part in the lockstep as `recorder`
-  std::string bus_log;    // every message of every channel, lcm-logger format
+  double stuck_s = 30.0;   // no progress for this long counts as stuck
+  bool realtime = false;   // stamps are CLOCK_REALTIME: times count from the first message
+  bool lockstep = false;   // take part in the lockstep as `recorder`
+  std::string bus_log;     // every message of every channel, lcm-logger format
   std::string until_left;  // stop when this lockstep participant has left
 };
 
@@ -58,19 +57,29 @@ constexpr char kAbout[] =
 
 const char* ItemStatusName(int s) {
   switch (s) {
-    case dbhg::dbhg_item_t::QUEUED: return "queued";
-    case dbhg::dbhg_item_t::PLANNED: return "planned";
-    case dbhg::dbhg_item_t::PLAN_FAILED: return "plan_failed";
-    case dbhg::dbhg_item_t::DISPATCHED: return "dispatched";
-    case dbhg::dbhg_item_t::RUNNING: return "running";
-    case dbhg::dbhg_item_t::COMPLETE: return "complete";
-    case dbhg::dbhg_item_t::FAILED: return "failed";
-    case dbhg::dbhg_item_t::CANCELLED: return "cancelled";
-    default: return "unknown";
+    case dbhg::dbhg_item_t::QUEUED:
+      return "queued";
+    case dbhg::dbhg_item_t::PLANNED:
+      return "planned";
+    case dbhg::dbhg_item_t::PLAN_FAILED:
+      return "plan_failed";
+    case dbhg::dbhg_item_t::DISPATCHED:
+      return "dispatched";
+    case dbhg::dbhg_item_t::RUNNING:
+      return "running";
+    case dbhg::dbhg_item_t::COMPLETE:
+      return "complete";
+    case dbhg::dbhg_item_t::FAILED:
+      return "failed";
+    case dbhg::dbhg_item_t::CANCELLED:
+      return "cancelled";
+    default:
+      return "unknown";
   }
 }
 
-const char* kDeviceNames[] = {"encoders", "sonar", "laser", "camera", "gripper", "bumpers", "motors", "controller_pc"};
+const char* kDeviceNames[] = {"encoders", "sonar",   "laser",  "camera",
+                              "gripper",  "bumpers", "motors", "controller_pc"};
 
 struct OpRecord {
   std::int64_t op_id = 0;
@@ -85,38 +94,48 @@ class Recorder {
  public:
   Recorder(const Options& o, dbhg::bus::Bus* bus)
       : o_(o),
-        truth_(bus, dbhg::bus::kChannelTruth, [this](const dbhg::truth_t& m) {
-          Seen(dbhg::frame_t::HAS_TRUTH, m.header);
-          OnTruth(m);
-        },
-        [this](const auto& m, const char*) { Seen(dbhg::frame_t::HAS_TRUTH, m.header); }),
-        odom_(bus, dbhg::bus::kChannelOdometry, [this](const dbhg::odometry_t& m) {
-          Seen(dbhg::frame_t::HAS_ODOMETRY, m.header);
-          odom_last_ = m;
-          have_odom_ = true;
-        },
-        [this](const auto& m, const char*) { Seen(dbhg::frame_t::HAS_ODOMETRY, m.header); }),
-        power_(bus, dbhg::bus::kChannelPower, [this](const dbhg::power_t& m) {
-          Seen(dbhg::frame_t::HAS_POWER, m.header);
-          OnPower(m);
-        },
-        [this](const auto& m, const char*) { Seen(dbhg::frame_t::HAS_POWER, m.header); }),
-        hierarchy_(bus, dbhg::bus::kChannelHierarchy, [this](const dbhg::ubf_hierarchy_t& m) { OnHierarchy(m); }),
+        truth_(
+            bus, dbhg::bus::kChannelTruth,
+            [this](const dbhg::truth_t& m) {
+              Seen(dbhg::frame_t::HAS_TRUTH, m.header);
+              OnTruth(m);
+            },
+            [this](const auto& m, const char*) { Seen(dbhg::frame_t::HAS_TRUTH, m.header); }),
+        odom_(
+            bus, dbhg::bus::kChannelOdometry,
+            [this](const dbhg::odometry_t& m) {
+              Seen(dbhg::frame_t::HAS_ODOMETRY, m.header);
+              odom_last_ = m;
+              have_odom_ = true;
+            },
+            [this](const auto& m, const char*) { Seen(dbhg::frame_t::HAS_ODOMETRY, m.header); }),
+        power_(
+            bus, dbhg::bus::kChannelPower,
+            [this](const dbhg::power_t& m) {
+              Seen(dbhg::frame_t::HAS_POWER, m.header);
+              OnPower(m);
+            },
+            [this](const auto& m, const char*) { Seen(dbhg::frame_t::HAS_POWER, m.header); }),
+        hierarchy_(bus, dbhg::bus::kChannelHierarchy,
+                   [this](const dbhg::ubf_hierarchy_t& m) { OnHierarchy(m); }),
         // A hierarchy larger than one fragment arrives in UBF_CHUNKs: its node names all the same.
         chunks_(bus, dbhg::bus::kChannelHierarchyChunk,
                 [this](const std::uint8_t* data, std::size_t size) {
                   hierarchy_.Deliver(data, size);
                   return true;
                 }),
-        status_(bus, dbhg::bus::kChannelUbfStatus, [this](const dbhg::ubf_status_t& m) { OnStatus(m); }),
-        dbhg_(bus, dbhg::bus::kChannelDbhgStatus, [this](const dbhg::dbhg_status_t& m) { OnDbhg(m); }) {
+        status_(bus, dbhg::bus::kChannelUbfStatus,
+                [this](const dbhg::ubf_status_t& m) { OnStatus(m); }),
+        dbhg_(bus, dbhg::bus::kChannelDbhgStatus,
+              [this](const dbhg::dbhg_status_t& m) { OnDbhg(m); }) {
     // A republished frame repeats the simulator's messages: each is recorded once.
     truth_.DropRepeats();
     odom_.DropRepeats();
     power_.DropRepeats();
     trajectory_.open(o.out + "/trajectory.csv");
-    trajectory_ << "t_s,truth_x_m,truth_y_m,truth_theta_rad,odom_x_m,odom_y_m,odom_theta_rad,"
-                   "charge_pct,delivered,stuck,collisions,path_length_m,est_x_m,est_y_m,est_theta_rad\n";
+    trajectory_
+        << "t_s,truth_x_m,truth_y_m,truth_theta_rad,odom_x_m,odom_y_m,odom_theta_rad,"
+           "charge_pct,delivered,stuck,collisions,path_length_m,est_x_m,est_y_m,est_theta_rad\n";
     power_csv_.open(o.out + "/power.csv");
     power_csv_ << "t_s,charge_pct,draw_w";
     for (const char* d : kDeviceNames) power_csv_ << "," << d;
@@ -207,7 +226,8 @@ class Recorder {
                 << m.collisions << "," << m.path_length_m << ",";
     // The controller's estimate (odometry corrected by the laser), from its last status.
     if (have_status_) {
-      trajectory_ << status_last_.pose_x_m << "," << status_last_.pose_y_m << "," << status_last_.pose_theta_rad << "\n";
+      trajectory_ << status_last_.pose_x_m << "," << status_last_.pose_y_m << ","
+                  << status_last_.pose_theta_rad << "\n";
     } else {
       trajectory_ << ",,\n";
     }
@@ -232,7 +252,8 @@ class Recorder {
     std::string states[dbhg::device_t::COUNT];
     for (int i = 0; i < m.count; ++i) {
       static const char* kStates[] = {"off", "on", "publishing", "failed"};
-      if (m.device[i] >= 0 && m.device[i] < dbhg::device_t::COUNT) states[m.device[i]] = kStates[m.state[i]];
+      if (m.device[i] >= 0 && m.device[i] < dbhg::device_t::COUNT)
+        states[m.device[i]] = kStates[m.state[i]];
     }
     for (const auto& st : states) power_csv_ << "," << st;
     power_csv_ << "\n";
@@ -261,10 +282,12 @@ class Recorder {
     // A behavior switch: the behavior winning the velocity changes within one hierarchy.
     for (int c = 0; c < 1; ++c) {
       const int w = m.winner[c];
-      if (m.hierarchy_id == last_status_hierarchy_ && w != last_winner_[c] && w >= 0 && last_winner_[c] >= 0) {
+      if (m.hierarchy_id == last_status_hierarchy_ && w != last_winner_[c] && w >= 0 &&
+          last_winner_[c] >= 0) {
         ++switch_count_;
-        switches_ << t << "," << m.hierarchy_id << "," << kControls[c] << "," << NodeName(m.hierarchy_id, last_winner_[c])
-                  << "," << NodeName(m.hierarchy_id, w) << "\n";
+        switches_ << t << "," << m.hierarchy_id << "," << kControls[c] << ","
+                  << NodeName(m.hierarchy_id, last_winner_[c]) << "," << NodeName(m.hierarchy_id, w)
+                  << "\n";
       }
       if (w >= 0 || m.hierarchy_id != last_status_hierarchy_) last_winner_[c] = w;
     }
@@ -290,24 +313,25 @@ class Recorder {
       for (const auto& b : item.behaviors) behaviors += (behaviors.empty() ? "" : ";") + b;
       if (op.first_seen_s < 0) op.first_seen_s = t;
       if (op.status != status || op.behaviors != behaviors) {
-        ops_csv_ << t << "," << item.op_id << "," << item.name << "," << status << "," << item.hierarchy_id << ","
-                 << behaviors << "\n";
+        ops_csv_ << t << "," << item.op_id << "," << item.name << "," << status << ","
+                 << item.hierarchy_id << "," << behaviors << "\n";
         ops_csv_.flush();
       }
-      const bool is_end = status == "complete" || status == "failed" || status == "plan_failed" || status == "cancelled";
+      const bool is_end = status == "complete" || status == "failed" || status == "plan_failed" ||
+                          status == "cancelled";
       if (is_end && op.ended_s < 0) op.ended_s = t;
       op.op_id = item.op_id;
       op.name = item.name;
       op.status = status;
       op.behaviors = behaviors;
-      if (status == "complete" && !o_.until_op.empty() && item.name == o_.until_op) Finish("op_complete");
+      if (status == "complete" && !o_.until_op.empty() && item.name == o_.until_op)
+        Finish("op_complete");
     }
     for (const auto& [id, op] : ops_) {
       if (op.ended_s >= 0) ++ended;
     }
     if (o_.until_ops_done > 0 && ended >= o_.until_ops_done) Finish("ops_done");
   }
-
 
  public:
   const char* ended_by() const { return ended_by_; }
@@ -394,7 +418,8 @@ int main(int argc, char** argv) {
   lcm_subscription_t* all = nullptr;
   if (!o.bus_log.empty()) {
     if (!bus_log.Open(o.bus_log)) {
-      std::fprintf(stderr, "dbhg_recorder: --bus-log '%s': cannot create the file\n", o.bus_log.c_str());
+      std::fprintf(stderr, "dbhg_recorder: --bus-log '%s': cannot create the file\n",
+                   o.bus_log.c_str());
       return 2;
     }
     all = bus->Subscribe(
@@ -410,7 +435,8 @@ int main(int argc, char** argv) {
   if (!o.until_left.empty()) {
     acks = std::make_unique<dbhg::bus::Subscriber<dbhg::ack_t>>(
         bus.get(), dbhg::bus::kChannelAck, [&](const dbhg::ack_t& a) {
-          if (a.leaving && dbhg::bus::GetName(a.participant) == o.until_left) rec.Finish("participant_left");
+          if (a.leaving && dbhg::bus::GetName(a.participant) == o.until_left)
+            rec.Finish("participant_left");
         });
   }
   // Lockstep: the end condition seen at frame k, the recorder acts on k+1 (by then every output
