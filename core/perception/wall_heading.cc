@@ -163,10 +163,9 @@ double WallHeading::ScanHeadingError(const core::LaserData& l, const core::Pose2
   // heading is off by its difference from it. Chords that cut a corner or run along a box's
   // short face say something else a few degrees away, so the error is the weighted median of
   // the differences, refined as the weighted mean of those within scan_inlier_rad of it; the
-  // support is the length of those inliers.
-  // A chord 0.4 m long is good to a degree or two (the ranges' noise): chords are taken up to
-  // the inlier window beyond the bound, so that those of an error near the bound are not cut
-  // off on one side only.
+  // support is the length of those inliers. A chord 0.4 m long is good to a degree or two (the
+  // ranges' noise): chords are taken up to the inlier window beyond the bound, so that those of
+  // an error near the bound are not cut off on one side only.
   const double bound = config_.scan_max_error_rad + config_.scan_inlier_rad;
   const int peaks = KnownPeaks(&peaks_);
   int m = 0;
@@ -182,8 +181,7 @@ double WallHeading::ScanHeadingError(const core::LaserData& l, const core::Pose2
     total += error_w_[j];
   }
   if (m == 0 || !(total > 0.0)) return 0.0;
-  // Weighted median: sort the pairs by error (insertion into index order, at most a few
-  // hundred stretches).
+  // Weighted median: the stretches' indexes sorted by error (in place, at most a few hundred).
   for (int i = 0; i < m; ++i) order_[static_cast<std::size_t>(i)] = i;
   std::sort(order_.begin(), order_.begin() + m, [this](int x, int y) {
     return error_rad_[static_cast<std::size_t>(x)] < error_rad_[static_cast<std::size_t>(y)];
