@@ -660,12 +660,13 @@ double CoverageExplore::DoTick(const core::State& state, core::Action* action) n
   const double left = std::sqrt(around_.left2);
   const double right = std::sqrt(around_.right2);
   double centre = 0.0;
-  if (left < 1.0 && right < 1.0)
+  if (left < 1.0 && right < 1.0) {
     centre = 1.5 * (left - right);
-  else if (left < 0.45)
+  } else if (left < 0.45) {
     centre = -1.5 * (0.45 - left);
-  else if (right < 0.45)
+  } else if (right < 0.45) {
     centre = 1.5 * (0.45 - right);
+  }
   const double w =
       Clamp(1.5 * steer + Clamp(centre, -0.4, 0.4), -lim.max_rot_rad_s, lim.max_rot_rad_s);
   const double slow = Clamp(ahead / 1.2, 0.15, 1.0);

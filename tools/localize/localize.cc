@@ -66,7 +66,7 @@ struct Errors {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   dbhg::controller::ControllerConfig config;
   std::string log_path;
   std::string csv_path;
@@ -128,16 +128,16 @@ int main(int argc, char** argv) {
   for (const auto& e : events) {
     const std::string& ch = e.channel;
     if (ch == dbhg::bus::kChannelOdometry.name()) {
-      dbhg::odometry_t m;
+      dbhg::odometry_t m{};
       if (DecodeEvent(e, &m)) {
         controller->OnOdometry(m, m.header.utime);
         have_odometry = true;
       }
     } else if (ch == dbhg::bus::kChannelSonar.name()) {
-      dbhg::sonar_t m;
+      dbhg::sonar_t m{};
       if (DecodeEvent(e, &m)) controller->OnSonar(m, m.header.utime);
     } else if (ch == dbhg::bus::kChannelLaser.name()) {
-      dbhg::laser_t m;
+      dbhg::laser_t m{};
       if (DecodeEvent(e, &m)) {
         controller->OnLaser(m, m.header.utime);
         scan_seen = true;
@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
     } else if (ch == dbhg::bus::kChannelTruth.name()) {
       have_truth = DecodeEvent(e, &truth);
     } else if (ch == dbhg::bus::kChannelFrame.name()) {
-      dbhg::frame_t f;
+      dbhg::frame_t f{};
       if (!DecodeEvent(e, &f) || f.header.frame <= last_frame) continue;  // a republication
       last_frame = f.header.frame;
       if (have_truth && have_odometry && truth.header.frame == f.header.frame) {
@@ -197,3 +197,5 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+int main(int argc, char** argv) { return dbhg::cli::Guarded("dbhg_localize", Main, argc, argv); }
